@@ -1,0 +1,54 @@
+// The agent's pure logic: perception of its own sensor frame, the spiking controller (paper
+// section 2.2, eqs. 1 and 2) and threshold adaptation with STM and LTM (eqs. 3 to 5). No DDS here:
+// agent/main.cc adapts it.
+#ifndef BIOFORAGE_AGENT_BRAIN_H_
+#define BIOFORAGE_AGENT_BRAIN_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bioforage/proto/config.pb.h"
+#include "bioforage/types.h"
+
+namespace bioforage::agent {
+
+struct Telemetry {
+  std::vector<int> colours;           // config::Colour of each S&SM, in the config's target order
+  std::vector<float> thresholds;      // g_a V_th of each colour's vision neurons
+  std::vector<uint32_t> spikes;       // spike counts since the last reward (see docs/model.md)
+  std::vector<int> retrieved;         // colours retrieved since the last reward (the STM)
+};
+
+class Brain {
+ public:
+  // The agent knows the target colours (from the config's targets), not their positions.
+  Brain(const config::Experiment& config, int robot_id);
+  ~Brain();
+  Brain(const Brain&) = delete;
+  Brain& operator=(const Brain&) = delete;
+
+  // One control period: perceive the frame, run the network, return the wheel speeds.
+  WheelSpeeds Step(const SensorData& frame);
+
+  // The global reward Rw number `cycle`: adapt the thresholds from the STM (and the LTM when
+  // alpha < 1), then empty the STM.
+  void OnReward(int cycle);
+
+  Telemetry telemetry() const;
+  std::vector<float> thresholds() const;
+
+  // Learned state (thresholds and the LTM window) as text, and back; LoadState throws
+  // std::runtime_error naming what is wrong.
+  std::string SaveState() const;
+  void LoadState(const std::string& text);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bioforage::agent
+
+#endif  // BIOFORAGE_AGENT_BRAIN_H_

@@ -1,0 +1,17 @@
+// The subcommands of the `bioforage` tool. Each returns the process exit code: 0 success,
+// 2 bad input (kExitBadInput), 1 any other failure.
+#ifndef BIOFORAGE_CLI_COMMANDS_H_
+#define BIOFORAGE_CLI_COMMANDS_H_
+
+namespace bioforage::cli {
+
+// argv[0] is the subcommand's name; the rest are its arguments.
+int RunMain(int argc, char** argv);       // bioforage run: one experiment, all processes
+int RecordMain(int argc, char** argv);    // bioforage record FILE: print a run record
+int RenderMain(int argc, char** argv);    // bioforage render RECORD --out FILE: pictures
+int CampaignMain(int argc, char** argv);  // bioforage campaign SPEC --jobs J --out DIR
+int ReportMain(int argc, char** argv);    // bioforage report DIR
+
+}  // namespace bioforage::cli
+
+#endif  // BIOFORAGE_CLI_COMMANDS_H_

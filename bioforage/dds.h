@@ -1,0 +1,237 @@
+// Thin C++ RAII over Cyclone DDS's C API: every entity is deleted by its owner's destructor,
+// and every failing call throws DdsError with what was being done.
+#ifndef BIOFORAGE_DDS_H_
+#define BIOFORAGE_DDS_H_
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace bioforage::dds {
+
+class DdsError : public std::runtime_error {
+ public:
+  DdsError(const std::string& what, dds_return_t rc);
+  dds_return_t code() const { return rc_; }
+
+ private:
+  dds_return_t rc_;
+};
+
+// Throws DdsError if rc < 0; returns rc otherwise.
+dds_return_t Check(dds_return_t rc, const std::string& what);
+
+// The Cyclone DDS XML the project ships (configs/cyclonedds.xml, compiled in): loopback only,
+// unicast peer 127.0.0.1, no multicast, automatic participant index with room for 110.
+const std::string& LoopbackConfigXml();
+
+// Owns one DDS entity handle.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) : handle_(handle) {}
+  ~Entity() { Reset(); }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept {
+    if (this != &other) {
+      Reset();
+      handle_ = std::exchange(other.handle_, 0);
+    }
+    return *this;
+  }
+  dds_entity_t handle() const { return handle_; }
+  explicit operator bool() const { return handle_ > 0; }
+  void Reset() {
+    if (handle_ > 0) dds_delete(handle_);
+    handle_ = 0;
+  }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+// QoS as the project uses it.
+struct QosSpec {
+  bool reliable = true;
+  bool transient_local = true;
+  int depth = 1;                 // KEEP_LAST depth; <= 0 means KEEP_ALL
+  std::string partition;         // empty: the default partition
+  double liveliness_lease_s = 0;  // > 0: AUTOMATIC liveliness with this lease
+};
+
+// Owns a dds_qos_t.
+class Qos {
+ public:
+  explicit Qos(const QosSpec& spec);
+  ~Qos() { dds_delete_qos(qos_); }
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  const dds_qos_t* get() const { return qos_; }
+
+ private:
+  dds_qos_t* qos_;
+};
+
+// A domain participant on `domain`. Unless CYCLONEDDS_URI is set, the domain is first created
+// with LoopbackConfigXml(), so nothing leaves loopback by default.
+class Participant {
+ public:
+  explicit Participant(dds_domainid_t domain);
+  dds_entity_t handle() const { return participant_.handle(); }
+  dds_domainid_t domain() const { return domain_; }
+
+ private:
+  dds_domainid_t domain_;
+  Entity domain_entity_;  // deleted after the participant (members die in reverse order)
+  Entity participant_;
+};
+
+// A topic of sample type T (an idlc-generated C struct) with its descriptor.
+template <typename T>
+class Topic {
+ public:
+  Topic(const Participant& participant, const dds_topic_descriptor_t* desc,
+        const std::string& name)
+      : name_(name),
+        topic_(Check(dds_create_topic(participant.handle(), desc, name.c_str(), nullptr, nullptr),
+                     "create topic " + name)) {}
+  dds_entity_t handle() const { return topic_.handle(); }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  Entity topic_;
+};
+
+// Creates a publisher or subscriber carrying a partition, or none (handle = participant).
+Entity MakePublisher(const Participant& participant, const std::string& partition);
+Entity MakeSubscriber(const Participant& participant, const std::string& partition);
+
+template <typename T>
+class Writer {
+ public:
+  Writer(const Participant& participant, const Topic<T>& topic, const QosSpec& spec)
+      : topic_name_(topic.name()), publisher_(MakePublisher(participant, spec.partition)) {
+    Qos qos(spec);
+    writer_ = Entity(Check(dds_create_writer(publisher_ ? publisher_.handle()
+                                                        : participant.handle(),
+                                             topic.handle(), qos.get(), nullptr),
+                           "create writer for " + topic_name_));
+  }
+  void Write(const T& sample) const {
+    Check(dds_write(writer_.handle(), &sample), "write " + topic_name_);
+  }
+  // Number of readers currently matched.
+  uint32_t MatchedReaders() const {
+    dds_publication_matched_status_t st;
+    Check(dds_get_publication_matched_status(writer_.handle(), &st), "matched status");
+    return st.current_count;
+  }
+  dds_entity_t handle() const { return writer_.handle(); }
+
+ private:
+  std::string topic_name_;
+  Entity publisher_;
+  Entity writer_;
+};
+
+template <typename T>
+class Reader {
+ public:
+  Reader(const Participant& participant, const Topic<T>& topic, const QosSpec& spec)
+      : topic_name_(topic.name()), subscriber_(MakeSubscriber(participant, spec.partition)) {
+    Qos qos(spec);
+    reader_ = Entity(Check(dds_create_reader(subscriber_ ? subscriber_.handle()
+                                                         : participant.handle(),
+                                             topic.handle(), qos.get(), nullptr),
+                           "create reader for " + topic_name_));
+    waitset_ = Entity(Check(dds_create_waitset(participant.handle()), "create waitset"));
+    condition_ = Entity(Check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE),
+                              "create read condition"));
+    Check(dds_waitset_attach(waitset_.handle(), condition_.handle(), 0), "attach condition");
+  }
+  ~Reader() {
+    // Detach before the condition and the reader go.
+    if (waitset_ && condition_) dds_waitset_detach(waitset_.handle(), condition_.handle());
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Takes every available sample; calls f(const T* sample_or_null, const dds_sample_info_t&)
+  // for each (sample is null when the info carries no valid data, e.g. a writer went away).
+  // Returns the number of infos handled.
+  template <typename F>
+  int TakeAll(F&& f) {
+    constexpr int kBatch = 16;
+    int total = 0;
+    for (;;) {
+      void* samples[kBatch] = {nullptr};
+      dds_sample_info_t infos[kBatch];
+      const dds_return_t n =
+          Check(dds_take(reader_.handle(), samples, infos, kBatch, kBatch), "take " + topic_name_);
+      for (int i = 0; i < n; ++i) {
+        f(infos[i].valid_data ? static_cast<const T*>(samples[i]) : nullptr, infos[i]);
+      }
+      if (n > 0) dds_return_loan(reader_.handle(), samples, n);
+      total += n;
+      if (n < kBatch) return total;
+    }
+  }
+
+  // Blocks until data (or an instance-state change) is available or the timeout passes.
+  bool Wait(std::chrono::nanoseconds timeout) const {
+    const dds_return_t rc = dds_waitset_wait(waitset_.handle(), nullptr, 0, timeout.count());
+    Check(rc, "wait on " + topic_name_);
+    return rc > 0;
+  }
+
+  dds_entity_t handle() const { return reader_.handle(); }
+  dds_entity_t read_condition() const { return condition_.handle(); }
+
+ private:
+  std::string topic_name_;
+  Entity subscriber_;
+  Entity reader_;
+  Entity waitset_;
+  Entity condition_;
+};
+
+// A waitset over several readers' read conditions, for a process that waits on many topics.
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+  ~WaitSet();
+  WaitSet(const WaitSet&) = delete;
+  WaitSet& operator=(const WaitSet&) = delete;
+  template <typename T>
+  void Attach(const Reader<T>& reader) {
+    AttachCondition(reader.read_condition());
+  }
+  // Returns true if something triggered before the timeout.
+  bool Wait(std::chrono::nanoseconds timeout) const;
+
+ private:
+  void AttachCondition(dds_entity_t condition);
+  Entity waitset_;
+  std::vector<dds_entity_t> attached_;
+};
+
+// Copies a std::vector into a dds sequence that borrows its storage (valid while v lives).
+template <typename Seq, typename V>
+void Borrow(Seq* seq, V& v) {
+  seq->_buffer = v.data();
+  seq->_length = static_cast<uint32_t>(v.size());
+  seq->_maximum = static_cast<uint32_t>(v.size());
+  seq->_release = false;
+}
+
+}  // namespace bioforage::dds
+
+#endif  // BIOFORAGE_DDS_H_

@@ -1,0 +1,1 @@
+#include "bioforage/metrics.h"
