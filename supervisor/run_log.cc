@@ -1,0 +1,314 @@
+#include "supervisor/run_log.h"
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "bioforage/colours.h"
+#include "bioforage/config.h"
+#include "bioforage/json_writer.h"
+#include "bioforage/metrics.h"
+
+namespace bioforage::supervisor {
+namespace {
+
+constexpr int kSolutionWindow = 10;
+
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string Letter1(int colour) { return std::string(1, Letter(colour)); }
+
+}  // namespace
+
+RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int domain)
+    : out_dir_(out_dir), config_(config), domain_(domain) {
+  std::filesystem::create_directories(out_dir);
+  const std::string events = out_dir + "/events.csv";
+  events_ = std::fopen(events.c_str(), "w");
+  if (events_ == nullptr) {
+    throw std::runtime_error("cannot create " + events + ": " + std::strerror(errno));
+  }
+  std::fputs("kind,cycle,tick,sim_time_s,robot,target,colour,sequence_pos,rw_time_s\n", events_);
+  std::fflush(events_);
+  record_ = std::make_unique<RecordWriter>(out_dir + "/run.pb");
+  record::RecordEntry entry;
+  record::Header* header = entry.mutable_header();
+  header->set_format("bioforage-record/1");
+  *header->mutable_config() = config;
+  header->set_domain(domain);
+  header->set_started_utc(UtcNow());
+  record_->Write(entry);
+  last_robots_.resize(config.robots());
+  start_wall_ = std::chrono::duration<double>(
+                    std::chrono::steady_clock::now().time_since_epoch())
+                    .count();
+  WriteSummary(false, "running", 0, 0.0, 0.0);
+}
+
+RunLog::~RunLog() {
+  if (events_ != nullptr) std::fclose(events_);
+}
+
+void RunLog::OnTick(int64_t tick, double sim_time, int active_target, int cycle,
+                    const std::vector<RobotTick>& robots, bool force_pose) {
+  last_tick_ = tick;
+  last_sim_time_ = sim_time;
+  last_robots_ = robots;
+  if (!force_pose && tick % config_.timing().record_pose_every() != 0) return;
+  record::RecordEntry entry;
+  record::Poses* poses = entry.mutable_poses();
+  poses->set_tick(tick);
+  poses->set_sim_time(sim_time);
+  poses->set_active_target(active_target);
+  poses->set_cycle(cycle);
+  for (size_t r = 0; r < robots.size(); ++r) {
+    record::RobotPose* p = poses->add_robot();
+    p->set_robot_id(static_cast<int>(r));
+    p->set_x(robots[r].pose.x);
+    p->set_y(robots[r].pose.y);
+    p->set_theta(robots[r].pose.theta);
+    p->set_travelled_m(robots[r].travelled_m);
+    p->set_alive(robots[r].alive);
+  }
+  record_->Write(entry);
+}
+
+void RunLog::OnRetrieval(const RetrievalEvent& e) {
+  retrievals_.push_back(e);
+  std::fprintf(events_, "retrieval,%d,%lld,%.3f,%d,%d,%c,%d,\n", e.cycle,
+               static_cast<long long>(e.tick), e.sim_time, e.robot, e.target, Letter(e.colour),
+               e.sequence_pos);
+  std::fflush(events_);
+  record::RecordEntry entry;
+  record::Retrieval* r = entry.mutable_retrieval();
+  r->set_tick(e.tick);
+  r->set_sim_time(e.sim_time);
+  r->set_cycle(e.cycle - 1);
+  r->set_robot_id(e.robot);
+  r->set_target(e.target);
+  r->set_colour(static_cast<config::Colour>(e.colour));
+  r->set_sequence_pos(e.sequence_pos);
+  record_->Write(entry);
+}
+
+void RunLog::OnRw(const RwEvent& e) {
+  cycles_.push_back(e);
+  std::fprintf(events_, "rw,%d,%lld,%.3f,,,,,%.3f\n", e.cycle, static_cast<long long>(e.tick),
+               e.sim_time, e.rw_time_s);
+  std::fflush(events_);
+  record::RecordEntry entry;
+  record::Cycle* c = entry.mutable_cycle();
+  c->set_cycle(e.cycle);
+  c->set_tick(e.tick);
+  c->set_sim_time(e.sim_time);
+  c->set_rw_time_s(e.rw_time_s);
+  for (double d : e.distance_m) c->add_distance_m(d);
+  c->set_space(e.space);
+  for (int r : e.retrievers) c->add_retriever(r);
+  record_->Write(entry);
+  WriteSummary(false, "running", e.tick, e.sim_time, 0.0);
+}
+
+void RunLog::OnTelemetry(const TelemetryEntry& t) {
+  telemetry_[{t.robot, t.cycle}] = t;
+  record::RecordEntry entry;
+  record::Telemetry* out = entry.mutable_telemetry();
+  out->set_robot_id(t.robot);
+  out->set_cycle(t.cycle);
+  for (int c : t.colours) out->add_colour(static_cast<config::Colour>(c));
+  for (float v : t.thresholds) out->add_threshold(v);
+  for (uint32_t s : t.spikes) out->add_spikes(s);
+  for (int c : t.retrieved) out->add_retrieved(static_cast<config::Colour>(c));
+  record_->Write(entry);
+}
+
+void RunLog::OnLiveness(int64_t tick, int robot, bool alive) {
+  record::RecordEntry entry;
+  record::Liveness* l = entry.mutable_liveness();
+  l->set_tick(tick);
+  l->set_robot_id(robot);
+  l->set_alive(alive);
+  record_->Write(entry);
+}
+
+int RunLog::telemetry_cycle(int robot) const {
+  int best = -1;
+  for (const auto& [key, t] : telemetry_) {
+    if (key.first == robot) best = std::max(best, key.second);
+  }
+  return best;
+}
+
+void RunLog::Finish(const std::string& reason, int64_t ticks, double sim_time,
+                    double wall_time_s) {
+  record::RecordEntry entry;
+  record::End* end = entry.mutable_end();
+  end->set_cycles_completed(cycles_completed());
+  end->set_ticks(ticks);
+  end->set_sim_time(sim_time);
+  end->set_wall_time_s(wall_time_s);
+  end->set_reason(reason);
+  record_->Write(entry);
+  WriteSummary(true, reason, ticks, sim_time, wall_time_s);
+}
+
+void RunLog::WriteSummary(bool finished, const std::string& reason, int64_t ticks,
+                          double sim_time, double wall_time_s) const {
+  const std::string path = out_dir_ + "/summary.json";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << SummaryJson(finished, reason, ticks, sim_time, wall_time_s) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_t ticks,
+                                double sim_time, double wall_time_s) const {
+  const int robots = config_.robots();
+  std::vector<int> sequence;
+  for (config::Colour c : ParseSequence(config_.sequence())) sequence.push_back(c);
+
+  std::vector<metrics::CycleRecord> records;
+  for (const RwEvent& e : cycles_) {
+    metrics::CycleRecord r;
+    r.cycle = e.cycle;
+    r.rw_time_s = e.rw_time_s;
+    r.space = e.space;
+    r.distance_m = e.distance_m;
+    r.colours = e.colours;
+    r.retrievers = e.retrievers;
+    records.push_back(r);
+  }
+  const metrics::Solution solution =
+      metrics::SolutionOverWindow(records, robots, records.size(), kSolutionWindow);
+
+  JsonWriter j;
+  j.BeginObject();
+  j.Field("format", "bioforage-summary/1");
+  j.Field("seed", static_cast<uint64_t>(config_.seed()));
+  j.Field("robots", robots);
+  j.Field("cycles_requested", config_.cycles());
+  j.Field("cycles_completed", cycles_completed());
+  j.Field("finished", finished);
+  j.Field("end_reason", reason);
+  j.Field("arena", config_.arena().name());
+  j.Field("arena_class", config_.arena().arena_class());
+  j.Field("sequence", config_.sequence());
+  j.Field("alpha", config_.brain().alpha());
+  j.Field("ticks", ticks);
+  j.Field("sim_time_s", sim_time);
+  j.Field("wall_time_s", wall_time_s);
+  j.Field("ticks_per_second", wall_time_s > 0 ? static_cast<double>(ticks) / wall_time_s : 0.0);
+  j.Field("domain", domain_);
+  j.Field("config", ExperimentToText(config_));
+
+  j.Key("cycles").BeginArray();
+  size_t next_retrieval = 0;
+  for (const RwEvent& e : cycles_) {
+    j.BeginObject();
+    j.Field("cycle", e.cycle);
+    j.Field("tick", e.tick);
+    j.Field("sim_time_s", e.sim_time);
+    j.Field("rw_time_s", e.rw_time_s);
+    j.Key("distance_m").Array(e.distance_m);
+    j.Field("space", e.space);
+    j.Key("retrievals").BeginArray();
+    while (next_retrieval < retrievals_.size() && retrievals_[next_retrieval].cycle <= e.cycle) {
+      const RetrievalEvent& r = retrievals_[next_retrieval++];
+      if (r.cycle != e.cycle) continue;
+      j.BeginObject();
+      j.Field("colour", Letter1(r.colour));
+      j.Field("robot", r.robot);
+      j.Field("tick", r.tick);
+      j.EndObject();
+    }
+    j.EndArray();
+    j.EndObject();
+  }
+  j.EndArray();
+
+  j.Key("robots").BeginArray();
+  for (int r = 0; r < robots; ++r) {
+    j.BeginObject();
+    j.Field("id", r);
+    j.Field("alive", r < static_cast<int>(last_robots_.size()) && last_robots_[r].alive);
+    j.Field("distance_m", r < static_cast<int>(last_robots_.size())
+                              ? last_robots_[r].travelled_m
+                              : 0.0);
+    j.Key("retrieved").BeginObject();
+    for (const config::Target& t : config_.target()) {
+      int n = 0;
+      for (const RetrievalEvent& e : retrievals_) n += (e.robot == r && e.colour == t.colour());
+      j.Field(Letter1(t.colour()), n);
+    }
+    j.EndObject();
+    const int tc = telemetry_cycle(r);
+    j.Key("thresholds").BeginObject();
+    if (tc >= 0) {
+      const TelemetryEntry& t = telemetry_.at({r, tc});
+      for (size_t i = 0; i < t.colours.size() && i < t.thresholds.size(); ++i) {
+        j.Field(Letter1(t.colours[i]), static_cast<double>(t.thresholds[i]));
+      }
+    }
+    j.EndObject();
+    j.Field("telemetry_cycle", tc);
+    std::string colours;
+    if (r < static_cast<int>(solution.size())) {
+      for (int c : sequence) {
+        if (solution[r].count(c)) colours += Letter(c);
+      }
+    }
+    j.Field("solution_colours", colours);
+    j.EndObject();
+  }
+  j.EndArray();
+
+  j.Field("solution", metrics::SolutionString(solution, sequence));
+  j.Field("solution_window", kSolutionWindow);
+  j.Key("specialisation").BeginObject();
+  j.Field("window", kSolutionWindow);
+  j.Key("values").Array(metrics::SpecialisationIndex(records, solution, kSolutionWindow));
+  j.EndObject();
+
+  // D(k) per Rw from the telemetry: each robot's thresholds after Rw k (the latest at or before
+  // k; the initial thresholds before its first telemetry).
+  std::vector<double> diversity;
+  for (const RwEvent& e : cycles_) {
+    std::vector<std::vector<float>> th(robots);
+    bool any = false;
+    for (int r = 0; r < robots; ++r) {
+      for (int c = e.cycle; c >= 1; --c) {
+        auto it = telemetry_.find({r, c});
+        if (it != telemetry_.end()) {
+          th[r] = it->second.thresholds;
+          any = true;
+          break;
+        }
+      }
+      if (th[r].empty()) {
+        th[r].assign(config_.target_size(), static_cast<float>(config_.brain().vth_initial()));
+      }
+    }
+    if (!any) continue;
+    diversity.push_back(metrics::Diversity(th, config_.brain().i_ina()));
+  }
+  j.Key("diversity").BeginObject();
+  j.Key("values").Array(diversity);
+  j.Field("rise_time_cycles", metrics::RiseTime(diversity));
+  j.EndObject();
+  j.EndObject();
+  return j.str();
+}
+
+}  // namespace bioforage::supervisor

@@ -1,0 +1,80 @@
+// What the supervisor writes into a run's folder: events.csv, the binary record run.pb and
+// summary.json (see docs/outputs.md). Rows and entries are flushed as they happen, and the
+// summary is rewritten after each Rw, so a run that dies keeps everything written before.
+#ifndef BIOFORAGE_SUPERVISOR_RUN_LOG_H_
+#define BIOFORAGE_SUPERVISOR_RUN_LOG_H_
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bioforage/proto/config.pb.h"
+#include "bioforage/record_io.h"
+#include "bioforage/types.h"
+#include "supervisor/sequencer.h"
+
+namespace bioforage::supervisor {
+
+struct RobotTick {
+  Pose2 pose;
+  double travelled_m = 0.0;
+  bool alive = false;
+};
+
+struct TelemetryEntry {
+  int robot = 0;
+  int cycle = 0;
+  std::vector<int> colours;
+  std::vector<float> thresholds;
+  std::vector<uint32_t> spikes;
+  std::vector<int> retrieved;
+};
+
+class RunLog {
+ public:
+  // Creates out_dir's events.csv, run.pb and summary.json; throws std::runtime_error if it
+  // cannot write there.
+  RunLog(const std::string& out_dir, const config::Experiment& config, int domain);
+  ~RunLog();
+
+  // Ground truth at one tick (poses are recorded every timing.record_pose_every ticks, and at
+  // every retrieval and Rw).
+  void OnTick(int64_t tick, double sim_time, int active_target, int cycle,
+              const std::vector<RobotTick>& robots, bool force_pose = false);
+  void OnRetrieval(const RetrievalEvent& event);
+  void OnRw(const RwEvent& event);
+  void OnTelemetry(const TelemetryEntry& telemetry);
+  void OnLiveness(int64_t tick, int robot, bool alive);
+  // Ends the record and writes the final summary.
+  void Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s);
+
+  int cycles_completed() const { return static_cast<int>(cycles_.size()); }
+  // Latest telemetry cycle seen per robot (-1 none).
+  int telemetry_cycle(int robot) const;
+
+  // The summary as JSON (also written to summary.json).
+  std::string SummaryJson(bool finished, const std::string& reason, int64_t ticks,
+                          double sim_time, double wall_time_s) const;
+
+ private:
+  void WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,
+                    double wall_time_s) const;
+  std::string out_dir_;
+  config::Experiment config_;
+  int domain_;
+  std::FILE* events_ = nullptr;
+  std::unique_ptr<RecordWriter> record_;
+  std::vector<RwEvent> cycles_;
+  std::vector<RetrievalEvent> retrievals_;
+  std::map<std::pair<int, int>, TelemetryEntry> telemetry_;  // (robot, cycle)
+  std::vector<RobotTick> last_robots_;
+  int64_t last_tick_ = 0;
+  double last_sim_time_ = 0.0;
+  double start_wall_ = 0.0;
+};
+
+}  // namespace bioforage::supervisor
+
+#endif  // BIOFORAGE_SUPERVISOR_RUN_LOG_H_

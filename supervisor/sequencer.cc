@@ -1,0 +1,90 @@
+#include "supervisor/sequencer.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "bioforage/colours.h"
+
+namespace bioforage::supervisor {
+
+Sequencer::Sequencer(const config::Experiment& config)
+    : robots_(config.robots()),
+      cycles_wanted_(config.cycles()),
+      max_sim_time_s_(config.max_sim_time_s()),
+      travelled_at_last_rw_(config.robots(), 0.0) {
+  for (config::Colour c : ParseSequence(config.sequence())) {
+    int index = -1;
+    for (int i = 0; i < config.target_size(); ++i) {
+      if (config.target(i).colour() == c) index = i;
+    }
+    if (index < 0) throw std::invalid_argument("sequence colour without a target");
+    sequence_targets_.push_back(index);
+    sequence_colours_.push_back(c);
+  }
+  const size_t n = sequence_targets_.size();
+  if (n > 1) {
+    for (size_t i = 0; i < n; ++i) {
+      const auto& a = config.target(sequence_targets_[i]).position();
+      const auto& b = config.target(sequence_targets_[(i + 1) % n]).position();
+      tour_length_m_ += std::hypot(a.x() - b.x(), a.y() - b.y());
+    }
+  }
+  retrievers_.assign(n, -1);
+}
+
+int Sequencer::active_target() const { return finished_ ? -1 : sequence_targets_[pos_]; }
+
+int Sequencer::active_colour() const { return finished_ ? 0 : sequence_colours_[pos_]; }
+
+Sequencer::Result Sequencer::Step(int64_t tick, double sim_time,
+                                  const std::vector<int>& on_target,
+                                  const std::vector<double>& travelled_m) {
+  Result result;
+  if (finished_) return result;
+  if (!on_target.empty()) {
+    RetrievalEvent ev;
+    ev.tick = tick;
+    ev.sim_time = sim_time;
+    ev.cycle = cycles_ + 1;
+    ev.robot = on_target.front();
+    ev.target = sequence_targets_[pos_];
+    ev.colour = sequence_colours_[pos_];
+    ev.sequence_pos = pos_;
+    retrievers_[pos_] = ev.robot;
+    result.retrieval = ev;
+    ++pos_;
+    if (pos_ == static_cast<int>(sequence_targets_.size())) {
+      RwEvent rw;
+      rw.cycle = ++cycles_;
+      rw.tick = tick;
+      rw.sim_time = sim_time;
+      rw.rw_time_s = sim_time - last_rw_time_;
+      rw.distance_m.resize(robots_, 0.0);
+      double group = 0.0;
+      for (int r = 0; r < robots_; ++r) {
+        const double now = r < static_cast<int>(travelled_m.size()) ? travelled_m[r] : 0.0;
+        rw.distance_m[r] = now - travelled_at_last_rw_[r];
+        travelled_at_last_rw_[r] = now;
+        group += rw.distance_m[r];
+      }
+      rw.space = tour_length_m_ > 0 ? group / tour_length_m_ : group;
+      rw.retrievers = retrievers_;
+      rw.colours = sequence_colours_;
+      result.rw = rw;
+      last_rw_time_ = sim_time;
+      retrievers_.assign(sequence_targets_.size(), -1);
+      pos_ = 0;
+      if (cycles_ >= cycles_wanted_) {
+        finished_ = true;
+        end_reason_ = "cycles done";
+      }
+    }
+  }
+  if (!finished_ && max_sim_time_s_ > 0 && sim_time >= max_sim_time_s_) {
+    finished_ = true;
+    end_reason_ = "max sim time";
+  }
+  return result;
+}
+
+}  // namespace bioforage::supervisor

@@ -1,0 +1,79 @@
+// The supervisor's pure logic: the activation sequence. Only one target is active at a time; when
+// a robot's centre enters it, it is retrieved and the next target of the sequence becomes active;
+// when the last one is retrieved the global reward Rw is given and the sequence starts again.
+#ifndef BIOFORAGE_SUPERVISOR_SEQUENCER_H_
+#define BIOFORAGE_SUPERVISOR_SEQUENCER_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bioforage/proto/config.pb.h"
+
+namespace bioforage::supervisor {
+
+struct RetrievalEvent {
+  int64_t tick = 0;
+  double sim_time = 0.0;
+  int cycle = 1;         // the 1-based activation sequence it belongs to
+  int robot = 0;
+  int target = 0;        // index into the config's targets
+  int colour = 0;        // config::Colour
+  int sequence_pos = 0;  // 0-based
+};
+
+struct RwEvent {
+  int cycle = 0;  // 1 for the first Rw
+  int64_t tick = 0;
+  double sim_time = 0.0;
+  double rw_time_s = 0.0;           // since the previous Rw or the start
+  std::vector<double> distance_m;   // per robot: distance travelled during the cycle
+  double space = 0.0;               // sum of distance_m / the sequence's closed tour length
+  std::vector<int> retrievers;      // per sequence position
+  std::vector<int> colours;         // per sequence position
+};
+
+class Sequencer {
+ public:
+  explicit Sequencer(const config::Experiment& config);
+
+  struct Result {
+    std::optional<RetrievalEvent> retrieval;
+    std::optional<RwEvent> rw;
+  };
+  // One world tick: `on_target` lists the robots whose centre is on the active target, nearest
+  // first (the first retrieves it); travelled_m is each robot's distance since the start.
+  Result Step(int64_t tick, double sim_time, const std::vector<int>& on_target,
+              const std::vector<double>& travelled_m);
+
+  int active_target() const;  // index into the config's targets; -1 once finished
+  int active_colour() const;  // config::Colour; 0 once finished
+  int sequence_pos() const { return pos_; }
+  int cycles_completed() const { return cycles_; }
+  bool finished() const { return finished_; }
+  const std::string& end_reason() const { return end_reason_; }
+  // Length of the closed tour through the targets in sequence order, m (the normaliser of
+  // `space`: the least distance one robot alone needs per cycle, from target centre to centre).
+  double tour_length_m() const { return tour_length_m_; }
+  const std::vector<int>& sequence_targets() const { return sequence_targets_; }
+
+ private:
+  std::vector<int> sequence_targets_;  // target index per sequence position
+  std::vector<int> sequence_colours_;
+  int robots_;
+  int cycles_wanted_;
+  double max_sim_time_s_;
+  double tour_length_m_ = 0.0;
+  int pos_ = 0;
+  int cycles_ = 0;
+  bool finished_ = false;
+  std::string end_reason_;
+  double last_rw_time_ = 0.0;
+  std::vector<double> travelled_at_last_rw_;
+  std::vector<int> retrievers_;
+};
+
+}  // namespace bioforage::supervisor
+
+#endif  // BIOFORAGE_SUPERVISOR_SEQUENCER_H_
