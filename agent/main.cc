@@ -77,8 +77,10 @@ class AgentProcess {
       int cycle = 0;
       bool finished = false;
       frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
-        if (f == nullptr || f->robot_id != id_ || f->tick <= last_tick_) return;
-        if (frame && f->tick <= frame->tick) return;
+        // The final frame repeats the last tick with `finished` set.
+        if (f == nullptr || f->robot_id != id_) return;
+        if (f->tick < last_tick_ || (f->tick == last_tick_ && !f->finished)) return;
+        if (frame && f->tick < frame->tick) return;
         frame = ToSensorData(*f);
         cycle = f->cycle;
         finished = f->finished;

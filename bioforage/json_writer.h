@@ -22,7 +22,7 @@ class JsonWriter {
   JsonWriter& Key(const std::string& key) {
     Prefix();
     String(key);
-    out_ += ':';
+    out_ += ": ";
     after_key_ = true;
     return *this;
   }

@@ -49,7 +49,7 @@ class SupervisorProcess {
   }
 
   int Run() {
-    const double start = NowSeconds();
+    double start = NowSeconds();  // reset at the first world tick: wall time counts the run
     PublishTarget(-1);  // up: the world may start
     std::printf("supervisor: domain %d, sequence %s, %d cycles; waiting for the world\n",
                 participant_.domain(), cfg_.sequence().c_str(), cfg_.cycles());
@@ -76,6 +76,7 @@ class SupervisorProcess {
       });
       const double now = NowSeconds();
       if (progressed) {
+        if (!seen_world) start = now;
         last_state = now;
         seen_world = true;
         continue;
@@ -103,7 +104,8 @@ class SupervisorProcess {
                 sequencer_.end_reason().c_str(), sequencer_.cycles_completed(),
                 static_cast<long long>(last_tick_ + 1), last_sim_time_, wall,
                 (last_tick_ + 1) / std::max(1e-9, wall));
-    return 0;
+    // Exit 3: stopped by max_sim_time_s before the requested cycles were done.
+    return sequencer_.cycles_completed() >= cfg_.cycles() ? 0 : 3;
   }
 
  private:

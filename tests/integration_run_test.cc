@@ -36,7 +36,7 @@ int CountLines(const std::string& text, const std::string& prefix) {
 // Runs `bioforage run` with the given arguments on a fresh domain; returns its exit code.
 int RunLauncher(const std::string& args, const std::string& out, const std::string& log) {
   return RunCommand(Launcher() + " run " + args + " --out " + out + " --domain " +
-                        std::to_string(UniqueDomain()) + " --quiet",
+                        std::to_string(UniqueDomain()) + " --quiet --max-sim-time 2000",
                     log);
 }
 
@@ -141,7 +141,7 @@ TEST(IntegrationRunTest, RestartedAgentRejoins) {
     const std::string exe = Launcher();
     const std::string d = std::to_string(domain);
     execl(exe.c_str(), exe.c_str(), "run", "--robots", "2", "--cycles", "4", "--seed", "3",
-          "--kill-agent", "0@1", "--out", out.c_str(), "--domain", d.c_str(), "--quiet",
+          "--kill-agent", "0@1", "--max-sim-time", "2000", "--out", out.c_str(), "--domain", d.c_str(), "--quiet",
           static_cast<char*>(nullptr));
     _exit(127);
   }

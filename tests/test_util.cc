@@ -46,6 +46,31 @@ int UniqueDomain() {
   throw std::runtime_error("no free DDS domain in 150..229");
 }
 
+int UniqueDomains(int count) {
+  std::random_device rd;
+  const int span = 80 - count + 1;
+  if (count < 1 || span < 1) throw std::runtime_error("bad domain count");
+  const int start = static_cast<int>(rd() % static_cast<unsigned>(span));
+  for (int i = 0; i < span; ++i) {
+    const int first = 150 + (start + i) % span;
+    std::vector<int> fds;
+    bool all = true;
+    for (int d = first; d < first + count && all; ++d) {
+      const std::string path = "/tmp/bioforage-test-domain-" + std::to_string(d) + ".lock";
+      const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0644);
+      if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        fds.push_back(fd);
+      } else {
+        if (fd >= 0) close(fd);
+        all = false;
+      }
+    }
+    if (all) return first;  // the fds stay open: the locks are held
+    for (int fd : fds) close(fd);
+  }
+  throw std::runtime_error("no " + std::to_string(count) + " free DDS domains in 150..229");
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream os;

@@ -23,6 +23,9 @@ class ScratchDir {
 
 // A DDS domain id that no other test process is using (taken by a lock file), in 150..229.
 int UniqueDomain();
+// The first of `count` consecutive DDS domain ids in 150..229 that no other test process is
+// using (each taken by its lock file until this process exits).
+int UniqueDomains(int count);
 
 std::string ReadFile(const std::string& path);
 void WriteFile(const std::string& path, const std::string& text);

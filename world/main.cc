@@ -127,7 +127,7 @@ class WorldProcess {
                     lockstep_.live_count(), cfg_.robots(), waited);
         std::fflush(stdout);
         sim_.SetActiveTarget(ack_.active_target);
-        for (int r = 0; r < cfg_.robots(); ++r) sim_.SetEnabled(r, lockstep_.live(r));
+        for (int r = 0; r < cfg_.robots(); ++r) SetAlive(r, lockstep_.live(r));
         return true;
       }
       if (waited >= cfg_.timing().startup_timeout_s()) {
@@ -135,6 +135,14 @@ class WorldProcess {
                      participant_.domain(), waited);
         return false;
       }
+    }
+  }
+
+  // A robot whose agent is gone stops; by default it is also taken out of the arena.
+  void SetAlive(int robot, bool alive) {
+    sim_.SetEnabled(robot, alive);
+    if (cfg_.dead_robot() == config::Experiment::DEAD_ROBOT_REMOVED) {
+      sim_.SetPresent(robot, alive);
     }
   }
 
@@ -155,7 +163,7 @@ class WorldProcess {
         std::printf("world: agent %d silent for %.1f s at tick %lld; its robot stops\n", r,
                     cfg_.timing().agent_timeout_s(), static_cast<long long>(tick));
         std::fflush(stdout);
-        sim_.SetEnabled(r, false);
+        SetAlive(r, false);
       }
       if (lockstep_.supervisor_acked()) {
         last_progress = now;
@@ -186,7 +194,7 @@ class WorldProcess {
                                                                           : "no writers",
                         static_cast<long long>(lockstep_.tick()));
             std::fflush(stdout);
-            sim_.SetEnabled(key.robot_id, false);
+            SetAlive(key.robot_id, false);
           }
         }
         return;
@@ -199,7 +207,7 @@ class WorldProcess {
           std::printf("world: agent %d joined at tick %lld\n", robot,
                       static_cast<long long>(lockstep_.tick()));
           std::fflush(stdout);
-          sim_.SetEnabled(robot, true);
+          SetAlive(robot, true);
           break;
         case Lockstep::CommandResult::kAccepted:
         case Lockstep::CommandResult::kHello:
@@ -229,7 +237,11 @@ class WorldProcess {
   }
 
   void PublishTick(int64_t tick, bool finished) {
-    const std::vector<int> on_target = sim_.RobotsOnActiveTarget();
+    // A robot whose agent is gone is only an obstacle: it retrieves nothing.
+    std::vector<int> on_target;
+    for (int r : sim_.RobotsOnActiveTarget()) {
+      if (lockstep_.live(r)) on_target.push_back(r);
+    }
     for (int r = 0; r < cfg_.robots(); ++r) {
       SensorData& s = sensed_[r];
       sim_.Sense(r, &s);

@@ -1,8 +1,10 @@
 // The world's pure logic: Bullet dynamics of the arena and the differential-drive robots, the
 // target discs, and each robot's sensor frame. No DDS here: world/main.cc adapts it.
+// docs/world.md describes the model (bodies, drive, sensors, start placement, determinism).
 #ifndef BIOFORAGE_WORLD_WORLD_SIM_H_
 #define BIOFORAGE_WORLD_WORLD_SIM_H_
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -11,48 +13,75 @@
 
 namespace bioforage::world {
 
+// Robot indices passed to WorldSim are 0 .. num_robots() - 1; an index out of range is ignored
+// (setters do nothing and return false, getters return zero values). No method throws except
+// the constructor.
 class WorldSim {
  public:
   // Builds the arena walls, the targets and the robots. Start poses come from config.start, or
   // are drawn from config.seed (no overlaps, not on a target). Throws std::runtime_error if the
-  // robots cannot be placed.
+  // robots cannot be placed. The config is expected to be validated (bioforage::LoadExperiment).
   explicit WorldSim(const config::Experiment& config);
   ~WorldSim();
   WorldSim(const WorldSim&) = delete;
   WorldSim& operator=(const WorldSim&) = delete;
 
+  const config::Experiment& config() const;
   int num_robots() const;
-  int64_t tick() const;    // control periods stepped so far
-  double sim_time() const;  // s
+  int64_t tick() const;     // control periods stepped so far
+  double sim_time() const;  // s, tick() * control_period_s
 
   // Which target (index into config.target) is active; -1 none. Only it is seen and sensed.
+  // An index out of range means none.
   void SetActiveTarget(int target_index);
   int active_target() const;
 
   // The wheel speeds to hold during the next Step. Non-finite values become 0 and values beyond
   // the robot's top speed are clamped; returns false if the command had to be changed.
   bool SetCommand(int robot, WheelSpeeds command);
-  // A disabled robot (its agent is gone) ignores commands and stops.
+  // A disabled robot (its agent is gone) ignores commands and stops (its wheels slow down at
+  // the acceleration limit); it stays in the arena as an obstacle. Enabling it again starts it
+  // from a zero command.
   void SetEnabled(int robot, bool enabled);
   bool enabled(int robot) const;
+  // A robot taken out of the arena (present = false) collides with nothing, is seen by no
+  // camera or ray, and retrieves nothing; put back, it reappears at its last pose.
+  void SetPresent(int robot, bool present);
+  bool present(int robot) const;
+  // The wheel speeds actually driving the robot now (the command after the acceleration limit).
+  WheelSpeeds wheel_speeds(int robot) const;
 
   // Advances one control period (config.physics.substeps Bullet steps).
   void Step();
 
   Pose2 pose(int robot) const;
-  double travelled(int robot) const;  // m travelled by the robot's centre since the start
+  const std::vector<Pose2>& poses() const;  // every robot's pose, by id
+  double travelled(int robot) const;        // m travelled by the robot's centre since the start
 
-  // Robots whose centre lies inside the active target, nearest to its centre first.
+  // Robots whose centre lies inside the active target, nearest to its centre first, ties by
+  // lower id.
   std::vector<int> RobotsOnActiveTarget() const;
 
   // The robot's sensor frame now: camera image, distance rays, contacts, target sensor.
   SensorData Sense(int robot) const;
   void Sense(int robot, SensorData* out) const;  // reuses out's buffers
 
+  // C_L, C_C, C_R of the last Step (as in Sense).
+  std::array<bool, 3> contacts(int robot) const;
+
+  // Parts of Sense, for benchmarks and debugging: the camera image only (width, height, rgb),
+  // and the distance rays only (range_m).
+  void RenderCamera(int robot, SensorData* out) const;
+  void MeasureRanges(int robot, SensorData* out) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The start poses WorldSim uses for a config: config.start where given, the others drawn from
+// config.seed (see docs/world.md). Throws std::runtime_error if 10000 draws cannot place a robot.
+std::vector<Pose2> StartPoses(const config::Experiment& config);
 
 }  // namespace bioforage::world
 

@@ -36,7 +36,8 @@ constexpr char kUsage[] =
     "                     [--sequence B-Y-R-V] [--out DIR] [--domain D] [--realtime] [--quiet]\n"
     "                     [--view] [--snapshot-every K] [--kill-agent ID@CYCLE]\n"
     "                     [--agent-state] [--max-sim-time S]\n"
-    "Starts the world, the supervisor and N agents over DDS; exits 0 when K Rw cycles are done.\n";
+    "Starts the world, the supervisor and N agents over DDS. Exit codes: 0 when K Rw cycles are\n"
+    "done, 2 bad input, 3 stopped at --max-sim-time first, 130 interrupted, 1 a process failed.\n";
 
 struct Child {
   std::string name;
@@ -199,6 +200,11 @@ class Launcher {
       c.exit_code = ExitCodeOf(status);
       if (c.name == "supervisor") {
         if (c.exit_code == 0) return 0;
+        if (c.exit_code == 3) {
+          Say("\nbioforage: stopped at the max simulated time (%.0f s) after %d of %d cycles\n",
+              cfg_.max_sim_time_s(), observer_->cycle(), cfg_.cycles());
+          return 3;
+        }
         Say("\nbioforage: the supervisor failed (exit %d); see %s/logs/supervisor.log\n",
             c.exit_code, out_.c_str());
         return 1;

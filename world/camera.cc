@@ -1,0 +1,316 @@
+#include "world/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "bioforage/colours.h"
+
+namespace bioforage::world {
+namespace {
+
+constexpr double kNearM = 0.02;    // near clipping plane, m in front of the camera
+constexpr double kGuardPx = 2.0;   // polygons are clipped this far outside the image
+constexpr int kShift = 4;          // fixed-point fraction bits handed to OpenCV
+constexpr int kDiscVertices = 32;  // a target disc is drawn as this regular polygon
+constexpr int kMaxPoly = 48;       // vertices of a polygon after clipping (4 + 5 or 32 + 5)
+
+struct Vec3 {
+  double x, y, z;
+};
+
+inline double Dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 Sub(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+
+// A polygon in camera coordinates (x right, y down, z forward), fixed capacity, no allocation.
+struct Poly {
+  std::array<Vec3, kMaxPoly> v;
+  int n = 0;
+};
+
+// Keeps the part of `in` where a*x + b*y + c*z + d >= 0 (Sutherland-Hodgman, one plane).
+void ClipPlane(const Poly& in, double a, double b, double c, double d, Poly* out) {
+  out->n = 0;
+  if (in.n == 0) return;
+  auto side = [&](const Vec3& p) { return a * p.x + b * p.y + c * p.z + d; };
+  Vec3 prev = in.v[in.n - 1];
+  double sp = side(prev);
+  for (int i = 0; i < in.n; ++i) {
+    const Vec3& cur = in.v[i];
+    const double sc = side(cur);
+    if ((sc >= 0) != (sp >= 0)) {
+      const double t = sp / (sp - sc);
+      if (out->n < kMaxPoly) {
+        out->v[out->n++] = {prev.x + t * (cur.x - prev.x), prev.y + t * (cur.y - prev.y),
+                            prev.z + t * (cur.z - prev.z)};
+      }
+    }
+    if (sc >= 0 && out->n < kMaxPoly) out->v[out->n++] = cur;
+    prev = cur;
+    sp = sc;
+  }
+}
+
+}  // namespace
+
+struct Camera::Frame {
+  Vec3 c;   // camera position, world
+  Vec3 r;   // image right
+  Vec3 dn;  // image down
+  Vec3 f;   // optical axis
+  Vec3 ToCam(const Vec3& p) const {
+    const Vec3 d = Sub(p, c);
+    return {Dot(d, r), Dot(d, dn), Dot(d, f)};
+  }
+};
+
+std::vector<WallFace> ArenaWallFaces(const config::Arena& arena) {
+  std::vector<WallFace> faces;
+  if (arena.shape() == config::Arena::CIRCLE) {
+    const int n = kCircleWallSegments;
+    const double apothem = arena.diameter_m() / 2.0;
+    const double half = std::numbers::pi / n;
+    const double rv = apothem / std::cos(half);  // vertex radius
+    faces.reserve(n);
+    for (int i = 0; i < n; ++i) {
+      const double phi = 2.0 * std::numbers::pi * i / n;
+      faces.push_back({rv * std::cos(phi - half), rv * std::sin(phi - half),
+                       rv * std::cos(phi + half), rv * std::sin(phi + half)});
+    }
+  } else {
+    const double w = arena.width_m() / 2.0;
+    const double h = arena.height_m() / 2.0;
+    faces = {{-w, -h, w, -h}, {w, -h, w, h}, {w, h, -w, h}, {-w, h, -w, -h}};
+  }
+  return faces;
+}
+
+Camera::Camera(const config::Experiment& config) {
+  const config::Sensors& s = config.sensors();
+  width_ = s.camera_width_px();
+  height_ = s.camera_height_px();
+  const double hfov = s.camera_fov_deg() * std::numbers::pi / 180.0;
+  fx_ = (width_ / 2.0) / std::tan(hfov / 2.0);
+  cx_ = width_ / 2.0;
+  cy_ = height_ / 2.0;
+  tilt_rad_ = s.camera_tilt_deg() * std::numbers::pi / 180.0;
+  cam_height_ = s.camera_height_m();
+  cam_forward_ = config.robot().length_m() / 2.0;
+  robot_length_ = config.robot().length_m();
+  robot_width_ = config.robot().width_m();
+  robot_height_ = config.robot().height_m();
+  robot_half_diagonal_ = 0.5 * std::hypot(robot_length_, robot_width_);
+  walls_ = ArenaWallFaces(config.arena());
+  wall_height_ = config.arena().wall_height_m();
+  for (const config::Target& t : config.target()) {
+    std::array<uint8_t, 3> rgb{255, 255, 255};
+    if (t.colour() != config::COLOUR_UNSPECIFIED) rgb = Info(t.colour()).rgb;
+    targets_.push_back({t.position().x(), t.position().y(), t.radius_m(), rgb});
+  }
+}
+
+Camera::Frame Camera::MakeFrame(const Pose2& robot) const {
+  const double ch = std::cos(robot.theta), sh = std::sin(robot.theta);
+  const double ct = std::cos(tilt_rad_), st = std::sin(tilt_rad_);
+  Frame fr;
+  fr.c = {robot.x + ch * cam_forward_, robot.y + sh * cam_forward_, cam_height_};
+  fr.f = {ch * ct, sh * ct, -st};
+  fr.dn = {-ch * st, -sh * st, -ct};
+  fr.r = {sh, -ch, 0.0};
+  return fr;
+}
+
+bool Camera::Project(const Pose2& robot, double x, double y, double z, double* u, double* v) const {
+  const Frame fr = MakeFrame(robot);
+  const Vec3 p = fr.ToCam({x, y, z});
+  if (p.z < kNearM) return false;
+  *u = cx_ + fx_ * p.x / p.z;
+  *v = cy_ + fx_ * p.y / p.z;
+  return true;
+}
+
+namespace {
+
+// Clips a camera-space polygon to the view frustum (near plane and the four image edges plus a
+// guard band), projects it and fills it; with `outline`, also draws its boundary so that a
+// polygon thinner than a pixel still covers the pixels it passes through.
+class Painter {
+ public:
+  Painter(cv::Mat* img, double fx, double cx, double cy)
+      : img_(img), fx_(fx), cx_(cx), cy_(cy), w_(img->cols), h_(img->rows) {}
+
+  void Fill(const Poly& poly, const std::array<uint8_t, 3>& rgb, bool outline) {
+    Poly a, b;
+    ClipPlane(poly, 0, 0, 1, -kNearM, &a);
+    if (a.n < 3) return;
+    ClipPlane(a, fx_, 0, cx_ + kGuardPx, 0, &b);  // left edge: u >= -guard
+    if (b.n < 3) return;
+    ClipPlane(b, -fx_, 0, w_ - cx_ + kGuardPx, 0, &a);  // right edge
+    if (a.n < 3) return;
+    ClipPlane(a, 0, fx_, cy_ + kGuardPx, 0, &b);  // top edge
+    if (b.n < 3) return;
+    ClipPlane(b, 0, -fx_, h_ - cy_ + kGuardPx, 0, &a);  // bottom edge
+    if (a.n < 3) return;
+    std::array<cv::Point, kMaxPoly> pts;
+    constexpr double kScale = 1 << kShift;
+    for (int i = 0; i < a.n; ++i) {
+      const double u = cx_ + fx_ * a.v[i].x / a.v[i].z;
+      const double v = cy_ + fx_ * a.v[i].y / a.v[i].z;
+      // OpenCV puts pixel centres at integer coordinates; ours are at i + 0.5.
+      pts[i] = cv::Point(static_cast<int>(std::lround((u - 0.5) * kScale)),
+                         static_cast<int>(std::lround((v - 0.5) * kScale)));
+    }
+    const cv::Scalar colour(rgb[0], rgb[1], rgb[2]);
+    cv::fillConvexPoly(*img_, pts.data(), a.n, colour, cv::LINE_8, kShift);
+    if (outline) {
+      const cv::Point* p = pts.data();
+      const int n = a.n;
+      cv::polylines(*img_, &p, &n, 1, true, colour, 1, cv::LINE_8, kShift);
+    }
+  }
+
+ private:
+  cv::Mat* img_;
+  double fx_, cx_, cy_;
+  int w_, h_;
+};
+
+}  // namespace
+
+void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target,
+                    uint8_t* rgb) const {
+  cv::Mat img(height_, width_, CV_8UC3, rgb);
+  const Pose2 me = (self >= 0 && self < static_cast<int>(poses.size())) ? poses[self] : Pose2{};
+  const Frame fr = MakeFrame(me);
+
+  // Sky above the horizon, floor below: rows whose centre looks above the horizontal.
+  const double horizon = cy_ - fx_ * std::tan(tilt_rad_);
+  const int sky_rows = std::clamp(static_cast<int>(std::ceil(horizon - 0.5)), 0, height_);
+  if (sky_rows > 0) {
+    img.rowRange(0, sky_rows).setTo(cv::Scalar(kSkyRgb[0], kSkyRgb[1], kSkyRgb[2]));
+  }
+  if (sky_rows < height_) {
+    img.rowRange(sky_rows, height_).setTo(cv::Scalar(kFloorRgb[0], kFloorRgb[1], kFloorRgb[2]));
+  }
+
+  Painter painter(&img, fx_, cx_, cy_);
+  Poly poly;
+
+  // Walls: the inner faces of a convex arena seen from inside never hide one another, and they
+  // are behind everything else.
+  for (const WallFace& w : walls_) {
+    poly.n = 4;
+    poly.v[0] = fr.ToCam({w.x0, w.y0, 0.0});
+    poly.v[1] = fr.ToCam({w.x1, w.y1, 0.0});
+    poly.v[2] = fr.ToCam({w.x1, w.y1, wall_height_});
+    poly.v[3] = fr.ToCam({w.x0, w.y0, wall_height_});
+    painter.Fill(poly, kWallRgb, false);
+  }
+
+  // Other robots far to near, with the active target's disc (on the floor) drawn after the
+  // robots that lie wholly beyond it and before the others.
+  struct Item {
+    double dist;
+    int robot;
+  };
+  std::array<Item, 256> small_items;
+  std::vector<Item> big_items;
+  Item* items = small_items.data();
+  const int n = static_cast<int>(poses.size());
+  if (n > static_cast<int>(small_items.size())) {
+    big_items.resize(n);
+    items = big_items.data();
+  }
+  int count = 0;
+  for (int j = 0; j < n; ++j) {
+    if (j == self) continue;
+    items[count++] = {std::hypot(poses[j].x - fr.c.x, poses[j].y - fr.c.y), j};
+  }
+  std::sort(items, items + count, [](const Item& a, const Item& b) {
+    return a.dist != b.dist ? a.dist > b.dist : a.robot < b.robot;
+  });
+
+  const Disc* disc = (active_target >= 0 && active_target < static_cast<int>(targets_.size()))
+                         ? &targets_[active_target]
+                         : nullptr;
+  const double disc_far =
+      disc != nullptr ? std::hypot(disc->x - fr.c.x, disc->y - fr.c.y) + disc->r : 0.0;
+  bool disc_drawn = disc == nullptr;
+  auto draw_disc = [&]() {
+    poly.n = kDiscVertices;
+    for (int k = 0; k < kDiscVertices; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / kDiscVertices;
+      poly.v[k] = fr.ToCam({disc->x + disc->r * std::cos(a), disc->y + disc->r * std::sin(a), 0.0});
+    }
+    painter.Fill(poly, disc->rgb, true);
+    disc_drawn = true;
+  };
+
+  const double hl = robot_length_ / 2.0, hw = robot_width_ / 2.0;
+  for (int i = 0; i < count; ++i) {
+    if (!disc_drawn && items[i].dist - robot_half_diagonal_ <= disc_far) draw_disc();
+    const Pose2& p = poses[items[i].robot];
+    const double c = std::cos(p.theta), s = std::sin(p.theta);
+    // Footprint corners counter-clockwise: front-right, front-left, back-left, back-right.
+    const double lx[4] = {hl, hl, -hl, -hl};
+    const double ly[4] = {-hw, hw, hw, -hw};
+    Vec3 lo[4], hi[4];
+    for (int k = 0; k < 4; ++k) {
+      const double wx = p.x + c * lx[k] - s * ly[k];
+      const double wy = p.y + s * lx[k] + c * ly[k];
+      lo[k] = fr.ToCam({wx, wy, 0.0});
+      hi[k] = fr.ToCam({wx, wy, robot_height_});
+    }
+    // Side faces k -> k+1 (front, left, back, right); visible when the camera is outside the
+    // face's plane. The faces of a box that face the camera never overlap one another.
+    for (int k = 0; k < 4; ++k) {
+      const int k1 = (k + 1) % 4;
+      const double mx = p.x + c * 0.5 * (lx[k] + lx[k1]) - s * 0.5 * (ly[k] + ly[k1]);
+      const double my = p.y + s * 0.5 * (lx[k] + lx[k1]) + c * 0.5 * (ly[k] + ly[k1]);
+      const double nx = mx - p.x, ny = my - p.y;  // outward (the box is centred on p)
+      if ((fr.c.x - mx) * nx + (fr.c.y - my) * ny <= 0) continue;
+      poly.n = 4;
+      poly.v[0] = lo[k];
+      poly.v[1] = lo[k1];
+      poly.v[2] = hi[k1];
+      poly.v[3] = hi[k];
+      painter.Fill(poly, kRobotRgb, false);
+    }
+    if (fr.c.z > robot_height_) {
+      poly.n = 4;
+      for (int k = 0; k < 4; ++k) poly.v[k] = hi[k];
+      painter.Fill(poly, kRobotRgb, false);
+    }
+  }
+  if (!disc_drawn) draw_disc();
+}
+
+bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale) {
+  if (frame.width <= 0 || frame.height <= 0 ||
+      frame.rgb.size() != static_cast<size_t>(frame.width) * frame.height * 3) {
+    std::fprintf(stderr, "SaveCameraPng: empty or malformed frame for %s\n", path.c_str());
+    return false;
+  }
+  try {
+    const cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<uint8_t*>(frame.rgb.data()));
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    if (scale > 1) {
+      cv::resize(bgr, bgr, cv::Size(), scale, scale, cv::INTER_NEAREST);
+    }
+    if (!cv::imwrite(path, bgr)) {
+      std::fprintf(stderr, "SaveCameraPng: cannot write %s\n", path.c_str());
+      return false;
+    }
+  } catch (const cv::Exception& e) {
+    std::fprintf(stderr, "SaveCameraPng: cannot write %s: %s\n", path.c_str(), e.what());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace bioforage::world

@@ -1,0 +1,80 @@
+// The robot's forward camera: a pinhole camera on the robot's front edge, rendered by projecting
+// the few shapes of the scene (walls, other robots, the active target's disc) with OpenCV's
+// polygon filling. No ray is cast per pixel. See docs/world.md for the model.
+#ifndef BIOFORAGE_WORLD_CAMERA_H_
+#define BIOFORAGE_WORLD_CAMERA_H_
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bioforage/proto/config.pb.h"
+#include "bioforage/types.h"
+
+namespace bioforage::world {
+
+// A wall's inner face, seen from inside the arena, from (x0, y0) to (x1, y1), m.
+struct WallFace {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+};
+
+// Number of straight wall segments that approximate a circular arena.
+constexpr int kCircleWallSegments = 64;
+
+// The inner faces of the arena's walls, counter-clockwise: 4 for a rectangle; for a circle, the
+// 64 sides of the regular polygon whose inscribed circle is the arena's circle. The Bullet walls
+// (world_sim.cc), the camera and the top-down view all use these faces.
+std::vector<WallFace> ArenaWallFaces(const config::Arena& arena);
+
+// Renders the camera image of one robot. Thread-compatible: Render is const and keeps no state.
+class Camera {
+ public:
+  // Takes the camera model (config.sensors), the robot body (config.robot), the walls
+  // (config.arena) and the targets from the config.
+  explicit Camera(const config::Experiment& config);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  // Draws what robot `self` sees into rgb (width * height * 3 bytes, RGB, top row first):
+  // sky, floor, walls, the other robots (boxes) and, if active_target >= 0, that target's disc in
+  // its colour. Every pixel is exactly one of kSkyRgb, kFloorRgb, kWallRgb, kRobotRgb or the
+  // active target's Info(colour).rgb.
+  void Render(const std::vector<Pose2>& poses, int self, int active_target, uint8_t* rgb) const;
+
+  // Projects a world point (m; z up from the floor) seen by a robot at `robot` into continuous
+  // pixel coordinates (u to the right, v down, (0, 0) the top-left corner of the image). Returns
+  // false if the point is behind the camera's near plane. For tests and debugging.
+  bool Project(const Pose2& robot, double x, double y, double z, double* u, double* v) const;
+
+ private:
+  struct Frame;  // the camera's position and axes for one pose
+  Frame MakeFrame(const Pose2& robot) const;
+
+  int width_;
+  int height_;
+  double fx_;           // focal length, px (square pixels)
+  double cx_, cy_;      // principal point, px
+  double tilt_rad_;     // pitched down
+  double cam_height_;   // m above the floor
+  double cam_forward_;  // m ahead of the robot's centre (its front edge)
+  double robot_length_, robot_width_, robot_height_;
+  double robot_half_diagonal_;
+  std::vector<WallFace> walls_;
+  double wall_height_;
+  struct Disc {
+    double x, y, r;
+    std::array<uint8_t, 3> rgb;
+  };
+  std::vector<Disc> targets_;
+};
+
+// Writes a camera image (SensorData.rgb, width x height) as a PNG file, each pixel scaled up to
+// scale x scale (nearest neighbour) so it can be looked at. Returns false, with a message on
+// stderr, if the frame is empty or the file cannot be written; never throws.
+bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale = 1);
+
+}  // namespace bioforage::world
+
+#endif  // BIOFORAGE_WORLD_CAMERA_H_

@@ -1,0 +1,566 @@
+#include "world/world_sim.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wunused-variable"
+#include <btBulletDynamicsCommon.h>
+#pragma GCC diagnostic pop
+
+#include "bioforage/colours.h"
+#include "world/camera.h"
+
+namespace bioforage::world {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kMaxPlacementTries = 10000;
+constexpr double kStartWallMargin = 0.02;   // m between a start footprint and the walls
+constexpr double kStartGap = 0.02;          // m between two start footprints
+constexpr double kCollisionMargin = 0.002;  // Bullet collision margin of every box, m
+constexpr double kTouchDistance = 0.001;    // a manifold point this close counts as contact, m
+
+double NormaliseAngle(double a) {
+  a = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
+  if (a <= -kPi) a += 2.0 * kPi;
+  return a;
+}
+
+// Uniform in [lo, hi) from the top 53 bits of a 64-bit draw (independent of the standard
+// library's distributions, so the same seed places robots identically everywhere).
+double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return lo + (hi - lo) * u;
+}
+
+struct Footprint {
+  std::array<double, 4> x, y;  // corners
+};
+
+Footprint Corners(const Pose2& p, double hl, double hw) {
+  const double c = std::cos(p.theta), s = std::sin(p.theta);
+  const double lx[4] = {hl, hl, -hl, -hl};
+  const double ly[4] = {-hw, hw, hw, -hw};
+  Footprint f;
+  for (int k = 0; k < 4; ++k) {
+    f.x[k] = p.x + c * lx[k] - s * ly[k];
+    f.y[k] = p.y + s * lx[k] + c * ly[k];
+  }
+  return f;
+}
+
+// Separating-axis test of two oriented rectangles grown by gap/2 each.
+bool RectanglesOverlap(const Pose2& a, const Pose2& b, double hl, double hw, double gap) {
+  const double g = gap / 2.0;
+  const Footprint fa = Corners(a, hl + g, hw + g);
+  const Footprint fb = Corners(b, hl + g, hw + g);
+  const double axes[4][2] = {{std::cos(a.theta), std::sin(a.theta)},
+                             {-std::sin(a.theta), std::cos(a.theta)},
+                             {std::cos(b.theta), std::sin(b.theta)},
+                             {-std::sin(b.theta), std::cos(b.theta)}};
+  for (const auto& ax : axes) {
+    double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+    for (int k = 0; k < 4; ++k) {
+      const double pa = fa.x[k] * ax[0] + fa.y[k] * ax[1];
+      const double pb = fb.x[k] * ax[0] + fb.y[k] * ax[1];
+      amin = std::min(amin, pa), amax = std::max(amax, pa);
+      bmin = std::min(bmin, pb), bmax = std::max(bmax, pb);
+    }
+    if (amax < bmin || bmax < amin) return false;
+  }
+  return true;
+}
+
+bool FootprintInside(const config::Arena& arena, const Pose2& p, double hl, double hw,
+                     double margin) {
+  const Footprint f = Corners(p, hl, hw);
+  for (int k = 0; k < 4; ++k) {
+    if (arena.shape() == config::Arena::CIRCLE) {
+      if (std::hypot(f.x[k], f.y[k]) > arena.diameter_m() / 2.0 - margin) return false;
+    } else if (std::abs(f.x[k]) > arena.width_m() / 2.0 - margin ||
+               std::abs(f.y[k]) > arena.height_m() / 2.0 - margin) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Distance from the centre of a box (half sizes hl, hw) to its outline along local bearing a.
+double EdgeDistance(double a, double hl, double hw) {
+  const double c = std::abs(std::cos(a)), s = std::abs(std::sin(a));
+  double d = 1e300;
+  if (c > 1e-12) d = std::min(d, hl / c);
+  if (s > 1e-12) d = std::min(d, hw / s);
+  return d;
+}
+
+// Closest-hit ray that ignores one body (the robot casting it).
+struct ExcludingRay : btCollisionWorld::ClosestRayResultCallback {
+  ExcludingRay(const btVector3& from, const btVector3& to, const btCollisionObject* self)
+      : ClosestRayResultCallback(from, to), self_(self) {}
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    if (proxy->m_clientObject == self_) return false;
+    return ClosestRayResultCallback::needsCollision(proxy);
+  }
+  const btCollisionObject* self_;
+};
+
+}  // namespace
+
+std::vector<Pose2> StartPoses(const config::Experiment& config) {
+  const int n = config.robots();
+  const config::Arena& arena = config.arena();
+  const double hl = config.robot().length_m() / 2.0;
+  const double hw = config.robot().width_m() / 2.0;
+  const double half_diag = std::hypot(hl, hw);
+  std::vector<Pose2> poses(n);
+  std::vector<bool> placed(n, false);
+  for (const config::RobotStart& s : config.start()) {
+    if (s.id() < 0 || s.id() >= n) continue;
+    poses[s.id()] = {s.position().x(), s.position().y(),
+                     NormaliseAngle(s.heading_deg() * kPi / 180.0)};
+    placed[s.id()] = true;
+  }
+  std::vector<int> order;  // explicitly placed robots first, so drawn ones avoid them
+  for (int i = 0; i < n; ++i) {
+    if (placed[i]) order.push_back(i);
+  }
+  const size_t fixed = order.size();
+
+  std::mt19937_64 rng(config.seed());
+  const bool circle = arena.shape() == config::Arena::CIRCLE;
+  // Centres are drawn where a robot could fit in its narrowest orientation, then checked.
+  const double ex = (circle ? arena.diameter_m() : arena.width_m()) / 2.0 - kStartWallMargin - hw;
+  const double ey = (circle ? arena.diameter_m() : arena.height_m()) / 2.0 - kStartWallMargin - hw;
+  if (ex <= 0 || ey <= 0) {
+    throw std::runtime_error("cannot place robots: the arena is narrower than a robot");
+  }
+  for (int i = 0; i < n; ++i) {
+    if (placed[i]) continue;
+    bool ok = false;
+    for (int attempt = 0; attempt < kMaxPlacementTries && !ok; ++attempt) {
+      Pose2 p;
+      p.x = Uniform(rng, -ex, ex);
+      p.y = Uniform(rng, -ey, ey);
+      p.theta = Uniform(rng, -kPi, kPi);
+      if (circle && std::hypot(p.x, p.y) > ex) continue;
+      if (!FootprintInside(arena, p, hl, hw, kStartWallMargin)) continue;
+      bool clear = true;
+      for (const config::Target& t : config.target()) {
+        if (std::hypot(p.x - t.position().x(), p.y - t.position().y()) <=
+            t.radius_m() + half_diag) {
+          clear = false;
+          break;
+        }
+      }
+      for (size_t k = 0; clear && k < order.size(); ++k) {
+        if (RectanglesOverlap(p, poses[order[k]], hl, hw, kStartGap)) clear = false;
+      }
+      if (!clear) continue;
+      poses[i] = p;
+      placed[i] = true;
+      order.push_back(i);
+      ok = true;
+    }
+    if (!ok) {
+      throw std::runtime_error(
+          "cannot place robot " + std::to_string(i) + " of " + std::to_string(n) + " in arena " +
+          (arena.name().empty() ? std::string("(unnamed)") : arena.name()) + " after " +
+          std::to_string(kMaxPlacementTries) + " random draws (seed " +
+          std::to_string(config.seed()) + ", " + std::to_string(order.size() - fixed) +
+          " placed from the seed): too many robots for the free floor?");
+    }
+  }
+  return poses;
+}
+
+struct WorldSim::Impl {
+  struct Robot {
+    std::unique_ptr<btRigidBody> body;
+    WheelSpeeds command;
+    WheelSpeeds wheels;
+    bool enabled = true;
+    bool present = true;  // in the arena (its body in the Bullet world)
+    double travelled = 0.0;
+    std::array<bool, 3> contact{};
+  };
+
+  explicit Impl(const config::Experiment& cfg)
+      : config(cfg),
+        camera(cfg),
+        dispatcher(&collision_config),
+        world(&dispatcher, &broadphase, &solver, &collision_config) {
+    const config::Robot& rc = config.robot();
+    half_length = rc.length_m() / 2.0;
+    half_width = rc.width_m() / 2.0;
+    dt = config.physics().control_period_s() / config.physics().substeps();
+    world.setGravity(btVector3(0, 0, -config.physics().gravity_mps2()));
+
+    // Walls: one static box behind each inner face, its inner side on the face.
+    const config::Arena& arena = config.arena();
+    const double t = arena.wall_thickness_m();
+    const double h = arena.wall_height_m();
+    for (const WallFace& f : ArenaWallFaces(arena)) {
+      const double dx = f.x1 - f.x0, dy = f.y1 - f.y0;
+      const double len = std::hypot(dx, dy);
+      const double ux = dx / len, uy = dy / len;
+      const double nx = -uy, ny = ux;  // inward normal (faces run counter-clockwise)
+      auto shape = std::make_unique<btBoxShape>(btVector3(len / 2.0 + t, t / 2.0, h / 2.0));
+      shape->setMargin(kCollisionMargin);
+      btTransform tr;
+      tr.setIdentity();
+      tr.setOrigin(btVector3((f.x0 + f.x1) / 2.0 - nx * t / 2.0, (f.y0 + f.y1) / 2.0 - ny * t / 2.0,
+                             h / 2.0));
+      tr.setRotation(btQuaternion(btVector3(0, 0, 1), std::atan2(uy, ux)));
+      btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
+      info.m_startWorldTransform = tr;
+      info.m_friction = rc.friction();
+      info.m_restitution = 0.0;
+      auto body = std::make_unique<btRigidBody>(info);
+      body->setUserIndex(-1);
+      world.addRigidBody(body.get());
+      wall_shapes.push_back(std::move(shape));
+      walls.push_back(std::move(body));
+    }
+
+    // Robots.
+    robot_shape =
+        std::make_unique<btBoxShape>(btVector3(half_length, half_width, rc.height_m() / 2.0));
+    robot_shape->setMargin(kCollisionMargin);
+    btVector3 inertia(0, 0, 0);
+    robot_shape->calculateLocalInertia(rc.mass_kg(), inertia);
+    const std::vector<Pose2> start = StartPoses(config);
+    robots.resize(start.size());
+    poses.resize(start.size());
+    const double narrow = std::min(rc.length_m(), rc.width_m());
+    for (size_t i = 0; i < start.size(); ++i) {
+      btTransform tr;
+      tr.setIdentity();
+      tr.setOrigin(btVector3(start[i].x, start[i].y, rc.height_m() / 2.0));
+      tr.setRotation(btQuaternion(btVector3(0, 0, 1), start[i].theta));
+      btRigidBody::btRigidBodyConstructionInfo info(rc.mass_kg(), nullptr, robot_shape.get(),
+                                                    inertia);
+      info.m_startWorldTransform = tr;
+      info.m_friction = rc.friction();
+      info.m_restitution = 0.0;
+      info.m_linearDamping = 0.0;
+      info.m_angularDamping = 0.0;
+      auto body = std::make_unique<btRigidBody>(info);
+      body->setLinearFactor(btVector3(1, 1, 0));
+      body->setAngularFactor(btVector3(0, 0, 1));
+      body->setActivationState(DISABLE_DEACTIVATION);
+      body->setUserIndex(static_cast<int>(i));
+      // Continuous collision detection only engages for a motion of more than a quarter of the
+      // robot's width in one substep (5 cm; 0.4 m/s covers 5 mm per default substep).
+      body->setCcdMotionThreshold(narrow / 4.0);
+      body->setCcdSweptSphereRadius(narrow / 2.5);
+      world.addRigidBody(body.get());
+      poses[i] = BodyPose(*body);  // as Bullet stores it (btScalar may be float)
+      robots[i].body = std::move(body);
+    }
+  }
+
+  ~Impl() {
+    for (auto it = robots.rbegin(); it != robots.rend(); ++it) {
+      if (it->present) world.removeRigidBody(it->body.get());
+    }
+    for (auto it = walls.rbegin(); it != walls.rend(); ++it) world.removeRigidBody(it->get());
+  }
+
+  Pose2 BodyPose(const btRigidBody& body) const {
+    const btTransform& tr = body.getWorldTransform();
+    const btMatrix3x3& b = tr.getBasis();
+    return {tr.getOrigin().x(), tr.getOrigin().y(), std::atan2(b[1][0], b[0][0])};
+  }
+
+  void Step() {
+    const config::Robot& rc = config.robot();
+    const double max_dv = rc.max_wheel_accel_mps2() * dt;
+    for (Robot& r : robots) r.contact = {false, false, false};
+    for (int sub = 0; sub < config.physics().substeps(); ++sub) {
+      for (size_t i = 0; i < robots.size(); ++i) {
+        Robot& r = robots[i];
+        const WheelSpeeds want = r.enabled ? r.command : WheelSpeeds{};
+        r.wheels.left += std::clamp(want.left - r.wheels.left, -max_dv, max_dv);
+        r.wheels.right += std::clamp(want.right - r.wheels.right, -max_dv, max_dv);
+        const double v = 0.5 * (r.wheels.left + r.wheels.right);
+        const double w = (r.wheels.right - r.wheels.left) / rc.wheel_base_m();
+        const double theta = poses[i].theta;
+        r.body->setLinearVelocity(btVector3(v * std::cos(theta), v * std::sin(theta), 0));
+        r.body->setAngularVelocity(btVector3(0, 0, w));
+      }
+      world.stepSimulation(dt, 0, dt);
+      for (size_t i = 0; i < robots.size(); ++i) {
+        const Pose2 p = BodyPose(*robots[i].body);
+        robots[i].travelled += std::hypot(p.x - poses[i].x, p.y - poses[i].y);
+        poses[i] = p;
+      }
+      CollectContacts();
+    }
+    ++tick;
+  }
+
+  // ORs into each robot's contact flags the manifold points touching it, classified by the
+  // bearing, in the robot's frame, of the contact normal pointing from the robot toward what it
+  // touches: within 45 deg of the heading -> C_C, 45 to 135 deg to the left -> C_L, to the right
+  // -> C_R, behind (beyond 135 deg) -> none. The normal, unlike the point, is unambiguous at the
+  // body's corners, where face-to-face contacts put their points.
+  void CollectContacts() {
+    btDispatcher* d = world.getDispatcher();
+    const int count = d->getNumManifolds();
+    for (int m = 0; m < count; ++m) {
+      const btPersistentManifold* man = d->getManifoldByIndexInternal(m);
+      const int ia = man->getBody0()->getUserIndex();
+      const int ib = man->getBody1()->getUserIndex();
+      if (ia < 0 && ib < 0) continue;
+      for (int p = 0; p < man->getNumContacts(); ++p) {
+        const btManifoldPoint& pt = man->getContactPoint(p);
+        if (pt.getDistance() > kTouchDistance) continue;
+        // m_normalWorldOnB points from B toward A.
+        const btVector3& n = pt.m_normalWorldOnB;
+        if (ia >= 0) Classify(ia, -n.x(), -n.y());
+        if (ib >= 0) Classify(ib, n.x(), n.y());
+      }
+    }
+  }
+
+  void Classify(int robot, double nx, double ny) {
+    const Pose2& p = poses[robot];
+    const double c = std::cos(p.theta), s = std::sin(p.theta);
+    const double bearing = std::atan2(-s * nx + c * ny, c * nx + s * ny);
+    std::array<bool, 3>& flags = robots[robot].contact;
+    constexpr double kFront = kPi / 4, kSide = 3 * kPi / 4;
+    if (std::abs(bearing) <= kFront) {
+      flags[kCentre] = true;
+    } else if (bearing > 0 && bearing <= kSide) {
+      flags[kLeft] = true;
+    } else if (bearing < 0 && bearing >= -kSide) {
+      flags[kRight] = true;
+    }
+  }
+
+  // Distance from the body's outline to the nearest hit along local bearing a; range_max if
+  // nothing within range_max.
+  double Ray(int robot, double a) const {
+    const double range = config.sensors().range_max_m();
+    const Pose2& p = poses[robot];
+    const double edge = EdgeDistance(a, half_length, half_width);
+    const double z = config.robot().height_m() / 2.0;
+    const double dir = p.theta + a;
+    const btVector3 from(p.x, p.y, z);
+    const btVector3 to(p.x + (edge + range) * std::cos(dir), p.y + (edge + range) * std::sin(dir),
+                       z);
+    ExcludingRay cb(from, to, robots[robot].body.get());
+    world.rayTest(from, to, cb);
+    if (!cb.hasHit()) return range;
+    return std::clamp(cb.m_closestHitFraction * (edge + range) - edge, 0.0, range);
+  }
+
+  void Ranges(int robot, SensorData* out) const {
+    const config::Sensors& s = config.sensors();
+    const double side = s.range_side_angle_deg() * kPi / 180.0;
+    const double spread = s.range_side_spread_deg() * kPi / 180.0;
+    const int n = s.rays_per_side();
+    double left = s.range_max_m(), right = s.range_max_m();
+    for (int k = 0; k < n; ++k) {
+      const double off = n > 1 ? spread * (static_cast<double>(k) / (n - 1) - 0.5) : 0.0;
+      left = std::min(left, Ray(robot, side + off));
+      right = std::min(right, Ray(robot, -side - off));
+    }
+    out->range_m[kLeft] = static_cast<float>(left);
+    out->range_m[kCentre] = static_cast<float>(Ray(robot, 0.0));
+    out->range_m[kRight] = static_cast<float>(right);
+  }
+
+  void RenderInto(int robot, SensorData* out) const {
+    out->width = camera.width();
+    out->height = camera.height();
+    out->rgb.resize(static_cast<size_t>(out->width) * out->height * 3);
+    bool all_present = true;
+    for (const Robot& r : robots) all_present = all_present && r.present;
+    if (all_present) {
+      camera.Render(poses, robot, active_target, out->rgb.data());
+      return;
+    }
+    // Robots taken out of the arena are not drawn.
+    std::vector<Pose2> seen;
+    int self = -1;
+    for (size_t i = 0; i < robots.size(); ++i) {
+      if (!robots[i].present && static_cast<int>(i) != robot) continue;
+      if (static_cast<int>(i) == robot) self = static_cast<int>(seen.size());
+      seen.push_back(poses[i]);
+    }
+    camera.Render(seen, self, active_target, out->rgb.data());
+  }
+
+  bool OnActive(int robot, double* dist) const {
+    if (active_target < 0 || !robots[robot].present) return false;
+    const config::Target& t = config.target(active_target);
+    *dist = std::hypot(poses[robot].x - t.position().x(), poses[robot].y - t.position().y());
+    return *dist < t.radius_m();
+  }
+
+  bool Valid(int robot) const { return robot >= 0 && robot < static_cast<int>(robots.size()); }
+
+  config::Experiment config;
+  world::Camera camera;
+  double half_length = 0, half_width = 0, dt = 0;
+  int64_t tick = 0;
+  int active_target = -1;
+
+  // Bullet, constructed in this order and destroyed in reverse.
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher;
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  mutable btDiscreteDynamicsWorld world;  // rayTest is not const in Bullet
+  std::vector<std::unique_ptr<btBoxShape>> wall_shapes;
+  std::vector<std::unique_ptr<btRigidBody>> walls;
+  std::unique_ptr<btBoxShape> robot_shape;
+  std::vector<Robot> robots;
+  std::vector<Pose2> poses;
+};
+
+WorldSim::WorldSim(const config::Experiment& config) : impl_(std::make_unique<Impl>(config)) {}
+WorldSim::~WorldSim() = default;
+
+const config::Experiment& WorldSim::config() const { return impl_->config; }
+int WorldSim::num_robots() const { return static_cast<int>(impl_->robots.size()); }
+int64_t WorldSim::tick() const { return impl_->tick; }
+double WorldSim::sim_time() const {
+  return static_cast<double>(impl_->tick) * impl_->config.physics().control_period_s();
+}
+
+void WorldSim::SetActiveTarget(int target_index) {
+  impl_->active_target =
+      (target_index >= 0 && target_index < impl_->config.target_size()) ? target_index : -1;
+}
+int WorldSim::active_target() const { return impl_->active_target; }
+
+bool WorldSim::SetCommand(int robot, WheelSpeeds command) {
+  if (!impl_->Valid(robot)) return false;
+  const double top = impl_->config.robot().max_wheel_speed_mps();
+  bool unchanged = true;
+  auto fix = [&](double v) {
+    if (!std::isfinite(v)) {
+      unchanged = false;
+      return 0.0;
+    }
+    if (v > top || v < -top) unchanged = false;
+    return std::clamp(v, -top, top);
+  };
+  command.left = fix(command.left);
+  command.right = fix(command.right);
+  Impl::Robot& r = impl_->robots[robot];
+  if (r.enabled) r.command = command;
+  return unchanged;
+}
+
+void WorldSim::SetEnabled(int robot, bool enabled) {
+  if (!impl_->Valid(robot)) return;
+  Impl::Robot& r = impl_->robots[robot];
+  if (r.enabled != enabled) r.command = WheelSpeeds{};
+  r.enabled = enabled;
+}
+
+void WorldSim::SetPresent(int robot, bool present) {
+  if (!impl_->Valid(robot)) return;
+  Impl::Robot& r = impl_->robots[robot];
+  if (r.present == present) return;
+  r.present = present;
+  r.command = WheelSpeeds{};
+  r.wheels = WheelSpeeds{};
+  r.contact = {false, false, false};
+  r.body->setLinearVelocity(btVector3(0, 0, 0));
+  r.body->setAngularVelocity(btVector3(0, 0, 0));
+  if (present) {
+    // Back where it was taken out; Bullet separates it from anything that moved there.
+    impl_->world.addRigidBody(r.body.get());
+  } else {
+    impl_->world.removeRigidBody(r.body.get());
+  }
+}
+
+bool WorldSim::present(int robot) const {
+  return impl_->Valid(robot) && impl_->robots[robot].present;
+}
+
+bool WorldSim::enabled(int robot) const {
+  return impl_->Valid(robot) && impl_->robots[robot].enabled;
+}
+
+WheelSpeeds WorldSim::wheel_speeds(int robot) const {
+  return impl_->Valid(robot) ? impl_->robots[robot].wheels : WheelSpeeds{};
+}
+
+void WorldSim::Step() { impl_->Step(); }
+
+Pose2 WorldSim::pose(int robot) const {
+  return impl_->Valid(robot) ? impl_->poses[robot] : Pose2{};
+}
+const std::vector<Pose2>& WorldSim::poses() const { return impl_->poses; }
+
+double WorldSim::travelled(int robot) const {
+  return impl_->Valid(robot) ? impl_->robots[robot].travelled : 0.0;
+}
+
+std::vector<int> WorldSim::RobotsOnActiveTarget() const {
+  std::vector<std::pair<double, int>> on;
+  for (int i = 0; i < num_robots(); ++i) {
+    double d = 0;
+    if (impl_->OnActive(i, &d)) on.emplace_back(d, i);
+  }
+  std::sort(on.begin(), on.end());
+  std::vector<int> ids;
+  ids.reserve(on.size());
+  for (const auto& [d, i] : on) ids.push_back(i);
+  return ids;
+}
+
+SensorData WorldSim::Sense(int robot) const {
+  SensorData out;
+  Sense(robot, &out);
+  return out;
+}
+
+void WorldSim::Sense(int robot, SensorData* out) const {
+  out->tick = impl_->tick;
+  out->sim_time = sim_time();
+  if (!impl_->Valid(robot)) {
+    out->width = out->height = 0;
+    out->rgb.clear();
+    out->range_m = {};
+    out->contact = {};
+    out->ground_colour = 0;
+    return;
+  }
+  impl_->RenderInto(robot, out);
+  impl_->Ranges(robot, out);
+  out->contact = impl_->robots[robot].contact;
+  double d = 0;
+  out->ground_colour = impl_->OnActive(robot, &d)
+                           ? static_cast<int>(impl_->config.target(impl_->active_target).colour())
+                           : 0;
+}
+
+std::array<bool, 3> WorldSim::contacts(int robot) const {
+  return impl_->Valid(robot) ? impl_->robots[robot].contact : std::array<bool, 3>{};
+}
+
+void WorldSim::RenderCamera(int robot, SensorData* out) const {
+  if (impl_->Valid(robot)) impl_->RenderInto(robot, out);
+}
+
+void WorldSim::MeasureRanges(int robot, SensorData* out) const {
+  if (impl_->Valid(robot)) impl_->Ranges(robot, out);
+}
+
+}  // namespace bioforage::world
