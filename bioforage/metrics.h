@@ -42,8 +42,21 @@ std::vector<double> SpecialisationIndex(const std::vector<CycleRecord>& cycles,
                                         const Solution& solution, int window);
 
 // D(k) = 1 - sum_i (q_i / R)^2 (eq. 7), q_i = N_i / N_t (eq. 8): thresholds[i] are robot i's
-// vision-neuron thresholds (g_a V_th); N_i counts those above i_ina.
+// vision-neuron thresholds (g_a V_th); N_i counts those above i_ina (g_a V_th >= i_ina: the paper's
+// neuron goes silent only below I_ina), N_t = thresholds[i].size(). As printed: all neurons
+// active gives 1 - 1/R, all silent gives 1.
 double Diversity(const std::vector<std::vector<float>>& thresholds, double i_ina);
+
+// A second view of D (not in the paper): Simpson's diversity 1 - sum_k (n_k / R)^2 over the
+// castes of robots whose sets of active vision neurons (g_a V_th >= i_ina) are identical. 0 while
+// all robots are alike (the start: every neuron active), up to 1 - 1/R when no two robots share
+// the same set. Eq. 7 as printed starts at 1 - 1/R instead and rises as neurons go silent.
+double CasteDiversity(const std::vector<std::vector<float>>& thresholds, double i_ina);
+
+// The colours whose vision neurons are active (g_a V_th >= i_ina) per robot: colours[i][j] is the
+// colour of thresholds[i][j]. With SocialEntropy, Balch's entropy of the learned sets.
+Solution ActiveSets(const std::vector<std::vector<int>>& colours,
+                    const std::vector<std::vector<float>>& thresholds, double i_ina);
 
 // Cycles from the first value of a series to the first at which it reaches
 // lo + fraction * (hi - lo), hi and lo the series' max and min; -1 if never (flat series).

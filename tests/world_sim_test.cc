@@ -2,6 +2,8 @@
 // start placement and determinism.
 #include "world/world_sim.h"
 
+#include "bioforage/colours.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -492,6 +494,43 @@ TEST(WorldSimTest, TargetSensorAndRobotsOnTheActiveTarget) {
   EXPECT_EQ(sim.Sense(0).ground_colour, 0);
   sim.SetActiveTarget(7);  // out of range: none
   EXPECT_EQ(sim.active_target(), -1);
+}
+
+TEST(WorldSimTest, ARobotTakenOutOfTheArenaIsNeitherSeenNorHitNorOnATarget) {
+  // Robot 1 stands on the blue target 0.55 m ahead of robot 0.
+  WorldSim sim(Arena({{0.0, 0.0, 0.0}, {0.55, 0.0, 90.0}}, "",
+                     "target { colour: BLUE position { x: 0.55 y: 0.0 } }\n"));
+  sim.SetActiveTarget(0);
+  ASSERT_EQ(sim.RobotsOnActiveTarget(), (std::vector<int>{1}));
+  const SensorData before = sim.Sense(0);
+  ASSERT_NEAR(before.range_m[kCentre], 0.55 - 0.1 - kLength / 2, 0.01);
+  auto count = [](const SensorData& s, std::array<uint8_t, 3> rgb) {
+    int n = 0;
+    for (size_t i = 0; i + 2 < s.rgb.size(); i += 3) {
+      n += s.rgb[i] == rgb[0] && s.rgb[i + 1] == rgb[1] && s.rgb[i + 2] == rgb[2];
+    }
+    return n;
+  };
+  ASSERT_GT(count(before, bioforage::kRobotRgb), 0);
+
+  sim.SetEnabled(1, false);
+  sim.SetPresent(1, false);
+  EXPECT_FALSE(sim.present(1));
+  EXPECT_TRUE(sim.RobotsOnActiveTarget().empty());
+  const SensorData gone = sim.Sense(0);
+  EXPECT_FLOAT_EQ(gone.range_m[kCentre], 0.6f);  // nothing ahead within range
+  EXPECT_EQ(count(gone, bioforage::kRobotRgb), 0);
+  // Robot 0 drives through where robot 1 stood.
+  sim.SetCommand(0, {0.3, 0.3});
+  StepN(&sim, 40);
+  EXPECT_GT(sim.pose(0).x, 0.5);
+  // Put back, robot 1 is where it was and on the target again once robot 0 has moved on.
+  sim.SetCommand(0, {0.3, 0.3});
+  StepN(&sim, 20);
+  sim.SetPresent(1, true);
+  sim.SetEnabled(1, true);
+  EXPECT_NEAR(sim.pose(1).x, 0.55, 1e-6);
+  EXPECT_EQ(sim.RobotsOnActiveTarget(), (std::vector<int>{1}));
 }
 
 }  // namespace

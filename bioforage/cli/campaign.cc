@@ -1,13 +1,37 @@
-// Placeholder until this subcommand is built.
-#include <cstdio>
+// bioforage campaign SPEC --jobs J --out DIR [--shard i/n]: every run of a campaign spec, J at a
+// time, each as `bioforage run` (this binary) on its own DDS domain. The logic is in
+// bioforage/campaign.cc.
+#include "bioforage/campaign.h"
+
+#include <unistd.h>
+
+#include <climits>
+#include <string>
 
 #include "bioforage/cli/commands.h"
 
 namespace bioforage::cli {
 
-int CampaignMain(int, char**) {
-  std::fprintf(stderr, "bioforage campaign: not built yet\n");
-  return 1;
+namespace {
+
+std::string SelfExe() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "";
+  return std::string(buf, static_cast<size_t>(n));
+}
+
+}  // namespace
+
+campaign::CommandEnv CommandEnvironment() {
+  campaign::CommandEnv env;
+  env.exe = SelfExe();
+  env.repo_root = campaign::FindRepoRoot(env.exe, BIOFORAGE_SOURCE_DIR);
+  return env;
+}
+
+int CampaignMain(int argc, char** argv) {
+  return campaign::CampaignCommand(argc, argv, CommandEnvironment());
 }
 
 }  // namespace bioforage::cli
