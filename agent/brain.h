@@ -14,11 +14,19 @@
 
 namespace bioforage::agent {
 
+class ForagingNetwork;
+class ThresholdAdaptation;
+struct Percept;
+
+// What telemetry() reports: the thresholds now, and the cycle in progress since the last
+// OnReward (or the start): `spikes` holds, per colour (config order), the spikes of its three
+// vision neurons V_L + V_C + V_R, then those of O_L and of O_R; `retrieved` is the STM. Read
+// it just before OnReward for the cycle's STM and spikes, just after for the new thresholds.
 struct Telemetry {
-  std::vector<int> colours;           // config::Colour of each S&SM, in the config's target order
-  std::vector<float> thresholds;      // g_a V_th of each colour's vision neurons
-  std::vector<uint32_t> spikes;       // spike counts since the last reward (see docs/model.md)
-  std::vector<int> retrieved;         // colours retrieved since the last reward (the STM)
+  std::vector<int> colours;       // config::Colour of each S&SM, in the config's target order
+  std::vector<float> thresholds;  // g_a V_th of each colour's vision neurons
+  std::vector<uint32_t> spikes;   // spike counts since the last reward (see docs/model.md)
+  std::vector<int> retrieved;     // colours retrieved since the last reward (the STM)
 };
 
 class Brain {
@@ -43,6 +51,11 @@ class Brain {
   // std::runtime_error naming what is wrong.
   std::string SaveState() const;
   void LoadState(const std::string& text);
+
+  // The parts, for tests and benchmarks.
+  const ForagingNetwork& network() const;
+  const ThresholdAdaptation& adaptation() const;
+  const Percept& percept() const;  // of the last Step
 
  private:
   struct Impl;

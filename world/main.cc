@@ -84,9 +84,10 @@ class WorldProcess {
       if (ack_.finished) {
         PublishTick(tick, /*finished=*/true);
         std::printf("world: the supervisor reports the run finished at tick %lld (%d Rw); "
-                    "%.1f ticks/s\n",
+                    "%.1f ticks/s; %lld commands clamped, %lld samples dropped\n",
                     static_cast<long long>(tick), ack_.cycle,
-                    tick / std::max(1e-9, NowSeconds() - start));
+                    tick / std::max(1e-9, NowSeconds() - start), clamped_,
+                    static_cast<long long>(lockstep_.dropped()));
         // Give the agents a moment to read the final frame before the writers go.
         for (auto& w : frames_) dds_wait_for_acks(w->handle(), DDS_SECS(2));
         return 0;
@@ -297,10 +298,12 @@ class WorldProcess {
   void ApplyAndStep() {
     for (int r = 0; r < cfg_.robots(); ++r) {
       if (lockstep_.live(r) && lockstep_.answered(r)) {
-        if (!sim_.SetCommand(r, lockstep_.command(r)) && ++warnings_ <= 50) {
-          std::printf("world: clamped robot %d's command (%.3f, %.3f) at tick %lld\n", r,
-                      lockstep_.command(r).left, lockstep_.command(r).right,
-                      static_cast<long long>(sim_.tick()));
+        if (!sim_.SetCommand(r, lockstep_.command(r)) && ++clamped_ <= 5) {
+          std::printf("world: clamped robot %d's command (%.3f, %.3f) to the top speed at tick "
+                      "%lld%s\n",
+                      r, lockstep_.command(r).left, lockstep_.command(r).right,
+                      static_cast<long long>(sim_.tick()),
+                      clamped_ == 5 ? " (further clamps are only counted)" : "");
         }
       } else {
         sim_.SetCommand(r, WheelSpeeds{});
@@ -332,6 +335,7 @@ class WorldProcess {
   long long camera_every_;
   long long log_every_;
   int warnings_ = 0;
+  long long clamped_ = 0;
 };
 
 int Main(int argc, char** argv) {

@@ -1,0 +1,66 @@
+// The paper's neuron (section 2.2, eqs. 1 and 2): Izhikevich's simple model with the class I
+// parameters a = 0.02, b = -0.1, c = -55, d = 6, time unit 1 ms.
+//
+//   dv/dt = 0.04 v^2 + 5 v + 140 - u + I        (eq. 1; I includes the adaptation bias g_a V_th)
+//   du/dt = a (b v - u)
+//   if v >= v_peak: v <- c, u <- u + d          (eq. 2; v_peak = 30 mV, see docs/model.md)
+//
+// Integrated as in Izhikevich's reference code: v in two half steps of dt / 2, then u in one
+// step of dt, then the spike test.
+#ifndef BIOFORAGE_AGENT_IZHIKEVICH_H_
+#define BIOFORAGE_AGENT_IZHIKEVICH_H_
+
+namespace bioforage::agent {
+
+struct IzhikevichParams {
+  double a = 0.02;       // 1/ms, recovery rate
+  double b = -0.1;       // 1, sensitivity of u to v
+  double c = -55.0;      // mV, reset potential
+  double d = 6.0;        // mV/ms, recovery jump after a spike
+  double v_peak = 30.0;  // mV, spike cut-off (the paper prints 0.03; read as 30 mV)
+};
+
+// The resting state for zero input: the stable fixed point of eq. (1) with I = 0,
+// v = (-(5 - b) - sqrt((5 - b)^2 - 4 * 0.04 * 140)) / (2 * 0.04), u = b v.
+// (-87.5 mV, 8.75 for the paper's parameters.)
+double RestingPotential(const IzhikevichParams& p);
+
+// The smallest constant input current for which eq. (1) has no fixed point: the saddle-node
+// bifurcation of the v- and u-nullclines, (5 - b)^2 - 4 * 0.04 * (140 + I) = 0, i.e.
+// I* = (5 - b)^2 / 0.16 - 140 (22.5625 for b = -0.1). Class I: the neuron fires, at a rate
+// growing from zero, for any constant input above I*, and rests below it.
+double SaddleNodeCurrent(const IzhikevichParams& p);
+
+class IzhikevichNeuron {
+ public:
+  explicit IzhikevichNeuron(const IzhikevichParams& params = {});
+
+  // Back to rest (RestingPotential, u = b v).
+  void Reset();
+
+  // Advances by dt ms with input current `input`; returns true if the neuron spiked (v reached
+  // v_peak during the step; v and u are then reset per eq. 2).
+  bool Step(double input, double dt_ms);
+
+  double v() const { return v_; }
+  double u() const { return u_; }
+  void set_state(double v, double u) {
+    v_ = v;
+    u_ = u;
+  }
+  const IzhikevichParams& params() const { return p_; }
+
+ private:
+  IzhikevichParams p_;
+  double v_ = 0.0;
+  double u_ = 0.0;
+};
+
+// Spikes of a neuron started at rest and held at a constant input for duration_ms, counted
+// after skip_ms (to measure the steady rate). Used to calibrate the read-out.
+int CountSpikes(const IzhikevichParams& p, double input, double dt_ms, double duration_ms,
+                double skip_ms = 0.0);
+
+}  // namespace bioforage::agent
+
+#endif  // BIOFORAGE_AGENT_IZHIKEVICH_H_

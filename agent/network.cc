@@ -1,0 +1,462 @@
+#include "agent/network.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "bioforage/types.h"
+
+namespace bioforage::agent {
+
+// --- SpikingNetwork ----------------------------------------------------------------------
+
+SpikingNetwork::SpikingNetwork(const IzhikevichParams& params) : params_(params) {}
+
+int SpikingNetwork::AddNeuron(std::string name, double bias) {
+  neurons_.emplace_back(params_);
+  names_.push_back(std::move(name));
+  bias_.push_back(bias);
+  external_.push_back(0.0);
+  input_.push_back(0.0);
+  counts_.push_back(0);
+  noisy_.push_back(0);
+  fired_.push_back(0);
+  return static_cast<int>(neurons_.size()) - 1;
+}
+
+void SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms, double jump) {
+  if (pre < 0 || pre >= size() || post < 0 || post >= size()) {
+    throw std::invalid_argument("synapse between unknown neurons");
+  }
+  if (!(tau_ms > 0) || !(jump > 0 && jump <= 1)) {
+    throw std::invalid_argument("synapse needs tau_ms > 0 and jump in (0, 1]");
+  }
+  synapses_.push_back({pre, post, weight, 0.0, tau_ms, jump, 0.0});
+  decay_dt_ = -1.0;  // recompute the decay factors
+}
+
+void SpikingNetwork::set_noise(double stddev, uint64_t seed) {
+  noise_ = stddev;
+  rng_.seed(seed);
+  has_spare_ = false;
+}
+
+double SpikingNetwork::Gaussian() {
+  // Marsaglia's polar method on the engine's raw 64-bit output: the same numbers on every
+  // platform (std::normal_distribution is implementation-defined).
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  double x, y, r;
+  do {
+    x = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
+    y = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
+    r = x * x + y * y;
+  } while (r >= 1.0 || r == 0.0);
+  const double f = std::sqrt(-2.0 * std::log(r) / r);
+  spare_ = y * f;
+  has_spare_ = true;
+  return x * f;
+}
+
+int SpikingNetwork::Find(const std::string& name) const {
+  for (int i = 0; i < size(); ++i) {
+    if (names_[i] == name) return i;
+  }
+  return -1;
+}
+
+void SpikingNetwork::ClearCounts() { std::fill(counts_.begin(), counts_.end(), 0u); }
+
+void SpikingNetwork::Reset() {
+  for (IzhikevichNeuron& n : neurons_) n.Reset();
+  for (Synapse& s : synapses_) s.x = 0.0;
+  std::fill(fired_.begin(), fired_.end(), 0);
+  ClearCounts();
+}
+
+void SpikingNetwork::Run(int steps, double dt_ms) {
+  if (decay_dt_ != dt_ms) {
+    for (Synapse& s : synapses_) s.decay = std::exp(-dt_ms / s.tau_ms);
+    decay_dt_ = dt_ms;
+  }
+  const int n = size();
+  for (int step = 0; step < steps; ++step) {
+    // 1. Input currents from the synapses' state at the start of the step.
+    for (int i = 0; i < n; ++i) input_[i] = bias_[i] + external_[i];
+    for (const Synapse& s : synapses_) input_[s.post] += s.weight * s.x;
+    if (noise_ > 0) {
+      for (int i = 0; i < n; ++i) {
+        if (noisy_[i]) input_[i] += noise_ * Gaussian();
+      }
+    }
+    for (int i = 0; i < n; ++i) input_[i] = std::max(input_[i], floor_);
+    // 2. Every neuron advances by dt (eqs. 1 and 2).
+    for (int i = 0; i < n; ++i) {
+      fired_[i] = neurons_[i].Step(input_[i], dt_ms) ? 1 : 0;
+      counts_[i] += fired_[i];
+    }
+    // 3. Synapses close with their time constant and open on a presynaptic spike.
+    for (Synapse& s : synapses_) {
+      s.x *= s.decay;
+      if (fired_[s.pre]) s.x += s.jump * (1.0 - s.x);
+    }
+  }
+}
+
+// --- ForagingNetwork ---------------------------------------------------------------------
+
+namespace {
+
+constexpr const char* kSide[3] = {"L", "C", "R"};
+
+// Steady firing rate (Hz) of an isolated neuron at a constant input.
+double RateAt(const ForagingParams& p, double current) {
+  constexpr double kSkipMs = 500.0, kCountMs = 3000.0;
+  return CountSpikes(p.neuron, current, p.dt_ms, kSkipMs + kCountMs, kSkipMs) / (kCountMs / 1000.0);
+}
+
+// The constant current at which an isolated neuron fires at `hz` (bisection; the rate grows
+// with the current above the saddle-node current). hz <= 0 gives a current that keeps the
+// neuron at rest.
+double CurrentForRate(const ForagingParams& p, double hz) {
+  const double rheobase = SaddleNodeCurrent(p.neuron);
+  if (hz <= 0) return rheobase - 10.0;
+  double lo = rheobase, hi = rheobase + 600.0;
+  if (RateAt(p, hi) < hz) throw std::invalid_argument("output rate out of reach");
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (RateAt(p, mid) < hz ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+// Interval (ms) between the first two spikes of an isolated neuron started at rest; a huge
+// value if it does not spike twice within limit_ms.
+double FirstInterval(const ForagingParams& p, double current, double limit_ms) {
+  IzhikevichNeuron n(p.neuron);
+  double first = -1;
+  const int steps = static_cast<int>(limit_ms / p.dt_ms);
+  for (int i = 0; i < steps; ++i) {
+    if (n.Step(current, p.dt_ms)) {
+      const double t = i * p.dt_ms;
+      if (first < 0) {
+        first = t;
+      } else {
+        return t - first;
+      }
+    }
+  }
+  return 1e9;
+}
+
+// The constant current giving an isolated neuron this interspike interval (ms).
+double CurrentForInterval(const ForagingParams& p, double interval_ms) {
+  const double rheobase = SaddleNodeCurrent(p.neuron);
+  double lo = rheobase, hi = rheobase + 50.0;
+  const double limit = 4.0 * interval_ms + 1000.0;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (FirstInterval(p, mid, limit) > interval_ms ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+struct SearchRun {
+  double step_deg = 0;   // mean clockwise rotation per search step (per spike of K), deg
+  double rotate_ms = 0;  // mean time S fires per step, ms
+  int steps = 0;
+};
+
+// Runs the network with nothing seen or felt for 20 s and measures its search steps from the
+// read-out, from the first spike of K on.
+SearchRun MeasureSearch(const ForagingParams& p, double wheel_base_m) {
+  ForagingNetwork net(std::vector<char>{'B'}, p);
+  NetworkInputs in;
+  in.vision.assign(1, {0, 0, 0});
+  in.target.assign(1, 0);
+  const double tick_ms = p.steps_per_tick * p.dt_ms;
+  const int ticks = static_cast<int>(20000.0 / tick_ms);
+  SearchRun r;
+  double angle = 0, active_ms = 0;
+  int last_k_tick = -1;
+  double angle_at_k = 0, active_at_k = 0;
+  for (int i = 0; i < ticks; ++i) {
+    const std::array<double, 2> w = net.Step(in);
+    if (net.last_tick_spikes(net.k()) > 0) {
+      if (r.steps == 0 && last_k_tick < 0) {
+        angle = active_ms = 0;  // count from the first step on
+      } else {
+        ++r.steps;
+        angle_at_k = angle;
+        active_at_k = active_ms;
+      }
+      last_k_tick = i;
+    }
+    angle += (w[0] - w[1]) / wheel_base_m * tick_ms / 1000.0;  // clockwise positive, rad
+    if (net.last_tick_spikes(net.s()) > 0) active_ms += tick_ms;
+  }
+  if (r.steps > 0) {
+    r.step_deg = angle_at_k / r.steps * 180.0 / std::numbers::pi;
+    r.rotate_ms = active_at_k / r.steps;
+  }
+  return r;
+}
+
+// Mean spike counts of O_L and O_R per tick while the network gets `in` (after 1 s to
+// settle, over 4 s); with search_only, over the ticks in which S fires at least 5 spikes.
+std::array<double, 2> MeasureOutputs(const ForagingParams& p, const NetworkInputs& in,
+                                     bool search_only) {
+  ForagingNetwork net(std::vector<char>{'B'}, p);
+  net.SetThresholds({p.vth_reference});
+  const double tick_ms = p.steps_per_tick * p.dt_ms;
+  const int settle = static_cast<int>(std::ceil(1000.0 / tick_ms));
+  const int ticks = static_cast<int>(std::ceil((search_only ? 12000.0 : 4000.0) / tick_ms));
+  std::array<double, 2> sum{};
+  int used = 0;
+  for (int i = 0; i < settle + ticks; ++i) {
+    net.Step(in);
+    if (i < settle || (search_only && net.last_tick_spikes(net.s()) < 5)) continue;
+    ++used;
+    for (int side = 0; side < 2; ++side) sum[side] += net.last_tick_spikes(net.o(side));
+  }
+  if (used == 0) return {0.0, 0.0};
+  return {sum[0] / used, sum[1] / used};
+}
+
+}  // namespace
+
+ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, double turn_mps,
+                                          double search_turn_deg, double wheel_base_m) {
+  if (!(forward_mps > 0) || !(turn_mps > 0) || !(search_turn_deg > 0) || !(wheel_base_m > 0)) {
+    throw std::invalid_argument("forward and turn speeds, search turn and wheel base must be > 0");
+  }
+  const double top = p.wheel_gain * p.baseline_hz;  // fastest speed the read-out can ask for
+  if (forward_mps > top || turn_mps * 2.0 > top) {
+    throw std::invalid_argument("wanted wheel speeds beyond the read-out's range");
+  }
+  const double f = forward_mps, t = turn_mps;
+  p.speed_iv_c = {f, f};
+  p.speed_iv_l = {-t, t};
+  p.speed_iv_r = {t, -t};
+  p.speed_s = {t, -t};
+  p.speed_io_l = {2.0 * t, 0.0};
+  p.speed_io_r = {0.0, 2.0 * t};
+  p.speed_io_c = {-t / 3.0, -5.0 * t / 3.0};
+
+  // Read-out: O_x's bias gives the baseline rate; each driver's weights give, with the driver
+  // firing fast (synapse saturated), the rates whose read-out is the wanted wheel speeds.
+  p.o_bias = CurrentForRate(p, p.baseline_hz);
+  p.measured_baseline_hz = RateAt(p, p.o_bias);
+  auto weights = [&](const std::array<double, 2>& speed) {
+    std::array<double, 2> w{};
+    for (int side = 0; side < 2; ++side) {
+      w[side] = CurrentForRate(p, p.measured_baseline_hz + speed[side] / p.wheel_gain) - p.o_bias;
+    }
+    return w;
+  };
+  p.w_iv_c = weights(p.speed_iv_c);
+  p.w_iv_l = weights(p.speed_iv_l);
+  p.w_iv_r = weights(p.speed_iv_r);
+  p.w_s = weights(p.speed_s);
+  p.w_io_l = weights(p.speed_io_l);
+  p.w_io_r = weights(p.speed_io_r);
+  p.w_io_c = weights(p.speed_io_c);
+
+  // Search: one rotation of search_turn_deg at turn speed t takes
+  // T = angle * wheel_base / (2 t). S fires while the K -> S current w e^(-t / tau) exceeds
+  // its rheobase, i.e. for tau ln(w / (I* - s_bias)): a first tau. K fires every T + pause.
+  const double rheobase = SaddleNodeCurrent(p.neuron);
+  const double rotate_ms =
+      search_turn_deg * std::numbers::pi / 180.0 * wheel_base_m / (2.0 * t) * 1000.0;
+  p.tau_k_s = rotate_ms / std::log(p.w_k_s / (rheobase - p.s_bias));
+  p.k_bias = CurrentForInterval(p, rotate_ms + p.search_pause_ms);
+
+  // In the network the drivers fire irregularly (their synapses onto O_x are not always
+  // saturated): correct each driver's weights from the rates the whole network gives when
+  // that driver alone is active, w += (dI/drate) (wanted rate - measured rate).
+  const double tick_s = p.steps_per_tick * p.dt_ms / 1000.0;
+  struct Driver {
+    std::array<double, 2>* w;
+    const std::array<double, 2>* speed;
+    NetworkInputs in;
+    bool search_only;
+  };
+  NetworkInputs none;
+  none.vision.assign(1, {0, 0, 0});
+  none.target.assign(1, 0);
+  std::vector<Driver> drivers;
+  auto add = [&](std::array<double, 2>* w, const std::array<double, 2>* speed, NetworkInputs in,
+                 bool search_only) {
+    drivers.push_back({w, speed, in, search_only});
+  };
+  NetworkInputs in = none;
+  in.vision[0] = {0, 1, 0};
+  add(&p.w_iv_c, &p.speed_iv_c, in, false);
+  in.vision[0] = {1, 0, 0};
+  add(&p.w_iv_l, &p.speed_iv_l, in, false);
+  in.vision[0] = {0, 0, 1};
+  add(&p.w_iv_r, &p.speed_iv_r, in, false);
+  add(&p.w_s, &p.speed_s, none, true);
+  for (int x = 0; x < 3; ++x) {
+    in = none;
+    in.proximity[x] = 1.0;
+    in.contact[x] = 1.0;
+    add(x == 0 ? &p.w_io_l : (x == 1 ? &p.w_io_c : &p.w_io_r),
+        x == 0 ? &p.speed_io_l : (x == 1 ? &p.speed_io_c : &p.speed_io_r), in, false);
+  }
+  for (const Driver& d : drivers) {
+    std::array<double, 2> wanted{}, slope{}, last_w{}, last_rate{};
+    for (int side = 0; side < 2; ++side) {
+      wanted[side] = p.measured_baseline_hz + (*d.speed)[side] / p.wheel_gain;
+      // First guess of dI/drate from the isolated neuron; then secants through the network.
+      slope[side] = (CurrentForRate(p, wanted[side] + 20.0) -
+                     CurrentForRate(p, std::max(wanted[side] - 20.0, 1.0))) /
+                    (wanted[side] + 20.0 - std::max(wanted[side] - 20.0, 1.0));
+    }
+    for (int iter = 0; iter < 12; ++iter) {
+      const std::array<double, 2> counts = MeasureOutputs(p, d.in, d.search_only);
+      double worst = 0;
+      for (int side = 0; side < 2; ++side) {
+        if (wanted[side] <= 0) continue;  // silent: any strong inhibition does
+        const double rate = counts[side] / tick_s;
+        if (iter > 0 && std::abs(rate - last_rate[side]) > 1.0) {
+          const double secant = ((*d.w)[side] - last_w[side]) / (rate - last_rate[side]);
+          if (secant > 0) slope[side] = std::clamp(secant, 0.5 * slope[side], 4.0 * slope[side]);
+        }
+        last_w[side] = (*d.w)[side];
+        last_rate[side] = rate;
+        const double error = wanted[side] - rate;
+        (*d.w)[side] += slope[side] * error;
+        worst = std::max(worst, std::abs(error));
+      }
+      if (worst * p.wheel_gain < 0.004) break;  // within 4 mm/s
+    }
+  }
+
+  // Then correct tau (the rotation ramps up and down with S's rate) and K's period from the
+  // steps the network actually makes.
+  for (int iter = 0; iter < 6; ++iter) {
+    const SearchRun run = MeasureSearch(p, wheel_base_m);
+    if (run.steps < 2 || !(run.step_deg > 0)) break;
+    p.tau_k_s *= std::clamp(search_turn_deg / run.step_deg, 0.5, 2.0);
+    p.k_bias =
+        CurrentForInterval(p, run.rotate_ms * search_turn_deg / run.step_deg + p.search_pause_ms);
+    if (std::abs(run.step_deg - search_turn_deg) < 0.01 * search_turn_deg) break;
+  }
+  return p;
+}
+
+ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const ForagingParams& params)
+    : p_(params), net_(params.neuron) {
+  if (letters.empty()) throw std::invalid_argument("the network needs at least one colour");
+  if (p_.steps_per_tick < 1 || !(p_.dt_ms > 0)) {
+    throw std::invalid_argument("the network needs dt > 0 and at least one step per tick");
+  }
+  const double rheobase = SaddleNodeCurrent(p_.neuron);
+  vision_gain_ = rheobase - p_.i_ina + p_.vision_margin;
+
+  // Input layer.
+  for (int x = 0; x < 3; ++x) c_[x] = net_.AddNeuron(std::string("C_") + kSide[x]);
+  for (int x = 0; x < 3; ++x) d_[x] = net_.AddNeuron(std::string("D_") + kSide[x]);
+  for (char letter : letters) {
+    std::array<int, 3> v{};
+    for (int x = 0; x < 3; ++x) {
+      v[x] = net_.AddNeuron(std::string("V") + letter + "_" + kSide[x]);
+    }
+    v_.push_back(v);
+    t_.push_back(net_.AddNeuron(std::string("T") + letter));
+  }
+  vth_.assign(letters.size(), 0.0);
+  // Inter layer.
+  for (int x = 0; x < 3; ++x) io_[x] = net_.AddNeuron(std::string("IO_") + kSide[x]);
+  for (int x = 0; x < 3; ++x) iv_[x] = net_.AddNeuron(std::string("IV_") + kSide[x]);
+  k_ = net_.AddNeuron("K", p_.k_bias);
+  s_ = net_.AddNeuron("S", p_.s_bias);
+  // Output layer.
+  o_[0] = net_.AddNeuron("O_L", p_.o_bias);
+  o_[1] = net_.AddNeuron("O_R", p_.o_bias);
+  for (int i = 0; i < net_.size(); ++i) {
+    if (i < io_[0]) net_.set_noisy(i, true);  // sensory noise on the input layer
+  }
+
+  // Input -> inter.
+  for (int x = 0; x < 3; ++x) {
+    for (const std::array<int, 3>& v : v_) net_.AddSynapse(v[x], iv_[x], p_.w_v_iv, p_.tau_v_iv);
+    net_.AddSynapse(d_[x], io_[x], p_.w_d_io, p_.tau_d_io);
+    net_.AddSynapse(c_[x], io_[x], p_.w_c_io, p_.tau_c_io);
+  }
+  // Obstacles take precedence over targets; a target or an obstacle stops the search (S; the
+  // clock K runs on, so the search resumes at K's next beat once they are gone).
+  for (int y = 0; y < 3; ++y) {
+    for (int x = 0; x < 3; ++x) net_.AddSynapse(io_[y], iv_[x], p_.w_io_iv, p_.tau_io_iv);
+    net_.AddSynapse(iv_[y], s_, p_.w_iv_search, p_.tau_iv_search);
+    if (p_.w_io_search != 0.0) net_.AddSynapse(io_[y], s_, p_.w_io_search, p_.tau_io_search);
+  }
+  net_.AddSynapse(io_[kCentre], io_[kLeft], p_.w_ioc_ios, p_.tau_ioc_ios);
+  net_.AddSynapse(io_[kCentre], io_[kRight], p_.w_ioc_ios, p_.tau_ioc_ios);
+  net_.AddSynapse(k_, s_, p_.w_k_s, p_.tau_k_s);
+  for (int x = 0; x < 3; ++x) net_.AddSynapse(s_, io_[x], p_.w_s_io, p_.tau_s_io);
+  // Inter -> output.
+  auto to_o = [&](int pre, const std::array<double, 2>& w, double tau) {
+    for (int side = 0; side < 2; ++side) {
+      if (w[side] != 0.0) net_.AddSynapse(pre, o_[side], w[side], tau);
+    }
+  };
+  to_o(iv_[kCentre], p_.w_iv_c, p_.tau_to_o);
+  to_o(iv_[kLeft], p_.w_iv_l, p_.tau_to_o);
+  to_o(iv_[kRight], p_.w_iv_r, p_.tau_to_o);
+  to_o(s_, p_.w_s, p_.tau_to_o);
+  to_o(io_[kLeft], p_.w_io_l, p_.tau_io_o);
+  to_o(io_[kCentre], p_.w_io_c, p_.tau_io_o);
+  to_o(io_[kRight], p_.w_io_r, p_.tau_io_o);
+
+  net_.set_input_floor(p_.input_floor);
+  // Let the tonically firing output neurons settle to their baseline rate.
+  net_.Run(static_cast<int>(std::lround(p_.warmup_ms / p_.dt_ms)), p_.dt_ms);
+  net_.ClearCounts();
+  tick_counts_.assign(net_.size(), 0);
+  before_.assign(net_.size(), 0);
+}
+
+void ForagingNetwork::SetThresholds(const std::vector<double>& g_a_vth) {
+  if (g_a_vth.size() != v_.size()) throw std::invalid_argument("one threshold per S&SM");
+  vth_ = g_a_vth;
+  for (size_t c = 0; c < v_.size(); ++c) {
+    for (int x = 0; x < 3; ++x) net_.set_bias(v_[c][x], vth_[c]);
+  }
+}
+
+std::array<double, 2> ForagingNetwork::Step(const NetworkInputs& in) {
+  if (in.vision.size() != v_.size() || in.target.size() != v_.size()) {
+    throw std::invalid_argument("network inputs for the wrong number of colours");
+  }
+  auto sensory = [&](double s) {
+    return s > 0 ? p_.sensory_onset + p_.proximity_gain * std::min(s, 1.0) : 0.0;
+  };
+  for (int x = 0; x < 3; ++x) {
+    net_.set_external(c_[x], in.contact[x] > 0 ? p_.contact_current : 0.0);
+    net_.set_external(d_[x], sensory(in.proximity[x]));
+  }
+  for (size_t c = 0; c < v_.size(); ++c) {
+    net_.set_external(t_[c], in.target[c] > 0 ? p_.target_current : 0.0);
+    for (int x = 0; x < 3; ++x) {
+      net_.set_external(v_[c][x], vision_gain_ * std::clamp(in.vision[c][x], 0.0, 1.0));
+    }
+  }
+  for (int i = 0; i < net_.size(); ++i) before_[i] = net_.count(i);
+  net_.Run(p_.steps_per_tick, p_.dt_ms);
+  for (int i = 0; i < net_.size(); ++i) tick_counts_[i] = net_.count(i) - before_[i];
+
+  const double period_s = p_.steps_per_tick * p_.dt_ms / 1000.0;
+  std::array<double, 2> wheels{};
+  for (int side = 0; side < 2; ++side) {
+    const double rate = tick_counts_[o_[side]] / period_s;
+    wheels[side] = p_.wheel_gain * (rate - p_.measured_baseline_hz);
+  }
+  return wheels;
+}
+
+}  // namespace bioforage::agent
