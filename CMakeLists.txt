@@ -25,7 +25,10 @@ set(BIOFORAGE_WARNINGS -Wall -Wextra)
 # --- DDS types, generated from idl/ with Cyclone's idlc (C) -------------------------------
 idlc_generate(TARGET bioforage_idl FILES ${CMAKE_SOURCE_DIR}/idl/bioforage.idl
               DEFAULT_EXTENSIBILITY final)
-# Generated C is included from C++ as <bioforage.h>.
+# Generated C is included from C++ as <bioforage.h>. The generated sources are compiled once, into
+# bioforage_common, rather than into every target that links bioforage_idl.
+get_target_property(BIOFORAGE_IDL_SOURCES bioforage_idl INTERFACE_SOURCES)
+get_target_property(BIOFORAGE_IDL_INCLUDES bioforage_idl INTERFACE_INCLUDE_DIRECTORIES)
 
 # --- Config and record schemas, generated from .proto with protoc --------------------------
 set(PROTO_FILES
@@ -65,7 +68,9 @@ configure_file(${CMAKE_SOURCE_DIR}/bioforage/default_config.cc.in
 file(GLOB COMMON_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bioforage/*.cc)
 add_library(bioforage_common STATIC ${COMMON_SRCS} ${CMAKE_BINARY_DIR}/gen/bioforage/default_config.cc)
 target_include_directories(bioforage_common PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(bioforage_common PUBLIC bioforage_proto bioforage_idl CycloneDDS::ddsc
+target_sources(bioforage_common PRIVATE ${BIOFORAGE_IDL_SOURCES})
+target_include_directories(bioforage_common PUBLIC ${BIOFORAGE_IDL_INCLUDES})
+target_link_libraries(bioforage_common PUBLIC bioforage_proto CycloneDDS::ddsc
                       Threads::Threads)
 target_compile_options(bioforage_common PRIVATE ${BIOFORAGE_WARNINGS})
 
@@ -132,9 +137,14 @@ endforeach()
 enable_testing()
 include(GoogleTest)
 file(GLOB TEST_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
+add_library(bioforage_test_util STATIC ${CMAKE_SOURCE_DIR}/tests/test_util.cc)
+target_include_directories(bioforage_test_util PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(bioforage_test_util PRIVATE
+    BIOFORAGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    BIOFORAGE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 foreach(_test ${TEST_SRCS})
   get_filename_component(_name ${_test} NAME_WE)
-  add_executable(${_name} ${_test} ${CMAKE_SOURCE_DIR}/tests/test_util.cc)
+  add_executable(${_name} ${_test})
   # A unit test links only the library of its unit (world_*, agent_*, supervisor_*, others the
   # shared library); integration tests link everything.
   if(_name MATCHES "^world_")
@@ -148,7 +158,8 @@ foreach(_test ${TEST_SRCS})
   else()
     set(_libs bioforage_common)
   endif()
-  target_link_libraries(${_name} PRIVATE ${_libs} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${_name} PRIVATE ${_libs} bioforage_test_util GTest::gtest
+                        GTest::gtest_main)
   target_compile_options(${_name} PRIVATE ${BIOFORAGE_WARNINGS})
   target_compile_definitions(${_name} PRIVATE
       BIOFORAGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -26,8 +26,7 @@
 namespace bioforage::agent {
 namespace {
 
-constexpr char kUsage[] =
-    "usage: agent --id N [--config FILE] [--domain D] [--state FILE]\n";
+constexpr char kUsage[] = "usage: agent --id N [--config FILE] [--domain D] [--state FILE]\n";
 
 class AgentProcess {
  public:
@@ -40,8 +39,7 @@ class AgentProcess {
         frame_topic_(participant_, &bioforage_msg_SensorFrame_desc, topics::kSensorFrame),
         reward_topic_(participant_, &bioforage_msg_Reward_desc, topics::kReward),
         command_topic_(participant_, &bioforage_msg_MotorCommand_desc, topics::kMotorCommand),
-        telemetry_topic_(participant_, &bioforage_msg_AgentTelemetry_desc,
-                         topics::kAgentTelemetry),
+        telemetry_topic_(participant_, &bioforage_msg_AgentTelemetry_desc, topics::kAgentTelemetry),
         frames_(participant_, frame_topic_, topics::SensorFrameQos(id)),
         rewards_(participant_, reward_topic_, topics::RewardQos()),
         commands_(participant_, command_topic_, topics::LockstepQos()),

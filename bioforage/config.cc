@@ -174,8 +174,7 @@ void Validate(const config::Experiment& e, const Locator& at) {
       at.Fail({"target", i}, "target " + std::to_string(i) + " has no colour");
     }
     if (!colours.insert(t.colour()).second) {
-      at.Fail({"target", i, "colour"},
-              std::string("two targets are ") + Info(t.colour()).name);
+      at.Fail({"target", i, "colour"}, std::string("two targets are ") + Info(t.colour()).name);
     }
     if (!t.has_position()) {
       at.Fail({"target", i}, "target " + std::to_string(i) + " has no position");
@@ -184,10 +183,10 @@ void Validate(const config::Experiment& e, const Locator& at) {
       at.Fail({"target", i, "radius_m"}, "target radius_m must be > 0");
     }
     if (!DiscInside(arena, t.position().x(), t.position().y(), t.radius_m())) {
-      at.Fail({"target", i, "position"},
-              std::string(Info(t.colour()).name) + " target at (" + Num(t.position().x()) +
-                  ", " + Num(t.position().y()) + ") with radius " + Num(t.radius_m()) +
-                  " m lies outside the arena");
+      at.Fail({"target", i, "position"}, std::string(Info(t.colour()).name) + " target at (" +
+                                             Num(t.position().x()) + ", " + Num(t.position().y()) +
+                                             ") with radius " + Num(t.radius_m()) +
+                                             " m lies outside the arena");
     }
     for (int j = 0; j < i; ++j) {
       const config::Target& u = e.target(j);
@@ -211,8 +210,8 @@ void Validate(const config::Experiment& e, const Locator& at) {
   std::set<int> seen;
   for (config::Colour c : seq) {
     if (!colours.count(c)) {
-      at.Fail({"sequence"}, std::string("sequence names ") + Info(c).name +
-                                " (" + Info(c).letter + ") but no target has that colour");
+      at.Fail({"sequence"}, std::string("sequence names ") + Info(c).name + " (" + Info(c).letter +
+                                ") but no target has that colour");
     }
     if (!seen.insert(c).second) {
       at.Fail({"sequence"}, std::string("sequence names ") + Info(c).letter + " twice");

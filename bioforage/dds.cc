@@ -42,8 +42,8 @@ Qos::Qos(const QosSpec& spec) : qos_(dds_create_qos()) {
   } else {
     dds_qset_reliability(qos_, DDS_RELIABILITY_BEST_EFFORT, 0);
   }
-  dds_qset_durability(qos_, spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                                 : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(
+      qos_, spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   if (spec.depth > 0) {
     dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, spec.depth);
     if (spec.transient_local) {

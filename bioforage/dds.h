@@ -61,8 +61,8 @@ class Entity {
 struct QosSpec {
   bool reliable = true;
   bool transient_local = true;
-  int depth = 1;                 // KEEP_LAST depth; <= 0 means KEEP_ALL
-  std::string partition;         // empty: the default partition
+  int depth = 1;                  // KEEP_LAST depth; <= 0 means KEEP_ALL
+  std::string partition;          // empty: the default partition
   double liveliness_lease_s = 0;  // > 0: AUTOMATIC liveliness with this lease
 };
 
@@ -97,8 +97,7 @@ class Participant {
 template <typename T>
 class Topic {
  public:
-  Topic(const Participant& participant, const dds_topic_descriptor_t* desc,
-        const std::string& name)
+  Topic(const Participant& participant, const dds_topic_descriptor_t* desc, const std::string& name)
       : name_(name),
         topic_(Check(dds_create_topic(participant.handle(), desc, name.c_str(), nullptr, nullptr),
                      "create topic " + name)) {}
@@ -120,10 +119,10 @@ class Writer {
   Writer(const Participant& participant, const Topic<T>& topic, const QosSpec& spec)
       : topic_name_(topic.name()), publisher_(MakePublisher(participant, spec.partition)) {
     Qos qos(spec);
-    writer_ = Entity(Check(dds_create_writer(publisher_ ? publisher_.handle()
-                                                        : participant.handle(),
-                                             topic.handle(), qos.get(), nullptr),
-                           "create writer for " + topic_name_));
+    writer_ =
+        Entity(Check(dds_create_writer(publisher_ ? publisher_.handle() : participant.handle(),
+                                       topic.handle(), qos.get(), nullptr),
+                     "create writer for " + topic_name_));
   }
   void Write(const T& sample) const {
     Check(dds_write(writer_.handle(), &sample), "write " + topic_name_);
@@ -148,13 +147,13 @@ class Reader {
   Reader(const Participant& participant, const Topic<T>& topic, const QosSpec& spec)
       : topic_name_(topic.name()), subscriber_(MakeSubscriber(participant, spec.partition)) {
     Qos qos(spec);
-    reader_ = Entity(Check(dds_create_reader(subscriber_ ? subscriber_.handle()
-                                                         : participant.handle(),
-                                             topic.handle(), qos.get(), nullptr),
-                           "create reader for " + topic_name_));
+    reader_ =
+        Entity(Check(dds_create_reader(subscriber_ ? subscriber_.handle() : participant.handle(),
+                                       topic.handle(), qos.get(), nullptr),
+                     "create reader for " + topic_name_));
     waitset_ = Entity(Check(dds_create_waitset(participant.handle()), "create waitset"));
-    condition_ = Entity(Check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE),
-                              "create read condition"));
+    condition_ = Entity(
+        Check(dds_create_readcondition(reader_.handle(), DDS_ANY_STATE), "create read condition"));
     Check(dds_waitset_attach(waitset_.handle(), condition_.handle(), 0), "attach condition");
   }
   ~Reader() {

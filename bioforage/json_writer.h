@@ -15,10 +15,26 @@ namespace bioforage {
 
 class JsonWriter {
  public:
-  JsonWriter& BeginObject() { Prefix(); out_ += '{'; stack_.push_back(true); return *this; }
-  JsonWriter& EndObject() { Close('}'); return *this; }
-  JsonWriter& BeginArray() { Prefix(); out_ += '['; stack_.push_back(true); return *this; }
-  JsonWriter& EndArray() { Close(']'); return *this; }
+  JsonWriter& BeginObject() {
+    Prefix();
+    out_ += '{';
+    stack_.push_back(true);
+    return *this;
+  }
+  JsonWriter& EndObject() {
+    Close('}');
+    return *this;
+  }
+  JsonWriter& BeginArray() {
+    Prefix();
+    out_ += '[';
+    stack_.push_back(true);
+    return *this;
+  }
+  JsonWriter& EndArray() {
+    Close(']');
+    return *this;
+  }
   JsonWriter& Key(const std::string& key) {
     Prefix();
     String(key);
@@ -26,12 +42,28 @@ class JsonWriter {
     after_key_ = true;
     return *this;
   }
-  JsonWriter& Value(const std::string& v) { Prefix(); String(v); return *this; }
+  JsonWriter& Value(const std::string& v) {
+    Prefix();
+    String(v);
+    return *this;
+  }
   JsonWriter& Value(const char* v) { return Value(std::string(v)); }
-  JsonWriter& Value(bool v) { Prefix(); out_ += v ? "true" : "false"; return *this; }
+  JsonWriter& Value(bool v) {
+    Prefix();
+    out_ += v ? "true" : "false";
+    return *this;
+  }
   JsonWriter& Value(int v) { return Value(static_cast<int64_t>(v)); }
-  JsonWriter& Value(int64_t v) { Prefix(); out_ += std::to_string(v); return *this; }
-  JsonWriter& Value(uint64_t v) { Prefix(); out_ += std::to_string(v); return *this; }
+  JsonWriter& Value(int64_t v) {
+    Prefix();
+    out_ += std::to_string(v);
+    return *this;
+  }
+  JsonWriter& Value(uint64_t v) {
+    Prefix();
+    out_ += std::to_string(v);
+    return *this;
+  }
   JsonWriter& Value(double v) {
     Prefix();
     if (!std::isfinite(v)) {
@@ -46,7 +78,11 @@ class JsonWriter {
     out_ += buf;
     return *this;
   }
-  JsonWriter& Null() { Prefix(); out_ += "null"; return *this; }
+  JsonWriter& Null() {
+    Prefix();
+    out_ += "null";
+    return *this;
+  }
   template <typename T>
   JsonWriter& Array(const std::vector<T>& values) {
     BeginArray();
@@ -86,11 +122,21 @@ class JsonWriter {
     out_ += '"';
     for (unsigned char ch : s) {
       switch (ch) {
-        case '"': out_ += "\\\""; break;
-        case '\\': out_ += "\\\\"; break;
-        case '\n': out_ += "\\n"; break;
-        case '\r': out_ += "\\r"; break;
-        case '\t': out_ += "\\t"; break;
+        case '"':
+          out_ += "\\\"";
+          break;
+        case '\\':
+          out_ += "\\\\";
+          break;
+        case '\n':
+          out_ += "\\n";
+          break;
+        case '\r':
+          out_ += "\\r";
+          break;
+        case '\t':
+          out_ += "\\t";
+          break;
         default:
           if (ch < 0x20) {
             char buf[8];

@@ -114,14 +114,22 @@ std::string Lockstep::DescribeWaiting() const {
 
 const char* ToString(Lockstep::CommandResult result) {
   switch (result) {
-    case Lockstep::CommandResult::kAccepted: return "accepted";
-    case Lockstep::CommandResult::kHello: return "hello";
-    case Lockstep::CommandResult::kJoined: return "joined";
-    case Lockstep::CommandResult::kStale: return "stale tick";
-    case Lockstep::CommandResult::kFuture: return "future tick";
-    case Lockstep::CommandResult::kDuplicate: return "duplicate";
-    case Lockstep::CommandResult::kUnknownRobot: return "unknown robot id";
-    case Lockstep::CommandResult::kBadValue: return "non-finite wheel speeds";
+    case Lockstep::CommandResult::kAccepted:
+      return "accepted";
+    case Lockstep::CommandResult::kHello:
+      return "hello";
+    case Lockstep::CommandResult::kJoined:
+      return "joined";
+    case Lockstep::CommandResult::kStale:
+      return "stale tick";
+    case Lockstep::CommandResult::kFuture:
+      return "future tick";
+    case Lockstep::CommandResult::kDuplicate:
+      return "duplicate";
+    case Lockstep::CommandResult::kUnknownRobot:
+      return "unknown robot id";
+    case Lockstep::CommandResult::kBadValue:
+      return "non-finite wheel speeds";
   }
   return "?";
 }

@@ -91,8 +91,7 @@ bool StopRequested() { return g_stop_signal.load() != 0; }
 int StopSignal() { return g_stop_signal.load(); }
 
 double NowSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::string ExecutableDir() {

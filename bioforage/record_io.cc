@@ -1,14 +1,14 @@
 #include "bioforage/record_io.h"
 
+#include <fcntl.h>
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <fcntl.h>
 #include <limits>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace bioforage {
 
@@ -37,8 +37,7 @@ void RecordWriter::Write(const record::RecordEntry& entry) {
   }
 }
 
-bool ReadRecord(const std::string& path,
-                const std::function<void(const record::RecordEntry&)>& f) {
+bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) throw std::runtime_error("cannot read record " + path + ": " + std::strerror(errno));
   google::protobuf::io::FileInputStream raw(fd);

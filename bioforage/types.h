@@ -15,13 +15,13 @@ enum Side { kLeft = 0, kCentre = 1, kRight = 2 };
 // One robot's sensor frame (what the world renders and the agent perceives).
 struct SensorData {
   int64_t tick = 0;
-  double sim_time = 0.0;                 // s
-  int width = 0;                         // camera px
-  int height = 0;                        // camera px
-  std::vector<uint8_t> rgb;              // width * height * 3, row-major, top row first
-  std::array<float, 3> range_m{};        // D_L, D_C, D_R: nearest hit per side, max range if none
-  std::array<bool, 3> contact{};         // C_L, C_C, C_R
-  int ground_colour = 0;                 // T: config::Colour of the active target underfoot, 0 none
+  double sim_time = 0.0;           // s
+  int width = 0;                   // camera px
+  int height = 0;                  // camera px
+  std::vector<uint8_t> rgb;        // width * height * 3, row-major, top row first
+  std::array<float, 3> range_m{};  // D_L, D_C, D_R: nearest hit per side, max range if none
+  std::array<bool, 3> contact{};   // C_L, C_C, C_R
+  int ground_colour = 0;           // T: config::Colour of the active target underfoot, 0 none
 };
 
 // Wheel speeds (m/s) commanded by an agent.

@@ -34,8 +34,7 @@ class SupervisorProcess {
         log_(out, cfg, domain),
         participant_(domain),
         state_topic_(participant_, &bioforage_msg_WorldState_desc, topics::kWorldState),
-        telemetry_topic_(participant_, &bioforage_msg_AgentTelemetry_desc,
-                         topics::kAgentTelemetry),
+        telemetry_topic_(participant_, &bioforage_msg_AgentTelemetry_desc, topics::kAgentTelemetry),
         target_topic_(participant_, &bioforage_msg_TargetState_desc, topics::kTargetState),
         reward_topic_(participant_, &bioforage_msg_Reward_desc, topics::kReward),
         states_(participant_, state_topic_, topics::LockstepQos()),
@@ -50,7 +49,7 @@ class SupervisorProcess {
 
   int Run() {
     double start = NowSeconds();  // reset at the first world tick: wall time counts the run
-    PublishTarget(-1);  // up: the world may start
+    PublishTarget(-1);            // up: the world may start
     std::printf("supervisor: domain %d, sequence %s, %d cycles; waiting for the world\n",
                 participant_.domain(), cfg_.sequence().c_str(), cfg_.cycles());
     std::fflush(stdout);
@@ -84,8 +83,7 @@ class SupervisorProcess {
       const double limit =
           seen_world ? cfg_.timing().peer_timeout_s() : cfg_.timing().startup_timeout_s();
       if (now - last_state > limit) {
-        std::fprintf(stderr,
-                     "supervisor: no world state for %.0f s; the world is gone, exiting\n",
+        std::fprintf(stderr, "supervisor: no world state for %.0f s; the world is gone, exiting\n",
                      now - last_state);
         log_.Finish("world gone", last_tick_ + 1, last_sim_time_, now - start);
         return 1;
@@ -99,11 +97,12 @@ class SupervisorProcess {
     }
     const double wall = NowSeconds() - start;
     log_.Finish(sequencer_.end_reason(), last_tick_ + 1, last_sim_time_, wall);
-    std::printf("supervisor: %s: %d Rw cycles in %lld ticks, %.1f s simulated, %.2f s wall, "
-                "%.0f ticks/s\n",
-                sequencer_.end_reason().c_str(), sequencer_.cycles_completed(),
-                static_cast<long long>(last_tick_ + 1), last_sim_time_, wall,
-                (last_tick_ + 1) / std::max(1e-9, wall));
+    std::printf(
+        "supervisor: %s: %d Rw cycles in %lld ticks, %.1f s simulated, %.2f s wall, "
+        "%.0f ticks/s\n",
+        sequencer_.end_reason().c_str(), sequencer_.cycles_completed(),
+        static_cast<long long>(last_tick_ + 1), last_sim_time_, wall,
+        (last_tick_ + 1) / std::max(1e-9, wall));
     // Exit 3: stopped by max_sim_time_s before the requested cycles were done.
     return sequencer_.cycles_completed() >= cfg_.cycles() ? 0 : 3;
   }
@@ -138,8 +137,8 @@ class SupervisorProcess {
       rw.sim_time = result.rw->sim_time;
       rw.rw_time = result.rw->rw_time_s;
       rewards_.Write(rw);
-      std::printf("supervisor: Rw %d at tick %lld (%.1f s after the last), space %.2f\n",
-                  rw.cycle, static_cast<long long>(rw.tick), rw.rw_time, result.rw->space);
+      std::printf("supervisor: Rw %d at tick %lld (%.1f s after the last), space %.2f\n", rw.cycle,
+                  static_cast<long long>(rw.tick), rw.rw_time, result.rw->space);
       std::fflush(stdout);
     }
     PublishTarget(s.tick);

@@ -48,9 +48,8 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
   header->set_started_utc(UtcNow());
   record_->Write(entry);
   last_robots_.resize(config.robots());
-  start_wall_ = std::chrono::duration<double>(
-                    std::chrono::steady_clock::now().time_since_epoch())
-                    .count();
+  start_wall_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   WriteSummary(false, "running", 0, 0.0, 0.0);
 }
 
@@ -148,8 +147,7 @@ int RunLog::telemetry_cycle(int robot) const {
   return best;
 }
 
-void RunLog::Finish(const std::string& reason, int64_t ticks, double sim_time,
-                    double wall_time_s) {
+void RunLog::Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s) {
   record::RecordEntry entry;
   record::End* end = entry.mutable_end();
   end->set_cycles_completed(cycles_completed());
@@ -161,8 +159,8 @@ void RunLog::Finish(const std::string& reason, int64_t ticks, double sim_time,
   WriteSummary(true, reason, ticks, sim_time, wall_time_s);
 }
 
-void RunLog::WriteSummary(bool finished, const std::string& reason, int64_t ticks,
-                          double sim_time, double wall_time_s) const {
+void RunLog::WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,
+                          double wall_time_s) const {
   const std::string path = out_dir_ + "/summary.json";
   const std::string tmp = path + ".tmp";
   {
@@ -243,9 +241,8 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
     j.BeginObject();
     j.Field("id", r);
     j.Field("alive", r < static_cast<int>(last_robots_.size()) && last_robots_[r].alive);
-    j.Field("distance_m", r < static_cast<int>(last_robots_.size())
-                              ? last_robots_[r].travelled_m
-                              : 0.0);
+    j.Field("distance_m",
+            r < static_cast<int>(last_robots_.size()) ? last_robots_[r].travelled_m : 0.0);
     j.Key("retrieved").BeginObject();
     for (const config::Target& t : config_.target()) {
       int n = 0;

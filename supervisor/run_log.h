@@ -55,8 +55,8 @@ class RunLog {
   int telemetry_cycle(int robot) const;
 
   // The summary as JSON (also written to summary.json).
-  std::string SummaryJson(bool finished, const std::string& reason, int64_t ticks,
-                          double sim_time, double wall_time_s) const;
+  std::string SummaryJson(bool finished, const std::string& reason, int64_t ticks, double sim_time,
+                          double wall_time_s) const;
 
  private:
   void WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,

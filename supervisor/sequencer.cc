@@ -36,8 +36,7 @@ int Sequencer::active_target() const { return finished_ ? -1 : sequence_targets_
 
 int Sequencer::active_colour() const { return finished_ ? 0 : sequence_colours_[pos_]; }
 
-Sequencer::Result Sequencer::Step(int64_t tick, double sim_time,
-                                  const std::vector<int>& on_target,
+Sequencer::Result Sequencer::Step(int64_t tick, double sim_time, const std::vector<int>& on_target,
                                   const std::vector<double>& travelled_m) {
   Result result;
   if (finished_) return result;

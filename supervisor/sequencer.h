@@ -16,7 +16,7 @@ namespace bioforage::supervisor {
 struct RetrievalEvent {
   int64_t tick = 0;
   double sim_time = 0.0;
-  int cycle = 1;         // the 1-based activation sequence it belongs to
+  int cycle = 1;  // the 1-based activation sequence it belongs to
   int robot = 0;
   int target = 0;        // index into the config's targets
   int colour = 0;        // config::Colour
@@ -27,11 +27,11 @@ struct RwEvent {
   int cycle = 0;  // 1 for the first Rw
   int64_t tick = 0;
   double sim_time = 0.0;
-  double rw_time_s = 0.0;           // since the previous Rw or the start
-  std::vector<double> distance_m;   // per robot: distance travelled during the cycle
-  double space = 0.0;               // sum of distance_m / the sequence's closed tour length
-  std::vector<int> retrievers;      // per sequence position
-  std::vector<int> colours;         // per sequence position
+  double rw_time_s = 0.0;          // since the previous Rw or the start
+  std::vector<double> distance_m;  // per robot: distance travelled during the cycle
+  double space = 0.0;              // sum of distance_m / the sequence's closed tour length
+  std::vector<int> retrievers;     // per sequence position
+  std::vector<int> colours;        // per sequence position
 };
 
 class Sequencer {

@@ -91,8 +91,7 @@ TEST(ConfigTest, SequenceColourWithoutTarget) {
 }
 
 TEST(ConfigTest, SequenceWithABadLetter) {
-  ExpectError("target { colour: BLUE position { x: 0 y: 0 } }\nsequence: \"B-Q\"\n", 2,
-              "'Q'");
+  ExpectError("target { colour: BLUE position { x: 0 y: 0 } }\nsequence: \"B-Q\"\n", 2, "'Q'");
 }
 
 TEST(ConfigTest, DuplicateRobotIds) {
@@ -134,9 +133,10 @@ TEST(ConfigTest, CircleArena) {
       "sequence: \"R-B\"\n",
       "c");
   EXPECT_EQ(e.arena().shape(), config::Arena::CIRCLE);
-  ExpectError("arena { shape: CIRCLE diameter_m: 3 }\n"
-              "target { colour: BLUE position { x: 1.3 y: 0.5 } }\nsequence: \"B\"\n",
-              2, "outside the arena");
+  ExpectError(
+      "arena { shape: CIRCLE diameter_m: 3 }\n"
+      "target { colour: BLUE position { x: 1.3 y: 0.5 } }\nsequence: \"B\"\n",
+      2, "outside the arena");
 }
 
 TEST(ConfigTest, ValidateAfterOverridesSaysCommandLine) {

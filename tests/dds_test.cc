@@ -41,8 +41,7 @@ TEST(DdsTest, LoopbackConfigKeepsTrafficOnLoopback) {
   EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
   EXPECT_NE(xml.find("<Peer Address=\"127.0.0.1\"/>"), std::string::npos);
-  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>110</MaxAutoParticipantIndex>"),
-            std::string::npos);
+  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>110</MaxAutoParticipantIndex>"), std::string::npos);
 }
 
 TEST(DdsTest, CommandsFlowBetweenTwoParticipants) {
@@ -61,11 +60,12 @@ TEST(DdsTest, CommandsFlowBetweenTwoParticipants) {
     w.Write(c);
   }
   std::set<int> robots;
-  EXPECT_EQ(TakeUntil(r, 3, [&](const bioforage_msg_MotorCommand& c) {
-              EXPECT_EQ(c.tick, 7);
-              EXPECT_DOUBLE_EQ(c.left_mps, 0.1 * c.robot_id);
-              robots.insert(c.robot_id);
-            }),
+  EXPECT_EQ(TakeUntil(r, 3,
+                      [&](const bioforage_msg_MotorCommand& c) {
+                        EXPECT_EQ(c.tick, 7);
+                        EXPECT_DOUBLE_EQ(c.left_mps, 0.1 * c.robot_id);
+                        robots.insert(c.robot_id);
+                      }),
             3);
   EXPECT_EQ(robots, (std::set<int>{0, 1, 2}));
 }
@@ -118,8 +118,7 @@ TEST(DdsTest, LateJoinerGetsTheLatestLockstepSample) {
   }
   // A reader that appears afterwards still gets the last one (transient-local, depth 1).
   Participant world(domain);
-  Topic<bioforage_msg_TargetState> tw(world, &bioforage_msg_TargetState_desc,
-                                      topics::kTargetState);
+  Topic<bioforage_msg_TargetState> tw(world, &bioforage_msg_TargetState_desc, topics::kTargetState);
   Reader<bioforage_msg_TargetState> r(world, tw, topics::LockstepQos());
   long long last = -1;
   int n = 0;

@@ -30,13 +30,13 @@ TEST_P(IntegrationArenasTest, CompletesACycle) {
   EXPECT_NE(summary.find("\"cycles_completed\": 1"), std::string::npos);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SixArenas, IntegrationArenasTest,
-    ::testing::Combine(::testing::Values("A1", "A2", "A3", "A4", "A5", "A6"),
-                       ::testing::Values(3, 4)),
-    [](const auto& info) {
-      return std::get<0>(info.param) + "_" + std::to_string(std::get<1>(info.param)) + "robots";
-    });
+INSTANTIATE_TEST_SUITE_P(SixArenas, IntegrationArenasTest,
+                         ::testing::Combine(::testing::Values("A1", "A2", "A3", "A4", "A5", "A6"),
+                                            ::testing::Values(3, 4)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" +
+                                  std::to_string(std::get<1>(info.param)) + "robots";
+                         });
 
 }  // namespace
 }  // namespace bioforage

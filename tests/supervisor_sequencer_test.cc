@@ -1,12 +1,11 @@
 // The activation sequence: one target active at a time, retrieval by the first robot on it, the
 // Rw at the end of the sequence with per-robot distances and the normalised space.
-#include "supervisor/sequencer.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "bioforage/config.h"
+#include "supervisor/sequencer.h"
 
 namespace bioforage::supervisor {
 namespace {
@@ -14,11 +13,13 @@ namespace {
 config::Experiment ThreeTargets(int cycles) {
   return ParseExperiment(
       "robots: 2\n"
-      "cycles: " + std::to_string(cycles) + "\n"
-      "target { colour: BLUE position { x: 0 y: 0 } }\n"
-      "target { colour: RED position { x: 1 y: 0 } }\n"
-      "target { colour: YELLOW position { x: 1 y: 0.5 } }\n"
-      "sequence: \"R-Y-B\"\n",
+      "cycles: " +
+          std::to_string(cycles) +
+          "\n"
+          "target { colour: BLUE position { x: 0 y: 0 } }\n"
+          "target { colour: RED position { x: 1 y: 0 } }\n"
+          "target { colour: YELLOW position { x: 1 y: 0.5 } }\n"
+          "sequence: \"R-Y-B\"\n",
       "test");
 }
 

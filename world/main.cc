@@ -83,19 +83,19 @@ class WorldProcess {
       if (rc >= 0) return rc;
       if (ack_.finished) {
         PublishTick(tick, /*finished=*/true);
-        std::printf("world: the supervisor reports the run finished at tick %lld (%d Rw); "
-                    "%.1f ticks/s; %lld commands clamped, %lld samples dropped\n",
-                    static_cast<long long>(tick), ack_.cycle,
-                    tick / std::max(1e-9, NowSeconds() - start), clamped_,
-                    static_cast<long long>(lockstep_.dropped()));
+        std::printf(
+            "world: the supervisor reports the run finished at tick %lld (%d Rw); "
+            "%.1f ticks/s; %lld commands clamped, %lld samples dropped\n",
+            static_cast<long long>(tick), ack_.cycle, tick / std::max(1e-9, NowSeconds() - start),
+            clamped_, static_cast<long long>(lockstep_.dropped()));
         // Give the agents a moment to read the final frame before the writers go.
         for (auto& w : frames_) dds_wait_for_acks(w->handle(), DDS_SECS(2));
         return 0;
       }
       ApplyAndStep();
       if (realtime_) {
-        const double due = start + static_cast<double>(sim_.tick()) *
-                                       cfg_.physics().control_period_s();
+        const double due =
+            start + static_cast<double>(sim_.tick()) * cfg_.physics().control_period_s();
         const double wait = due - NowSeconds();
         if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
       }
@@ -124,8 +124,8 @@ class WorldProcess {
       const bool supervisor = ack_.tick >= -1;
       const bool agents = lockstep_.live_count() == cfg_.robots();
       if (supervisor && (agents || waited >= cfg_.timing().join_wait_s())) {
-        std::printf("world: starting with %d of %d agents after %.2f s\n",
-                    lockstep_.live_count(), cfg_.robots(), waited);
+        std::printf("world: starting with %d of %d agents after %.2f s\n", lockstep_.live_count(),
+                    cfg_.robots(), waited);
         std::fflush(stdout);
         sim_.SetActiveTarget(ack_.active_target);
         for (int r = 0; r < cfg_.robots(); ++r) SetAlive(r, lockstep_.live(r));
@@ -187,13 +187,13 @@ class WorldProcess {
         // No valid data: the instance was disposed or lost its writer (agent gone).
         if (info.instance_state != DDS_IST_ALIVE) {
           bioforage_msg_MotorCommand key{};
-          if (dds_instance_get_key(commands_.handle(), info.instance_handle, &key) == DDS_RETCODE_OK &&
+          if (dds_instance_get_key(commands_.handle(), info.instance_handle, &key) ==
+                  DDS_RETCODE_OK &&
               lockstep_.OnAgentGone(key.robot_id, info.publication_handle)) {
-            std::printf("world: agent %d is gone (DDS: %s) at tick %lld; its robot stops\n",
-                        key.robot_id,
-                        info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed"
-                                                                          : "no writers",
-                        static_cast<long long>(lockstep_.tick()));
+            std::printf(
+                "world: agent %d is gone (DDS: %s) at tick %lld; its robot stops\n", key.robot_id,
+                info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "disposed" : "no writers",
+                static_cast<long long>(lockstep_.tick()));
             std::fflush(stdout);
             SetAlive(key.robot_id, false);
           }
@@ -201,8 +201,7 @@ class WorldProcess {
         return;
       }
       const auto result = lockstep_.OnCommand(robot, c->tick, info.publication_handle,
-                                              WheelSpeeds{c->left_mps, c->right_mps},
-                                              NowSeconds());
+                                              WheelSpeeds{c->left_mps, c->right_mps}, NowSeconds());
       switch (result) {
         case Lockstep::CommandResult::kJoined:
           std::printf("world: agent %d joined at tick %lld\n", robot,
@@ -299,11 +298,12 @@ class WorldProcess {
     for (int r = 0; r < cfg_.robots(); ++r) {
       if (lockstep_.live(r) && lockstep_.answered(r)) {
         if (!sim_.SetCommand(r, lockstep_.command(r)) && ++clamped_ <= 5) {
-          std::printf("world: clamped robot %d's command (%.3f, %.3f) to the top speed at tick "
-                      "%lld%s\n",
-                      r, lockstep_.command(r).left, lockstep_.command(r).right,
-                      static_cast<long long>(sim_.tick()),
-                      clamped_ == 5 ? " (further clamps are only counted)" : "");
+          std::printf(
+              "world: clamped robot %d's command (%.3f, %.3f) to the top speed at tick "
+              "%lld%s\n",
+              r, lockstep_.command(r).left, lockstep_.command(r).right,
+              static_cast<long long>(sim_.tick()),
+              clamped_ == 5 ? " (further clamps are only counted)" : "");
         }
       } else {
         sim_.SetCommand(r, WheelSpeeds{});

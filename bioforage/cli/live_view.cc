@@ -2,13 +2,12 @@
 
 #include <bioforage.h>
 
-#include <opencv2/highgui.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "bioforage/colours.h"
 #include "bioforage/dds.h"
@@ -39,16 +38,18 @@ struct Observer::Impl {
       if (display != nullptr && *display != '\0') {
         window = true;
       } else if (snapshot_every == 0) {
-        std::fprintf(stderr, "bioforage: --view: no display (DISPLAY is unset); writing a "
-                     "snapshot after every Rw into %s/snapshots instead\n", out.c_str());
+        std::fprintf(stderr,
+                     "bioforage: --view: no display (DISPLAY is unset); writing a "
+                     "snapshot after every Rw into %s/snapshots instead\n",
+                     out.c_str());
         snapshot_every = 1;
       }
     }
     if (window || snapshot_every > 0) {
       state_topic = std::make_unique<dds::Topic<bioforage_msg_WorldState>>(
           participant, &bioforage_msg_WorldState_desc, topics::kWorldState);
-      states = std::make_unique<dds::Reader<bioforage_msg_WorldState>>(
-          participant, *state_topic, topics::LockstepQos());
+      states = std::make_unique<dds::Reader<bioforage_msg_WorldState>>(participant, *state_topic,
+                                                                       topics::LockstepQos());
       waitset.Attach(*states);
       picture.poses.resize(cfg.robots());
       picture.alive.assign(cfg.robots(), true);
@@ -88,7 +89,8 @@ struct Observer::Impl {
     picture.caption = caption;
     const cv::Mat img = world::DrawTopDown(cfg, picture);
     if (!path.empty()) {
-      if (!cv::imwrite(path, img)) std::fprintf(stderr, "bioforage: cannot write %s\n", path.c_str());
+      if (!cv::imwrite(path, img))
+        std::fprintf(stderr, "bioforage: cannot write %s\n", path.c_str());
     }
     if (window) {
       cv::imshow("bioforage", img);

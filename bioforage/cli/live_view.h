@@ -18,9 +18,9 @@ class Observer {
   ~Observer();
   // Takes what arrived, waiting up to `timeout` for something.
   void Poll(std::chrono::milliseconds timeout);
-  int cycle() const;             // Rw cycles completed
-  long long tick() const;        // latest tick acknowledged by the supervisor
-  double last_rw_time() const;   // s between the last two Rw
+  int cycle() const;                // Rw cycles completed
+  long long tick() const;           // latest tick acknowledged by the supervisor
+  double last_rw_time() const;      // s between the last two Rw
   std::string last_takers() const;  // who took which target in the current/last cycle, "B:2 Y:0"
 
  private:

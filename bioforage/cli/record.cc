@@ -15,7 +15,8 @@ namespace bioforage::cli {
 
 int RecordMain(int argc, char** argv) {
   constexpr char kUsage[] =
-      "usage: bioforage record RUN.pb [--only header|poses|retrieval|cycle|telemetry|liveness|end]\n";
+      "usage: bioforage record RUN.pb [--only "
+      "header|poses|retrieval|cycle|telemetry|liveness|end]\n";
   try {
     const Flags flags(argc, argv, {"only"}, {});
     if (flags.positional().size() != 1) throw UsageError("give one record file");
@@ -40,8 +41,10 @@ int RecordMain(int argc, char** argv) {
       std::printf("%s { %s}\n", kind.c_str(), text.c_str());
     });
     if (!complete) {
-      std::fprintf(stderr, "bioforage record: %s ends in a truncated entry after %lld entries "
-                   "(the run died while writing it)\n", path.c_str(), entries);
+      std::fprintf(stderr,
+                   "bioforage record: %s ends in a truncated entry after %lld entries "
+                   "(the run died while writing it)\n",
+                   path.c_str(), entries);
     }
     return 0;
   } catch (const UsageError& e) {

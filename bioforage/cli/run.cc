@@ -281,8 +281,8 @@ class Launcher {
     for (Child& c : children_) {
       if (c.name == "agent-" + std::to_string(kill_id_) && c.running) {
         kill(c.pid, SIGKILL);
-        Say("\nbioforage: killed agent %d (pid %d) after Rw %d (--kill-agent)\n", kill_id_,
-            c.pid, observer_->cycle());
+        Say("\nbioforage: killed agent %d (pid %d) after Rw %d (--kill-agent)\n", kill_id_, c.pid,
+            observer_->cycle());
       }
     }
     killed_ = true;
