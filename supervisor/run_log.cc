@@ -281,6 +281,7 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
   // D(k) per Rw from the telemetry: each robot's thresholds after Rw k (the latest at or before
   // k; the initial thresholds before its first telemetry).
   std::vector<double> diversity;
+  std::vector<double> caste_diversity;
   for (const RwEvent& e : cycles_) {
     std::vector<std::vector<float>> th(robots);
     bool any = false;
@@ -299,11 +300,17 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
     }
     if (!any) continue;
     diversity.push_back(metrics::Diversity(th, config_.brain().i_ina()));
+    caste_diversity.push_back(metrics::CasteDiversity(th, config_.brain().i_ina()));
   }
   j.Key("diversity").BeginObject();
   j.Key("values").Array(diversity);
   j.Field("rise_time_cycles", metrics::RiseTime(diversity));
+  j.Key("caste_values").Array(caste_diversity);
+  j.Field("caste_rise_time_cycles", metrics::RiseTime(caste_diversity));
   j.EndObject();
+  // Balch's simple social entropy of the robots' target sets (robots with the same set are one
+  // caste), over the solution of the last window.
+  j.Field("social_entropy_bits", metrics::SocialEntropy(solution));
   j.EndObject();
   return j.str();
 }

@@ -19,8 +19,9 @@ TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
   testing::ScratchDir dir("learn");
   const std::string out = dir.path() + "/out";
   const std::string log = dir.path() + "/launcher.log";
-  ASSERT_EQ(testing::RunCommand(testing::BinDir() + "/bioforage run --robots 4 --cycles 150 "
-                                "--seed 1 --max-sim-time 20000 --quiet --out " +
+  ASSERT_EQ(testing::RunCommand(testing::BinDir() +
+                                    "/bioforage run --robots 4 --cycles 150 "
+                                    "--seed 1 --max-sim-time 20000 --quiet --out " +
                                     out + " --domain " + std::to_string(testing::UniqueDomain()),
                                 log),
             0)
@@ -53,8 +54,8 @@ TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
   // The solution: four robots with one colour each.
   std::smatch m;
   ASSERT_TRUE(std::regex_search(summary, m, std::regex("\"solution\": \"([^\"]*)\"")));
-  EXPECT_TRUE(std::regex_match(std::string(m[1]),
-                               std::regex("R_[BYRV] - R_[BYRV] - R_[BYRV] - R_[BYRV]")))
+  EXPECT_TRUE(
+      std::regex_match(std::string(m[1]), std::regex("R_[BYRV] - R_[BYRV] - R_[BYRV] - R_[BYRV]")))
       << m[1];
   EXPECT_NE(summary.find("\"cycles_completed\": 150"), std::string::npos);
   // Learning made the group faster: the last ten Rw times are shorter than the first ten.

@@ -167,7 +167,7 @@ class Launcher {
     StopAll();
     const double wall = NowSeconds() - start;
     if (result == 0) {
-      Say("bioforage: %d Rw cycles in %.1f s wall (%.0f ticks/s); results in %s "
+      Say("bioforage: %d Rw cycles in %.1f s wall, start-up included (%.0f ticks/s); results in %s "
           "(summary.json, events.csv, run.pb, logs/)\n",
           observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
       return 0;
