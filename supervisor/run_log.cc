@@ -195,7 +195,7 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
   j.BeginObject();
   j.Field("format", "bioforage-summary/1");
   j.Field("seed", static_cast<uint64_t>(config_.seed()));
-  j.Field("robots", robots);
+  j.Field("robot_count", robots);  // "robots" is the per-robot array below
   j.Field("cycles_requested", config_.cycles());
   j.Field("cycles_completed", cycles_completed());
   j.Field("finished", finished);

@@ -26,7 +26,7 @@ TEST_P(IntegrationArenasTest, CompletesACycle) {
   ASSERT_EQ(rc, 0) << ReadFile(log) << ReadFile(out + "/logs/world.log");
   const std::string summary = ReadFile(out + "/summary.json");
   EXPECT_NE(summary.find("\"arena\": \"" + arena + "\""), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"robots\": " + std::to_string(robots)), std::string::npos);
+  EXPECT_NE(summary.find("\"robot_count\": " + std::to_string(robots)), std::string::npos);
   EXPECT_NE(summary.find("\"cycles_completed\": 1"), std::string::npos);
 }
 

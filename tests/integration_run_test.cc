@@ -69,7 +69,7 @@ TEST(IntegrationRunTest, FourRobotsCompleteTheRequestedCycles) {
   EXPECT_NE(summary.find("\"cycles_completed\": 3"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"finished\": true"), std::string::npos);
   EXPECT_NE(summary.find("\"seed\": 1"), std::string::npos);
-  EXPECT_NE(summary.find("\"robots\": 4"), std::string::npos);
+  EXPECT_NE(summary.find("\"robot_count\": 4"), std::string::npos);
   EXPECT_NE(summary.find("\"thresholds\": {\n"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"solution\": \"R_"), std::string::npos) << summary;
   // Every agent reported its thresholds after the last Rw.
