@@ -229,7 +229,7 @@ class AgentProcess {
 
 int Main(int argc, char** argv) {
   InstallStopHandlers();
-  try {
+  return GuardedMain("agent", kUsage, [&] {
     const Flags flags(argc, argv, {"id", "config", "domain", "state"}, {});
     if (!flags.Has("id")) throw UsageError("--id is required");
     const config::Experiment cfg =
@@ -239,20 +239,10 @@ int Main(int argc, char** argv) {
       throw UsageError("--id must be in 0.." + std::to_string(cfg.robots() - 1) +
                        " for this config's " + std::to_string(cfg.robots()) + " robots");
     }
-    const int domain = static_cast<int>(flags.GetInt("domain", 0));
-    if (domain < 0 || domain > 232) throw UsageError("--domain must be in 0..232");
+    const int domain = DomainFlag(flags);
     AgentProcess agent(cfg, id, domain, flags.Get("state"));
     return agent.Run();
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "agent: %s\n%s", e.what(), kUsage);
-    return kExitBadInput;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "agent: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "agent: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -78,6 +78,12 @@ double Flags::GetDouble(const std::string& name, double fallback) const {
   return v;
 }
 
+int DomainFlag(const Flags& flags) {
+  const long long domain = flags.GetInt("domain", 0);
+  if (domain < 0 || domain > 232) throw UsageError("--domain must be in 0..232");
+  return static_cast<int>(domain);
+}
+
 void InstallStopHandlers() {
   struct sigaction sa = {};
   sa.sa_handler = OnStopSignal;

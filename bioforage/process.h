@@ -3,12 +3,16 @@
 #ifndef BIOFORAGE_PROCESS_H_
 #define BIOFORAGE_PROCESS_H_
 
+#include <cstdio>
+#include <exception>
 #include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "bioforage/config.h"
 
 namespace bioforage {
 
@@ -35,6 +39,28 @@ class Flags {
   std::map<std::string, std::string> values_;
   std::vector<std::string> positional_;
 };
+
+// The DDS domain of --domain (0 .. 232, Cyclone's range for the default port mapping), default 0.
+int DomainFlag(const Flags& flags);
+
+// Runs a process main's body and turns what it throws into a message on stderr and an exit
+// code: a bad command line (UsageError, with the usage) or a bad config (ConfigError, with file
+// and line) exit kExitBadInput; anything else exits 1.
+template <typename F>
+int GuardedMain(const char* name, const char* usage, F&& body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n%s", name, e.what(), usage);
+    return kExitBadInput;
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 1;
+  }
+}
 
 // SIGINT and SIGTERM set a flag that loops poll; a second signal exits at once.
 void InstallStopHandlers();

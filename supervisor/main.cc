@@ -196,25 +196,15 @@ class SupervisorProcess {
 
 int Main(int argc, char** argv) {
   InstallStopHandlers();
-  try {
+  return GuardedMain("supervisor", kUsage, [&] {
     const Flags flags(argc, argv, {"config", "domain", "out"}, {});
     if (!flags.Has("out")) throw UsageError("--out DIR is required");
     const config::Experiment cfg =
         flags.Has("config") ? LoadExperiment(flags.Get("config")) : DefaultExperiment();
-    const int domain = static_cast<int>(flags.GetInt("domain", 0));
-    if (domain < 0 || domain > 232) throw UsageError("--domain must be in 0..232");
+    const int domain = DomainFlag(flags);
     SupervisorProcess supervisor(cfg, domain, flags.Get("out"));
     return supervisor.Run();
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "supervisor: %s\n%s", e.what(), kUsage);
-    return kExitBadInput;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "supervisor: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "supervisor: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -340,26 +340,16 @@ class WorldProcess {
 
 int Main(int argc, char** argv) {
   InstallStopHandlers();
-  try {
+  return GuardedMain("world", kUsage, [&] {
     const Flags flags(argc, argv,
                       {"config", "domain", "camera-png-dir", "camera-png-every", "log-every"},
                       {"realtime"});
     const config::Experiment cfg =
         flags.Has("config") ? LoadExperiment(flags.Get("config")) : DefaultExperiment();
-    const int domain = static_cast<int>(flags.GetInt("domain", 0));
-    if (domain < 0 || domain > 232) throw UsageError("--domain must be in 0..232");
+    const int domain = DomainFlag(flags);
     WorldProcess world(cfg, domain, flags);
     return world.Run();
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "world: %s\n%s", e.what(), kUsage);
-    return kExitBadInput;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "world: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "world: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -107,8 +107,7 @@ class Launcher {
   Launcher(config::Experiment cfg, const Flags& flags) : cfg_(std::move(cfg)), flags_(flags) {}
 
   int Run() {
-    domain_ = flags_.Has("domain") ? static_cast<int>(flags_.GetInt("domain", 0)) : PickDomain();
-    if (domain_ < 0 || domain_ > 232) throw UsageError("--domain must be in 0..232");
+    domain_ = flags_.Has("domain") ? DomainFlag(flags_) : PickDomain();
     out_ = flags_.Get("out", DefaultOutDir(cfg_.seed()));
     std::filesystem::create_directories(out_ + "/logs");
     const std::string config_path = out_ + "/config.textproto";
@@ -342,7 +341,7 @@ int RunMain(int argc, char** argv) {
     }
   }
   InstallStopHandlers();
-  try {
+  return GuardedMain("bioforage run", kUsage, [&] {
     const Flags flags(argc, argv,
                       {"config", "robots", "cycles", "seed", "alpha", "sequence", "out", "domain",
                        "snapshot-every", "kill-agent", "max-sim-time"},
@@ -372,16 +371,7 @@ int RunMain(int argc, char** argv) {
     ValidateExperiment(cfg, "command line");
     Launcher launcher(cfg, flags);
     return launcher.Run();
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "bioforage run: %s\n%s", e.what(), kUsage);
-    return kExitBadInput;
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "bioforage run: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bioforage run: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace bioforage::cli
