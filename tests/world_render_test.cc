@@ -44,24 +44,7 @@ int WriteRun(const config::Experiment& cfg, const std::string& path, int cycles)
   size_t pos = 0;
   int done = 0;
   sim.SetActiveTarget(seq[0]);
-  auto poses = [&] {
-    record::RecordEntry e;
-    record::Poses* p = e.mutable_poses();
-    p->set_tick(sim.tick());
-    p->set_sim_time(sim.sim_time());
-    p->set_active_target(sim.active_target());
-    p->set_cycle(done);
-    for (int r = 0; r < sim.num_robots(); ++r) {
-      record::RobotPose* rp = p->add_robot();
-      rp->set_robot_id(r);
-      rp->set_x(sim.pose(r).x);
-      rp->set_y(sim.pose(r).y);
-      rp->set_theta(sim.pose(r).theta);
-      rp->set_travelled_m(sim.travelled(r));
-      rp->set_alive(true);
-    }
-    out.Write(e);
-  };
+  auto poses = [&] { out.Write(PosesEntry(sim, done)); };
   while (done < cycles && sim.tick() < 20000) {
     if (sim.tick() % 2 == 0) poses();
     for (int r = 0; r < sim.num_robots(); ++r) {

@@ -563,4 +563,23 @@ void WorldSim::MeasureRanges(int robot, SensorData* out) const {
   if (impl_->Valid(robot)) impl_->Ranges(robot, out);
 }
 
+record::RecordEntry PosesEntry(const WorldSim& sim, int cycle) {
+  record::RecordEntry entry;
+  record::Poses* p = entry.mutable_poses();
+  p->set_tick(sim.tick());
+  p->set_sim_time(sim.sim_time());
+  p->set_active_target(sim.active_target());
+  p->set_cycle(cycle);
+  for (int r = 0; r < sim.num_robots(); ++r) {
+    record::RobotPose* rp = p->add_robot();
+    rp->set_robot_id(r);
+    rp->set_x(sim.pose(r).x);
+    rp->set_y(sim.pose(r).y);
+    rp->set_theta(sim.pose(r).theta);
+    rp->set_travelled_m(sim.travelled(r));
+    rp->set_alive(true);
+  }
+  return entry;
+}
+
 }  // namespace bioforage::world

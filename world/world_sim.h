@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bioforage/proto/config.pb.h"
+#include "bioforage/proto/record.pb.h"
 #include "bioforage/types.h"
 
 namespace bioforage::world {
@@ -82,6 +83,10 @@ class WorldSim {
 // The start poses WorldSim uses for a config: config.start where given, the others drawn from
 // config.seed (see docs/world.md). Throws std::runtime_error if 10000 draws cannot place a robot.
 std::vector<Pose2> StartPoses(const config::Experiment& config);
+
+// The world's ground truth now as a record entry (every robot alive), `cycle` Rw completed: for
+// tools that record a run without the supervisor (the synthetic runs of bench_world and tests).
+record::RecordEntry PosesEntry(const WorldSim& sim, int cycle);
 
 }  // namespace bioforage::world
 

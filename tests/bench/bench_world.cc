@@ -142,24 +142,7 @@ int Record(config::Experiment cfg, const std::string& path, int robots, int cycl
   std::vector<double> at_cycle_start(n, 0.0);
   std::vector<int> retriever;
   sim.SetActiveTarget(seq[0]);
-  auto poses = [&] {
-    record::RecordEntry pe;
-    record::Poses* p = pe.mutable_poses();
-    p->set_tick(sim.tick());
-    p->set_sim_time(sim.sim_time());
-    p->set_active_target(sim.active_target());
-    p->set_cycle(done);
-    for (int r = 0; r < n; ++r) {
-      record::RobotPose* rp = p->add_robot();
-      rp->set_robot_id(r);
-      rp->set_x(sim.pose(r).x);
-      rp->set_y(sim.pose(r).y);
-      rp->set_theta(sim.pose(r).theta);
-      rp->set_travelled_m(sim.travelled(r));
-      rp->set_alive(true);
-    }
-    out.Write(pe);
-  };
+  auto poses = [&] { out.Write(PosesEntry(sim, done)); };
   const int64_t max_ticks = 200000;
   SensorData s;
   while (done < cfg.cycles() && sim.tick() < max_ticks) {
