@@ -8,7 +8,7 @@
 #include <deque>
 #include <vector>
 
-#include "bioforage/proto/config.pb.h"
+#include "core/proto/config.pb.h"
 
 namespace bioforage::agent {
 

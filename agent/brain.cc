@@ -14,7 +14,7 @@
 #include "agent/adaptation.h"
 #include "agent/network.h"
 #include "agent/perception.h"
-#include "bioforage/colours.h"
+#include "core/colours.h"
 
 namespace bioforage::agent {
 namespace {

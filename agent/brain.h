@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "bioforage/proto/config.pb.h"
-#include "bioforage/types.h"
+#include "core/proto/config.pb.h"
+#include "core/types.h"
 
 namespace bioforage::agent {
 

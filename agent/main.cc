@@ -18,10 +18,10 @@
 #include <random>
 
 #include "agent/brain.h"
-#include "bioforage/config.h"
-#include "bioforage/dds.h"
-#include "bioforage/process.h"
-#include "bioforage/topics.h"
+#include "core/config.h"
+#include "transport/dds.h"
+#include "process/process.h"
+#include "transport/topics.h"
 
 namespace bioforage::agent {
 namespace {

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "bioforage/types.h"
+#include "core/types.h"
 
 namespace bioforage::agent {
 

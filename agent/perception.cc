@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "bioforage/colours.h"
+#include "core/colours.h"
 
 namespace bioforage::agent {
 

@@ -9,8 +9,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "bioforage/proto/config.pb.h"
-#include "bioforage/types.h"
+#include "core/proto/config.pb.h"
+#include "core/types.h"
 
 namespace bioforage::agent {
 

@@ -14,10 +14,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "bioforage/config.h"
-#include "bioforage/dds.h"
-#include "bioforage/process.h"
-#include "bioforage/topics.h"
+#include "core/config.h"
+#include "transport/dds.h"
+#include "process/process.h"
+#include "transport/topics.h"
 #include "supervisor/run_log.h"
 #include "supervisor/sequencer.h"
 

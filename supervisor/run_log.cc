@@ -8,10 +8,10 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "bioforage/colours.h"
-#include "bioforage/config.h"
-#include "bioforage/json_writer.h"
-#include "bioforage/metrics.h"
+#include "core/colours.h"
+#include "core/config.h"
+#include "core/json_writer.h"
+#include "core/metrics.h"
 
 namespace bioforage::supervisor {
 namespace {

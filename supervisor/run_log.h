@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "bioforage/proto/config.pb.h"
-#include "bioforage/record_io.h"
-#include "bioforage/types.h"
+#include "core/proto/config.pb.h"
+#include "core/record_io.h"
+#include "core/types.h"
 #include "supervisor/sequencer.h"
 
 namespace bioforage::supervisor {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "bioforage/colours.h"
+#include "core/colours.h"
 
 namespace bioforage::supervisor {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "bioforage/proto/config.pb.h"
+#include "core/proto/config.pb.h"
 
 namespace bioforage::supervisor {
 

@@ -9,23 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "bioforage/proto/config.pb.h"
-#include "bioforage/types.h"
+#include "core/proto/config.pb.h"
+#include "core/arena.h"
+#include "core/types.h"
 
 namespace bioforage::world {
-
-// A wall's inner face, seen from inside the arena, from (x0, y0) to (x1, y1), m.
-struct WallFace {
-  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
-};
-
-// Number of straight wall segments that approximate a circular arena.
-constexpr int kCircleWallSegments = 64;
-
-// The inner faces of the arena's walls, counter-clockwise: 4 for a rectangle; for a circle, the
-// 64 sides of the regular polygon whose inscribed circle is the arena's circle. The Bullet walls
-// (world_sim.cc), the camera and the top-down view all use these faces.
-std::vector<WallFace> ArenaWallFaces(const config::Arena& arena);
 
 // Renders the camera image of one robot. Thread-compatible: Render is const and keeps no state.
 class Camera {

@@ -19,11 +19,11 @@
 #include <filesystem>
 #include <thread>
 
-#include "bioforage/config.h"
-#include "bioforage/dds.h"
-#include "bioforage/lockstep.h"
-#include "bioforage/process.h"
-#include "bioforage/topics.h"
+#include "core/config.h"
+#include "transport/dds.h"
+#include "world/lockstep.h"
+#include "process/process.h"
+#include "transport/topics.h"
 #include "world/camera.h"
 #include "world/world_sim.h"
 

@@ -15,7 +15,7 @@
 #include <btBulletDynamicsCommon.h>
 #pragma GCC diagnostic pop
 
-#include "bioforage/colours.h"
+#include "core/colours.h"
 #include "world/camera.h"
 
 namespace bioforage::world {

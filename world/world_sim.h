@@ -8,9 +8,9 @@
 #include <memory>
 #include <vector>
 
-#include "bioforage/proto/config.pb.h"
-#include "bioforage/proto/record.pb.h"
-#include "bioforage/types.h"
+#include "core/proto/config.pb.h"
+#include "core/proto/record.pb.h"
+#include "core/types.h"
 
 namespace bioforage::world {
 

@@ -6,8 +6,8 @@
 
 #include "agent/brain.h"
 #include "agent/perception.h"
-#include "bioforage/colours.h"
-#include "bioforage/config.h"
+#include "core/colours.h"
+#include "core/config.h"
 
 namespace {
 

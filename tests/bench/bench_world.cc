@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "bioforage/colours.h"
-#include "bioforage/config.h"
-#include "bioforage/record_io.h"
+#include "core/colours.h"
+#include "core/config.h"
+#include "core/record_io.h"
 #include "world/camera.h"
 #include "world/world_sim.h"
 

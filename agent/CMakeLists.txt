@@ -1,0 +1,11 @@
+# agent: perception, the spiking network and threshold adaptation (pure, no DDS), and the agent
+# node (main.cc), the DDS adapter.
+file(GLOB _srcs CONFIGURE_DEPENDS *.cc)
+list(FILTER _srcs EXCLUDE REGEX ".*/main\\.cc$")
+add_library(bioforage_agent STATIC ${_srcs})
+target_link_libraries(bioforage_agent PUBLIC bioforage_core ${OpenCV_LIBS} Eigen3::Eigen)
+target_compile_options(bioforage_agent PRIVATE ${BIOFORAGE_WARNINGS})
+
+add_executable(agent main.cc)
+target_link_libraries(agent PRIVATE bioforage_agent bioforage_transport bioforage_process)
+target_compile_options(agent PRIVATE ${BIOFORAGE_WARNINGS})

@@ -1,0 +1,19 @@
+# app: the tools on top of every layer. campaign/ (campaigns and reports) and cli/ (the
+# subcommands run | record | render | campaign | report) are libraries, so tests call them
+# in-process; cli/main.cc is the `bioforage` executable.
+file(GLOB _campaign_srcs CONFIGURE_DEPENDS campaign/*.cc report/*.cc)
+add_library(bioforage_campaign STATIC ${_campaign_srcs})
+target_link_libraries(bioforage_campaign PUBLIC bioforage_core bioforage_process)
+target_compile_options(bioforage_campaign PRIVATE ${BIOFORAGE_WARNINGS})
+
+file(GLOB _cli_srcs CONFIGURE_DEPENDS cli/*.cc)
+list(FILTER _cli_srcs EXCLUDE REGEX ".*/main\\.cc$")
+add_library(bioforage_cli STATIC ${_cli_srcs})
+target_link_libraries(bioforage_cli PUBLIC bioforage_campaign bioforage_viz bioforage_transport
+                      bioforage_process)
+target_compile_options(bioforage_cli PRIVATE ${BIOFORAGE_WARNINGS})
+
+add_executable(bioforage cli/main.cc)
+target_link_libraries(bioforage PRIVATE bioforage_cli)
+target_compile_options(bioforage PRIVATE ${BIOFORAGE_WARNINGS})
+target_compile_definitions(bioforage_cli PRIVATE BIOFORAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # TODO(house): DataDir()

@@ -1,0 +1,175 @@
+#include "app/cli/live_view.h"
+
+#include <bioforage.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/colours.h"
+#include "transport/dds.h"
+#include "transport/topics.h"
+#include "viz/topdown.h"
+
+namespace bioforage::cli {
+
+struct Observer::Impl {
+  Impl(int domain, const config::Experiment& c, const Flags& flags, const std::string& out_dir)
+      : cfg(c),
+        participant(domain),
+        target_topic(participant, &bioforage_msg_TargetState_desc, topics::kTargetState),
+        reward_topic(participant, &bioforage_msg_Reward_desc, topics::kReward),
+        contact_topic(participant, &bioforage_msg_TargetContact_desc, topics::kTargetContact),
+        targets(participant, target_topic, topics::LockstepQos()),
+        rewards(participant, reward_topic, topics::RewardQos()),
+        contacts(participant, contact_topic, topics::EventQos()),
+        waitset(participant),
+        out(out_dir) {
+    waitset.Attach(targets);
+    waitset.Attach(rewards);
+    waitset.Attach(contacts);
+    snapshot_every = static_cast<int>(flags.GetInt("snapshot-every", 0));
+    if (snapshot_every < 0) throw UsageError("--snapshot-every must be >= 0");
+    if (flags.Has("view")) {
+      const char* display = std::getenv("DISPLAY");
+      if (display != nullptr && *display != '\0') {
+        window = true;
+      } else if (snapshot_every == 0) {
+        std::fprintf(stderr,
+                     "bioforage: --view: no display (DISPLAY is unset); writing a "
+                     "snapshot after every Rw into %s/snapshots instead\n",
+                     out.c_str());
+        snapshot_every = 1;
+      }
+    }
+    if (window || snapshot_every > 0) {
+      state_topic = std::make_unique<dds::Topic<bioforage_msg_WorldState>>(
+          participant, &bioforage_msg_WorldState_desc, topics::kWorldState);
+      states = std::make_unique<dds::Reader<bioforage_msg_WorldState>>(participant, *state_topic,
+                                                                       topics::LockstepQos());
+      waitset.Attach(*states);
+      picture.poses.resize(cfg.robots());
+      picture.alive.assign(cfg.robots(), true);
+      picture.trails.resize(cfg.robots());
+      picture.retrieved_by.assign(cfg.target_size(), -1);
+    }
+    if (snapshot_every > 0) std::filesystem::create_directories(out + "/snapshots");
+  }
+
+  ~Impl() {
+    if (window) cv::destroyAllWindows();
+  }
+
+  void TakeStates() {
+    if (!states) return;
+    states->TakeAll([&](const bioforage_msg_WorldState* s, const dds_sample_info_t&) {
+      if (s == nullptr) return;
+      picture.active_target = s->active_target;
+      for (uint32_t i = 0; i < s->robots._length; ++i) {
+        const bioforage_msg_RobotState& r = s->robots._buffer[i];
+        if (r.robot_id < 0 || r.robot_id >= cfg.robots()) continue;
+        picture.poses[r.robot_id] = {r.pose.x, r.pose.y, r.pose.theta};
+        picture.alive[r.robot_id] = r.alive;
+        auto& trail = picture.trails[r.robot_id];
+        const cv::Point2d p(r.pose.x, r.pose.y);
+        if (trail.empty() || cv::norm(trail.back() - p) > 0.01) trail.push_back(p);
+      }
+      state_tick = s->tick;
+    });
+  }
+
+  void Draw(const std::string& path) {
+    char caption[160];
+    std::snprintf(caption, sizeof caption, "%s  cycle %d of %d  tick %lld  %s",
+                  cfg.arena().name().c_str(), cycle, cfg.cycles(),
+                  static_cast<long long>(state_tick), current_takers.c_str());
+    picture.caption = caption;
+    const cv::Mat img = viz::DrawTopDown(cfg, picture);
+    if (!path.empty()) {
+      if (!cv::imwrite(path, img))
+        std::fprintf(stderr, "bioforage: cannot write %s\n", path.c_str());
+    }
+    if (window) {
+      cv::imshow("bioforage", img);
+      cv::waitKey(1);
+    }
+  }
+
+  void Poll(std::chrono::milliseconds timeout) {
+    waitset.Wait(timeout);
+    TakeStates();
+    targets.TakeAll([&](const bioforage_msg_TargetState* t, const dds_sample_info_t&) {
+      if (t != nullptr && t->tick > tick) tick = t->tick;
+    });
+    rewards.TakeAll([&](const bioforage_msg_Reward* r, const dds_sample_info_t&) {
+      if (r == nullptr || r->cycle <= cycle) return;
+      cycle = r->cycle;
+      last_rw_time = r->rw_time;
+      last_cycle_takers = current_takers;
+      if (snapshot_every > 0 && cycle % snapshot_every == 0) {
+        TakeStates();
+        Draw(out + "/snapshots/cycle-" + std::to_string(cycle) + ".png");
+      }
+      current_takers.clear();
+      for (auto& t : picture.trails) t.clear();
+      std::fill(picture.retrieved_by.begin(), picture.retrieved_by.end(), -1);
+    });
+    contacts.TakeAll([&](const bioforage_msg_TargetContact* c, const dds_sample_info_t&) {
+      if (c == nullptr || c->colour <= 0) return;
+      // Only the first robot on the target retrieves it; later ones in the same tick do not.
+      if (c->tick == last_contact_tick) return;
+      last_contact_tick = c->tick;
+      if (!current_takers.empty()) current_takers += " ";
+      current_takers += std::string(1, Letter(c->colour)) + ":R" + std::to_string(c->robot_id);
+      if (c->target >= 0 && c->target < static_cast<int>(picture.retrieved_by.size())) {
+        picture.retrieved_by[c->target] = c->robot_id;
+      }
+    });
+    const double now = NowSeconds();
+    if (window && now - last_drawn > 0.05) {
+      last_drawn = now;
+      Draw("");
+    }
+  }
+
+  config::Experiment cfg;
+  dds::Participant participant;
+  dds::Topic<bioforage_msg_TargetState> target_topic;
+  dds::Topic<bioforage_msg_Reward> reward_topic;
+  dds::Topic<bioforage_msg_TargetContact> contact_topic;
+  dds::Reader<bioforage_msg_TargetState> targets;
+  dds::Reader<bioforage_msg_Reward> rewards;
+  dds::Reader<bioforage_msg_TargetContact> contacts;
+  dds::WaitSet waitset;
+  std::string out;
+  int cycle = 0;
+  long long tick = 0;
+  double last_rw_time = 0.0;
+  long long last_contact_tick = -1;
+  std::string current_takers;
+  std::string last_cycle_takers;
+  int snapshot_every = 0;
+  bool window = false;
+  double last_drawn = 0.0;
+  std::unique_ptr<dds::Topic<bioforage_msg_WorldState>> state_topic;
+  std::unique_ptr<dds::Reader<bioforage_msg_WorldState>> states;
+  viz::TopDownState picture;
+  long long state_tick = 0;
+};
+
+Observer::Observer(int domain, const config::Experiment& cfg, const Flags& flags,
+                   const std::string& out)
+    : impl_(std::make_unique<Impl>(domain, cfg, flags, out)) {}
+Observer::~Observer() = default;
+void Observer::Poll(std::chrono::milliseconds timeout) { impl_->Poll(timeout); }
+int Observer::cycle() const { return impl_->cycle; }
+long long Observer::tick() const { return impl_->tick; }
+double Observer::last_rw_time() const { return impl_->last_rw_time; }
+std::string Observer::last_takers() const {
+  return impl_->current_takers.empty() ? impl_->last_cycle_takers : impl_->current_takers;
+}
+
+}  // namespace bioforage::cli

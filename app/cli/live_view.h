@@ -1,0 +1,33 @@
+// The launcher's DDS observer: follows the run for the progress line and, with --view or
+// --snapshot-every, draws the arena top-down from the world's ground truth.
+#ifndef BIOFORAGE_CLI_LIVE_VIEW_H_
+#define BIOFORAGE_CLI_LIVE_VIEW_H_
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "process/process.h"
+#include "core/proto/config.pb.h"
+
+namespace bioforage::cli {
+
+class Observer {
+ public:
+  Observer(int domain, const config::Experiment& cfg, const Flags& flags, const std::string& out);
+  ~Observer();
+  // Takes what arrived, waiting up to `timeout` for something.
+  void Poll(std::chrono::milliseconds timeout);
+  int cycle() const;                // Rw cycles completed
+  long long tick() const;           // latest tick acknowledged by the supervisor
+  double last_rw_time() const;      // s between the last two Rw
+  std::string last_takers() const;  // who took which target in the current/last cycle, "B:2 Y:0"
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bioforage::cli
+
+#endif  // BIOFORAGE_CLI_LIVE_VIEW_H_

@@ -1,0 +1,191 @@
+#include "core/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "core/colours.h"
+
+namespace bioforage::metrics {
+namespace {
+
+// Position of a colour in the sequence; colours not in it come after, by colour value.
+int SequenceRank(int colour, const std::vector<int>& sequence) {
+  const auto it = std::find(sequence.begin(), sequence.end(), colour);
+  if (it != sequence.end()) return static_cast<int>(it - sequence.begin());
+  return static_cast<int>(sequence.size()) + colour;
+}
+
+std::string ColourLetter(int colour) {
+  if (colour >= 1 && colour <= kNumColours) return std::string(1, Letter(colour));
+  return "?" + std::to_string(colour);
+}
+
+int CountActive(const std::vector<float>& thresholds, double i_ina) {
+  int n = 0;
+  for (float v : thresholds) {
+    if (v >= i_ina) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+Solution SolutionOverWindow(const std::vector<CycleRecord>& cycles, int robots, size_t end,
+                            int window, double min_share) {
+  Solution solution(static_cast<size_t>(std::max(robots, 0)));
+  end = std::min(end, cycles.size());
+  if (window < 1 || end == 0) return solution;
+  const size_t begin = end > static_cast<size_t>(window) ? end - static_cast<size_t>(window) : 0;
+  const size_t n = end - begin;
+  // counts[robot][colour]: the number of cycles of the window in which the robot retrieved it.
+  std::vector<std::map<int, int>> counts(solution.size());
+  for (size_t k = begin; k < end; ++k) {
+    const CycleRecord& cycle = cycles[k];
+    std::vector<std::set<int>> taken(solution.size());
+    const size_t positions = std::min(cycle.colours.size(), cycle.retrievers.size());
+    for (size_t p = 0; p < positions; ++p) {
+      const int robot = cycle.retrievers[p];
+      if (robot < 0 || robot >= static_cast<int>(solution.size())) continue;
+      taken[static_cast<size_t>(robot)].insert(cycle.colours[p]);
+    }
+    for (size_t r = 0; r < taken.size(); ++r) {
+      for (int c : taken[r]) ++counts[r][c];
+    }
+  }
+  const double needed = min_share * static_cast<double>(n);
+  for (size_t r = 0; r < solution.size(); ++r) {
+    for (const auto& [colour, count] : counts[r]) {
+      if (static_cast<double>(count) >= needed - 1e-9) solution[r].insert(colour);
+    }
+  }
+  return solution;
+}
+
+std::string SolutionString(const Solution& solution, const std::vector<int>& sequence) {
+  // Each robot with colours, as the sorted ranks of its colours; robots are ordered by their
+  // rank lists (the earliest colour first, ties broken by the next colour, then by robot id).
+  std::vector<std::pair<std::vector<int>, size_t>> robots;
+  for (size_t r = 0; r < solution.size(); ++r) {
+    if (solution[r].empty()) continue;
+    std::vector<int> ranks;
+    for (int c : solution[r]) ranks.push_back(SequenceRank(c, sequence));
+    std::sort(ranks.begin(), ranks.end());
+    robots.emplace_back(std::move(ranks), r);
+  }
+  std::sort(robots.begin(), robots.end());
+  std::string out;
+  for (const auto& [ranks, r] : robots) {
+    std::vector<int> colours(solution[r].begin(), solution[r].end());
+    std::sort(colours.begin(), colours.end(),
+              [&](int a, int b) { return SequenceRank(a, sequence) < SequenceRank(b, sequence); });
+    if (!out.empty()) out += " - ";
+    out += "R_";
+    if (colours.size() == 1) {
+      out += ColourLetter(colours[0]);
+    } else {
+      out += "{";
+      for (size_t i = 0; i < colours.size(); ++i) {
+        if (i > 0) out += ",";
+        out += ColourLetter(colours[i]);
+      }
+      out += "}";
+    }
+  }
+  return out;
+}
+
+bool CycleMatches(const CycleRecord& cycle, const Solution& solution) {
+  const size_t positions = std::min(cycle.colours.size(), cycle.retrievers.size());
+  for (size_t p = 0; p < positions; ++p) {
+    const int robot = cycle.retrievers[p];
+    if (robot < 0 || robot >= static_cast<int>(solution.size())) return false;
+    if (!solution[static_cast<size_t>(robot)].count(cycle.colours[p])) return false;
+  }
+  return true;
+}
+
+std::vector<double> SpecialisationIndex(const std::vector<CycleRecord>& cycles,
+                                        const Solution& solution, int window) {
+  std::vector<double> values;
+  if (window < 1 || cycles.size() < static_cast<size_t>(window)) return values;
+  std::vector<int> matches(cycles.size());
+  for (size_t k = 0; k < cycles.size(); ++k) matches[k] = CycleMatches(cycles[k], solution);
+  int in_window = 0;
+  for (size_t k = 0; k < cycles.size(); ++k) {
+    in_window += matches[k];
+    if (k >= static_cast<size_t>(window)) in_window -= matches[k - static_cast<size_t>(window)];
+    if (k + 1 >= static_cast<size_t>(window)) {
+      values.push_back(static_cast<double>(in_window) / static_cast<double>(window));
+    }
+  }
+  return values;
+}
+
+double Diversity(const std::vector<std::vector<float>>& thresholds, double i_ina) {
+  const double r = static_cast<double>(thresholds.size());
+  if (thresholds.empty()) return 0.0;
+  double sum = 0.0;
+  for (const std::vector<float>& robot : thresholds) {
+    if (robot.empty()) continue;  // no vision neuron: q_i = 0
+    const double q =
+        static_cast<double>(CountActive(robot, i_ina)) / static_cast<double>(robot.size());
+    sum += (q / r) * (q / r);
+  }
+  return 1.0 - sum;
+}
+
+double CasteDiversity(const std::vector<std::vector<float>>& thresholds, double i_ina) {
+  if (thresholds.empty()) return 0.0;
+  std::map<std::vector<bool>, int> castes;
+  for (const std::vector<float>& robot : thresholds) {
+    std::vector<bool> active;
+    for (float v : robot) active.push_back(v >= i_ina);
+    ++castes[active];
+  }
+  const double r = static_cast<double>(thresholds.size());
+  double sum = 0.0;
+  for (const auto& [active, n] : castes) sum += (n / r) * (n / r);
+  return 1.0 - sum;
+}
+
+Solution ActiveSets(const std::vector<std::vector<int>>& colours,
+                    const std::vector<std::vector<float>>& thresholds, double i_ina) {
+  Solution sets(thresholds.size());
+  for (size_t r = 0; r < thresholds.size() && r < colours.size(); ++r) {
+    for (size_t j = 0; j < thresholds[r].size() && j < colours[r].size(); ++j) {
+      if (thresholds[r][j] >= i_ina) sets[r].insert(colours[r][j]);
+    }
+  }
+  return sets;
+}
+
+int RiseTime(const std::vector<double>& series, double fraction) {
+  if (series.empty()) return -1;
+  const auto [lo_it, hi_it] = std::minmax_element(series.begin(), series.end());
+  const double lo = *lo_it;
+  const double hi = *hi_it;
+  if (!(hi > lo)) return -1;
+  const double level = lo + fraction * (hi - lo);
+  for (size_t k = 0; k < series.size(); ++k) {
+    // A small tolerance so that a series reaching the level exactly (up to rounding) counts.
+    if (series[k] >= level - 1e-12 * std::max(1.0, std::abs(level))) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+double SocialEntropy(const Solution& solution) {
+  if (solution.empty()) return 0.0;
+  std::map<std::set<int>, int> castes;
+  for (const std::set<int>& s : solution) ++castes[s];
+  const double r = static_cast<double>(solution.size());
+  double h = 0.0;
+  for (const auto& [set, n] : castes) {
+    const double p = n / r;
+    h -= p * std::log2(p);
+  }
+  return h;
+}
+
+}  // namespace bioforage::metrics

@@ -1,0 +1,36 @@
+// Writing and reading the binary run record (core/proto/record.proto): length-delimited
+// RecordEntry messages, each flushed to the file as it is written.
+#ifndef BIOFORAGE_RECORD_IO_H_
+#define BIOFORAGE_RECORD_IO_H_
+
+#include <cstdio>
+#include <functional>
+#include <string>
+
+#include "core/proto/record.pb.h"
+
+namespace bioforage {
+
+class RecordWriter {
+ public:
+  // Creates (truncates) the file; throws std::runtime_error if it cannot.
+  explicit RecordWriter(const std::string& path);
+  ~RecordWriter();
+  RecordWriter(const RecordWriter&) = delete;
+  RecordWriter& operator=(const RecordWriter&) = delete;
+  // Appends one entry and flushes it to the OS, so it survives this process dying.
+  void Write(const record::RecordEntry& entry);
+
+ private:
+  std::string path_;
+  std::FILE* file_;
+};
+
+// Calls f for each entry of a record file in order. A truncated last entry (a run that died
+// while writing it) ends the read quietly and returns false; a file that is not a record throws
+// std::runtime_error. Returns true if the whole file was read.
+bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f);
+
+}  // namespace bioforage
+
+#endif  // BIOFORAGE_RECORD_IO_H_

@@ -1,0 +1,44 @@
+# Tests. unit/<layer>/*_test.cc: no fork, no DDS, no Python; each links only its layer.
+# integration/*_test.cc: real processes over DDS on loopback (label integration).
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+add_library(bioforage_test_util STATIC util/test_util.cc)
+target_link_libraries(bioforage_test_util PUBLIC bioforage_core)
+target_compile_definitions(bioforage_test_util PRIVATE
+    BIOFORAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BIOFORAGE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_compile_options(bioforage_test_util PRIVATE ${BIOFORAGE_WARNINGS})
+
+# bioforage_add_tests(GLOB LABEL TIMEOUT PREFIX LIBS...): one executable per file.
+function(bioforage_add_tests glob label timeout prefix)
+  file(GLOB _files CONFIGURE_DEPENDS ${glob})
+  foreach(_file ${_files})
+    get_filename_component(_stem ${_file} NAME_WE)
+    set(_name ${prefix}${_stem})
+    add_executable(${_name} ${_file})
+    target_link_libraries(${_name} PRIVATE ${ARGN} bioforage_test_util GTest::gtest
+                          GTest::gtest_main)
+    target_compile_options(${_name} PRIVATE ${BIOFORAGE_WARNINGS})
+    if(label STREQUAL "integration")
+      add_dependencies(${_name} world agent supervisor bioforage)
+    endif()
+    gtest_discover_tests(${_name} PROPERTIES LABELS ${label} TIMEOUT ${timeout}
+                         DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+bioforage_add_tests(unit/core/*_test.cc unit 120 "" bioforage_core)
+bioforage_add_tests(unit/world/*_test.cc unit 120 "" bioforage_world)
+bioforage_add_tests(unit/agent/*_test.cc unit 120 "" bioforage_agent)
+bioforage_add_tests(unit/supervisor/*_test.cc unit 120 "" bioforage_supervisor)
+bioforage_add_tests(unit/viz/*_test.cc unit 120 viz_ bioforage_viz bioforage_world bioforage_cli)
+bioforage_add_tests(unit/app/*_test.cc unit 120 app_ bioforage_cli)
+bioforage_add_tests(integration/*_test.cc integration 600 integration_
+                    bioforage_cli bioforage_world bioforage_agent bioforage_supervisor)
+
+# Benchmarks print figures; they assert nothing.
+add_executable(bench_world bench/bench_world.cc)
+target_link_libraries(bench_world PRIVATE bioforage_world)
+add_executable(bench_agent bench/bench_agent.cc)
+target_link_libraries(bench_agent PRIVATE bioforage_agent)

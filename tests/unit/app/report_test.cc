@@ -1,0 +1,306 @@
+// `bioforage report` on synthetic campaign folders whose numbers are known: report.md exists,
+// every table is filled, and the numbers match the data; shards are merged; without a working
+// python the tables are still written and the command says the plots are missing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <sstream>
+
+#include "app/campaign/campaign.h"
+#include "core/config.h"
+#include "core/record_io.h"
+#include "tests/util/test_util.h"
+
+namespace bioforage::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using bioforage::testing::ReadFile;
+using bioforage::testing::ScratchDir;
+using bioforage::testing::SourceDir;
+
+struct Synthetic {
+  std::string arena = "A1";
+  std::string arena_class = "asymmetric";
+  int robots = 3;
+  double alpha = 1.0;
+  uint64_t seed = 1;
+  int cycles = 20;
+  bool end = true;
+  int requested = 0;  // cycles asked for (0: `cycles`)
+  std::string reason = "cycles done";
+  std::function<std::vector<int>(int)> retrievers;  // per cycle k (1-based)
+  std::function<double(int)> rw_time;
+  std::function<double(int)> space;
+  std::function<std::vector<std::vector<float>>(int)> thresholds;  // after Rw k, B Y R V
+};
+
+// Writes DIR/runs/<id>/run.pb for a synthetic run; returns the id.
+std::string WriteRun(const std::string& dir, const Synthetic& s) {
+  config::Experiment c = DefaultExperiment();  // targets B, Y, R, V
+  c.mutable_arena()->set_name(s.arena);
+  c.mutable_arena()->set_arena_class(s.arena_class);
+  c.set_robots(s.robots);
+  c.mutable_brain()->set_alpha(s.alpha);
+  c.set_seed(s.seed);
+  c.set_cycles(s.requested > 0 ? s.requested : s.cycles);
+  const std::string id = RunId(s.arena, s.robots, c.sequence(), s.alpha, s.seed);
+  const fs::path run_dir = fs::path(dir) / "runs" / id;
+  fs::create_directories(run_dir);
+  RecordWriter w((run_dir / "run.pb").string());
+  record::RecordEntry h;
+  *h.mutable_header()->mutable_config() = c;
+  h.mutable_header()->set_domain(100);
+  w.Write(h);
+  for (int k = 1; k <= s.cycles; ++k) {
+    record::RecordEntry e;
+    record::Cycle* cy = e.mutable_cycle();
+    cy->set_cycle(k);
+    cy->set_rw_time_s(s.rw_time(k));
+    cy->set_space(s.space(k));
+    for (int r : s.retrievers(k)) cy->add_retriever(r);
+    w.Write(e);
+    const auto th = s.thresholds(k);
+    for (int r = 0; r < s.robots; ++r) {
+      record::RecordEntry t;
+      t.mutable_telemetry()->set_robot_id(r);
+      t.mutable_telemetry()->set_cycle(k);
+      for (int col : {config::BLUE, config::YELLOW, config::RED, config::VIOLET}) {
+        t.mutable_telemetry()->add_colour(static_cast<config::Colour>(col));
+      }
+      for (float v : th[static_cast<size_t>(r)]) t.mutable_telemetry()->add_threshold(v);
+      w.Write(t);
+    }
+  }
+  if (s.end) {
+    record::RecordEntry e;
+    e.mutable_end()->set_cycles_completed(s.cycles);
+    e.mutable_end()->set_reason(s.reason);
+    w.Write(e);
+  }
+  return id;
+}
+
+// Three robots: robot 0 takes everything for 10 cycles, then R_{B,V} - R_Y - R_R; the
+// thresholds specialise after Rw 5. Rw time and space halve after cycle 10.
+Synthetic ThreeRobots(uint64_t seed, double early_rw) {
+  Synthetic s;
+  s.seed = seed;
+  s.retrievers = [](int k) {
+    return k <= 10 ? std::vector<int>{0, 0, 0, 0} : std::vector<int>{0, 1, 2, 0};
+  };
+  s.rw_time = [early_rw](int k) { return k <= 10 ? early_rw : early_rw / 2; };
+  s.space = [](int k) { return k <= 10 ? 3.0 : 1.5; };
+  s.thresholds = [](int k) {
+    if (k < 5) return std::vector<std::vector<float>>(3, std::vector<float>(4, 20.0f));
+    return std::vector<std::vector<float>>{{20, 0, 0, 20}, {0, 20, 0, 0}, {0, 0, 20, 0}};
+  };
+  return s;
+}
+
+// Four robots, one target each from the start, thresholds specialised after Rw 2.
+Synthetic FourRobots(const std::string& arena, const std::string& cls, double alpha) {
+  Synthetic s;
+  s.arena = arena;
+  s.arena_class = cls;
+  s.robots = 4;
+  s.alpha = alpha;
+  s.retrievers = [](int) { return std::vector<int>{0, 1, 2, 3}; };
+  s.rw_time = [](int) { return 80.0; };
+  s.space = [](int) { return 2.0; };
+  s.thresholds = [](int k) {
+    if (k < 2) return std::vector<std::vector<float>>(4, std::vector<float>(4, 20.0f));
+    std::vector<std::vector<float>> t(4, std::vector<float>(4, 0.0f));
+    for (int r = 0; r < 4; ++r) t[r][r] = 22.0f;
+    return t;
+  };
+  return s;
+}
+
+int Report(const std::vector<std::string>& args, const std::string& python = "/usr/bin/python3") {
+  CommandEnv env;
+  env.repo_root = SourceDir();
+  env.python = python;
+  std::vector<std::string> all = {"report"};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (const std::string& a : all) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  return ReportCommand(static_cast<int>(all.size()), argv.data(), env);
+}
+
+// Every Markdown table row has as many cells as its header, none empty.
+void ExpectEveryTableFilled(const std::string& md, int min_tables = 12) {
+  std::istringstream in(md);
+  std::string line;
+  size_t header_cells = 0;
+  int tables = 0;
+  bool in_table = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] != '|') {
+      in_table = false;
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::string cell;
+    for (size_t i = 1; i < line.size(); ++i) {
+      if (line[i] == '|' && line[i - 1] != '\\') {
+        cells.push_back(cell);
+        cell.clear();
+      } else {
+        cell += line[i];
+      }
+    }
+    if (!in_table) {
+      in_table = true;
+      ++tables;
+      header_cells = cells.size();
+    }
+    if (line.find("| --- |") == 0) continue;
+    EXPECT_EQ(cells.size(), header_cells) << line;
+    for (const std::string& c : cells) {
+      EXPECT_NE(c.find_first_not_of(' '), std::string::npos) << "empty cell in: " << line;
+    }
+  }
+  EXPECT_GE(tables, min_tables);
+}
+
+class ReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    WriteRun(d1_.path(), ThreeRobots(1, 100.0));
+    WriteRun(d1_.path(), ThreeRobots(2, 120.0));
+    WriteRun(d1_.path(), FourRobots("A1", "asymmetric", 0.5));
+    // A second shard: a symmetric arena, a run that did not finish, a duplicate.
+    WriteRun(d2_.path(), FourRobots("A5", "symmetric", 1.0));
+    Synthetic unfinished = FourRobots("A5", "symmetric", 0.5);
+    unfinished.end = false;
+    WriteRun(d2_.path(), unfinished);
+    WriteRun(d2_.path(), ThreeRobots(1, 999.0));  // same id as in d1: d1's is kept
+  }
+  ScratchDir d1_{"report-1"};
+  ScratchDir d2_{"report-2"};
+};
+
+TEST_F(ReportTest, TablesMatchTheSyntheticRuns) {
+  ASSERT_EQ(Report({d1_.path(), d2_.path()}), 0) << ReadFile(d1_.path() + "/report_plots.log");
+  const std::string md = ReadFile(d1_.path() + "/report.md");
+  ASSERT_FALSE(md.empty());
+  ExpectEveryTableFilled(md);
+  auto has = [&](const std::string& s) {
+    EXPECT_NE(md.find(s), std::string::npos) << "missing: " << s;
+  };
+  has("Runs: 4 complete; 1 incomplete or not started (left out); 1 duplicates.");
+  // Tables 1-3.
+  has("### Table 1 like: asymmetric arenas, STM (alpha = 1)");
+  has("### Table 2 like: competitive arenas, STM (alpha = 1)");
+  has("### Table 3 like: symmetric arenas, STM + LTM (alpha = 0.5)");
+  has("| Arena | A1 |");
+  has("| Arena class | competitive |");
+  has("| Target distances (m) | BY = 1.98, BR = 2.49, BV = 0.76, YR = 1.53, YV = 2.05, RV = 2.03 "
+      "|");
+  has("| **3 robots**: runs | 2 |");
+  has("| Solutions (3 robots) | `R_{B,V} - R_Y - R_R` 2/2 |");
+  has("| Rw time (s), early → late (3 robots) | 110.0 ± 10.0 → 55.0 ± 5.0 |");
+  has("| Space, early → late (3 robots) | 3.00 ± 0.00 → 1.50 ± 0.00 |");
+  has("| **4 robots**: runs | n/a (no runs) |");  // no 4-robot run of A1 with alpha 1
+  has("| Solutions (4 robots) | `R_B - R_Y - R_R - R_V` 1/1 |");  // A5 (alpha 1), A1 (0.5)
+  // Fig. 3.
+  has("| asymmetric | 3 | STM (alpha = 1) | 2 | 1.000 ± 0.000 → 0.500 ± 0.000 | 50.0 ± 0.0 | "
+      "110.0 ± 10.0 → 55.0 ± 5.0 | 50.0 ± 0.0 |");
+  has("| competitive | 3 | STM (alpha = 1) | n/a (no runs) |");
+  // Table 4: S(w) is 0 for the window ending at Rw 10 and 1 for the one ending at Rw 20.
+  has("| 10 | 0.00 ± 0.00 (n=2) | n/a (no runs) |");
+  has("| 20 | 1.00 ± 0.00 (n=2) | n/a (no runs) |");
+  // Table 5: D starts at 1 - 1/3 and reaches 23/24 at Rw 5 (rise time 5); with 4 robots it goes
+  // from 0.75 to 1 - 1/64 at Rw 2.
+  has("| A1 | 3 | STM (alpha = 1) | 2 | 0.667 ± 0.000 | 0.667 ± 0.000 | 0.958 ± 0.000 | "
+      "0.958 ± 0.000 | 0.958 ± 0.000 | 0.958 ± 0.000 | 5.0 ± 0.0 |");
+  has("| A1 | 4 | STM + LTM (alpha = 0.5) | 1 | 0.750 | 0.984 | 0.984 | 0.984 | 0.984 | 0.984 | "
+      "2.0 |");
+  has("| A1 | 4 | STM (alpha = 1) | n/a (no runs) |");
+  // The second view: caste D from 0 to 1 - 3/9; entropy log2(3) of both sets.
+  has("| A1 | 3 | STM (alpha = 1) | 2 | 0.000 ± 0.000 → 0.667 ± 0.000 | 5.0 ± 0.0 | "
+      "1.585 ± 0.000 | 1.585 ± 0.000 |");
+  // Fig. 4.
+  has("| 3 | STM (alpha = 1) | 2 | 2 | 5.0 | 5.0 | 5.0 | 5.0 | 5.0 | 5.0 ± 0.0 |");
+  has("| 4 | STM + LTM (alpha = 0.5) | 1 | 1 | 2.0 | 2.0 | 2.0 | 2.0 | 2.0 | 2.0 |");
+  has("| 3 | STM + LTM (alpha = 0.5) | n/a (no runs) |");
+  // All runs, and the plots.
+  has("| A1-r3-BYRV-a1.0-s2 | 20 | `R_{B,V} - R_Y - R_R` | 1.00 | 5 | 120.0 → 60.0 | 3.00 → 1.50 "
+      "|");
+  EXPECT_EQ(md.find("999.0"), std::string::npos) << "the duplicate from the second shard is used";
+  EXPECT_EQ(md.find("Plots missing"), std::string::npos);
+  for (const std::string& png : PlotFiles()) {
+    EXPECT_TRUE(fs::file_size(fs::path(d1_.path()) / png) > 1000) << png;
+    has("](" + png + ")");
+  }
+  EXPECT_TRUE(fs::exists(d1_.path() + "/report_data.json"));
+}
+
+TEST_F(ReportTest, OutFolderAndWindow) {
+  ScratchDir out("report-out");
+  ASSERT_EQ(Report({d1_.path(), "--out", out.path() + "/r", "--window", "5"}), 0);
+  const std::string md = ReadFile(out.path() + "/r/report.md");
+  ExpectEveryTableFilled(md);
+  EXPECT_FALSE(fs::exists(d1_.path() + "/report.md"));
+  // w = 5: windows end at 5, 10, 15, 20; S is 0 up to Rw 10, 0.6 at 13, 1 from 15.
+  EXPECT_NE(md.find("## Table 4 like: specialisation index S(w), w = 5"), std::string::npos);
+  EXPECT_NE(md.find("| 15 | 1.00 ± 0.00 (n=2) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 10 | 0.00 ± 0.00 (n=2) |"), std::string::npos);
+  // Early and late are 5 cycles now: still 110 -> 55.
+  EXPECT_NE(md.find("110.0 ± 10.0 → 55.0 ± 5.0"), std::string::npos);
+}
+
+TEST_F(ReportTest, WithoutPythonTheTablesAreWrittenAndItExitsOne) {
+  ASSERT_EQ(Report({d1_.path()}, "/nonexistent/python3"), 1);
+  const std::string md = ReadFile(d1_.path() + "/report.md");
+  ExpectEveryTableFilled(md);
+  EXPECT_NE(md.find("**Plots missing**: cannot run /nonexistent/python3"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Solutions (3 robots) | `R_{B,V} - R_Y - R_R` 2/2 |"), std::string::npos);
+  EXPECT_NE(md.find("*Plot fig3_improvement.png missing (see above).*"), std::string::npos);
+}
+
+TEST(Report, RunsEndedByMaxSimTimeAreKept) {
+  ScratchDir dir("report-time");
+  Synthetic s = FourRobots("A6", "symmetric", 1.0);
+  s.cycles = 8;  // of 20 asked for
+  s.requested = 20;
+  s.reason = "max sim time";
+  WriteRun(dir.path(), s);
+  Synthetic cut = FourRobots("A6", "symmetric", 0.5);
+  cut.cycles = 8;
+  cut.requested = 20;
+  cut.reason = "interrupted";  // not a complete run
+  WriteRun(dir.path(), cut);
+  ASSERT_EQ(Report({dir.path(), "--window", "4"}), 0);
+  const std::string md = ReadFile(dir.path() + "/report.md");
+  ExpectEveryTableFilled(md, 9);
+  EXPECT_NE(md.find("Runs: 1 complete; 1 incomplete or not started (left out); 1 of the complete "
+                    "runs were ended by max_sim_time_s"),
+            std::string::npos)
+      << md.substr(0, 400);
+  EXPECT_NE(md.find("| A6-r4-BYRV-a1.0-s1 | 8 |"), std::string::npos);
+}
+
+TEST(Report, BadInputExitsTwo) {
+  ScratchDir empty("report-empty");
+  EXPECT_EQ(Report({}), kExitBadInput);
+  EXPECT_EQ(Report({empty.path()}), kExitBadInput);  // no runs/
+  EXPECT_EQ(Report({empty.path(), "--window", "0"}), kExitBadInput);
+  EXPECT_EQ(Report({empty.path(), "--bogus"}), kExitBadInput);
+}
+
+TEST(Report, AnEmptyCampaignStillFillsEveryTable) {
+  ScratchDir dir("report-none");
+  fs::create_directories(dir.path() + "/runs");
+  ASSERT_EQ(Report({dir.path()}), 0) << ReadFile(dir.path() + "/report_plots.log");
+  const std::string md = ReadFile(dir.path() + "/report.md");
+  ExpectEveryTableFilled(md, 9);
+  EXPECT_NE(md.find("Runs: 0 complete"), std::string::npos);
+  EXPECT_NE(md.find("n/a (no runs)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bioforage::campaign

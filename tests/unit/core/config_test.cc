@@ -1,0 +1,177 @@
+// Config loading and validation: every bad input names the file, the line and what is wrong.
+#include "core/config.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/colours.h"
+#include "tests/util/test_util.h"
+
+namespace bioforage {
+namespace {
+
+// A small valid config (3 lines) with `extra` appended.
+constexpr char kBase[] =
+    "target { colour: BLUE position { x: -1 y: 0 } }\n"
+    "target { colour: RED position { x: 1 y: 0 } }\n"
+    "sequence: \"B-R\"\n";
+std::string BasePlus(const std::string& extra) { return kBase + extra; }
+
+void ExpectError(const std::string& text, int line, const std::string& fragment) {
+  try {
+    ParseExperiment(text, "my.textproto");
+    FAIL() << "accepted a bad config; wanted an error with '" << fragment << "'";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), "my.textproto");
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("my.textproto:" + std::to_string(line) + ": ", 0), 0u)
+        << e.what();
+  }
+}
+
+TEST(ConfigTest, EmbeddedDefaultIsThePapersSetUp) {
+  const config::Experiment e = DefaultExperiment();
+  EXPECT_EQ(e.robots(), 4);
+  EXPECT_EQ(e.sequence(), "B-Y-R-V");
+  EXPECT_EQ(e.target_size(), 4);
+  EXPECT_EQ(e.arena().shape(), config::Arena::RECTANGLE);
+  EXPECT_DOUBLE_EQ(e.arena().width_m(), 3.0);
+  EXPECT_DOUBLE_EQ(e.arena().height_m(), 2.0);
+  EXPECT_DOUBLE_EQ(e.brain().alpha(), 1.0);
+  EXPECT_DOUBLE_EQ(e.brain().dv_depolarise(), 1.8);
+  EXPECT_DOUBLE_EQ(e.brain().dv_hyperpolarise(), -0.6);
+  EXPECT_DOUBLE_EQ(e.brain().vth_initial(), 20.0);
+  EXPECT_DOUBLE_EQ(e.brain().i_ina(), 14.0);
+  EXPECT_EQ(e.brain().ltm_window(), 5);
+}
+
+TEST(ConfigTest, DefaultsAreFilledInExplicitly) {
+  const config::Experiment e = ParseExperiment(DefaultExperimentText(), "x");
+  EXPECT_TRUE(e.physics().has_control_period_s());
+  EXPECT_TRUE(e.robot().has_length_m());
+  const std::string text = ExperimentToText(e);
+  EXPECT_NE(text.find("control_period_s: 0.05"), std::string::npos);
+  // Printing and parsing again gives the same config.
+  EXPECT_EQ(ParseExperiment(text, "y").SerializeAsString(), e.SerializeAsString());
+}
+
+TEST(ConfigTest, UnknownFieldNamesItsLine) {
+  ExpectError(BasePlus("robots: 3\nwheels: 3\n"), 5, "wheels");
+}
+
+TEST(ConfigTest, SyntaxErrorNamesItsLine) {
+  ExpectError("robots: 3\narena {\n  width_m: \n}\n", 4, "");
+}
+
+TEST(ConfigTest, NegativeRobotCount) {
+  ExpectError(BasePlus("\nrobots: -2\n"), 5, "robots must be at least 1, got -2");
+}
+
+TEST(ConfigTest, TargetOutsideTheArena) {
+  const std::string text =
+      "arena { width_m: 3 height_m: 2 }\n"
+      "target { colour: BLUE position { x: 0 y: 0 } }\n"
+      "target {\n"
+      "  colour: RED\n"
+      "  position { x: 1.45 y: 0 }\n"
+      "}\n"
+      "sequence: \"B-R\"\n";
+  ExpectError(text, 5, "red target at (1.45, 0) with radius 0.15 m lies outside the arena");
+}
+
+TEST(ConfigTest, SequenceColourWithoutTarget) {
+  const std::string text =
+      "target { colour: BLUE position { x: 0 y: 0 } }\n"
+      "target { colour: RED position { x: 1 y: 0 } }\n"
+      "\n"
+      "sequence: \"B-Y-R\"\n";
+  ExpectError(text, 4, "no target has that colour");
+}
+
+TEST(ConfigTest, SequenceWithABadLetter) {
+  ExpectError("target { colour: BLUE position { x: 0 y: 0 } }\nsequence: \"B-Q\"\n", 2, "'Q'");
+}
+
+TEST(ConfigTest, DuplicateRobotIds) {
+  const std::string text =
+      "robots: 3\n"
+      "target { colour: BLUE position { x: 0 y: 0 } }\n"
+      "sequence: \"B\"\n"
+      "start { id: 1 position { x: -1 y: 0.5 } }\n"
+      "start { id: 1 position { x: 1 y: 0.5 } }\n";
+  ExpectError(text, 5, "duplicate robot id 1");
+}
+
+TEST(ConfigTest, OverlappingTargets) {
+  const std::string text =
+      "target { colour: BLUE position { x: 0 y: 0 } }\n"
+      "target { colour: RED position { x: 0.2 y: 0 } }\n"
+      "sequence: \"B-R\"\n";
+  ExpectError(text, 2, "overlaps");
+}
+
+TEST(ConfigTest, ZeroSizedArena) {
+  ExpectError("arena {\n  width_m: 0\n}\ntarget { colour: BLUE position { x: 0 y: 0 } }\n", 2,
+              "width_m must be > 0");
+}
+
+TEST(ConfigTest, RobotsThatCannotFit) {
+  ExpectError(BasePlus("robots: 90\n"), 4, "90 robots of 0.3 m x 0.2 m cannot fit");
+}
+
+TEST(ConfigTest, AlphaOutOfRange) {
+  ExpectError(BasePlus("brain {\n  alpha: 1.5\n}\n"), 5, "alpha must be in [0, 1], got 1.5");
+}
+
+TEST(ConfigTest, CircleArena) {
+  const config::Experiment e = ParseExperiment(
+      "arena { shape: CIRCLE diameter_m: 3 }\n"
+      "target { colour: BLUE position { x: 0.9 y: 0 } }\n"
+      "target { colour: RED position { x: -0.9 y: 0 } }\n"
+      "sequence: \"R-B\"\n",
+      "c");
+  EXPECT_EQ(e.arena().shape(), config::Arena::CIRCLE);
+  ExpectError(
+      "arena { shape: CIRCLE diameter_m: 3 }\n"
+      "target { colour: BLUE position { x: 1.3 y: 0.5 } }\nsequence: \"B\"\n",
+      2, "outside the arena");
+}
+
+TEST(ConfigTest, ValidateAfterOverridesSaysCommandLine) {
+  config::Experiment e = DefaultExperiment();
+  e.set_robots(0);
+  try {
+    ValidateExperiment(e, "command line");
+    FAIL();
+  } catch (const ConfigError& err) {
+    EXPECT_EQ(err.line(), 0);
+    EXPECT_EQ(std::string(err.what()), "command line: robots must be at least 1, got 0");
+  }
+}
+
+TEST(ConfigTest, MissingFile) {
+  try {
+    LoadExperiment("/nonexistent/x.textproto");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/x.textproto");
+    EXPECT_NE(std::string(e.what()).find("cannot read"), std::string::npos);
+  }
+}
+
+TEST(ColoursTest, SequenceParsing) {
+  const auto seq = ParseSequence("B-Y-R-V");
+  ASSERT_EQ(seq.size(), 4u);
+  EXPECT_EQ(seq[0], config::BLUE);
+  EXPECT_EQ(seq[3], config::VIOLET);
+  EXPECT_EQ(ParseSequence("b, y").size(), 2u);
+  EXPECT_THROW(ParseSequence("B--Y"), std::invalid_argument);
+  EXPECT_THROW(ParseSequence(""), std::invalid_argument);
+  EXPECT_EQ(Letter(config::ORANGE), 'O');
+  EXPECT_THROW(Info(0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace bioforage

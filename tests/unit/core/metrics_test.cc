@@ -1,0 +1,177 @@
+// The paper's measures on hand-made event series whose answers were worked out by hand.
+#include "core/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace bioforage::metrics {
+namespace {
+
+constexpr int B = 1;  // config::BLUE
+constexpr int Y = 2;  // config::YELLOW
+constexpr int R = 3;  // config::RED
+constexpr int V = 4;  // config::VIOLET
+
+const std::vector<int> kBYRV = {B, Y, R, V};
+
+// A cycle of sequence B-Y-R-V whose positions were retrieved by `retrievers`.
+CycleRecord Cycle(int number, std::vector<int> retrievers, double rw_time = 60.0) {
+  CycleRecord c;
+  c.cycle = number;
+  c.rw_time_s = rw_time;
+  c.colours = kBYRV;
+  c.retrievers = std::move(retrievers);
+  return c;
+}
+
+TEST(SolutionString, PaperNotation) {
+  // Robot 0 takes blue and violet, robot 1 yellow, robot 2 red.
+  EXPECT_EQ(SolutionString({{B, V}, {Y}, {R}}, kBYRV), "R_{B,V} - R_Y - R_R");
+  // Robots are ordered by the earliest position of their colours, not by id.
+  EXPECT_EQ(SolutionString({{R}, {Y}, {V, B}}, kBYRV), "R_{B,V} - R_Y - R_R");
+  EXPECT_EQ(SolutionString({{V}, {R}, {Y}, {B}}, kBYRV), "R_B - R_Y - R_R - R_V");
+}
+
+TEST(SolutionString, ColoursInSequenceOrderAndEmptyRobotsLeftOut) {
+  // Sequence B-V-Y-R: robot 0 {B, Y} -> R_{B,Y} (B first), then V, then R.
+  EXPECT_EQ(SolutionString({{Y, B}, {R}, {V}}, {B, V, Y, R}), "R_{B,Y} - R_V - R_R");
+  EXPECT_EQ(SolutionString({{B}, {}, {V, R, Y}}, kBYRV), "R_B - R_{Y,R,V}");
+  EXPECT_EQ(SolutionString({{}, {}}, kBYRV), "");
+  // Shared colours (a competitive arena): ties on the first colour go by the next one.
+  EXPECT_EQ(SolutionString({{Y, R}, {B, Y}, {V}}, kBYRV), "R_{B,Y} - R_{Y,R} - R_V");
+}
+
+TEST(SolutionOverWindow, MinShareOfTheWindow) {
+  std::vector<CycleRecord> cycles;
+  // Five cycles: robot 0 always takes B and Y, robot 1 R, robot 2 V, except cycle 3 where
+  // robot 1 takes V (1 of 5 = 20 %: kept at min_share 0.2, dropped at 0.3).
+  cycles.push_back(Cycle(1, {0, 0, 1, 2}));
+  cycles.push_back(Cycle(2, {0, 0, 1, 2}));
+  cycles.push_back(Cycle(3, {0, 0, 1, 1}));
+  cycles.push_back(Cycle(4, {0, 0, 1, 2}));
+  cycles.push_back(Cycle(5, {0, 0, 1, 2}));
+  const Solution s = SolutionOverWindow(cycles, 3, 5, 5);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0], (std::set<int>{B, Y}));
+  EXPECT_EQ(s[1], (std::set<int>{R, V}));
+  EXPECT_EQ(s[2], (std::set<int>{V}));
+  const Solution strict = SolutionOverWindow(cycles, 3, 5, 5, 0.3);
+  EXPECT_EQ(strict[1], (std::set<int>{R}));
+  EXPECT_EQ(SolutionString(strict, kBYRV), "R_{B,Y} - R_R - R_V");
+}
+
+TEST(SolutionOverWindow, OnlyTheWindowCounts) {
+  std::vector<CycleRecord> cycles;
+  for (int k = 1; k <= 6; ++k) cycles.push_back(Cycle(k, {0, 1, 2, 3}));   // one target each
+  for (int k = 7; k <= 10; ++k) cycles.push_back(Cycle(k, {3, 3, 3, 3}));  // robot 3 takes all
+  // The last 4 cycles: only robot 3, with every colour.
+  const Solution late = SolutionOverWindow(cycles, 4, 10, 4);
+  EXPECT_TRUE(late[0].empty());
+  EXPECT_EQ(late[3], (std::set<int>{B, Y, R, V}));
+  // Cycles [2, 6): one each.
+  const Solution early = SolutionOverWindow(cycles, 4, 6, 4);
+  EXPECT_EQ(SolutionString(early, kBYRV), "R_B - R_Y - R_R - R_V");
+  // A window longer than the series uses what there is; robots are sized by `robots`.
+  const Solution all = SolutionOverWindow(cycles, 5, 10, 100);
+  ASSERT_EQ(all.size(), 5u);
+  EXPECT_EQ(all[3], (std::set<int>{B, Y, R, V}));  // 10 of 10 cycles
+  EXPECT_EQ(all[0], (std::set<int>{B}));           // 6 of 10
+  EXPECT_TRUE(all[4].empty());
+  // An empty window gives empty sets.
+  EXPECT_TRUE(SolutionOverWindow(cycles, 2, 0, 4)[0].empty());
+}
+
+TEST(CycleMatches, EveryRetrievalMustFitTheSolution) {
+  const Solution s = {{B, V}, {Y}, {R}};
+  EXPECT_TRUE(CycleMatches(Cycle(1, {0, 1, 2, 0}), s));
+  EXPECT_FALSE(CycleMatches(Cycle(1, {0, 1, 2, 2}), s));   // robot 2 took V
+  EXPECT_FALSE(CycleMatches(Cycle(1, {0, 1, 7, 0}), s));   // no robot 7
+  EXPECT_FALSE(CycleMatches(Cycle(1, {-1, 1, 2, 0}), s));  // unknown retriever
+}
+
+TEST(SpecialisationIndex, SlidingWindowAgainstTheFinalSolution) {
+  const Solution s = {{B, V}, {Y}, {R}};
+  const CycleRecord match = Cycle(0, {0, 1, 2, 0});
+  const CycleRecord miss = Cycle(0, {1, 1, 2, 0});
+  // Matches: 0 1 0 1 1 1. Windows of 4 end at cycles 4, 5, 6: 2/4, 3/4, 3/4.
+  const std::vector<CycleRecord> cycles = {miss, match, miss, match, match, match};
+  const std::vector<double> v = SpecialisationIndex(cycles, s, 4);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_DOUBLE_EQ(v[0], 0.5);
+  EXPECT_DOUBLE_EQ(v[1], 0.75);
+  EXPECT_DOUBLE_EQ(v[2], 0.75);
+  // w = 10 over 12 cycles: the first two miss, the rest match -> 8/10, 9/10, 10/10.
+  std::vector<CycleRecord> twelve = {miss, miss};
+  for (int i = 0; i < 10; ++i) twelve.push_back(match);
+  const std::vector<double> w10 = SpecialisationIndex(twelve, s, 10);
+  ASSERT_EQ(w10.size(), 3u);
+  EXPECT_DOUBLE_EQ(w10[0], 0.8);
+  EXPECT_DOUBLE_EQ(w10[1], 0.9);
+  EXPECT_DOUBLE_EQ(w10[2], 1.0);
+  // Fewer cycles than the window: no value.
+  EXPECT_TRUE(SpecialisationIndex(cycles, s, 7).empty());
+  EXPECT_TRUE(SpecialisationIndex(cycles, s, 0).empty());
+}
+
+TEST(Diversity, EquationsSevenAndEightAsPrinted) {
+  const double i_ina = 14.0;
+  // Four robots, every neuron active: q_i = 1, D = 1 - 4 (1/4)^2 = 0.75.
+  const std::vector<std::vector<float>> start(4, std::vector<float>(4, 20.0f));
+  EXPECT_DOUBLE_EQ(Diversity(start, i_ina), 0.75);
+  // One active neuron each: q_i = 1/4, D = 1 - 4 (1/16)^2 = 1 - 1/64.
+  const std::vector<std::vector<float>> one_each = {
+      {22, 0, 0, 0}, {0, 22, 13.9f, 0}, {0, 0, 21, 0}, {5, 5, 5, 18}};
+  EXPECT_DOUBLE_EQ(Diversity(one_each, i_ina), 1.0 - 1.0 / 64.0);
+  // Three robots with 2, 1 and 1 active of 4: 1 - ((1/2)/3)^2 - 2 ((1/4)/3)^2 = 23/24. A neuron
+  // exactly at I_ina is still active (it goes silent only below it).
+  const std::vector<std::vector<float>> three = {{20, 14, 0, 0}, {0, 0, 20, 0}, {0, 0, 0, 20}};
+  EXPECT_NEAR(Diversity(three, i_ina), 23.0 / 24.0, 1e-12);
+  // Every neuron silent: D = 1.
+  EXPECT_DOUBLE_EQ(Diversity({{0, 0}, {0, 0}}, i_ina), 1.0);
+}
+
+TEST(CasteDiversity, SimpsonOverIdenticalActiveSets) {
+  const double i_ina = 14.0;
+  const std::vector<std::vector<float>> start(4, std::vector<float>(4, 20.0f));
+  EXPECT_DOUBLE_EQ(CasteDiversity(start, i_ina), 0.0);
+  const std::vector<std::vector<float>> distinct = {
+      {20, 0, 0, 0}, {0, 20, 0, 0}, {0, 0, 20, 0}, {0, 0, 0, 20}};
+  EXPECT_DOUBLE_EQ(CasteDiversity(distinct, i_ina), 0.75);
+  // Three robots, two alike: 1 - (2/3)^2 - (1/3)^2 = 4/9.
+  EXPECT_NEAR(CasteDiversity({{20, 0}, {20, 0}, {0, 20}}, i_ina), 4.0 / 9.0, 1e-12);
+}
+
+TEST(ActiveSets, ColoursAtOrAboveIIna) {
+  const Solution s = ActiveSets({{B, Y, R, V}, {B, Y, R, V}}, {{20, 13, 14, 0}, {0, 0, 0, 0}}, 14);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0], (std::set<int>{B, R}));
+  EXPECT_TRUE(s[1].empty());
+}
+
+TEST(RiseTime, NinetyPercentOfTheRange) {
+  // lo 0.75, hi 0.984: level 0.75 + 0.9 * 0.234 = 0.9606, first reached at index 4.
+  const std::vector<double> d = {0.75, 0.75, 0.8, 0.9, 0.98, 0.984, 0.984};
+  EXPECT_EQ(RiseTime(d), 4);
+  EXPECT_EQ(RiseTime(d, 0.5), 3);  // level 0.867
+  EXPECT_EQ(RiseTime(d, 1.0), 5);  // the maximum itself
+  EXPECT_EQ(RiseTime(d, 0.0), 0);
+  EXPECT_EQ(RiseTime({0.5, 0.5, 0.5}), -1);  // flat
+  EXPECT_EQ(RiseTime({}), -1);
+  // The minimum need not come first: lo 0, hi 1, level 0.9.
+  EXPECT_EQ(RiseTime({0.5, 0.0, 0.95, 1.0}), 2);
+}
+
+TEST(SocialEntropy, BalchSimpleEntropy) {
+  EXPECT_DOUBLE_EQ(SocialEntropy({{B}, {Y}, {R}, {V}}), 2.0);
+  EXPECT_DOUBLE_EQ(SocialEntropy({{B, Y}, {B, Y}, {B, Y}}), 0.0);
+  EXPECT_NEAR(SocialEntropy({{B, V}, {Y}, {R}}), std::log2(3.0), 1e-12);
+  // Castes of 2, 1, 1 robots: -(1/2 log2 1/2 + 2 * 1/4 log2 1/4) = 1.5.
+  EXPECT_DOUBLE_EQ(SocialEntropy({{B}, {B}, {Y}, {R}}), 1.5);
+  // Robots with no colour are a caste too.
+  EXPECT_DOUBLE_EQ(SocialEntropy({{}, {B}}), 1.0);
+  EXPECT_DOUBLE_EQ(SocialEntropy({}), 0.0);
+}
+
+}  // namespace
+}  // namespace bioforage::metrics

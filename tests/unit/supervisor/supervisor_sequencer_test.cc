@@ -1,0 +1,99 @@
+// The activation sequence: one target active at a time, retrieval by the first robot on it, the
+// Rw at the end of the sequence with per-robot distances and the normalised space.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/config.h"
+#include "supervisor/sequencer.h"
+
+namespace bioforage::supervisor {
+namespace {
+
+config::Experiment ThreeTargets(int cycles) {
+  return ParseExperiment(
+      "robots: 2\n"
+      "cycles: " +
+          std::to_string(cycles) +
+          "\n"
+          "target { colour: BLUE position { x: 0 y: 0 } }\n"
+          "target { colour: RED position { x: 1 y: 0 } }\n"
+          "target { colour: YELLOW position { x: 1 y: 0.5 } }\n"
+          "sequence: \"R-Y-B\"\n",
+      "test");
+}
+
+TEST(SequencerTest, StartsWithTheFirstTargetOfTheSequence) {
+  Sequencer s(ThreeTargets(2));
+  EXPECT_EQ(s.active_target(), 1);  // red is target 1 in the config
+  EXPECT_EQ(s.active_colour(), config::RED);
+  EXPECT_EQ(s.sequence_pos(), 0);
+  // Closed tour R -> Y -> B -> R: 0.5 + hypot(1, 0.5) + 1.
+  EXPECT_NEAR(s.tour_length_m(), 0.5 + std::hypot(1.0, 0.5) + 1.0, 1e-12);
+}
+
+TEST(SequencerTest, NobodyOnTheTargetChangesNothing) {
+  Sequencer s(ThreeTargets(2));
+  const auto r = s.Step(0, 0.0, {}, {0, 0});
+  EXPECT_FALSE(r.retrieval);
+  EXPECT_FALSE(r.rw);
+  EXPECT_EQ(s.active_target(), 1);
+}
+
+TEST(SequencerTest, FullCycleGivesRwWithDistancesAndSpace) {
+  Sequencer s(ThreeTargets(2));
+  auto r = s.Step(10, 0.5, {1, 0}, {0.4, 0.6});
+  ASSERT_TRUE(r.retrieval);
+  EXPECT_EQ(r.retrieval->robot, 1);  // the first listed (nearest) robot takes it
+  EXPECT_EQ(r.retrieval->colour, config::RED);
+  EXPECT_EQ(r.retrieval->cycle, 1);
+  EXPECT_EQ(r.retrieval->sequence_pos, 0);
+  EXPECT_EQ(s.active_colour(), config::YELLOW);
+  r = s.Step(20, 1.0, {0}, {1.0, 0.8});
+  ASSERT_TRUE(r.retrieval);
+  EXPECT_FALSE(r.rw);
+  EXPECT_EQ(s.active_colour(), config::BLUE);
+  r = s.Step(30, 1.5, {0}, {2.0, 1.0});
+  ASSERT_TRUE(r.rw);
+  EXPECT_EQ(r.rw->cycle, 1);
+  EXPECT_EQ(r.rw->tick, 30);
+  EXPECT_DOUBLE_EQ(r.rw->rw_time_s, 1.5);
+  ASSERT_EQ(r.rw->distance_m.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.rw->distance_m[0], 2.0);
+  EXPECT_DOUBLE_EQ(r.rw->distance_m[1], 1.0);
+  EXPECT_NEAR(r.rw->space, 3.0 / s.tour_length_m(), 1e-12);
+  EXPECT_EQ(r.rw->retrievers, (std::vector<int>{1, 0, 0}));
+  EXPECT_EQ(r.rw->colours, (std::vector<int>{config::RED, config::YELLOW, config::BLUE}));
+  EXPECT_EQ(s.cycles_completed(), 1);
+  EXPECT_FALSE(s.finished());
+  EXPECT_EQ(s.active_colour(), config::RED);  // the sequence starts again
+
+  // The second cycle's distances and Rw time count from the first Rw.
+  s.Step(40, 2.0, {1}, {2.5, 1.5});
+  s.Step(50, 2.5, {1}, {3.0, 2.5});
+  r = s.Step(60, 4.0, {1}, {3.0, 3.5});
+  ASSERT_TRUE(r.rw);
+  EXPECT_EQ(r.rw->cycle, 2);
+  EXPECT_DOUBLE_EQ(r.rw->rw_time_s, 2.5);
+  EXPECT_DOUBLE_EQ(r.rw->distance_m[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.rw->distance_m[1], 2.5);
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(s.end_reason(), "cycles done");
+  EXPECT_EQ(s.active_target(), -1);
+  // Nothing more happens once finished.
+  EXPECT_FALSE(s.Step(70, 4.5, {0}, {3, 3}).retrieval);
+}
+
+TEST(SequencerTest, MaxSimTimeEndsTheRun) {
+  config::Experiment e = ThreeTargets(5);
+  e.set_max_sim_time_s(10.0);
+  Sequencer s(e);
+  s.Step(0, 9.9, {}, {0, 0});
+  EXPECT_FALSE(s.finished());
+  s.Step(1, 10.0, {}, {0, 0});
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(s.end_reason(), "max sim time");
+}
+
+}  // namespace
+}  // namespace bioforage::supervisor

@@ -1,0 +1,136 @@
+// The world's lockstep bookkeeping: who is waited for, drops, rejoins and bad samples.
+#include "world/lockstep.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace bioforage {
+namespace {
+
+using R = Lockstep::CommandResult;
+
+Lockstep Joined(int robots) {
+  Lockstep l(robots, 3.0);
+  for (int r = 0; r < robots; ++r) EXPECT_EQ(l.OnCommand(r, -1, 100 + r, {}, 0.0), R::kJoined);
+  return l;
+}
+
+TEST(LockstepTest, CompleteNeedsEveryLiveAgentAndTheSupervisor) {
+  Lockstep l = Joined(3);
+  l.BeginTick(0, 1.0);
+  EXPECT_FALSE(l.Complete());
+  EXPECT_EQ(l.OnCommand(0, 0, 100, {0.1, 0.2}, 1.0), R::kAccepted);
+  EXPECT_EQ(l.OnCommand(2, 0, 102, {0.1, 0.2}, 1.0), R::kAccepted);
+  EXPECT_FALSE(l.Complete());
+  EXPECT_EQ(l.DescribeWaiting(), "agents 1; supervisor");
+  l.OnSupervisorAck(0);
+  EXPECT_FALSE(l.Complete());
+  EXPECT_EQ(l.OnCommand(1, 0, 101, {0.3, -0.3}, 1.0), R::kAccepted);
+  EXPECT_TRUE(l.Complete());
+  EXPECT_DOUBLE_EQ(l.command(1).left, 0.3);
+  EXPECT_DOUBLE_EQ(l.command(1).right, -0.3);
+}
+
+TEST(LockstepTest, NewTickClearsAnswers) {
+  Lockstep l = Joined(1);
+  l.BeginTick(0, 0.0);
+  l.OnCommand(0, 0, 100, {0.1, 0.1}, 0.0);
+  l.OnSupervisorAck(0);
+  ASSERT_TRUE(l.Complete());
+  l.BeginTick(1, 0.1);
+  EXPECT_FALSE(l.Complete());
+  EXPECT_FALSE(l.answered(0));
+  EXPECT_DOUBLE_EQ(l.command(0).left, 0.0);
+}
+
+TEST(LockstepTest, StaleFutureDuplicateAndUnknownAreDroppedAndCounted) {
+  Lockstep l = Joined(2);
+  l.BeginTick(5, 0.0);
+  EXPECT_EQ(l.OnCommand(0, 4, 100, {1, 1}, 0.0), R::kStale);
+  EXPECT_EQ(l.OnCommand(0, 6, 100, {1, 1}, 0.0), R::kFuture);
+  EXPECT_FALSE(l.answered(0));
+  EXPECT_EQ(l.OnCommand(0, 5, 100, {0.1, 0.1}, 0.0), R::kAccepted);
+  EXPECT_EQ(l.OnCommand(0, 5, 100, {0.9, 0.9}, 0.0), R::kDuplicate);
+  EXPECT_DOUBLE_EQ(l.command(0).left, 0.1);
+  EXPECT_EQ(l.OnCommand(7, 5, 1, {0, 0}, 0.0), R::kUnknownRobot);
+  EXPECT_EQ(l.OnCommand(-1, 5, 1, {0, 0}, 0.0), R::kUnknownRobot);
+  EXPECT_EQ(l.dropped(), 5);
+}
+
+TEST(LockstepTest, NonFiniteSpeedsHoldTheRobotStill) {
+  Lockstep l = Joined(1);
+  l.BeginTick(0, 0.0);
+  EXPECT_EQ(l.OnCommand(0, 0, 100, {std::nan(""), 0.1}, 0.0), R::kBadValue);
+  EXPECT_TRUE(l.answered(0));
+  EXPECT_DOUBLE_EQ(l.command(0).left, 0.0);
+  EXPECT_DOUBLE_EQ(l.command(0).right, 0.0);
+  l.BeginTick(1, 0.0);
+  EXPECT_EQ(l.OnCommand(0, 1, 100, {std::numeric_limits<double>::infinity(), 0}, 0.0),
+            R::kBadValue);
+}
+
+TEST(LockstepTest, SilentAgentIsDroppedAfterTheTimeoutOnly) {
+  Lockstep l = Joined(2);
+  l.BeginTick(3, 10.0);
+  l.OnSupervisorAck(3);
+  l.OnCommand(0, 3, 100, {}, 10.0);
+  EXPECT_TRUE(l.ExpireSilent(12.9).empty());
+  EXPECT_FALSE(l.Complete());
+  const auto dropped = l.ExpireSilent(13.0);
+  ASSERT_EQ(dropped.size(), 1u);
+  EXPECT_EQ(dropped[0], 1);
+  EXPECT_FALSE(l.live(1));
+  EXPECT_TRUE(l.Complete());
+  EXPECT_EQ(l.live_count(), 1);
+}
+
+TEST(LockstepTest, GoneAgentIsDroppedAtOnceAndRejoins) {
+  Lockstep l = Joined(2);
+  l.BeginTick(0, 0.0);
+  l.OnSupervisorAck(0);
+  l.OnCommand(0, 0, 100, {}, 0.0);
+  EXPECT_TRUE(l.OnAgentGone(1, 101));
+  EXPECT_FALSE(l.OnAgentGone(1, 101));  // already gone
+  EXPECT_TRUE(l.Complete());
+  // A restarted agent (a new writer) answering the current tick is live and answered.
+  l.BeginTick(1, 0.1);
+  l.OnSupervisorAck(1);
+  l.OnCommand(0, 1, 100, {}, 0.1);
+  EXPECT_TRUE(l.Complete());
+  EXPECT_EQ(l.OnCommand(1, 1, 555, {0.2, 0.2}, 0.2), R::kJoined);
+  EXPECT_TRUE(l.live(1));
+  EXPECT_TRUE(l.answered(1));
+  EXPECT_DOUBLE_EQ(l.command(1).left, 0.2);
+  // A late report about the old writer does not drop the new one.
+  EXPECT_FALSE(l.OnAgentGone(1, 101));
+  EXPECT_TRUE(l.live(1));
+  EXPECT_TRUE(l.OnAgentGone(1, 555));
+}
+
+TEST(LockstepTest, RejoinWithHelloIsWaitedForWithAFreshTimeout) {
+  Lockstep l = Joined(1);
+  l.BeginTick(0, 0.0);
+  l.OnSupervisorAck(0);
+  EXPECT_EQ(l.ExpireSilent(5.0).size(), 1u);
+  EXPECT_TRUE(l.Complete());
+  EXPECT_EQ(l.OnCommand(0, -1, 7, {}, 5.0), R::kJoined);
+  EXPECT_FALSE(l.Complete());
+  EXPECT_TRUE(l.ExpireSilent(7.9).empty());
+  EXPECT_EQ(l.OnCommand(0, 0, 7, {}, 6.0), R::kAccepted);
+  EXPECT_TRUE(l.Complete());
+}
+
+TEST(LockstepTest, SupervisorAckMustReachTheCurrentTick) {
+  Lockstep l(0, 1.0);
+  l.BeginTick(2, 0.0);
+  l.OnSupervisorAck(1);
+  EXPECT_FALSE(l.Complete());
+  l.OnSupervisorAck(2);
+  EXPECT_TRUE(l.Complete());
+  EXPECT_EQ(l.DescribeWaiting(), "nothing");
+}
+
+}  // namespace
+}  // namespace bioforage
