@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/exit_codes.h"
 #include "core/proto/config.pb.h"
 
 namespace bioforage {
@@ -23,9 +24,6 @@ class ConfigError : public std::runtime_error {
   int line_;
   std::string message_;
 };
-
-// Exit code for bad input (configs, command lines, campaign specs).
-constexpr int kExitBadInput = 2;
 
 // Parses and validates text; `name` is used in errors as the file name.
 config::Experiment ParseExperiment(const std::string& text, const std::string& name);

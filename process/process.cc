@@ -10,16 +10,6 @@
 #include <filesystem>
 
 namespace bioforage {
-namespace {
-
-std::atomic<int> g_stop_signal{0};
-
-void OnStopSignal(int sig) {
-  if (g_stop_signal.exchange(sig) != 0) _exit(128 + sig);
-}
-
-}  // namespace
-
 Flags::Flags(int argc, char** argv, const std::set<std::string>& value_flags,
              const std::set<std::string>& switches) {
   for (int i = 1; i < argc; ++i) {
@@ -83,37 +73,5 @@ int DomainFlag(const Flags& flags) {
   if (domain < 0 || domain > 232) throw UsageError("--domain must be in 0..232");
   return static_cast<int>(domain);
 }
-
-void InstallStopHandlers() {
-  struct sigaction sa = {};
-  sa.sa_handler = OnStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  std::signal(SIGPIPE, SIG_IGN);
-}
-
-bool StopRequested() { return g_stop_signal.load() != 0; }
-int StopSignal() { return g_stop_signal.load(); }
-
-double NowSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-std::string ExecutableDir() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) return ".";
-  return exe.parent_path().string();
-}
-
-std::string DataDir() {
-  if (const char* env = std::getenv("BIOFORAGE_DATA_DIR"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  return (std::filesystem::path(ExecutableDir()) / BIOFORAGE_BIN_TO_DATA).lexically_normal().string();
-}
-
-std::string DefaultPython() { return BIOFORAGE_PYTHON; }
 
 }  // namespace bioforage

@@ -1,5 +1,5 @@
-// Small helpers every process main uses: a command-line flag parser that reports bad input with
-// exit code 2, stop signals, and a monotonic clock.
+// LEGACY, being removed by the house issue: the hand-written Flags parser and GuardedMain.
+// New code uses process/flags.h (CLI11), process/signals.h, process/paths.h, core/util/clock.h.
 #ifndef BIOFORAGE_PROCESS_H_
 #define BIOFORAGE_PROCESS_H_
 
@@ -13,14 +13,12 @@
 #include <vector>
 
 #include "core/config.h"
+#include "core/util/clock.h"
+#include "process/flags.h"
+#include "process/paths.h"
+#include "process/signals.h"
 
 namespace bioforage {
-
-// A bad command line; mains print it with the usage and exit with kExitBadInput.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // --name VALUE, --name=VALUE and --switch; positional arguments kept in order.
 class Flags {
@@ -61,25 +59,6 @@ int GuardedMain(const char* name, const char* usage, F&& body) {
     return 1;
   }
 }
-
-// SIGINT and SIGTERM set a flag that loops poll; a second signal exits at once.
-void InstallStopHandlers();
-bool StopRequested();
-int StopSignal();  // the signal that asked to stop, 0 if none
-
-// Seconds on a monotonic clock.
-double NowSeconds();
-
-// The folder of the running executable (from /proc/self/exe).
-std::string ExecutableDir();
-
-// The data folder (arenas/, campaigns/, default.textproto, cyclonedds.xml, idl/, scripts/):
-// $BIOFORAGE_DATA_DIR if set, else share/bioforage beside the executable's bin/ (the build tree
-// mirrors the installed layout).
-std::string DataDir();
-
-// The Python interpreter for plots found at configure time (BIOFORAGE_PYTHON).
-std::string DefaultPython();
 
 }  // namespace bioforage
 

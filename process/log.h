@@ -1,0 +1,18 @@
+// Logging for every process: spdlog (Debian libspdlog-dev) to stdout, with a timestamp, the
+// level and the process name: "2026-12-13 04:01:02.345 info world: agent 2 joined at tick 0".
+// Use spdlog::info / warn / error / debug directly after SetupLogging.
+#ifndef BIOFORAGE_PROCESS_LOG_H_
+#define BIOFORAGE_PROCESS_LOG_H_
+
+#include <string>
+
+namespace bioforage {
+
+// Installs the default logger named `name` at `level` (trace, debug, info, warn, error, off).
+// Throws UsageError for an unknown level. Messages are flushed at once (logs are read live and
+// survive a killed process).
+void SetupLogging(const std::string& name, const std::string& level);
+
+}  // namespace bioforage
+
+#endif  // BIOFORAGE_PROCESS_LOG_H_

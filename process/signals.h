@@ -1,0 +1,15 @@
+// Stop signals, the same in every process: SIGINT and SIGTERM set a flag that loops poll (the
+// process then saves what it has and exits ExitCodeForSignal(sig)); a second signal exits at
+// once. SIGPIPE is ignored.
+#ifndef BIOFORAGE_PROCESS_SIGNALS_H_
+#define BIOFORAGE_PROCESS_SIGNALS_H_
+
+namespace bioforage {
+
+void InstallStopHandlers();
+bool StopRequested();
+int StopSignal();  // the signal that asked to stop, 0 if none
+
+}  // namespace bioforage
+
+#endif  // BIOFORAGE_PROCESS_SIGNALS_H_
