@@ -42,3 +42,8 @@ add_executable(bench_world bench/bench_world.cc)
 target_link_libraries(bench_world PRIVATE bioforage_world)
 add_executable(bench_agent bench/bench_agent.cc)
 target_link_libraries(bench_agent PRIVATE bioforage_agent)
+
+# The layering rule (see the top CMakeLists.txt): a unit test that reads the includes.
+add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P
+         ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
+set_tests_properties(layers PROPERTIES LABELS unit TIMEOUT 60)
