@@ -1,13 +1,13 @@
 #include "agent/brain.h"
 
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <deque>
 #include <map>
 #include <mutex>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 #include <tuple>
 
@@ -15,11 +15,68 @@
 #include "agent/network.h"
 #include "agent/perception.h"
 #include "core/colours.h"
+#include "core/config.h"
+#include "core/proto/agent_state.pb.h"
 
 namespace bioforage::agent {
 namespace {
 
-constexpr const char* kStateHeader = "bioforage-agent-state 1";
+constexpr const char* kStateHeader =
+    "# bioforage agent state: bioforage.agent.AgentState (core/proto/agent_state.proto)\n";
+constexpr const char* kOldStateHeader = "bioforage-agent-state 1";
+
+// The first parse error of a text-format message, with its 1-based line.
+class FirstParseError : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (line_ > 0) return;
+    line_ = line + 1;
+    message_ = "column " + std::to_string(column + 1) + ": " + message;
+  }
+  int line() const { return line_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  int line_ = 0;
+  std::string message_ = "cannot parse the agent state";
+};
+
+// An agent state parsed from text, with the location of each field for errors.
+class StateText {
+ public:
+  StateText(const std::string& text, std::string name) : name_(std::move(name)) {
+    if (text.rfind(kOldStateHeader, 0) == 0) {
+      throw ConfigError(name_, 1,
+                        "an agent state in the old line format, no longer read; delete the file "
+                        "to start the robot naive");
+    }
+    google::protobuf::TextFormat::Parser parser;
+    FirstParseError error;
+    parser.RecordErrorsTo(&error);
+    parser.WriteLocationsTo(&tree_);
+    if (!parser.ParseFromString(text, &state_)) {
+      throw ConfigError(name_, error.line(), error.message());
+    }
+  }
+
+  const AgentState& state() const { return state_; }
+
+  // Throws ConfigError at the line of top-level field `field` (entry `index` of a repeated
+  // one, -1 for a singular one); "" for no line.
+  [[noreturn]] void Fail(const std::string& field, int index, const std::string& message) const {
+    int line = 0;
+    if (const auto* f = AgentState::descriptor()->FindFieldByName(field)) {
+      line = tree_.GetLocation(f, f->is_repeated() ? index : -1).line + 1;
+    }
+    throw ConfigError(name_, line, message);
+  }
+
+ private:
+  std::string name_;
+  AgentState state_;
+  google::protobuf::TextFormat::ParseInfoTree tree_;
+};
 
 std::vector<int> ColoursOf(const config::Experiment& config) {
   std::vector<int> colours;
@@ -69,7 +126,8 @@ ForagingParams NetworkParamsOf(const config::Experiment& config) {
 
 struct Brain::Impl {
   Impl(const config::Experiment& config, int robot_id)
-      : colours(ColoursOf(config)),
+      : robot_id(robot_id),
+        colours(ColoursOf(config)),
         perception(colours, PerceptionParams::FromConfig(config)),
         adaptation(static_cast<int>(colours.size()), AdaptationParams::FromConfig(config.brain())),
         network(Letters(colours), NetworkParamsOf(config)) {
@@ -91,6 +149,7 @@ struct Brain::Impl {
 
   void ApplyThresholds() { network.SetThresholds(adaptation.thresholds()); }
 
+  int robot_id;
   std::vector<int> colours;
   Perception perception;
   ThresholdAdaptation adaptation;
@@ -160,93 +219,76 @@ std::vector<float> Brain::thresholds() const {
 
 std::string Brain::SaveState() const {
   const Impl& m = *impl_;
-  std::ostringstream os;
-  os << kStateHeader << "\n";
-  char buf[64];
+  AgentState state;
+  state.set_robot_id(m.robot_id);
+  if (m.has_last_cycle) state.set_cycle(m.last_cycle);
   for (size_t c = 0; c < m.colours.size(); ++c) {
-    // The shortest of %.15g .. %.17g that reads back to the same double.
-    const double v = m.adaptation.threshold(static_cast<int>(c));
-    for (int digits = 15; digits <= 17; ++digits) {
-      std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
-      if (std::strtod(buf, nullptr) == v) break;
-    }
-    os << Letter(m.colours[c]) << " " << buf << " ";
-    const std::deque<int>& w = m.adaptation.ltm(static_cast<int>(c));
-    if (w.empty()) os << ".";
-    for (int s : w) os << (s > 0 ? '+' : (s < 0 ? '-' : '0'));
-    os << "\n";
+    ColourState* colour = state.add_colour();
+    colour->set_colour(static_cast<config::Colour>(m.colours[c]));
+    colour->set_threshold(m.adaptation.threshold(static_cast<int>(c)));
+    for (int sign : m.adaptation.ltm(static_cast<int>(c))) colour->add_ltm(sign);
   }
-  return os.str();
+  google::protobuf::TextFormat::Printer printer;
+  printer.SetUseShortRepeatedPrimitives(true);  // ltm: [1, -1, ...]
+  std::string text;
+  printer.PrintToString(state, &text);
+  return std::string(kStateHeader) + text;
 }
 
-void Brain::LoadState(const std::string& text) {
+void Brain::LoadState(const std::string& text, const std::string& name) {
   Impl& m = *impl_;
-  auto fail = [](const std::string& what) { throw std::runtime_error("agent state: " + what); };
-  std::istringstream is(text);
-  std::string line;
-  if (!std::getline(is, line) || line != kStateHeader) {
-    fail("first line must be \"" + std::string(kStateHeader) + "\", got \"" + line + "\"");
+  const StateText lines(text, name);
+  const AgentState& state = lines.state();
+  if (state.has_robot_id() && state.robot_id() != m.robot_id) {
+    lines.Fail("robot_id", -1,
+               "the state of robot " + std::to_string(state.robot_id()) + " given to robot " +
+                   std::to_string(m.robot_id));
   }
-  std::map<char, size_t> index;
-  for (size_t c = 0; c < m.colours.size(); ++c) index[Letter(m.colours[c])] = c;
+  if (state.has_cycle() && state.cycle() < 0) lines.Fail("cycle", -1, "cycle must be >= 0");
   std::vector<double> vth(m.colours.size(), 0.0);
   std::vector<std::deque<int>> ltm(m.colours.size());
-  std::set<char> seen;
-  int line_no = 1;
-  while (std::getline(is, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    const std::string where = "line " + std::to_string(line_no) + " (\"" + line + "\"): ";
-    std::istringstream ls(line);
-    std::string letter, value, window, extra;
-    if (!(ls >> letter >> value >> window) || (ls >> extra)) {
-      fail(where + "expected: colour letter, threshold, LTM window (+/- or .)");
+  std::vector<bool> seen(m.colours.size(), false);
+  const AdaptationParams& p = m.adaptation.params();
+  for (int i = 0; i < state.colour_size(); ++i) {
+    const ColourState& colour = state.colour(i);
+    if (!colour.has_colour()) lines.Fail("colour", i, "a colour entry without its colour");
+    const auto it = std::find(m.colours.begin(), m.colours.end(), colour.colour());
+    const std::string label = config::Colour_Name(colour.colour());
+    if (it == m.colours.end()) {
+      lines.Fail("colour", i, "colour " + label + " is not a target of this config");
     }
-    if (letter.size() != 1 || ColourFromLetter(letter[0]) == config::COLOUR_UNSPECIFIED) {
-      fail(where + "'" + letter + "' is not a colour letter");
+    const size_t c = static_cast<size_t>(it - m.colours.begin());
+    if (seen[c]) lines.Fail("colour", i, "colour " + label + " given twice");
+    seen[c] = true;
+    const double v = colour.threshold();
+    if (!colour.has_threshold() || !std::isfinite(v) || v < p.vth_min || v > p.vth_max) {
+      lines.Fail("colour", i,
+                 "colour " + label + ": threshold must be a number in [" +
+                     std::to_string(p.vth_min) + ", " + std::to_string(p.vth_max) + "]");
     }
-    const char l = Letter(ColourFromLetter(letter[0]));
-    if (!index.count(l)) fail(where + "colour " + letter + " is not a target of this config");
-    if (!seen.insert(l).second) fail(where + "colour " + letter + " given twice");
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != value.size() || !std::isfinite(v)) {
-      fail(where + "'" + value + "' is not a number");
-    }
-    std::deque<int> w;
-    if (window != ".") {
-      for (char ch : window) {
-        if (ch == '+') {
-          w.push_back(1);
-        } else if (ch == '-') {
-          w.push_back(-1);
-        } else if (ch == '0') {
-          w.push_back(0);
-        } else {
-          fail(where + "LTM window must be made of + and - (or be .)");
-        }
+    vth[c] = v;
+    for (int sign : colour.ltm()) {
+      if (sign < -1 || sign > 1) {
+        lines.Fail("colour", i, "colour " + label + ": ltm entries must be -1, 0 or 1");
       }
+      ltm[c].push_back(sign);
     }
-    vth[index[l]] = v;
-    ltm[index[l]] = w;
   }
-  if (seen.size() != m.colours.size()) {
-    std::string missing;
-    for (int c : m.colours) {
-      if (!seen.count(Letter(c))) missing += Letter(c);
+  for (size_t c = 0; c < m.colours.size(); ++c) {
+    if (!seen[c]) {
+      lines.Fail("", -1,
+                 "no entry for colour " +
+                     config::Colour_Name(static_cast<config::Colour>(m.colours[c])) +
+                     " of this config");
     }
-    fail("no line for colour(s) " + missing + " of this config");
   }
   try {
     m.adaptation.SetState(vth, ltm);
   } catch (const std::invalid_argument& e) {
-    fail(e.what());
+    lines.Fail("", -1, e.what());
   }
+  m.has_last_cycle = state.has_cycle();
+  m.last_cycle = state.cycle();
   m.ApplyThresholds();
 }
 

@@ -47,10 +47,14 @@ class Brain {
   Telemetry telemetry() const;
   std::vector<float> thresholds() const;
 
-  // Learned state (thresholds and the LTM window) as text, and back; LoadState throws
-  // std::runtime_error naming what is wrong.
+  // Learned state as a bioforage.agent.AgentState message (core/proto/agent_state.proto) in
+  // Protobuf text format: the robot id, the last Rw cycle learned from, per colour the
+  // threshold and the LTM window. LoadState validates it against this robot and config and
+  // throws ConfigError(name, line, what is wrong) (processes exit 2 on it), leaving the state
+  // as it was; `name` is the file the text came from. Files of the old line format
+  // ("bioforage-agent-state 1") are refused with that reason.
   std::string SaveState() const;
-  void LoadState(const std::string& text);
+  void LoadState(const std::string& text, const std::string& name = "agent state");
 
   // The parts, for tests and benchmarks.
   const ForagingNetwork& network() const;

@@ -22,12 +22,7 @@ void IzhikevichNeuron::Reset() {
 }
 
 bool IzhikevichNeuron::Step(double input, double dt_ms) {
-  // Izhikevich (2003), the reference code's update: v twice by dt / 2 "for numerical
-  // stability", then u, then the spike test of eq. (2).
-  const double h = 0.5 * dt_ms;
-  v_ += h * (0.04 * v_ * v_ + 5.0 * v_ + 140.0 - u_ + input);
-  v_ += h * (0.04 * v_ * v_ + 5.0 * v_ + 140.0 - u_ + input);
-  u_ += dt_ms * p_.a * (p_.b * v_ - u_);
+  IntegrateSubthreshold(v_, u_, input, dt_ms, p_);
   if (v_ >= p_.v_peak) {
     v_ = p_.c;
     u_ += p_.d;

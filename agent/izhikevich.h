@@ -31,6 +31,18 @@ double RestingPotential(const IzhikevichParams& p);
 // growing from zero, for any constant input above I*, and rests below it.
 double SaddleNodeCurrent(const IzhikevichParams& p);
 
+// The sub-threshold part of one step of dt ms (before the spike test of eq. 2), as in
+// Izhikevich's reference code: v twice by dt / 2 "for numerical stability", then u. For one
+// neuron (double) or, element-wise, a population (Eigen arrays): the same operations in the
+// same order, so both give the same numbers.
+template <class V, class U, class I>
+void IntegrateSubthreshold(V& v, U& u, const I& input, double dt_ms, const IzhikevichParams& p) {
+  const double h = 0.5 * dt_ms;
+  v += h * (0.04 * v * v + 5.0 * v + 140.0 - u + input);
+  v += h * (0.04 * v * v + 5.0 * v + 140.0 - u + input);
+  u += dt_ms * p.a * (p.b * v - u);
+}
+
 class IzhikevichNeuron {
  public:
   explicit IzhikevichNeuron(const IzhikevichParams& params = {});

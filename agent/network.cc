@@ -13,16 +13,30 @@ namespace bioforage::agent {
 
 SpikingNetwork::SpikingNetwork(const IzhikevichParams& params) : params_(params) {}
 
+namespace {
+
+// Appends one entry to an Eigen vector (while the network is built, not while it runs).
+template <class Vector, class Value>
+void Append(Vector& vector, Value value) {
+  vector.conservativeResize(vector.size() + 1);
+  vector[vector.size() - 1] = value;
+}
+
+}  // namespace
+
 int SpikingNetwork::AddNeuron(std::string name, double bias) {
-  neurons_.emplace_back(params_);
+  const IzhikevichNeuron rest(params_);
   names_.push_back(std::move(name));
-  bias_.push_back(bias);
-  external_.push_back(0.0);
-  input_.push_back(0.0);
-  counts_.push_back(0);
-  noisy_.push_back(0);
-  fired_.push_back(0);
-  return static_cast<int>(neurons_.size()) - 1;
+  Append(v_, rest.v());
+  Append(u_, rest.u());
+  Append(bias_, bias);
+  Append(external_, 0.0);
+  Append(input_, 0.0);
+  Append(counts_, 0.0);
+  Append(noisy_, false);
+  Append(fired_, 0.0);
+  last_gate_.push_back(-1);
+  return size() - 1;
 }
 
 void SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms, double jump) {
@@ -32,8 +46,42 @@ void SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms,
   if (!(tau_ms > 0) || !(jump > 0 && jump <= 1)) {
     throw std::invalid_argument("synapse needs tau_ms > 0 and jump in (0, 1]");
   }
-  synapses_.push_back({pre, post, weight, 0.0, tau_ms, jump, 0.0});
-  decay_dt_ = -1.0;  // recompute the decay factors
+  // Join a closed gate of the same kind if it comes after the post neuron's last synapse (so
+  // that the column order of W keeps each neuron's synapses in the order they were added);
+  // otherwise open a new gate.
+  int gate = -1;
+  for (int g = last_gate_[post] + 1; g < gates(); ++g) {
+    if (gate_pre_[g] == pre && gate_tau_[g] == tau_ms && gate_jump_[g] == jump && x_[g] == 0.0) {
+      gate = g;
+      break;
+    }
+  }
+  if (gate < 0) {
+    gate = gates();
+    gate_pre_.push_back(pre);
+    gate_tau_.push_back(tau_ms);
+    Append(gate_jump_, jump);
+    Append(gate_decay_, 0.0);
+    Append(x_, 0.0);
+    Append(gate_open_, 0.0);
+  }
+  synapses_.push_back({pre, post, weight, tau_ms, jump});
+  synapse_gate_.push_back(gate);
+  last_gate_[post] = gate;
+  built_dt_ = -1.0;  // rebuild W and the decay factors
+}
+
+void SpikingNetwork::Build(double dt_ms) {
+  for (int g = 0; g < gates(); ++g) gate_decay_[g] = std::exp(-dt_ms / gate_tau_[g]);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(synapses_.size());
+  for (size_t s = 0; s < synapses_.size(); ++s) {
+    entries.emplace_back(synapses_[s].post, synapse_gate_[s], synapses_[s].weight);
+  }
+  w_.resize(size(), gates());
+  w_.setFromTriplets(entries.begin(), entries.end());
+  w_.makeCompressed();
+  built_dt_ = dt_ms;
 }
 
 void SpikingNetwork::set_noise(double stddev, uint64_t seed) {
@@ -68,41 +116,42 @@ int SpikingNetwork::Find(const std::string& name) const {
   return -1;
 }
 
-void SpikingNetwork::ClearCounts() { std::fill(counts_.begin(), counts_.end(), 0u); }
+void SpikingNetwork::ClearCounts() { counts_.setZero(); }
 
 void SpikingNetwork::Reset() {
-  for (IzhikevichNeuron& n : neurons_) n.Reset();
-  for (Synapse& s : synapses_) s.x = 0.0;
-  std::fill(fired_.begin(), fired_.end(), 0);
+  const IzhikevichNeuron rest(params_);
+  v_.setConstant(rest.v());
+  u_.setConstant(rest.u());
+  x_.setZero();
+  fired_.setZero();
   ClearCounts();
 }
 
 void SpikingNetwork::Run(int steps, double dt_ms) {
-  if (decay_dt_ != dt_ms) {
-    for (Synapse& s : synapses_) s.decay = std::exp(-dt_ms / s.tau_ms);
-    decay_dt_ = dt_ms;
-  }
+  if (built_dt_ != dt_ms) Build(dt_ms);
   const int n = size();
   for (int step = 0; step < steps; ++step) {
     // 1. Input currents from the synapses' state at the start of the step.
-    for (int i = 0; i < n; ++i) input_[i] = bias_[i] + external_[i];
-    for (const Synapse& s : synapses_) input_[s.post] += s.weight * s.x;
+    input_ = bias_ + external_;
+    input_.noalias() += w_ * x_;
     if (noise_ > 0) {
       for (int i = 0; i < n; ++i) {
         if (noisy_[i]) input_[i] += noise_ * Gaussian();
       }
     }
-    for (int i = 0; i < n; ++i) input_[i] = std::max(input_[i], floor_);
+    input_ = input_.cwiseMax(floor_);
     // 2. Every neuron advances by dt (eqs. 1 and 2).
-    for (int i = 0; i < n; ++i) {
-      fired_[i] = neurons_[i].Step(input_[i], dt_ms) ? 1 : 0;
-      counts_[i] += fired_[i];
-    }
+    IntegrateSubthreshold(v_, u_, input_.array(), dt_ms, params_);
+    // fired is 1 or 0; the products by it below are exact, so each neuron and gate takes
+    // the very values of the branch "if fired: v <- c, u <- u + d, x <- x + jump (1 - x)".
+    fired_ = (v_ >= params_.v_peak).cast<double>();
+    v_ = v_ * (1.0 - fired_) + fired_ * params_.c;
+    u_ += fired_ * params_.d;
+    counts_ += fired_;
     // 3. Synapses close with their time constant and open on a presynaptic spike.
-    for (Synapse& s : synapses_) {
-      s.x *= s.decay;
-      if (fired_[s.pre]) s.x += s.jump * (1.0 - s.x);
-    }
+    for (int g = 0; g < gate_open_.size(); ++g) gate_open_[g] = fired_[gate_pre_[g]];
+    x_.array() *= gate_decay_;
+    x_.array() += gate_open_ * gate_jump_ * (1.0 - x_.array());
   }
 }
 

@@ -7,6 +7,8 @@
 #ifndef BIOFORAGE_AGENT_NETWORK_H_
 #define BIOFORAGE_AGENT_NETWORK_H_
 
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <array>
 #include <cstdint>
 #include <random>
@@ -22,6 +24,14 @@ namespace bioforage::agent {
 // with time constant tau between spikes; it injects weight * x_s into post. jump = 1 makes a
 // synapse that one spike opens fully (its current saturates at `weight` for fast firing);
 // a small jump makes one that integrates the presynaptic rate.
+//
+// The state is held as Eigen vectors, one entry per neuron (v, u, bias, external and total
+// input), and stepped with whole-vector operations. Synapses with the same presynaptic neuron,
+// tau and jump share one gating variable (they open and close together): the gates form the
+// vector x, and the weights a sparse matrix W (neurons x gates), so the synaptic input is W x.
+// W is column-major and its columns are ordered so that each neuron sums its synapses in the
+// order they were added: the floating-point sums are those of a synapse-by-synapse loop.
+// Nothing is allocated while running (the buffers are sized when the network is built).
 class SpikingNetwork {
  public:
   explicit SpikingNetwork(const IzhikevichParams& params = {});
@@ -48,15 +58,19 @@ class SpikingNetwork {
   // Advances `steps` steps of dt_ms; spikes are added to the counters.
   void Run(int steps, double dt_ms);
 
-  int size() const { return static_cast<int>(neurons_.size()); }
+  int size() const { return static_cast<int>(names_.size()); }
   const std::string& name(int neuron) const { return names_[neuron]; }
   int Find(const std::string& name) const;  // -1 if none
   // Spikes since the last ClearCounts.
-  uint32_t count(int neuron) const { return counts_[neuron]; }
+  uint32_t count(int neuron) const { return static_cast<uint32_t>(counts_[neuron]); }
   void ClearCounts();
   // The input current a neuron received at the last step (bias + external + synapses).
   double last_input(int neuron) const { return input_[neuron]; }
-  const IzhikevichNeuron& neuron(int i) const { return neurons_[i]; }
+  // Membrane potential (mV) and recovery variable of a neuron.
+  double v(int neuron) const { return v_[neuron]; }
+  double u(int neuron) const { return u_[neuron]; }
+  // Number of gating variables (synapse columns of W); at most the number of synapses.
+  int gates() const { return static_cast<int>(gate_pre_.size()); }
 
   // Back to rest: neurons at their resting state, synapses closed, counters zero.
   void Reset();
@@ -66,24 +80,33 @@ class SpikingNetwork {
     int pre;
     int post;
     double weight;
-    double decay;  // exp(-dt / tau), for the dt it was computed for
     double tau_ms;
     double jump;
-    double x;
   };
   double Gaussian();
+  // Builds W and the gate decays from synapses_ (after AddSynapse), for this dt.
+  void Build(double dt_ms);
 
   IzhikevichParams params_;
-  std::vector<IzhikevichNeuron> neurons_;
   std::vector<std::string> names_;
-  std::vector<double> bias_;
-  std::vector<double> external_;
-  std::vector<double> input_;
-  std::vector<uint32_t> counts_;
-  std::vector<char> noisy_;
-  std::vector<char> fired_;
-  std::vector<Synapse> synapses_;
-  double decay_dt_ = -1.0;
+  Eigen::ArrayXd v_, u_;
+  Eigen::ArrayXd bias_;
+  Eigen::ArrayXd external_;
+  Eigen::VectorXd input_;
+  Eigen::ArrayXd counts_;  // whole numbers (exact in a double up to 2^53)
+  Eigen::Array<bool, Eigen::Dynamic, 1> noisy_;
+  Eigen::ArrayXd fired_;           // 1 if the neuron spiked at the last step, else 0
+  std::vector<Synapse> synapses_;  // as added
+  std::vector<int> synapse_gate_;  // gate of each synapse
+  std::vector<int> last_gate_;     // per neuron: the gate of its last synapse, -1 if none
+  // Gates: presynaptic neuron, tau, decay exp(-dt / tau) per step, jump, and state x in [0, 1].
+  std::vector<int> gate_pre_;
+  std::vector<double> gate_tau_;
+  Eigen::ArrayXd gate_decay_, gate_jump_;
+  Eigen::VectorXd x_;
+  Eigen::ArrayXd gate_open_;  // 1 if the presynaptic neuron spiked at the last step, else 0
+  Eigen::SparseMatrix<double, Eigen::ColMajor> w_;  // neurons x gates
+  double built_dt_ = -1.0;                          // dt of W and the decays; -1: rebuild
   double floor_ = -40.0;
   double noise_ = 0.0;
   std::mt19937_64 rng_;

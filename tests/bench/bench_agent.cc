@@ -1,10 +1,16 @@
-// Prints the agent's costs: microseconds per Perception::Process and per Brain::Step on the
-// default camera frame (64 x 32, a target blob in view), and the one-off construction time.
-// Asserts nothing.
+// Prints the agent's costs: microseconds per Perception::Process, per ForagingNetwork::Step (the
+// spiking network alone, one control period) and per Brain::Step (both) on the default camera
+// frame (64 x 32, a target blob in view), and the one-off construction time. Each figure is
+// the best and the median of 7 rounds (the machine is shared: the best is the cost, the median
+// shows the noise). Asserts nothing.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
+#include <vector>
 
 #include "agent/brain.h"
+#include "agent/network.h"
 #include "agent/perception.h"
 #include "core/colours.h"
 #include "core/config.h"
@@ -14,6 +20,24 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Micros(Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
+
+struct Timing {
+  double best_us;
+  double median_us;
+};
+
+// Microseconds per call of `run` (after 100 warm-up calls): best and median of 7 rounds.
+Timing Time(int calls, const std::function<void()>& run) {
+  for (int i = 0; i < 100; ++i) run();
+  std::vector<double> rounds;
+  for (int r = 0; r < 7; ++r) {
+    const Clock::time_point t0 = Clock::now();
+    for (int i = 0; i < calls; ++i) run();
+    rounds.push_back(Micros(Clock::now() - t0) / calls);
+  }
+  std::sort(rounds.begin(), rounds.end());
+  return {rounds.front(), rounds[rounds.size() / 2]};
+}
 
 bioforage::SensorData Frame(const bioforage::config::Experiment& cfg) {
   bioforage::SensorData f;
@@ -58,32 +82,37 @@ int main() {
   for (const auto& t : cfg.target()) colours.push_back(t.colour());
   agent::Perception perception(colours, agent::PerceptionParams::FromConfig(cfg));
   agent::Percept percept;
-  constexpr int kPerceptionRuns = 20000;
-  for (int i = 0; i < 100; ++i) perception.Process(frame, &percept);
-  Clock::time_point t0 = Clock::now();
-  for (int i = 0; i < kPerceptionRuns; ++i) perception.Process(frame, &percept);
-  const double perception_us = Micros(Clock::now() - t0) / kPerceptionRuns;
+  const Timing perception_us = Time(5000, [&] { perception.Process(frame, &percept); });
 
-  t0 = Clock::now();
+  Clock::time_point t0 = Clock::now();
   agent::Brain first(cfg, 0);
   const double construct_first_ms = Micros(Clock::now() - t0) / 1000.0;
   t0 = Clock::now();
   agent::Brain brain(cfg, 1);
   const double construct_ms = Micros(Clock::now() - t0) / 1000.0;
 
-  constexpr int kSteps = 5000;
-  for (int i = 0; i < 100; ++i) brain.Step(frame);
-  t0 = Clock::now();
+  agent::ForagingNetwork network = brain.network();  // a copy, fed the frame's percept
+  agent::NetworkInputs inputs;
+  inputs.vision = percept.vision;
+  inputs.target = percept.target;
+  inputs.proximity = percept.proximity;
+  inputs.contact = percept.contact;
   double sink = 0;
-  for (int i = 0; i < kSteps; ++i) sink += brain.Step(frame).left;
-  const double step_us = Micros(Clock::now() - t0) / kSteps;
+  const Timing network_us = Time(2000, [&] { sink += network.Step(inputs)[0]; });
+  const Timing step_us = Time(2000, [&] { sink += brain.Step(frame).left; });
 
   std::printf("camera %d x %d px, %d colours, %d neuron steps per Step\n", frame.width,
               frame.height, static_cast<int>(colours.size()),
               static_cast<int>(
                   cfg.physics().control_period_s() * 1000.0 / cfg.brain().neuron_dt_ms() + 0.5));
-  std::printf("perception:  %8.2f us per frame\n", perception_us);
-  std::printf("Brain::Step: %8.2f us per control period (perception + network)\n", step_us);
+  std::printf("%d neurons, %d synapse gates\n", network.net().size(), network.net().gates());
+  std::printf("                          best   median (us)\n");
+  std::printf("perception:           %8.2f %8.2f per frame\n", perception_us.best_us,
+              perception_us.median_us);
+  std::printf("ForagingNetwork::Step: %7.2f %8.2f per control period (network only)\n",
+              network_us.best_us, network_us.median_us);
+  std::printf("Brain::Step:          %8.2f %8.2f per control period (perception + network)\n",
+              step_us.best_us, step_us.median_us);
   std::printf("Brain():     %8.1f ms first (calibration), %.1f ms with the calibration cached\n",
               construct_first_ms, construct_ms);
   return sink == 12345.678 ? 1 : 0;

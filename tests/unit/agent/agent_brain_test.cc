@@ -1,5 +1,6 @@
 // The Brain's interface: SaveState / LoadState round trip and errors, telemetry, reward
 // handling and determinism.
+#include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -9,6 +10,7 @@
 #include "agent/brain.h"
 #include "core/colours.h"
 #include "core/config.h"
+#include "core/proto/agent_state.pb.h"
 
 namespace bioforage::agent {
 namespace {
@@ -40,7 +42,14 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 TEST(BrainTest, StartsNaive) {
   Brain brain(DefaultExperiment(), 0);
   EXPECT_EQ(brain.thresholds(), (std::vector<float>{20, 20, 20, 20}));
-  EXPECT_EQ(brain.SaveState(), "bioforage-agent-state 1\nB 20 .\nY 20 .\nR 20 .\nV 20 .\n");
+  EXPECT_EQ(brain.SaveState(),
+            "# bioforage agent state: bioforage.agent.AgentState "
+            "(core/proto/agent_state.proto)\n"
+            "robot_id: 0\n"
+            "colour {\n  colour: BLUE\n  threshold: 20\n}\n"
+            "colour {\n  colour: YELLOW\n  threshold: 20\n}\n"
+            "colour {\n  colour: RED\n  threshold: 20\n}\n"
+            "colour {\n  colour: VIOLET\n  threshold: 20\n}\n");
 }
 
 TEST(BrainTest, TelemetryReportsTheCycleInProgress) {
@@ -95,17 +104,32 @@ TEST(BrainTest, RepeatedRewardNumberIsIgnored) {
 TEST(BrainTest, StateRoundTrip) {
   config::Experiment cfg = DefaultExperiment();
   cfg.mutable_brain()->set_alpha(0.5);
-  Brain brain(cfg, 0);
+  Brain brain(cfg, 2);
   Cycle(&brain, 1, {config::BLUE, config::YELLOW});
   Cycle(&brain, 2, {config::BLUE});
   Cycle(&brain, 3, {});
   const std::string text = brain.SaveState();
+  AgentState state;
+  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(text, &state)) << text;
+  EXPECT_EQ(state.robot_id(), 2);
+  EXPECT_EQ(state.cycle(), 3);
+  ASSERT_EQ(state.colour_size(), 4);
   // B: +0.9, +0.9, then -0.3 (window ++- has more wins); Y: +0.9, then -0.3 - 0.5 twice.
-  EXPECT_NE(text.find("B 21.5 ++-\nY 19.8 +--\n"), std::string::npos) << text;
+  EXPECT_EQ(state.colour(0).colour(), config::BLUE);
+  EXPECT_EQ(state.colour(0).threshold(), 21.5);
+  EXPECT_EQ(std::vector<int>(state.colour(0).ltm().begin(), state.colour(0).ltm().end()),
+            (std::vector<int>{1, 1, -1}));
+  EXPECT_EQ(state.colour(1).colour(), config::YELLOW);
+  EXPECT_EQ(state.colour(1).threshold(), 19.8);
+  EXPECT_EQ(std::vector<int>(state.colour(1).ltm().begin(), state.colour(1).ltm().end()),
+            (std::vector<int>{1, -1, -1}));
 
-  Brain restored(cfg, 1);
-  restored.LoadState(text);
+  Brain restored(cfg, 2);
+  restored.LoadState(text, "agent-2.state");
   EXPECT_EQ(restored.thresholds(), brain.thresholds());
+  EXPECT_EQ(restored.SaveState(), text);
+  // The last learned Rw delivered again is not learned twice.
+  restored.OnReward(3);
   EXPECT_EQ(restored.SaveState(), text);
   // And it goes on learning the same way: the LTM window came back too.
   Cycle(&brain, 4, {config::RED});
@@ -114,40 +138,59 @@ TEST(BrainTest, StateRoundTrip) {
   EXPECT_EQ(restored.adaptation().ltm(0).size(), 4u);
 }
 
-TEST(BrainTest, LoadStateAcceptsAnyLineOrderAndLowerCase) {
+TEST(BrainTest, LoadStateAcceptsAnyColourOrder) {
   Brain brain(DefaultExperiment(), 0);
-  brain.LoadState("bioforage-agent-state 1\nv 13.5 --\nR 17 .\n\nY 22 +\nB 0 -----\n");
+  brain.LoadState(
+      "colour { colour: VIOLET threshold: 13.5 ltm: [-1, -1] }\n"
+      "colour { colour: RED threshold: 17 }\n"
+      "colour { colour: YELLOW threshold: 22 ltm: 1 }\n"
+      "colour { colour: BLUE threshold: 0 ltm: [-1, -1, -1, -1, -1] }\n");
   EXPECT_EQ(brain.thresholds(), (std::vector<float>{0, 22, 17, 13.5}));
   EXPECT_EQ(brain.adaptation().ltm(3).size(), 2u);
+  EXPECT_EQ(brain.adaptation().ltm(0).size(), 5u);
 }
 
-TEST(BrainTest, LoadStateRejectsMalformedText) {
-  Brain brain(DefaultExperiment(), 0);
+TEST(BrainTest, LoadStateRejectsBadStatesWithFileAndLine) {
+  Brain brain(DefaultExperiment(), 1);
   const std::string good = brain.SaveState();
-  auto message = [&](const std::string& text) -> std::string {
+  // The error as "file:line: message" (ConfigError, which processes turn into exit code 2).
+  auto error = [&](const std::string& text) -> std::string {
     try {
-      brain.LoadState(text);
-    } catch (const std::runtime_error& e) {
+      brain.LoadState(text, "agent-1.state");
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), "agent-1.state");
       return e.what();
     }
     return "(no error)";
   };
-  EXPECT_NE(message("").find("first line"), std::string::npos);
-  EXPECT_NE(message(Replace(good, "state 1", "state 2")).find("first line"), std::string::npos);
-  EXPECT_NE(message(Replace(good, "B 20 .", "B twenty .")).find("not a number"), std::string::npos);
-  EXPECT_NE(message(Replace(good, "B 20 .", "B 20")).find("expected"), std::string::npos);
-  EXPECT_NE(message(Replace(good, "B 20 .", "B 20 . x")).find("expected"), std::string::npos);
-  EXPECT_NE(message(Replace(good, "B 20 .", "B 20 +x-")).find("LTM window"), std::string::npos);
-  EXPECT_NE(message(Replace(good, "B 20 .", "B 25 .")).find("outside"), std::string::npos);
-  EXPECT_NE(message(Replace(good, "B 20 .", "B nan .")).find("not a number"), std::string::npos);
-  EXPECT_NE(message(Replace(good, "B 20 .", "Q 20 .")).find("not a colour letter"),
-            std::string::npos);
-  // Colour sets that do not match the config.
-  EXPECT_NE(message(Replace(good, "B 20 .", "G 20 .")).find("not a target of this config"),
-            std::string::npos);
-  EXPECT_NE(message(Replace(good, "B 20 .\n", "")).find("no line for colour(s) B"),
-            std::string::npos);
-  EXPECT_NE(message(Replace(good, "Y 20 .", "B 20 .")).find("given twice"), std::string::npos);
+  auto has = [](const std::string& what, const std::string& part) {
+    return what.find(part) != std::string::npos;
+  };
+  // Syntax and schema errors from the parser, at their line.
+  EXPECT_PRED2(has, error("robot_id: 1\nbogus: 3\n"), "agent-1.state:2: ");
+  EXPECT_PRED2(has, error("robot_id: 1\nbogus: 3\n"), "bogus");
+  EXPECT_PRED2(has, error(Replace(good, "threshold: 20", "threshold: twenty")),
+               "agent-1.state:5: ");
+  EXPECT_PRED2(has, error(Replace(good, "colour: BLUE", "colour: PURPLE")), "PURPLE");
+  // Values checked against this robot and config, at the line of their entry.
+  EXPECT_PRED2(has, error(Replace(good, "robot_id: 1", "robot_id: 3")),
+               "agent-1.state:2: the state of robot 3 given to robot 1");
+  EXPECT_PRED2(has, error(Replace(good, "threshold: 20", "threshold: 25")),
+               "agent-1.state:3: colour BLUE: threshold must be a number in [0");
+  EXPECT_PRED2(has, error(Replace(good, "threshold: 20", "threshold: nan")), "threshold must be");
+  EXPECT_PRED2(has, error(Replace(good, "threshold: 20\n", "threshold: 20\n  ltm: 2\n")),
+               "agent-1.state:3: colour BLUE: ltm entries must be -1, 0 or 1");
+  EXPECT_PRED2(has, error(Replace(good, "colour: BLUE", "colour: GREEN")),
+               "agent-1.state:3: colour GREEN is not a target of this config");
+  EXPECT_PRED2(has, error(Replace(good, "colour: YELLOW", "colour: BLUE")),
+               "agent-1.state:7: colour BLUE given twice");
+  EXPECT_PRED2(has, error(Replace(good, "colour: BLUE", "")),
+               "agent-1.state:3: a colour entry without its colour");
+  EXPECT_PRED2(has, error("robot_id: 1\n"), "agent-1.state: no entry for colour BLUE");
+  EXPECT_PRED2(has, error(Replace(good, "robot_id: 1", "cycle: -4")), "cycle must be >= 0");
+  // The old line format is refused, saying so.
+  EXPECT_PRED2(has, error("bioforage-agent-state 1\nB 20 .\nY 20 .\nR 20 .\nV 20 .\n"),
+               "agent-1.state:1: an agent state in the old line format");
   // A failed load leaves the state as it was.
   EXPECT_EQ(brain.SaveState(), good);
 }

@@ -219,7 +219,7 @@ TEST(NetworkTest, InputFloorKeepsTheSchemeStable) {
   const int n = net.AddNeuron("n", -800.0);
   net.Run(1000, 1.0);
   EXPECT_EQ(net.count(n), 0u);
-  EXPECT_GT(net.neuron(n).v(), -110.0);
+  EXPECT_GT(net.v(n), -110.0);
   EXPECT_EQ(net.last_input(n), -40.0);
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "agent/izhikevich.h"
+#include "agent/network.h"
 
 namespace bioforage::agent {
 namespace {
@@ -57,9 +58,32 @@ TEST(NeuronTest, SilentBelowTheRheobaseFiresAbove) {
   for (double above : {kRheobase + 0.05, kRheobase + 0.5, 25.0}) {
     EXPECT_GT(Spikes(above, 20000), 0) << "I = " << above;
   }
-  // The paper's maximal bias g_a V_th = 22 alone is just below the rheobase: a vision neuron
-  // never fires without its stimulus.
-  EXPECT_LT(22.0, kRheobase);
+}
+
+TEST(NeuronTest, SimulatedRheobaseIsTheSaddleNodeCurrent) {
+  // The smallest constant current that makes a neuron started at rest fire within 20 s, found
+  // by bisection on the simulation (not on the formula): it sits at the derived saddle-node
+  // current, within what 20 s of class I slow-down near the bifurcation can resolve.
+  double silent = 0.0, fires = 40.0;
+  ASSERT_EQ(Spikes(silent, 20000), 0);
+  ASSERT_GT(Spikes(fires, 20000), 0);
+  while (fires - silent > 1e-4) {
+    const double mid = 0.5 * (silent + fires);
+    (Spikes(mid, 20000) > 0 ? fires : silent) = mid;
+  }
+  EXPECT_NEAR(fires, kRheobase, 0.01);
+  EXPECT_LE(silent, kRheobase);
+}
+
+TEST(NeuronTest, MaximalVisionBiasAloneStaysSilentAndAStimulusMakesItFire) {
+  // The paper's maximal bias g_a V_th = 22 (brain.vth_max) alone is just below the rheobase:
+  // a vision neuron never fires without its stimulus; 22.6, just above, fires.
+  SpikingNetwork net;
+  const int at_max_bias = net.AddNeuron("V_max", 22.0);
+  const int above = net.AddNeuron("V_above", 22.6);
+  net.Run(20000, 1.0);
+  EXPECT_EQ(net.count(at_max_bias), 0u);
+  EXPECT_GT(net.count(above), 0u);
 }
 
 TEST(NeuronTest, RateGrowsWithInput) {
