@@ -159,6 +159,7 @@ struct Brain::Impl {
   std::vector<uint32_t> cycle_spikes;  // since the last reward: per colour V spikes, O_L, O_R
   int last_cycle = 0;
   bool has_last_cycle = false;
+  int learned_cycle = -1;  // the last Rw learned from, saved in the state; -1: none
 };
 
 Brain::Brain(const config::Experiment& config, int robot_id)
@@ -190,6 +191,7 @@ void Brain::OnReward(int cycle) {
   if (m.has_last_cycle && cycle == m.last_cycle) return;  // the same Rw delivered twice
   m.has_last_cycle = true;
   m.last_cycle = cycle;
+  m.learned_cycle = cycle;
   m.adaptation.OnReward();
   m.ApplyThresholds();
   std::fill(m.cycle_spikes.begin(), m.cycle_spikes.end(), 0u);
@@ -221,7 +223,7 @@ std::string Brain::SaveState() const {
   const Impl& m = *impl_;
   AgentState state;
   state.set_robot_id(m.robot_id);
-  if (m.has_last_cycle) state.set_cycle(m.last_cycle);
+  if (m.learned_cycle >= 0) state.set_cycle(m.learned_cycle);
   for (size_t c = 0; c < m.colours.size(); ++c) {
     ColourState* colour = state.add_colour();
     colour->set_colour(static_cast<config::Colour>(m.colours[c]));
@@ -287,8 +289,7 @@ void Brain::LoadState(const std::string& text, const std::string& name) {
   } catch (const std::invalid_argument& e) {
     lines.Fail("", -1, e.what());
   }
-  m.has_last_cycle = state.has_cycle();
-  m.last_cycle = state.cycle();
+  m.learned_cycle = state.has_cycle() ? state.cycle() : -1;
   m.ApplyThresholds();
 }
 

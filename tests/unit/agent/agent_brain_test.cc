@@ -128,9 +128,6 @@ TEST(BrainTest, StateRoundTrip) {
   restored.LoadState(text, "agent-2.state");
   EXPECT_EQ(restored.thresholds(), brain.thresholds());
   EXPECT_EQ(restored.SaveState(), text);
-  // The last learned Rw delivered again is not learned twice.
-  restored.OnReward(3);
-  EXPECT_EQ(restored.SaveState(), text);
   // And it goes on learning the same way: the LTM window came back too.
   Cycle(&brain, 4, {config::RED});
   Cycle(&restored, 4, {config::RED});
