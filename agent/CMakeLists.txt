@@ -3,7 +3,7 @@
 file(GLOB _srcs CONFIGURE_DEPENDS *.cc)
 list(FILTER _srcs EXCLUDE REGEX ".*/main\\.cc$")
 add_library(bioforage_agent STATIC ${_srcs})
-target_link_libraries(bioforage_agent PUBLIC bioforage_core ${OpenCV_LIBS} Eigen3::Eigen)
+target_link_libraries(bioforage_agent PUBLIC bioforage_core spdlog::spdlog ${OpenCV_LIBS} Eigen3::Eigen)
 target_compile_options(bioforage_agent PRIVATE ${BIOFORAGE_WARNINGS})
 
 add_executable(agent main.cc)

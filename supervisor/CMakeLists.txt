@@ -3,7 +3,7 @@
 file(GLOB _srcs CONFIGURE_DEPENDS *.cc)
 list(FILTER _srcs EXCLUDE REGEX ".*/main\\.cc$")
 add_library(bioforage_supervisor STATIC ${_srcs})
-target_link_libraries(bioforage_supervisor PUBLIC bioforage_core)
+target_link_libraries(bioforage_supervisor PUBLIC bioforage_core spdlog::spdlog)
 target_compile_options(bioforage_supervisor PRIVATE ${BIOFORAGE_WARNINGS})
 
 add_executable(supervisor main.cc)

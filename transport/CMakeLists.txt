@@ -1,5 +1,7 @@
 # transport: the only library that includes <dds/dds.h>. The DDS types come from idl/ through
-# Cyclone's idlc (C); each topic is declared once in topics.h.
+# Cyclone's idlc (C); each topic is declared once in topics.h (name, descriptor, QoS, partition),
+# convert.h turns samples into the plain structs of core/messages.h, cyclone_log.h summarises
+# Cyclone's own repeated warnings.
 idlc_generate(TARGET bioforage_idl FILES ${PROJECT_SOURCE_DIR}/idl/bioforage.idl
               DEFAULT_EXTENSIBILITY final)
 get_target_property(_idl_srcs bioforage_idl INTERFACE_SOURCES)
@@ -14,5 +16,6 @@ file(GLOB _srcs CONFIGURE_DEPENDS *.cc)
 add_library(bioforage_transport STATIC ${_srcs} ${_idl_srcs}
             ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc)
 target_include_directories(bioforage_transport PUBLIC ${_idl_incs})
-target_link_libraries(bioforage_transport PUBLIC bioforage_core CycloneDDS::ddsc Threads::Threads)
+target_link_libraries(bioforage_transport PUBLIC bioforage_core CycloneDDS::ddsc Threads::Threads
+                      PRIVATE spdlog::spdlog)
 target_compile_options(bioforage_transport PRIVATE ${BIOFORAGE_WARNINGS})

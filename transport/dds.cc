@@ -4,16 +4,19 @@
 #include <map>
 #include <mutex>
 
+#include "transport/cyclone_log.h"
+
 namespace bioforage::dds {
 
 extern const char* const kLoopbackConfigXml;
 
 namespace {
 
-// Domains created with the loopback config, shared by the participants of this process.
+// Domains created with the loopback config, shared by the participants of this process: the
+// domain's handle (0 if it existed already) and the number of participants using it.
 struct DomainRegistry {
   std::mutex mu;
-  std::map<dds_domainid_t, std::pair<dds_entity_t, int>> domains;  // handle, users
+  std::map<dds_domainid_t, std::pair<dds_entity_t, int>> domains;
 };
 
 DomainRegistry& Registry() {
@@ -63,26 +66,41 @@ Qos::Qos(const QosSpec& spec) : qos_(dds_create_qos()) {
   }
 }
 
-Participant::Participant(dds_domainid_t domain) : domain_(domain) {
+Participant::DomainUse::DomainUse(dds_domainid_t domain) : domain_(domain) {
+  InstallCycloneLogSummary();
   const char* uri = std::getenv("CYCLONEDDS_URI");
-  if (uri == nullptr || *uri == '\0') {
-    DomainRegistry& reg = Registry();
-    std::lock_guard<std::mutex> lock(reg.mu);
-    auto it = reg.domains.find(domain);
-    if (it == reg.domains.end()) {
-      const dds_entity_t d = dds_create_domain(domain, LoopbackConfigXml().c_str());
-      if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) {
-        Check(d, "create domain " + std::to_string(domain) + " with the loopback config");
-      }
-      reg.domains[domain] = {d > 0 ? d : 0, 1};
-    } else {
-      ++it->second.second;
+  if (uri != nullptr && *uri != '\0') return;
+  DomainRegistry& reg = Registry();
+  std::lock_guard<std::mutex> lock(reg.mu);
+  auto it = reg.domains.find(domain);
+  if (it == reg.domains.end()) {
+    const dds_entity_t d = dds_create_domain(domain, LoopbackConfigXml().c_str());
+    // PRECONDITION_NOT_MET: the domain exists already (made by code outside this class); use it.
+    if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) {
+      Check(d, "create domain " + std::to_string(domain) + " with the loopback config");
     }
-    // The registry keeps the domain alive while any participant of this process uses it.
+    reg.domains[domain] = {d > 0 ? d : 0, 1};
+  } else {
+    ++it->second.second;
   }
-  participant_ = Entity(Check(dds_create_participant(domain, nullptr, nullptr),
-                              "create participant on domain " + std::to_string(domain)));
+  counted_ = true;
 }
+
+Participant::DomainUse::~DomainUse() {
+  if (!counted_) return;
+  DomainRegistry& reg = Registry();
+  std::lock_guard<std::mutex> lock(reg.mu);
+  auto it = reg.domains.find(domain_);
+  if (it == reg.domains.end() || --it->second.second > 0) return;
+  if (it->second.first > 0) dds_delete(it->second.first);
+  reg.domains.erase(it);
+}
+
+Participant::Participant(dds_domainid_t domain)
+    : domain_(domain),
+      domain_use_(domain),
+      participant_(Check(dds_create_participant(domain, nullptr, nullptr),
+                         "create participant on domain " + std::to_string(domain))) {}
 
 Entity MakePublisher(const Participant& participant, const std::string& partition) {
   if (partition.empty()) return Entity();

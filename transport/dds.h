@@ -80,16 +80,33 @@ class Qos {
 };
 
 // A domain participant on `domain`. Unless CYCLONEDDS_URI is set, the domain is first created
-// with LoopbackConfigXml(), so nothing leaves loopback by default.
+// with LoopbackConfigXml(), so nothing leaves loopback by default. Cyclone's own log goes through
+// a sink that summarises repeated warnings (transport/cyclone_log.h).
 class Participant {
  public:
   explicit Participant(dds_domainid_t domain);
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
   dds_entity_t handle() const { return participant_.handle(); }
   dds_domainid_t domain() const { return domain_; }
 
  private:
+  // This participant's use of the loopback domain: the domain created with the loopback config
+  // is shared by the participants of this process and deleted when the last one goes.
+  class DomainUse {
+   public:
+    explicit DomainUse(dds_domainid_t domain);
+    ~DomainUse();
+    DomainUse(const DomainUse&) = delete;
+    DomainUse& operator=(const DomainUse&) = delete;
+
+   private:
+    dds_domainid_t domain_;
+    bool counted_ = false;  // false when CYCLONEDDS_URI configures the domain instead
+  };
+
   dds_domainid_t domain_;
-  Entity domain_entity_;  // deleted after the participant (members die in reverse order)
+  DomainUse domain_use_;  // released after the participant (members die in reverse order)
   Entity participant_;
 };
 

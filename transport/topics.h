@@ -1,20 +1,23 @@
-// Topic names and QoS of the contract in idl/bioforage.idl, shared by every process.
+// Every topic of the contract in idl/bioforage.idl, declared once: its name, its sample type and
+// descriptor, its QoS, its partition rule, and why. A node declares an endpoint by naming the
+// topic's traits only:
+//
+//   topics::Topic<topics::SensorFrameTopic> frames(participant);
+//   topics::Writer<topics::SensorFrameTopic> w(participant, frames, robot);  // partition of robot
+//   topics::Reader<topics::RewardTopic> rewards(participant, reward_topic);
+//
+// The QoS building blocks (LockstepQos, ...) and the k* names stay for tools and tests that
+// declare a raw dds::Topic; they are the same values the traits use.
 #ifndef BIOFORAGE_TOPICS_H_
 #define BIOFORAGE_TOPICS_H_
+
+#include <bioforage.h>
 
 #include <string>
 
 #include "transport/dds.h"
 
 namespace bioforage::topics {
-
-inline constexpr char kSensorFrame[] = "bioforage_SensorFrame";
-inline constexpr char kMotorCommand[] = "bioforage_MotorCommand";
-inline constexpr char kTargetState[] = "bioforage_TargetState";
-inline constexpr char kReward[] = "bioforage_Reward";
-inline constexpr char kTargetContact[] = "bioforage_TargetContact";
-inline constexpr char kWorldState[] = "bioforage_WorldState";
-inline constexpr char kAgentTelemetry[] = "bioforage_AgentTelemetry";
 
 // Sensor frames travel in one partition per robot, so an agent's reader only ever matches the
 // world's writer for its own robot: agents never receive each other's frames.
@@ -25,12 +28,103 @@ inline std::string RobotPartition(int robot) { return "robot" + std::to_string(r
 // discovery, and within a tick there is never more than one sample to keep.
 inline dds::QosSpec LockstepQos() { return dds::QosSpec{true, true, 1, "", 0}; }
 inline dds::QosSpec SensorFrameQos(int robot) {
-  return dds::QosSpec{true, true, 1, RobotPartition(robot), 0};
+  dds::QosSpec q = LockstepQos();
+  q.partition = RobotPartition(robot);
+  return q;
 }
 // Every Rw must reach every agent; a few are kept for agents that lag a tick behind.
 inline dds::QosSpec RewardQos() { return dds::QosSpec{true, true, 16, "", 0}; }
 // Telemetry and contact events are kept whole for observers.
 inline dds::QosSpec EventQos() { return dds::QosSpec{true, true, 64, "", 0}; }
+
+// world -> agent N, one per robot per tick, in the partition RobotPartition(N).
+struct SensorFrameTopic {
+  using Sample = bioforage_msg_SensorFrame;
+  static constexpr const char* kName = "bioforage_SensorFrame";
+  static const dds_topic_descriptor_t* Descriptor() { return &bioforage_msg_SensorFrame_desc; }
+  static dds::QosSpec Qos(int robot) { return SensorFrameQos(robot); }
+};
+
+// agent N -> world: the answer to each frame, and a hello (tick -1) at start. Lockstep QoS.
+struct MotorCommandTopic {
+  using Sample = bioforage_msg_MotorCommand;
+  static constexpr const char* kName = "bioforage_MotorCommand";
+  static const dds_topic_descriptor_t* Descriptor() { return &bioforage_msg_MotorCommand_desc; }
+  static dds::QosSpec Qos(int = 0) { return LockstepQos(); }
+};
+
+// supervisor -> world, once per world tick: the active target, and the tick's ack. Lockstep QoS.
+struct TargetStateTopic {
+  using Sample = bioforage_msg_TargetState;
+  static constexpr const char* kName = "bioforage_TargetState";
+  static const dds_topic_descriptor_t* Descriptor() { return &bioforage_msg_TargetState_desc; }
+  static dds::QosSpec Qos(int = 0) { return LockstepQos(); }
+};
+
+// world -> supervisor, observers: ground truth of each tick. Lockstep QoS.
+struct WorldStateTopic {
+  using Sample = bioforage_msg_WorldState;
+  static constexpr const char* kName = "bioforage_WorldState";
+  static const dds_topic_descriptor_t* Descriptor() { return &bioforage_msg_WorldState_desc; }
+  static dds::QosSpec Qos(int = 0) { return LockstepQos(); }
+};
+
+// supervisor -> agents, observers: the global Rw (RewardQos: none may be lost).
+struct RewardTopic {
+  using Sample = bioforage_msg_Reward;
+  static constexpr const char* kName = "bioforage_Reward";
+  static const dds_topic_descriptor_t* Descriptor() { return &bioforage_msg_Reward_desc; }
+  static dds::QosSpec Qos(int = 0) { return RewardQos(); }
+};
+
+// world -> observers: a robot entered the active target (EventQos).
+struct TargetContactTopic {
+  using Sample = bioforage_msg_TargetContact;
+  static constexpr const char* kName = "bioforage_TargetContact";
+  static const dds_topic_descriptor_t* Descriptor() { return &bioforage_msg_TargetContact_desc; }
+  static dds::QosSpec Qos(int = 0) { return EventQos(); }
+};
+
+// agent N -> supervisor, observers: what it learned after each Rw (EventQos).
+struct AgentTelemetryTopic {
+  using Sample = bioforage_msg_AgentTelemetry;
+  static constexpr const char* kName = "bioforage_AgentTelemetry";
+  static const dds_topic_descriptor_t* Descriptor() { return &bioforage_msg_AgentTelemetry_desc; }
+  static dds::QosSpec Qos(int = 0) { return EventQos(); }
+};
+
+// The names, for code that declares a raw dds::Topic.
+inline constexpr const char* kSensorFrame = SensorFrameTopic::kName;
+inline constexpr const char* kMotorCommand = MotorCommandTopic::kName;
+inline constexpr const char* kTargetState = TargetStateTopic::kName;
+inline constexpr const char* kReward = RewardTopic::kName;
+inline constexpr const char* kTargetContact = TargetContactTopic::kName;
+inline constexpr const char* kWorldState = WorldStateTopic::kName;
+inline constexpr const char* kAgentTelemetry = AgentTelemetryTopic::kName;
+
+// The topic of traits Tr on a participant.
+template <typename Tr>
+class Topic : public dds::Topic<typename Tr::Sample> {
+ public:
+  explicit Topic(const dds::Participant& participant)
+      : dds::Topic<typename Tr::Sample>(participant, Tr::Descriptor(), Tr::kName) {}
+};
+
+// A writer of Tr's samples with Tr's QoS (`robot` picks the partition where Tr has one).
+template <typename Tr>
+class Writer : public dds::Writer<typename Tr::Sample> {
+ public:
+  Writer(const dds::Participant& participant, const Topic<Tr>& topic, int robot = 0)
+      : dds::Writer<typename Tr::Sample>(participant, topic, Tr::Qos(robot)) {}
+};
+
+// A reader of Tr's samples with Tr's QoS.
+template <typename Tr>
+class Reader : public dds::Reader<typename Tr::Sample> {
+ public:
+  Reader(const dds::Participant& participant, const Topic<Tr>& topic, int robot = 0)
+      : dds::Reader<typename Tr::Sample>(participant, topic, Tr::Qos(robot)) {}
+};
 
 }  // namespace bioforage::topics
 

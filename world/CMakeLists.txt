@@ -4,7 +4,7 @@ file(GLOB _srcs CONFIGURE_DEPENDS *.cc)
 list(FILTER _srcs EXCLUDE REGEX ".*/main\\.cc$")
 add_library(bioforage_world STATIC ${_srcs})
 target_include_directories(bioforage_world SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})
-target_link_libraries(bioforage_world PUBLIC bioforage_core ${BULLET_LIBRARIES} ${OpenCV_LIBS})
+target_link_libraries(bioforage_world PUBLIC bioforage_core spdlog::spdlog ${BULLET_LIBRARIES} ${OpenCV_LIBS})
 target_compile_options(bioforage_world PRIVATE ${BIOFORAGE_WARNINGS})
 
 add_executable(world main.cc)

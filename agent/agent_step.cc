@@ -1,0 +1,48 @@
+#include "agent/agent_step.h"
+
+#include <spdlog/spdlog.h>
+
+namespace bioforage::agent {
+
+AgentStep::AgentStep(const config::Experiment& config, int robot_id)
+    : id_(robot_id), brain_(config, robot_id) {}
+
+void AgentStep::OnReward(const RewardMsg& reward) {
+  if (reward.cycle > learned_cycle_) pending_rewards_[reward.cycle] = reward.tick;
+}
+
+bool AgentStep::Accepts(const SensorFrameMsg& f) const {
+  if (f.robot != id_) return false;
+  return f.data.tick > last_tick_ || (f.data.tick == last_tick_ && f.finished);
+}
+
+void AgentStep::OnFrame(const SensorFrameMsg& frame) {
+  frame_ = frame;
+  if (seen_frame_) return;
+  // A naive or restarted agent does not learn from rewards it did not live through.
+  learned_cycle_ = frame.cycle;
+  seen_frame_ = true;
+  spdlog::info("first frame at tick {} (cycle {})", frame.data.tick, frame.cycle);
+}
+
+std::optional<TelemetryMsg> AgentStep::LearnNext() {
+  if (CaughtUp()) return std::nullopt;
+  auto it = pending_rewards_.find(learned_cycle_ + 1);
+  if (it == pending_rewards_.end()) return std::nullopt;
+  const int64_t tick = it->second;
+  pending_rewards_.erase(it);
+  ++learned_cycle_;
+  // Telemetry holds what the cycle's STM was, then the thresholds after learning.
+  const Telemetry before = brain_.telemetry();
+  brain_.OnReward(learned_cycle_);
+  const Telemetry after = brain_.telemetry();
+  return TelemetryMsg{id_,           learned_cycle_,  tick, after.colours, after.thresholds,
+                      before.spikes, before.retrieved};
+}
+
+MotorCommandMsg AgentStep::Act() {
+  last_tick_ = frame_.data.tick;
+  return MotorCommandMsg{id_, frame_.data.tick, brain_.Step(frame_.data)};
+}
+
+}  // namespace bioforage::agent

@@ -1,0 +1,62 @@
+// The agent node's rules, without DDS: one robot's Brain driven by its own frames and the
+// global reward. agent/main.cc feeds it what arrives and writes out what it returns.
+//
+// The determinism contract: a frame of tick k carries the number of Rw given before k; before
+// stepping on the frame the agent learns from every Rw up to that number, in order (the node
+// waits for late Rw samples), so learning happens at the same tick in every run. A naive or
+// restarted agent does not learn from Rw it did not live through: its first frame's count is
+// where it starts. The telemetry of Rw n holds the cycle's STM and spike counts from before
+// learning and the thresholds from after.
+#ifndef BIOFORAGE_AGENT_AGENT_STEP_H_
+#define BIOFORAGE_AGENT_AGENT_STEP_H_
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "agent/brain.h"
+#include "core/messages.h"
+#include "core/proto/config.pb.h"
+
+namespace bioforage::agent {
+
+class AgentStep {
+ public:
+  AgentStep(const config::Experiment& config, int robot_id);
+
+  int id() const { return id_; }
+  // A reward sample; kept until learned (duplicates and Rw already learned are ignored).
+  void OnReward(const RewardMsg& reward);
+  // Whether a frame is one to act on: this robot's, newer than the last answered (the final
+  // frame repeats the last tick with `finished` set).
+  bool Accepts(const SensorFrameMsg& frame) const;
+  // The frame to act on next (one Accepts); the first one sets where learning starts.
+  void OnFrame(const SensorFrameMsg& frame);
+  // Learns the next Rw the current frame announces, if it has arrived; returns its telemetry.
+  std::optional<TelemetryMsg> LearnNext();
+  // Every Rw the current frame announces is learned: Act() may go.
+  bool CaughtUp() const { return learned_cycle_ >= frame_.cycle; }
+  // Steps the brain on the current frame (CaughtUp() must hold) and returns its answer.
+  MotorCommandMsg Act();
+
+  const SensorFrameMsg& frame() const { return frame_; }
+  bool seen_frame() const { return seen_frame_; }
+  int learned_cycle() const { return learned_cycle_; }
+  std::string SaveState() const { return brain_.SaveState(); }
+  void LoadState(const std::string& text) { brain_.LoadState(text); }
+  const Brain& brain() const { return brain_; }
+
+ private:
+  int id_;
+  Brain brain_;
+  SensorFrameMsg frame_;
+  bool seen_frame_ = false;
+  int64_t last_tick_ = -1;
+  int learned_cycle_ = 0;
+  std::map<int, int64_t> pending_rewards_;  // Rw cycle -> tick
+};
+
+}  // namespace bioforage::agent
+
+#endif  // BIOFORAGE_AGENT_AGENT_STEP_H_

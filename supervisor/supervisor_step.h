@@ -1,0 +1,64 @@
+// The supervisor node's rules, without DDS: per world tick, the Sequencer's step, the run log,
+// the Rw and the tick's acknowledgement, in that order (the Rw goes out before the ack of its
+// tick, and the world does not step until it has the ack, so every agent sees the Rw in time);
+// liveness changes; and, at the end, whether every live agent's telemetry of the last Rw is in.
+// supervisor/main.cc feeds it the world's states and the agents' telemetry.
+#ifndef BIOFORAGE_SUPERVISOR_SUPERVISOR_STEP_H_
+#define BIOFORAGE_SUPERVISOR_SUPERVISOR_STEP_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/messages.h"
+#include "core/proto/config.pb.h"
+#include "supervisor/run_log.h"
+#include "supervisor/sequencer.h"
+
+namespace bioforage::supervisor {
+
+class SupervisorStep {
+ public:
+  // Where a world tick's results go, in the order they are made.
+  class Outputs {
+   public:
+    virtual ~Outputs() = default;
+    virtual void Reward(const RewardMsg& rw) = 0;
+    virtual void Ack(const TargetStateMsg& target) = 0;
+  };
+
+  // Creates the run's files in out_dir (RunLog); `config` must outlive the step.
+  SupervisorStep(const config::Experiment& config, const std::string& out_dir, int domain);
+
+  // The target state that acknowledges `tick` (-1: the supervisor is up).
+  TargetStateMsg Ack(int64_t tick) const;
+  // A world state worth handling: a tick not seen yet, while the run goes on.
+  bool Accepts(const WorldStateMsg& state) const;
+  void OnWorldTick(const WorldStateMsg& state, Outputs& out);
+  void OnTelemetry(const TelemetryMsg& telemetry);
+  // Every live agent's telemetry of the last Rw is in.
+  bool TelemetryComplete() const;
+
+  bool finished() const { return sequencer_.finished(); }
+  // Ends the run log early ("interrupted", "world gone").
+  void Abort(const std::string& reason, double wall_s);
+  // Ends the run log after the sequencer finished; returns the exit code (kExitMaxSimTime if
+  // max_sim_time_s stopped the run before the cycles asked).
+  int Finish(double wall_s);
+
+  int64_t ticks() const { return last_tick_ + 1; }
+  double sim_time() const { return last_sim_time_; }
+  const Sequencer& sequencer() const { return sequencer_; }
+
+ private:
+  const config::Experiment& cfg_;
+  Sequencer sequencer_;
+  RunLog log_;
+  std::vector<bool> alive_;
+  int64_t last_tick_ = -1;
+  double last_sim_time_ = 0.0;
+};
+
+}  // namespace bioforage::supervisor
+
+#endif  // BIOFORAGE_SUPERVISOR_SUPERVISOR_STEP_H_

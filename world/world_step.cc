@@ -1,0 +1,138 @@
+#include "world/world_step.h"
+
+#include <spdlog/spdlog.h>
+
+namespace bioforage::world {
+
+WorldStep::WorldStep(const config::Experiment& config, double now_s)
+    : cfg_(config),
+      sim_(config),
+      lockstep_(config.robots(), config.timing().agent_timeout_s()),
+      supervisor_(config.timing().startup_timeout_s(), config.timing().peer_timeout_s(), now_s),
+      start_s_(now_s),
+      frames_(config.robots()) {
+  ack_.tick = -2;  // nothing from the supervisor yet
+}
+
+void WorldStep::SetAlive(int robot, bool alive) {
+  sim_.SetEnabled(robot, alive);
+  if (cfg_.dead_robot() == config::Experiment::DEAD_ROBOT_REMOVED) sim_.SetPresent(robot, alive);
+}
+
+void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_s) {
+  const auto result = lockstep_.OnCommand(c.robot, c.tick, writer, c.speeds, now_s);
+  switch (result) {
+    case Lockstep::CommandResult::kJoined:
+      spdlog::info("agent {} joined at tick {}", c.robot, lockstep_.tick());
+      SetAlive(c.robot, true);
+      break;
+    case Lockstep::CommandResult::kAccepted:
+    case Lockstep::CommandResult::kHello:
+      break;
+    default:
+      if (++warnings_ <= 50) {
+        spdlog::info("dropped a command from robot {} for tick {} at tick {}: {}", c.robot, c.tick,
+                     lockstep_.tick(), ToString(result));
+      }
+  }
+}
+
+void WorldStep::OnAgentGone(int robot, uint64_t writer, bool disposed) {
+  if (!lockstep_.OnAgentGone(robot, writer)) return;
+  spdlog::info("agent {} is gone (DDS: {}) at tick {}; its robot stops", robot,
+               disposed ? "disposed" : "no writers", lockstep_.tick());
+  SetAlive(robot, false);
+}
+
+void WorldStep::OnTarget(const TargetStateMsg& t) {
+  if (t.tick < ack_.tick) return;
+  ack_.tick = t.tick;
+  ack_.cycle = t.cycle;
+  ack_.finished = t.finished;
+  if (t.active_target >= -1 && t.active_target < cfg_.target_size()) {
+    ack_.active_target = t.active_target;
+  }
+  supervisor_up_ = true;
+  lockstep_.OnSupervisorAck(t.tick);
+}
+
+WorldStep::Start WorldStep::TryStart(double now_s) {
+  const double waited = now_s - start_s_;
+  const bool agents = lockstep_.live_count() == cfg_.robots();
+  if (supervisor_up_ && (agents || waited >= cfg_.timing().join_wait_s())) {
+    spdlog::info("starting with {} of {} agents after {:.2f} s", lockstep_.live_count(),
+                 cfg_.robots(), waited);
+    sim_.SetActiveTarget(ack_.active_target);
+    for (int r = 0; r < cfg_.robots(); ++r) SetAlive(r, lockstep_.live(r));
+    return Start::kStarted;
+  }
+  return supervisor_.Gone(now_s) ? Start::kNoSupervisor : Start::kWaiting;
+}
+
+void WorldStep::Sense() {
+  // A robot whose agent is gone is only an obstacle: it retrieves nothing.
+  on_target_.clear();
+  for (int r : sim_.RobotsOnActiveTarget()) {
+    if (lockstep_.live(r)) on_target_.push_back(r);
+  }
+  for (int r = 0; r < cfg_.robots(); ++r) sim_.Sense(r, &frames_[r]);
+}
+
+WorldStateMsg WorldStep::State() const {
+  WorldStateMsg ws;
+  ws.tick = sim_.tick();
+  ws.sim_time = sim_.sim_time();
+  ws.active_target = sim_.active_target();
+  for (int r = 0; r < cfg_.robots(); ++r) {
+    ws.robots.push_back(RobotStateMsg{r, sim_.pose(r), sim_.travelled(r), lockstep_.live(r)});
+  }
+  ws.on_target = on_target_;
+  return ws;
+}
+
+std::vector<TargetContactMsg> WorldStep::Contacts() const {
+  std::vector<TargetContactMsg> out;
+  const int target = sim_.active_target();
+  const int colour = target >= 0 ? cfg_.target(target).colour() : 0;
+  for (int r : on_target_) out.push_back(TargetContactMsg{sim_.tick(), r, target, colour, cycle()});
+  return out;
+}
+
+void WorldStep::BeginTick(double now_s) {
+  lockstep_.BeginTick(sim_.tick(), now_s);
+  supervisor_.Heard(now_s);  // the supervisor's silence counts from the start of each tick
+}
+
+WorldStep::Wait WorldStep::Poll(double now_s) {
+  if (lockstep_.Complete()) return Wait::kComplete;
+  for (int r : lockstep_.ExpireSilent(now_s)) {
+    spdlog::info("agent {} silent for {:.1f} s at tick {}; its robot stops", r,
+                 cfg_.timing().agent_timeout_s(), sim_.tick());
+    SetAlive(r, false);
+  }
+  if (lockstep_.supervisor_acked()) {
+    supervisor_.Heard(now_s);
+  } else if (supervisor_.Gone(now_s)) {
+    return Wait::kSupervisorGone;
+  }
+  return lockstep_.Complete() ? Wait::kComplete : Wait::kWaiting;
+}
+
+void WorldStep::ApplyAndStep() {
+  for (int r = 0; r < cfg_.robots(); ++r) {
+    if (lockstep_.live(r) && lockstep_.answered(r)) {
+      const WheelSpeeds c = lockstep_.command(r);
+      if (!sim_.SetCommand(r, c) && ++clamped_ <= 5) {
+        spdlog::info("clamped robot {}'s command ({:.3f}, {:.3f}) to the top speed at tick {}{}", r,
+                     c.left, c.right, sim_.tick(),
+                     clamped_ == 5 ? " (further clamps are only counted)" : "");
+      }
+    } else {
+      sim_.SetCommand(r, WheelSpeeds{});  // a robot that did not answer holds still
+    }
+  }
+  sim_.SetActiveTarget(ack_.active_target);
+  sim_.Step();
+}
+
+}  // namespace bioforage::world

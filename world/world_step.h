@@ -1,0 +1,84 @@
+// The world node's rules, without DDS: a WorldSim in lockstep with the agents and the supervisor.
+// world/main.cc feeds it what arrives (commands, agents gone, the supervisor's acks) and writes
+// out what it returns (frames, world state, contacts); everything here is plain data and time.
+//
+// Rules:
+// - Start: once the supervisor is up and every agent has said hello, or join_wait_s after the
+//   start if the supervisor is up; no supervisor after startup_timeout_s: give up.
+// - A robot whose agent is gone (DDS says so, or silent for agent_timeout_s within a tick) stops;
+//   with dead_robot REMOVED it also leaves the arena, with OBSTACLE it stays as an obstacle. Either
+//   way it retrieves nothing: it is left out of on_target. A command from it makes it live again.
+// - Tick k completes when every live agent has answered k and the supervisor acknowledged k; a
+//   robot that did not answer gets a zero command. Commands above the top speed are clamped
+//   (counted; the first five logged). The supervisor silent for peer_timeout_s within a tick:
+//   it is gone.
+#ifndef BIOFORAGE_WORLD_WORLD_STEP_H_
+#define BIOFORAGE_WORLD_WORLD_STEP_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "core/messages.h"
+#include "core/proto/config.pb.h"
+#include "core/util/peer_watch.h"
+#include "world/lockstep.h"
+#include "world/world_sim.h"
+
+namespace bioforage::world {
+
+class WorldStep {
+ public:
+  // `config` must outlive the step; now_s starts the wait for the supervisor.
+  WorldStep(const config::Experiment& config, double now_s);
+
+  // What arrives, at any time. `writer` identifies the sample's DDS writer (a restarted agent
+  // has a new one).
+  void OnCommand(const MotorCommandMsg& command, uint64_t writer, double now_s);
+  void OnAgentGone(int robot, uint64_t writer, bool disposed);
+  void OnTarget(const TargetStateMsg& target);
+
+  // Before tick 0: the start rule.
+  enum class Start { kWaiting, kStarted, kNoSupervisor };
+  Start TryStart(double now_s);
+
+  // Tick k: Sense() renders every robot's frame of k (and finds who is on the active target);
+  // then frames(), State() and Contacts() are what to publish; BeginTick() starts the wait.
+  void Sense();
+  const std::vector<SensorData>& frames() const { return frames_; }
+  WorldStateMsg State() const;
+  std::vector<TargetContactMsg> Contacts() const;
+  void BeginTick(double now_s);
+
+  enum class Wait { kWaiting, kComplete, kSupervisorGone };
+  // Drops agents silent too long, and says whether the tick is complete.
+  Wait Poll(double now_s);
+  // The supervisor's ack of the current tick says the run is over.
+  bool finished() const { return ack_.finished; }
+  // Applies the tick's commands and the active target, and steps one control period.
+  void ApplyAndStep();
+
+  int64_t tick() const { return sim_.tick(); }
+  int cycle() const { return ack_.cycle; }  // Rw completed, as the supervisor last said
+  long long clamped() const { return clamped_; }
+  const WorldSim& sim() const { return sim_; }
+  const Lockstep& lockstep() const { return lockstep_; }
+  double supervisor_silent_s(double now_s) const { return supervisor_.silent_s(now_s); }
+
+ private:
+  void SetAlive(int robot, bool alive);
+  const config::Experiment& cfg_;
+  WorldSim sim_;
+  Lockstep lockstep_;
+  PeerWatch supervisor_;
+  double start_s_;
+  TargetStateMsg ack_;  // the latest acknowledgement
+  bool supervisor_up_ = false;
+  std::vector<SensorData> frames_;
+  std::vector<int> on_target_;  // live robots on the active target, nearest first
+  int warnings_ = 0;
+  long long clamped_ = 0;
+};
+
+}  // namespace bioforage::world
+
+#endif  // BIOFORAGE_WORLD_WORLD_STEP_H_
