@@ -2,6 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
 namespace bioforage::agent {
 
 AgentStep::AgentStep(const config::Experiment& config, int robot_id)
@@ -43,6 +47,26 @@ std::optional<TelemetryMsg> AgentStep::LearnNext() {
 MotorCommandMsg AgentStep::Act() {
   last_tick_ = frame_.data.tick;
   return MotorCommandMsg{id_, frame_.data.tick, brain_.Step(frame_.data)};
+}
+
+void AgentStep::SaveStateTo(const std::string& path) const {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << brain_.SaveState();
+    if (!out) {
+      spdlog::error("cannot write {}", tmp);
+      return;
+    }
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+bool AgentStep::LoadStateFrom(const std::string& path) {
+  if (!std::filesystem::exists(path)) return false;
+  std::ifstream in(path);
+  brain_.LoadState(std::string(std::istreambuf_iterator<char>(in), {}));
+  return true;
 }
 
 }  // namespace bioforage::agent

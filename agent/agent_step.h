@@ -43,8 +43,11 @@ class AgentStep {
   const SensorFrameMsg& frame() const { return frame_; }
   bool seen_frame() const { return seen_frame_; }
   int learned_cycle() const { return learned_cycle_; }
-  std::string SaveState() const { return brain_.SaveState(); }
-  void LoadState(const std::string& text) { brain_.LoadState(text); }
+  // The learned state (Brain::SaveState) in a file: written whole or not at all (through a
+  // temporary and a rename); read back if the file exists (returns false if it does not;
+  // throws std::runtime_error if it is bad).
+  void SaveStateTo(const std::string& path) const;
+  bool LoadStateFrom(const std::string& path);
   const Brain& brain() const { return brain_; }
 
  private:

@@ -8,8 +8,6 @@
 //         bioforage_AgentTelemetry (thresholds and spike counts after each Rw, for observers)
 #include <spdlog/spdlog.h>
 
-#include <filesystem>
-#include <fstream>
 #include <optional>
 
 #include "agent/agent_step.h"
@@ -30,20 +28,14 @@ class AgentNode {
         step_(cfg, id),
         state_path_(std::move(state_path)),
         participant_(domain),
-        frame_topic_(participant_),
-        reward_topic_(participant_),
-        command_topic_(participant_),
-        telemetry_topic_(participant_),
-        frames_(participant_, frame_topic_, id),
-        rewards_(participant_, reward_topic_),
-        commands_(participant_, command_topic_),
-        telemetry_(participant_, telemetry_topic_),
+        frames_(participant_, id),
+        rewards_(participant_),
+        commands_(participant_),
+        telemetry_(participant_),
         waitset_(participant_) {
     waitset_.Attach(frames_);
     waitset_.Attach(rewards_);
-    if (!state_path_.empty() && std::filesystem::exists(state_path_)) {
-      std::ifstream in(state_path_);
-      step_.LoadState(std::string(std::istreambuf_iterator<char>(in), {}));
+    if (!state_path_.empty() && step_.LoadStateFrom(state_path_)) {
       spdlog::info("resumed learned state from {}", state_path_);
     }
   }
@@ -117,31 +109,17 @@ class AgentNode {
   }
 
   void SaveState() {
-    if (state_path_.empty()) return;
-    const std::string tmp = state_path_ + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::trunc);
-      out << step_.SaveState();
-      if (!out) {
-        spdlog::error("cannot write {}", tmp);
-        return;
-      }
-    }
-    std::filesystem::rename(tmp, state_path_);
+    if (!state_path_.empty()) step_.SaveStateTo(state_path_);
   }
 
   const config::Experiment& cfg_;
   AgentStep step_;
   std::string state_path_;
   dds::Participant participant_;
-  topics::Topic<topics::SensorFrameTopic> frame_topic_;
-  topics::Topic<topics::RewardTopic> reward_topic_;
-  topics::Topic<topics::MotorCommandTopic> command_topic_;
-  topics::Topic<topics::AgentTelemetryTopic> telemetry_topic_;
-  topics::Reader<topics::SensorFrameTopic> frames_;
-  topics::Reader<topics::RewardTopic> rewards_;
-  topics::Writer<topics::MotorCommandTopic> commands_;
-  topics::Writer<topics::AgentTelemetryTopic> telemetry_;
+  topics::Subscription<topics::SensorFrameTopic> frames_;
+  topics::Subscription<topics::RewardTopic> rewards_;
+  topics::Publication<topics::MotorCommandTopic> commands_;
+  topics::Publication<topics::AgentTelemetryTopic> telemetry_;
   dds::WaitSet waitset_;
 };
 

@@ -26,14 +26,10 @@ class SupervisorNode : public SupervisorStep::Outputs {
       : cfg_(cfg),
         step_(cfg, out, domain),
         participant_(domain),
-        state_topic_(participant_),
-        telemetry_topic_(participant_),
-        target_topic_(participant_),
-        reward_topic_(participant_),
-        states_(participant_, state_topic_),
-        telemetry_(participant_, telemetry_topic_),
-        targets_(participant_, target_topic_),
-        rewards_(participant_, reward_topic_),
+        states_(participant_),
+        telemetry_(participant_),
+        targets_(participant_),
+        rewards_(participant_),
         waitset_(participant_) {
     waitset_.Attach(states_);
     waitset_.Attach(telemetry_);
@@ -94,14 +90,10 @@ class SupervisorNode : public SupervisorStep::Outputs {
   const config::Experiment& cfg_;
   SupervisorStep step_;
   dds::Participant participant_;
-  topics::Topic<topics::WorldStateTopic> state_topic_;
-  topics::Topic<topics::AgentTelemetryTopic> telemetry_topic_;
-  topics::Topic<topics::TargetStateTopic> target_topic_;
-  topics::Topic<topics::RewardTopic> reward_topic_;
-  topics::Reader<topics::WorldStateTopic> states_;
-  topics::Reader<topics::AgentTelemetryTopic> telemetry_;
-  topics::Writer<topics::TargetStateTopic> targets_;
-  topics::Writer<topics::RewardTopic> rewards_;
+  topics::Subscription<topics::WorldStateTopic> states_;
+  topics::Subscription<topics::AgentTelemetryTopic> telemetry_;
+  topics::Publication<topics::TargetStateTopic> targets_;
+  topics::Publication<topics::RewardTopic> rewards_;
   dds::WaitSet waitset_;
 };
 

@@ -201,6 +201,17 @@ class Reader {
     }
   }
 
+  // For an info without valid data: the key fields of the instance that was disposed or lost
+  // its writers (an agent gone), or nothing.
+  std::optional<T> GoneInstanceKey(const dds_sample_info_t& info) const {
+    if (info.valid_data || info.instance_state == DDS_IST_ALIVE) return std::nullopt;
+    T key{};
+    if (dds_instance_get_key(reader_.handle(), info.instance_handle, &key) != DDS_RETCODE_OK) {
+      return std::nullopt;
+    }
+    return key;
+  }
+
   // Blocks until data (or an instance-state change) is available or the timeout passes.
   bool Wait(std::chrono::nanoseconds timeout) const {
     const dds_return_t rc = dds_waitset_wait(waitset_.handle(), nullptr, 0, timeout.count());

@@ -5,6 +5,7 @@
 //   topics::Topic<topics::SensorFrameTopic> frames(participant);
 //   topics::Writer<topics::SensorFrameTopic> w(participant, frames, robot);  // partition of robot
 //   topics::Reader<topics::RewardTopic> rewards(participant, reward_topic);
+//   topics::Subscription<topics::RewardTopic> rewards(participant);  // its own topic + reader
 //
 // The QoS building blocks (LockstepQos, ...) and the k* names stay for tools and tests that
 // declare a raw dds::Topic; they are the same values the traits use.
@@ -124,6 +125,26 @@ class Reader : public dds::Reader<typename Tr::Sample> {
  public:
   Reader(const dds::Participant& participant, const Topic<Tr>& topic, int robot = 0)
       : dds::Reader<typename Tr::Sample>(participant, topic, Tr::Qos(robot)) {}
+};
+
+// A topic and one writer of it, for a node that writes the topic from one place.
+template <typename Tr>
+struct TopicMember {
+  explicit TopicMember(const dds::Participant& participant) : topic(participant) {}
+  Topic<Tr> topic;
+};
+template <typename Tr>
+class Publication : private TopicMember<Tr>, public Writer<Tr> {
+ public:
+  explicit Publication(const dds::Participant& participant, int robot = 0)
+      : TopicMember<Tr>(participant), Writer<Tr>(participant, this->topic, robot) {}
+};
+// A topic and one reader of it.
+template <typename Tr>
+class Subscription : private TopicMember<Tr>, public Reader<Tr> {
+ public:
+  explicit Subscription(const dds::Participant& participant, int robot = 0)
+      : TopicMember<Tr>(participant), Reader<Tr>(participant, this->topic, robot) {}
 };
 
 }  // namespace bioforage::topics

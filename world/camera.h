@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/proto/config.pb.h"
 #include "core/arena.h"
+#include "core/proto/config.pb.h"
 #include "core/types.h"
 
 namespace bioforage::world {

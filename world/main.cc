@@ -12,7 +12,6 @@
 // only paces the ticks), so a run is deterministic for a given config and seed.
 #include <spdlog/spdlog.h>
 
-#include <filesystem>
 #include <memory>
 #include <thread>
 
@@ -20,7 +19,6 @@
 #include "process/flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
-#include "world/camera.h"
 #include "world/world_step.h"
 
 namespace bioforage::world {
@@ -42,23 +40,17 @@ class WorldNode {
         opt_(opt),
         step_(cfg, NowSeconds()),
         participant_(opt.domain),
-        frame_topic_(participant_),
-        command_topic_(participant_),
-        target_topic_(participant_),
-        contact_topic_(participant_),
-        state_topic_(participant_),
-        commands_(participant_, command_topic_),
-        targets_(participant_, target_topic_),
-        contacts_(participant_, contact_topic_),
-        states_(participant_, state_topic_),
+        commands_(participant_),
+        targets_(participant_),
+        contacts_(participant_),
+        states_(participant_),
         waitset_(participant_) {
     for (int r = 0; r < cfg.robots(); ++r) {
-      frames_.push_back(std::make_unique<topics::Writer<topics::SensorFrameTopic>>(
-          participant_, frame_topic_, r));
+      frames_.push_back(
+          std::make_unique<topics::Publication<topics::SensorFrameTopic>>(participant_, r));
     }
     waitset_.Attach(commands_);
     waitset_.Attach(targets_);
-    if (!opt.camera_dir.empty()) std::filesystem::create_directories(opt.camera_dir);
   }
 
   int Run() {
@@ -69,11 +61,7 @@ class WorldNode {
       waitset_.Wait(std::chrono::milliseconds(50));
       Drain();
       s = step_.TryStart(NowSeconds());
-      if (s == WorldStep::Start::kNoSupervisor) {
-        spdlog::error("no supervisor on domain {} after {:.0f} s; exiting", opt_.domain,
-                      step_.supervisor_silent_s(NowSeconds()));
-        return kExitFailure;
-      }
+      if (s == WorldStep::Start::kNoSupervisor) return kExitFailure;
     }
     const double start = NowSeconds();
     for (;;) {
@@ -86,13 +74,7 @@ class WorldNode {
           return ExitCodeForSignal(StopSignal());
         }
         w = step_.Poll(NowSeconds());
-        if (w == WorldStep::Wait::kSupervisorGone) {
-          spdlog::error(
-              "the supervisor has not acknowledged tick {} for {:.0f} s; it is gone, "
-              "exiting",
-              step_.tick(), step_.supervisor_silent_s(NowSeconds()));
-          return kExitFailure;
-        }
+        if (w == WorldStep::Wait::kSupervisorGone) return kExitFailure;
         if (w == WorldStep::Wait::kWaiting) waitset_.Wait(std::chrono::milliseconds(100));
       }
       const int64_t tick = step_.tick();
@@ -103,23 +85,14 @@ class WorldNode {
         std::this_thread::sleep_for(
             std::chrono::duration<double>(std::max(0.0, due - NowSeconds())));
       }
-      if (opt_.log_every > 0 && tick % opt_.log_every == 0) {
-        spdlog::info("tick {}, sim {:.1f} s, cycle {}, {} agents live, {} dropped", tick,
-                     step_.sim().sim_time(), step_.cycle(), step_.lockstep().live_count(),
-                     step_.lockstep().dropped());
-      }
+      if (opt_.log_every > 0 && tick % opt_.log_every == 0) step_.LogProgress(tick);
     }
   }
 
  private:
   int Finish(double start) {
     Publish(/*finished=*/true);
-    const int64_t tick = step_.tick();
-    spdlog::info(
-        "the supervisor reports the run finished at tick {} ({} Rw); {:.1f} ticks/s; {} "
-        "commands clamped, {} samples dropped",
-        tick, step_.cycle(), tick / std::max(1e-9, NowSeconds() - start), step_.clamped(),
-        step_.lockstep().dropped());
+    step_.LogFinished(NowSeconds() - start);
     // Give the agents a moment to read the final frame before the writers go.
     for (auto& w : frames_) dds_wait_for_acks(w->handle(), DDS_SECS(2));
     return kExitOk;
@@ -127,13 +100,11 @@ class WorldNode {
 
   void Publish(bool finished) {
     step_.Sense();
-    const int64_t tick = step_.tick();
+    if (opt_.camera_every > 0 && step_.tick() % opt_.camera_every == 0) {
+      step_.SaveFrames(opt_.camera_dir);
+    }
     for (int r = 0; r < cfg_.robots(); ++r) {
       convert::Write(*frames_[r], r, step_.cycle(), finished, step_.frames()[r]);
-      if (opt_.camera_every > 0 && tick % opt_.camera_every == 0 && !opt_.camera_dir.empty()) {
-        SaveCameraPng(step_.frames()[r], opt_.camera_dir + "/robot" + std::to_string(r) + "-tick" +
-                                             std::to_string(tick) + ".png");
-      }
     }
     if (finished) return;
     convert::Write(states_, step_.State());
@@ -142,15 +113,10 @@ class WorldNode {
 
   void Drain() {
     commands_.TakeAll([&](const bioforage_msg_MotorCommand* c, const dds_sample_info_t& info) {
-      if (c != nullptr) {
+      if (c != nullptr)
         step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds());
-        return;
-      }
-      // No valid data: the instance was disposed or lost its writer (agent gone).
-      bioforage_msg_MotorCommand key{};
-      if (info.instance_state != DDS_IST_ALIVE &&
-          dds_instance_get_key(commands_.handle(), info.instance_handle, &key) == DDS_RETCODE_OK) {
-        step_.OnAgentGone(key.robot_id, info.publication_handle,
+      if (auto key = commands_.GoneInstanceKey(info)) {  // its writer is gone or disposed it
+        step_.OnAgentGone(key->robot_id, info.publication_handle,
                           info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED);
       }
     });
@@ -163,16 +129,11 @@ class WorldNode {
   const Options& opt_;
   WorldStep step_;
   dds::Participant participant_;
-  topics::Topic<topics::SensorFrameTopic> frame_topic_;
-  topics::Topic<topics::MotorCommandTopic> command_topic_;
-  topics::Topic<topics::TargetStateTopic> target_topic_;
-  topics::Topic<topics::TargetContactTopic> contact_topic_;
-  topics::Topic<topics::WorldStateTopic> state_topic_;
-  std::vector<std::unique_ptr<topics::Writer<topics::SensorFrameTopic>>> frames_;
-  topics::Reader<topics::MotorCommandTopic> commands_;
-  topics::Reader<topics::TargetStateTopic> targets_;
-  topics::Writer<topics::TargetContactTopic> contacts_;
-  topics::Writer<topics::WorldStateTopic> states_;
+  std::vector<std::unique_ptr<topics::Publication<topics::SensorFrameTopic>>> frames_;
+  topics::Subscription<topics::MotorCommandTopic> commands_;
+  topics::Subscription<topics::TargetStateTopic> targets_;
+  topics::Publication<topics::TargetContactTopic> contacts_;
+  topics::Publication<topics::WorldStateTopic> states_;
   dds::WaitSet waitset_;
 };
 

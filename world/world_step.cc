@@ -2,6 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <filesystem>
+
+#include "world/camera.h"
+
 namespace bioforage::world {
 
 WorldStep::WorldStep(const config::Experiment& config, double now_s)
@@ -66,7 +71,9 @@ WorldStep::Start WorldStep::TryStart(double now_s) {
     for (int r = 0; r < cfg_.robots(); ++r) SetAlive(r, lockstep_.live(r));
     return Start::kStarted;
   }
-  return supervisor_.Gone(now_s) ? Start::kNoSupervisor : Start::kWaiting;
+  if (!supervisor_.Gone(now_s)) return Start::kWaiting;
+  spdlog::error("no supervisor after {:.0f} s; exiting", waited);
+  return Start::kNoSupervisor;
 }
 
 void WorldStep::Sense() {
@@ -98,6 +105,15 @@ std::vector<TargetContactMsg> WorldStep::Contacts() const {
   return out;
 }
 
+void WorldStep::SaveFrames(const std::string& dir) const {
+  if (dir.empty()) return;
+  std::filesystem::create_directories(dir);
+  for (int r = 0; r < cfg_.robots(); ++r) {
+    SaveCameraPng(frames_[r], dir + "/robot" + std::to_string(r) + "-tick" +
+                                  std::to_string(sim_.tick()) + ".png");
+  }
+}
+
 void WorldStep::BeginTick(double now_s) {
   lockstep_.BeginTick(sim_.tick(), now_s);
   supervisor_.Heard(now_s);  // the supervisor's silence counts from the start of each tick
@@ -113,6 +129,8 @@ WorldStep::Wait WorldStep::Poll(double now_s) {
   if (lockstep_.supervisor_acked()) {
     supervisor_.Heard(now_s);
   } else if (supervisor_.Gone(now_s)) {
+    spdlog::error("the supervisor has not acknowledged tick {} for {:.0f} s; it is gone, exiting",
+                  sim_.tick(), supervisor_.silent_s(now_s));
     return Wait::kSupervisorGone;
   }
   return lockstep_.Complete() ? Wait::kComplete : Wait::kWaiting;
@@ -133,6 +151,18 @@ void WorldStep::ApplyAndStep() {
   }
   sim_.SetActiveTarget(ack_.active_target);
   sim_.Step();
+}
+
+void WorldStep::LogProgress(int64_t tick) const {
+  spdlog::info("tick {}, sim {:.1f} s, cycle {}, {} agents live, {} dropped", tick, sim_.sim_time(),
+               cycle(), lockstep_.live_count(), lockstep_.dropped());
+}
+
+void WorldStep::LogFinished(double wall_s) const {
+  spdlog::info(
+      "the supervisor reports the run finished at tick {} ({} Rw); {:.1f} ticks/s; {} commands "
+      "clamped, {} samples dropped",
+      sim_.tick(), cycle(), sim_.tick() / std::max(1e-9, wall_s), clamped_, lockstep_.dropped());
 }
 
 }  // namespace bioforage::world

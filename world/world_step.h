@@ -16,6 +16,7 @@
 #define BIOFORAGE_WORLD_WORLD_STEP_H_
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/messages.h"
@@ -48,6 +49,8 @@ class WorldStep {
   WorldStateMsg State() const;
   std::vector<TargetContactMsg> Contacts() const;
   void BeginTick(double now_s);
+  // Writes every frame as DIR/robot<N>-tick<K>.png (nothing if dir is empty).
+  void SaveFrames(const std::string& dir) const;
 
   enum class Wait { kWaiting, kComplete, kSupervisorGone };
   // Drops agents silent too long, and says whether the tick is complete.
@@ -56,13 +59,15 @@ class WorldStep {
   bool finished() const { return ack_.finished; }
   // Applies the tick's commands and the active target, and steps one control period.
   void ApplyAndStep();
+  // Log lines: progress after stepping `tick`, and the end of the run after wall_s of ticks.
+  void LogProgress(int64_t tick) const;
+  void LogFinished(double wall_s) const;
 
   int64_t tick() const { return sim_.tick(); }
   int cycle() const { return ack_.cycle; }  // Rw completed, as the supervisor last said
   long long clamped() const { return clamped_; }
   const WorldSim& sim() const { return sim_; }
   const Lockstep& lockstep() const { return lockstep_; }
-  double supervisor_silent_s(double now_s) const { return supervisor_.silent_s(now_s); }
 
  private:
   void SetAlive(int robot, bool alive);
