@@ -1,0 +1,135 @@
+// The agent node's rules without DDS: which frames it acts on, Rw learned before the step
+// (the determinism contract), a naive agent's start, the telemetry split, the state file.
+#include "agent/agent_step.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <vector>
+
+#include "core/config.h"
+#include "tests/util/test_util.h"
+
+namespace bioforage::agent {
+namespace {
+
+// Robot 0's frame of `tick` announcing `cycle` Rw, its centre on a target of `colour`.
+SensorFrameMsg Frame(int64_t tick, int cycle, int colour = 0, bool finished = false) {
+  SensorFrameMsg m;
+  m.robot = 0;
+  m.cycle = cycle;
+  m.finished = finished;
+  m.data.tick = tick;
+  m.data.width = 64;
+  m.data.height = 32;
+  m.data.rgb.assign(64 * 32 * 3, 96);
+  m.data.range_m = {0.6f, 0.6f, 0.6f};
+  m.data.ground_colour = colour;
+  return m;
+}
+
+RewardMsg Rw(int cycle, int64_t tick) { return RewardMsg{cycle, tick, tick * 0.05, 1.0}; }
+
+TEST(AgentStepTest, ActsOnlyOnItsOwnNewerFramesAndOnTheFinalRepeat) {
+  AgentStep a(DefaultExperiment(), 0);
+  SensorFrameMsg other = Frame(0, 0);
+  other.robot = 1;
+  EXPECT_FALSE(a.Accepts(other));
+  ASSERT_TRUE(a.Accepts(Frame(0, 0)));
+  a.OnFrame(Frame(0, 0));
+  EXPECT_EQ(a.Act().tick, 0);
+  EXPECT_FALSE(a.Accepts(Frame(0, 0)));  // answered already
+  EXPECT_TRUE(a.Accepts(Frame(0, 0, 0, /*finished=*/true)));
+  EXPECT_TRUE(a.Accepts(Frame(1, 0)));
+}
+
+TEST(AgentStepTest, EveryAnnouncedRwIsLearnedInOrderBeforeTheStep) {
+  AgentStep a(DefaultExperiment(), 0);
+  a.OnFrame(Frame(0, 0));
+  a.Act();
+  a.OnFrame(Frame(1, 0, config::BLUE));
+  a.Act();
+  // The frame of tick 9 announces two Rw; only Rw 2 has arrived so far.
+  a.OnReward(Rw(2, 8));
+  a.OnFrame(Frame(9, 2));
+  EXPECT_FALSE(a.CaughtUp());
+  EXPECT_FALSE(a.LearnNext().has_value());  // Rw 1 must come first
+  a.OnReward(Rw(1, 5));
+  const std::optional<TelemetryMsg> t1 = a.LearnNext();
+  ASSERT_TRUE(t1.has_value());
+  EXPECT_EQ(t1->cycle, 1);
+  EXPECT_EQ(t1->tick, 5);
+  EXPECT_EQ(t1->retrieved, (std::vector<int>{config::BLUE}));
+  EXPECT_FALSE(a.CaughtUp());
+  const std::optional<TelemetryMsg> t2 = a.LearnNext();
+  ASSERT_TRUE(t2.has_value());
+  EXPECT_EQ(t2->cycle, 2);
+  EXPECT_TRUE(t2->retrieved.empty());  // the STM was emptied by Rw 1
+  EXPECT_TRUE(a.CaughtUp());
+  EXPECT_FALSE(a.LearnNext().has_value());
+  a.OnReward(Rw(2, 8));  // a repeat of a learned Rw is ignored
+  EXPECT_EQ(a.learned_cycle(), 2);
+  EXPECT_EQ(a.Act().tick, 9);
+}
+
+TEST(AgentStepTest, TelemetryHoldsTheCycleBeforeLearningAndTheThresholdsAfter) {
+  const config::Experiment cfg = DefaultExperiment();
+  AgentStep a(cfg, 0);
+  Brain reference(cfg, 0);
+  for (int64_t tick = 0; tick < 3; ++tick) {
+    const SensorFrameMsg f = Frame(tick, 0, tick == 1 ? config::RED : 0);
+    a.OnFrame(f);
+    a.Act();
+    reference.Step(f.data);
+  }
+  const Telemetry before = reference.telemetry();
+  reference.OnReward(1);
+  a.OnReward(Rw(1, 2));
+  a.OnFrame(Frame(3, 1));
+  const std::optional<TelemetryMsg> t = a.LearnNext();
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->robot, 0);
+  EXPECT_EQ(t->retrieved, before.retrieved);
+  EXPECT_EQ(t->spikes, before.spikes);
+  EXPECT_EQ(t->thresholds, reference.thresholds());
+  EXPECT_NE(t->thresholds, before.thresholds);  // red was learned
+  EXPECT_EQ(t->colours, before.colours);
+}
+
+TEST(AgentStepTest, ANaiveAgentDoesNotLearnFromRwItDidNotLiveThrough) {
+  AgentStep a(DefaultExperiment(), 0);
+  a.OnReward(Rw(1, 10));
+  a.OnReward(Rw(2, 20));
+  a.OnFrame(Frame(25, 2));  // joined after two Rw
+  EXPECT_TRUE(a.CaughtUp());
+  EXPECT_FALSE(a.LearnNext().has_value());
+  EXPECT_EQ(a.learned_cycle(), 2);
+  EXPECT_EQ(a.brain().thresholds(), (std::vector<float>{20, 20, 20, 20}));
+  a.Act();
+  a.OnReward(Rw(3, 30));
+  a.OnFrame(Frame(31, 3));
+  const std::optional<TelemetryMsg> t = a.LearnNext();
+  ASSERT_TRUE(t.has_value());
+  EXPECT_EQ(t->cycle, 3);
+}
+
+TEST(AgentStepTest, TheStateFileRoundTrips) {
+  testing::ScratchDir dir("agent_step");
+  const std::string path = dir.path() + "/a.state";
+  const config::Experiment cfg = DefaultExperiment();
+  AgentStep a(cfg, 0);
+  a.OnFrame(Frame(0, 0, config::YELLOW));
+  a.Act();
+  a.OnReward(Rw(1, 0));
+  a.OnFrame(Frame(1, 1));
+  ASSERT_TRUE(a.LearnNext().has_value());
+  a.SaveStateTo(path);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  AgentStep b(cfg, 0);
+  EXPECT_FALSE(b.LoadStateFrom(dir.path() + "/none.state"));
+  ASSERT_TRUE(b.LoadStateFrom(path));
+  EXPECT_EQ(b.brain().thresholds(), a.brain().thresholds());
+}
+
+}  // namespace
+}  // namespace bioforage::agent

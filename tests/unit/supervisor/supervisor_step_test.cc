@@ -1,0 +1,142 @@
+// The supervisor node's rules without DDS: per world tick the sequencer's step, the run log,
+// the Rw before the ack, liveness, telemetry completeness and the end of the run.
+#include "supervisor/supervisor_step.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/exit_codes.h"
+#include "tests/util/test_util.h"
+
+namespace bioforage::supervisor {
+namespace {
+
+using testing::ReadFile;
+
+// Records what the step sends, in order.
+struct Recorder : SupervisorStep::Outputs {
+  void Reward(const RewardMsg& rw) override { sent.push_back("rw " + std::to_string(rw.cycle)); }
+  void Ack(const TargetStateMsg& t) override {
+    sent.push_back("ack " + std::to_string(t.tick));
+    last_ack = t;
+  }
+  std::vector<std::string> sent;
+  TargetStateMsg last_ack;
+};
+
+config::Experiment TwoRobotsOneCycle() {
+  config::Experiment cfg = DefaultExperiment();
+  cfg.set_robots(2);
+  cfg.set_cycles(1);
+  return cfg;
+}
+
+// The world state of `tick` with the given robots on the active target, both alive unless told.
+WorldStateMsg State(int64_t tick, std::vector<int> on_target, bool robot1_alive = true) {
+  WorldStateMsg s;
+  s.tick = tick;
+  s.sim_time = tick * 0.05;
+  s.robots = {RobotStateMsg{0, {}, tick * 0.01, true}, RobotStateMsg{1, {}, 0.0, robot1_alive}};
+  s.on_target = std::move(on_target);
+  return s;
+}
+
+TelemetryMsg Telemetry(int robot, int cycle) {
+  return TelemetryMsg{robot, cycle, 0, {1, 2, 3, 4}, {20, 20, 20, 20}, {0, 0, 0, 0, 0, 0}, {}};
+}
+
+TEST(SupervisorStepTest, EachTickIsAckedAndTheRwGoesOutBeforeTheAckOfItsTick) {
+  testing::ScratchDir dir("supstep");
+  const config::Experiment cfg = TwoRobotsOneCycle();
+  SupervisorStep step(cfg, dir.path(), 7);
+  Recorder out;
+  EXPECT_EQ(step.Ack(-1).tick, -1);
+  EXPECT_EQ(step.Ack(-1).active_target, 0);
+  step.OnWorldTick(State(0, {}), out);
+  EXPECT_EQ(out.sent, (std::vector<std::string>{"ack 0"}));
+  // Robot 0 retrieves the four targets of B-Y-R-V at ticks 1..4: the Rw comes with tick 4.
+  for (int64_t tick = 1; tick <= 4; ++tick) step.OnWorldTick(State(tick, {0}), out);
+  EXPECT_EQ(out.sent,
+            (std::vector<std::string>{"ack 0", "ack 1", "ack 2", "ack 3", "rw 1", "ack 4"}));
+  EXPECT_TRUE(out.last_ack.finished);
+  EXPECT_EQ(out.last_ack.cycle, 1);
+  EXPECT_TRUE(step.finished());
+  EXPECT_FALSE(step.Accepts(State(5, {})));  // finished: nothing more
+  const std::string events = ReadFile(dir.path() + "/events.csv");
+  EXPECT_NE(events.find("retrieval,1,1,"), std::string::npos) << events;
+  EXPECT_NE(events.find("rw,1,4,"), std::string::npos) << events;
+}
+
+TEST(SupervisorStepTest, OnlyNewTicksAreAccepted) {
+  testing::ScratchDir dir("supstep");
+  const config::Experiment cfg = TwoRobotsOneCycle();
+  SupervisorStep step(cfg, dir.path(), 7);
+  Recorder out;
+  EXPECT_TRUE(step.Accepts(State(0, {})));
+  step.OnWorldTick(State(0, {}), out);
+  EXPECT_FALSE(step.Accepts(State(0, {})));
+  EXPECT_TRUE(step.Accepts(State(3, {})));  // a jump is logged, not refused
+  step.OnWorldTick(State(3, {}), out);
+  EXPECT_EQ(step.ticks(), 4);
+}
+
+TEST(SupervisorStepTest, TelemetryIsCompleteWhenEveryLiveAgentReportedTheLastRw) {
+  testing::ScratchDir dir("supstep");
+  const config::Experiment cfg = TwoRobotsOneCycle();
+  SupervisorStep step(cfg, dir.path(), 7);
+  Recorder out;
+  step.OnWorldTick(State(0, {}), out);
+  for (int64_t tick = 1; tick <= 4; ++tick) step.OnWorldTick(State(tick, {0}), out);
+  EXPECT_FALSE(step.TelemetryComplete());
+  step.OnTelemetry(Telemetry(0, 1));
+  EXPECT_FALSE(step.TelemetryComplete());
+  step.OnTelemetry(Telemetry(9, 1));  // unknown robot: ignored
+  EXPECT_FALSE(step.TelemetryComplete());
+  step.OnTelemetry(Telemetry(1, 1));
+  EXPECT_TRUE(step.TelemetryComplete());
+  EXPECT_EQ(step.Finish(1.0), kExitOk);
+  EXPECT_NE(ReadFile(dir.path() + "/summary.json").find("\"finished\": true"), std::string::npos);
+}
+
+TEST(SupervisorStepTest, ADeadAgentsTelemetryIsNotWaitedFor) {
+  testing::ScratchDir dir("supstep");
+  const config::Experiment cfg = TwoRobotsOneCycle();
+  SupervisorStep step(cfg, dir.path(), 7);
+  Recorder out;
+  step.OnWorldTick(State(0, {}), out);
+  for (int64_t tick = 1; tick <= 4; ++tick) {
+    step.OnWorldTick(State(tick, {0}, /*robot1_alive=*/tick < 2), out);
+  }
+  step.OnTelemetry(Telemetry(0, 1));
+  EXPECT_TRUE(step.TelemetryComplete());
+}
+
+TEST(SupervisorStepTest, MaxSimTimeBeforeTheCyclesExitsWithItsCode) {
+  testing::ScratchDir dir("supstep");
+  config::Experiment cfg = TwoRobotsOneCycle();
+  cfg.set_max_sim_time_s(1.0);
+  SupervisorStep step(cfg, dir.path(), 7);
+  Recorder out;
+  for (int64_t tick = 0; tick <= 40 && !step.finished(); ++tick) {
+    step.OnWorldTick(State(tick, {}), out);
+  }
+  ASSERT_TRUE(step.finished());
+  EXPECT_TRUE(out.last_ack.finished);
+  EXPECT_EQ(step.Finish(1.0), kExitMaxSimTime);
+}
+
+TEST(SupervisorStepTest, AnAbortedRunKeepsItsReason) {
+  testing::ScratchDir dir("supstep");
+  const config::Experiment cfg = TwoRobotsOneCycle();
+  SupervisorStep step(cfg, dir.path(), 7);
+  Recorder out;
+  step.OnWorldTick(State(0, {}), out);
+  step.Abort("world gone", 2.0);
+  EXPECT_NE(ReadFile(dir.path() + "/summary.json").find("world gone"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bioforage::supervisor

@@ -1,0 +1,213 @@
+// The world node's rules without DDS: start, liveness, who retrieves, zero commands, clamping,
+// the supervisor's silence.
+#include "world/world_step.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/config.h"
+
+namespace bioforage::world {
+namespace {
+
+// Two robots in a 3 m x 2 m arena: robot 0 far from the blue target, robot 1 standing on it.
+config::Experiment TwoRobots(const std::string& extra = "") {
+  return ParseExperiment(
+      "arena { name: \"T\" shape: RECTANGLE width_m: 3.0 height_m: 2.0 }\n"
+      "target { colour: BLUE position { x: 0.55 y: 0.0 } }\n"
+      "sequence: \"B\"\n"
+      "robots: 2\n"
+      "start { id: 0 position { x: -1.0 y: 0.0 } heading_deg: 0 }\n"
+      "start { id: 1 position { x: 0.55 y: 0.0 } heading_deg: 90 }\n"
+      "timing { agent_timeout_s: 3 peer_timeout_s: 10 startup_timeout_s: 20 join_wait_s: 5 }\n" +
+          extra,
+      "test");
+}
+
+TargetStateMsg Ack(int64_t tick, int active_target = 0, bool finished = false) {
+  TargetStateMsg t;
+  t.tick = tick;
+  t.active_target = active_target;
+  t.finished = finished;
+  return t;
+}
+
+void Hello(WorldStep& w, int robot, double now) {
+  w.OnCommand(MotorCommandMsg{robot, -1, {}}, 100 + robot, now);
+}
+
+void Answer(WorldStep& w, int robot, WheelSpeeds speeds, double now) {
+  w.OnCommand(MotorCommandMsg{robot, w.tick(), speeds}, 100 + robot, now);
+}
+
+// A step with both agents joined and the supervisor up, started at t = 0.
+struct Started {
+  explicit Started(const std::string& extra = "") : cfg(TwoRobots(extra)), w(cfg, 0.0) {
+    Hello(w, 0, 0.0);
+    Hello(w, 1, 0.0);
+    w.OnTarget(Ack(-1));
+    EXPECT_EQ(w.TryStart(0.1), WorldStep::Start::kStarted);
+  }
+  config::Experiment cfg;
+  WorldStep w;
+};
+
+TEST(WorldStepTest, StartsOnceTheSupervisorAndEveryAgentAreUp) {
+  const config::Experiment cfg = TwoRobots();
+  WorldStep w(cfg, 0.0);
+  Hello(w, 0, 0.0);
+  Hello(w, 1, 0.0);
+  EXPECT_EQ(w.TryStart(1.0), WorldStep::Start::kWaiting);  // no supervisor yet
+  w.OnTarget(Ack(-1));
+  EXPECT_EQ(w.TryStart(1.0), WorldStep::Start::kStarted);
+  EXPECT_EQ(w.sim().active_target(), 0);
+}
+
+TEST(WorldStepTest, StartsWithoutAMissingAgentAfterJoinWait) {
+  const config::Experiment cfg = TwoRobots();
+  WorldStep w(cfg, 0.0);
+  Hello(w, 0, 0.0);
+  w.OnTarget(Ack(-1));
+  EXPECT_EQ(w.TryStart(4.9), WorldStep::Start::kWaiting);
+  EXPECT_EQ(w.TryStart(5.0), WorldStep::Start::kStarted);
+  // The robot without an agent is out of the arena (dead_robot REMOVED, the default).
+  EXPECT_FALSE(w.sim().present(1));
+  EXPECT_FALSE(w.sim().enabled(1));
+  EXPECT_TRUE(w.sim().present(0));
+}
+
+TEST(WorldStepTest, GivesUpWithoutASupervisorAfterTheStartupTimeout) {
+  const config::Experiment cfg = TwoRobots();
+  WorldStep w(cfg, 0.0);
+  Hello(w, 0, 0.0);
+  Hello(w, 1, 0.0);
+  EXPECT_EQ(w.TryStart(19.0), WorldStep::Start::kWaiting);
+  EXPECT_EQ(w.TryStart(20.5), WorldStep::Start::kNoSupervisor);
+}
+
+TEST(WorldStepTest, ATickCompletesWhenEveryLiveAgentAnsweredAndTheSupervisorAcked) {
+  Started s;
+  s.w.Sense();
+  s.w.BeginTick(1.0);
+  EXPECT_EQ(s.w.Poll(1.0), WorldStep::Wait::kWaiting);
+  Answer(s.w, 0, {0.1, 0.1}, 1.0);
+  Answer(s.w, 1, {0.1, 0.1}, 1.0);
+  EXPECT_EQ(s.w.Poll(1.0), WorldStep::Wait::kWaiting);  // no ack
+  s.w.OnTarget(Ack(0));
+  EXPECT_EQ(s.w.Poll(1.0), WorldStep::Wait::kComplete);
+  s.w.ApplyAndStep();
+  EXPECT_EQ(s.w.tick(), 1);
+}
+
+TEST(WorldStepTest, ALiveRobotOnTheTargetRetrievesAndIsInTheState) {
+  Started s;
+  s.w.Sense();
+  const WorldStateMsg state = s.w.State();
+  EXPECT_EQ(state.on_target, (std::vector<int>{1}));
+  ASSERT_EQ(state.robots.size(), 2u);
+  EXPECT_TRUE(state.robots[1].alive);
+  const std::vector<TargetContactMsg> contacts = s.w.Contacts();
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_EQ(contacts[0].robot, 1);
+  EXPECT_EQ(contacts[0].colour, config::BLUE);
+}
+
+TEST(WorldStepTest, ARobotWhoseAgentIsGoneRetrievesNothingAndStaysAsAnObstacle) {
+  Started s("dead_robot: DEAD_ROBOT_OBSTACLE\n");
+  s.w.OnAgentGone(1, 101, /*disposed=*/false);
+  s.w.Sense();
+  // Still in the arena on the target (an obstacle), but it retrieves nothing.
+  EXPECT_TRUE(s.w.sim().present(1));
+  EXPECT_FALSE(s.w.sim().enabled(1));
+  EXPECT_EQ(s.w.sim().RobotsOnActiveTarget(), (std::vector<int>{1}));
+  EXPECT_TRUE(s.w.State().on_target.empty());
+  EXPECT_FALSE(s.w.State().robots[1].alive);
+  EXPECT_TRUE(s.w.Contacts().empty());
+}
+
+TEST(WorldStepTest, ARemovedDeadRobotLeavesTheArenaAndARestartedAgentBringsItBack) {
+  Started s;
+  s.w.OnAgentGone(1, 101, /*disposed=*/true);
+  EXPECT_FALSE(s.w.sim().present(1));
+  // A report about an older writer of the robot is ignored once it has rejoined.
+  s.w.OnCommand(MotorCommandMsg{1, -1, {}}, 555, 1.0);
+  EXPECT_TRUE(s.w.sim().present(1));
+  EXPECT_TRUE(s.w.lockstep().live(1));
+  s.w.OnAgentGone(1, 101, false);
+  EXPECT_TRUE(s.w.lockstep().live(1));
+}
+
+TEST(WorldStepTest, ASilentAgentExpiresAndItsRobotGetsAZeroCommand) {
+  Started s;
+  s.w.Sense();
+  s.w.BeginTick(1.0);
+  Answer(s.w, 0, {0.2, 0.2}, 1.0);
+  s.w.OnTarget(Ack(0));
+  EXPECT_EQ(s.w.Poll(3.9), WorldStep::Wait::kWaiting);   // robot 1 silent for 2.9 s
+  EXPECT_EQ(s.w.Poll(4.0), WorldStep::Wait::kComplete);  // 3 s: it is dropped
+  EXPECT_FALSE(s.w.lockstep().live(1));
+  EXPECT_FALSE(s.w.sim().present(1));
+  for (int i = 0; i < 20; ++i) {
+    s.w.ApplyAndStep();
+    s.w.Sense();
+    s.w.BeginTick(5.0);
+    Answer(s.w, 0, {0.2, 0.2}, 5.0);
+    s.w.OnTarget(Ack(s.w.tick()));
+    ASSERT_EQ(s.w.Poll(5.0), WorldStep::Wait::kComplete);
+  }
+  EXPECT_DOUBLE_EQ(s.w.sim().wheel_speeds(1).left, 0.0);
+  EXPECT_DOUBLE_EQ(s.w.sim().wheel_speeds(1).right, 0.0);
+  EXPECT_GT(s.w.sim().wheel_speeds(0).left, 0.1);
+}
+
+TEST(WorldStepTest, ALiveRobotThatDidNotAnswerHoldsStill) {
+  Started s;
+  s.w.Sense();
+  s.w.BeginTick(1.0);
+  Answer(s.w, 0, {0.2, 0.2}, 1.0);
+  Answer(s.w, 1, {std::nan(""), 0.2}, 1.0);  // a bad value counts as an answer of zero
+  s.w.OnTarget(Ack(0));
+  ASSERT_EQ(s.w.Poll(1.0), WorldStep::Wait::kComplete);
+  s.w.ApplyAndStep();
+  EXPECT_DOUBLE_EQ(s.w.sim().wheel_speeds(1).left, 0.0);
+  EXPECT_EQ(s.w.lockstep().dropped(), 1);
+}
+
+TEST(WorldStepTest, CommandsAboveTheTopSpeedAreClampedAndCounted) {
+  Started s;
+  for (int i = 0; i < 7; ++i) {
+    s.w.Sense();
+    s.w.BeginTick(1.0);
+    Answer(s.w, 0, {5.0, 5.0}, 1.0);
+    Answer(s.w, 1, {0.1, 0.1}, 1.0);
+    s.w.OnTarget(Ack(s.w.tick()));
+    ASSERT_EQ(s.w.Poll(1.0), WorldStep::Wait::kComplete);
+    s.w.ApplyAndStep();
+  }
+  EXPECT_EQ(s.w.clamped(), 7);
+}
+
+TEST(WorldStepTest, TheSupervisorSilentForPeerTimeoutWithinATickIsGone) {
+  Started s;
+  s.w.Sense();
+  s.w.BeginTick(100.0);
+  Answer(s.w, 0, {}, 100.0);
+  Answer(s.w, 1, {}, 100.0);
+  EXPECT_EQ(s.w.Poll(109.0), WorldStep::Wait::kWaiting);
+  EXPECT_EQ(s.w.Poll(110.5), WorldStep::Wait::kSupervisorGone);
+}
+
+TEST(WorldStepTest, TheFinishedAckEndsTheRunAndOldAcksAreIgnored) {
+  Started s;
+  s.w.Sense();
+  s.w.BeginTick(1.0);
+  s.w.OnTarget(Ack(0, 0, /*finished=*/true));
+  s.w.OnTarget(Ack(-1));  // older: ignored
+  EXPECT_TRUE(s.w.finished());
+  EXPECT_TRUE(s.w.lockstep().supervisor_acked());
+}
+
+}  // namespace
+}  // namespace bioforage::world
