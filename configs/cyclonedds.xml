@@ -2,7 +2,10 @@
 <!-- bioforage's Cyclone DDS config: all traffic stays on loopback. Interface lo, multicast off,
      one unicast peer 127.0.0.1, participant index chosen automatically with room for 110
      participants per host. Compiled into every bioforage process and used unless CYCLONEDDS_URI
-     is set; the domain id comes from each process's -\-domain. -->
+     is set; the domain id comes from each process's -\-domain. Tracing stays at warning; the
+     warnings go into the process's log, and a warning repeated many times a second (one per
+     failed send during a network outage) is summarised in one line per second with its count
+     (transport/cyclone_log.h). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config.h"
@@ -48,17 +49,26 @@ TelemetryMsg Telemetry(int robot, int cycle) {
   return TelemetryMsg{robot, cycle, 0, {1, 2, 3, 4}, {20, 20, 20, 20}, {0, 0, 0, 0, 0, 0}, {}};
 }
 
-TEST(SupervisorStepTest, EachTickIsAckedAndTheRwGoesOutBeforeTheAckOfItsTick) {
-  testing::ScratchDir dir("supstep");
-  const config::Experiment cfg = TwoRobotsOneCycle();
-  SupervisorStep step(cfg, dir.path(), 7);
+// A step on two robots, one cycle, writing into a scratch folder.
+class SupervisorStepTest : public ::testing::Test {
+ protected:
+  explicit SupervisorStepTest(config::Experiment cfg = TwoRobotsOneCycle())
+      : cfg(std::move(cfg)), step(this->cfg, dir.path(), 7) {}
+  // Robot 0 retrieves the four targets of B-Y-R-V at ticks 1..4 (robot 1 alive until `dies`).
+  void OneCycle(int64_t dies = 99) {
+    step.OnWorldTick(State(0, {}), out);
+    for (int64_t tick = 1; tick <= 4; ++tick) step.OnWorldTick(State(tick, {0}, tick < dies), out);
+  }
+  testing::ScratchDir dir{"supstep"};
+  config::Experiment cfg;
+  SupervisorStep step;
   Recorder out;
+};
+
+TEST_F(SupervisorStepTest, EachTickIsAckedAndTheRwGoesOutBeforeTheAckOfItsTick) {
   EXPECT_EQ(step.Ack(-1).tick, -1);
   EXPECT_EQ(step.Ack(-1).active_target, 0);
-  step.OnWorldTick(State(0, {}), out);
-  EXPECT_EQ(out.sent, (std::vector<std::string>{"ack 0"}));
-  // Robot 0 retrieves the four targets of B-Y-R-V at ticks 1..4: the Rw comes with tick 4.
-  for (int64_t tick = 1; tick <= 4; ++tick) step.OnWorldTick(State(tick, {0}), out);
+  OneCycle();  // the Rw comes with tick 4
   EXPECT_EQ(out.sent,
             (std::vector<std::string>{"ack 0", "ack 1", "ack 2", "ack 3", "rw 1", "ack 4"}));
   EXPECT_TRUE(out.last_ack.finished);
@@ -70,11 +80,7 @@ TEST(SupervisorStepTest, EachTickIsAckedAndTheRwGoesOutBeforeTheAckOfItsTick) {
   EXPECT_NE(events.find("rw,1,4,"), std::string::npos) << events;
 }
 
-TEST(SupervisorStepTest, OnlyNewTicksAreAccepted) {
-  testing::ScratchDir dir("supstep");
-  const config::Experiment cfg = TwoRobotsOneCycle();
-  SupervisorStep step(cfg, dir.path(), 7);
-  Recorder out;
+TEST_F(SupervisorStepTest, OnlyNewTicksAreAccepted) {
   EXPECT_TRUE(step.Accepts(State(0, {})));
   step.OnWorldTick(State(0, {}), out);
   EXPECT_FALSE(step.Accepts(State(0, {})));
@@ -83,13 +89,8 @@ TEST(SupervisorStepTest, OnlyNewTicksAreAccepted) {
   EXPECT_EQ(step.ticks(), 4);
 }
 
-TEST(SupervisorStepTest, TelemetryIsCompleteWhenEveryLiveAgentReportedTheLastRw) {
-  testing::ScratchDir dir("supstep");
-  const config::Experiment cfg = TwoRobotsOneCycle();
-  SupervisorStep step(cfg, dir.path(), 7);
-  Recorder out;
-  step.OnWorldTick(State(0, {}), out);
-  for (int64_t tick = 1; tick <= 4; ++tick) step.OnWorldTick(State(tick, {0}), out);
+TEST_F(SupervisorStepTest, TelemetryIsCompleteWhenEveryLiveAgentReportedTheLastRw) {
+  OneCycle();
   EXPECT_FALSE(step.TelemetryComplete());
   step.OnTelemetry(Telemetry(0, 1));
   EXPECT_FALSE(step.TelemetryComplete());
@@ -101,25 +102,23 @@ TEST(SupervisorStepTest, TelemetryIsCompleteWhenEveryLiveAgentReportedTheLastRw)
   EXPECT_NE(ReadFile(dir.path() + "/summary.json").find("\"finished\": true"), std::string::npos);
 }
 
-TEST(SupervisorStepTest, ADeadAgentsTelemetryIsNotWaitedFor) {
-  testing::ScratchDir dir("supstep");
-  const config::Experiment cfg = TwoRobotsOneCycle();
-  SupervisorStep step(cfg, dir.path(), 7);
-  Recorder out;
-  step.OnWorldTick(State(0, {}), out);
-  for (int64_t tick = 1; tick <= 4; ++tick) {
-    step.OnWorldTick(State(tick, {0}, /*robot1_alive=*/tick < 2), out);
-  }
+TEST_F(SupervisorStepTest, ADeadAgentsTelemetryIsNotWaitedFor) {
+  OneCycle(/*dies=*/2);
   step.OnTelemetry(Telemetry(0, 1));
   EXPECT_TRUE(step.TelemetryComplete());
 }
 
-TEST(SupervisorStepTest, MaxSimTimeBeforeTheCyclesExitsWithItsCode) {
-  testing::ScratchDir dir("supstep");
+config::Experiment MaxSimTimeOneSecond() {
   config::Experiment cfg = TwoRobotsOneCycle();
   cfg.set_max_sim_time_s(1.0);
-  SupervisorStep step(cfg, dir.path(), 7);
-  Recorder out;
+  return cfg;
+}
+class SupervisorStepMaxSimTimeTest : public SupervisorStepTest {
+ protected:
+  SupervisorStepMaxSimTimeTest() : SupervisorStepTest(MaxSimTimeOneSecond()) {}
+};
+
+TEST_F(SupervisorStepMaxSimTimeTest, MaxSimTimeBeforeTheCyclesExitsWithItsCode) {
   for (int64_t tick = 0; tick <= 40 && !step.finished(); ++tick) {
     step.OnWorldTick(State(tick, {}), out);
   }
@@ -128,11 +127,7 @@ TEST(SupervisorStepTest, MaxSimTimeBeforeTheCyclesExitsWithItsCode) {
   EXPECT_EQ(step.Finish(1.0), kExitMaxSimTime);
 }
 
-TEST(SupervisorStepTest, AnAbortedRunKeepsItsReason) {
-  testing::ScratchDir dir("supstep");
-  const config::Experiment cfg = TwoRobotsOneCycle();
-  SupervisorStep step(cfg, dir.path(), 7);
-  Recorder out;
+TEST_F(SupervisorStepTest, AnAbortedRunKeepsItsReason) {
   step.OnWorldTick(State(0, {}), out);
   step.Abort("world gone", 2.0);
   EXPECT_NE(ReadFile(dir.path() + "/summary.json").find("world gone"), std::string::npos);

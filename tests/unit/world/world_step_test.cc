@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "core/config.h"
 
@@ -40,6 +42,19 @@ void Hello(WorldStep& w, int robot, double now) {
 
 void Answer(WorldStep& w, int robot, WheelSpeeds speeds, double now) {
   w.OnCommand(MotorCommandMsg{robot, w.tick(), speeds}, 100 + robot, now);
+}
+
+// One whole tick at time `now`: the answers given (none for a robot without one), the ack, the
+// step.
+void Tick(WorldStep& w, double now, std::vector<std::optional<WheelSpeeds>> answers) {
+  w.Sense();
+  w.BeginTick(now);
+  for (size_t r = 0; r < answers.size(); ++r) {
+    if (answers[r]) Answer(w, static_cast<int>(r), *answers[r], now);
+  }
+  w.OnTarget(Ack(w.tick()));
+  ASSERT_EQ(w.Poll(now), WorldStep::Wait::kComplete);
+  w.ApplyAndStep();
 }
 
 // A step with both agents joined and the supervisor up, started at t = 0.
@@ -149,14 +164,8 @@ TEST(WorldStepTest, ASilentAgentExpiresAndItsRobotGetsAZeroCommand) {
   EXPECT_EQ(s.w.Poll(4.0), WorldStep::Wait::kComplete);  // 3 s: it is dropped
   EXPECT_FALSE(s.w.lockstep().live(1));
   EXPECT_FALSE(s.w.sim().present(1));
-  for (int i = 0; i < 20; ++i) {
-    s.w.ApplyAndStep();
-    s.w.Sense();
-    s.w.BeginTick(5.0);
-    Answer(s.w, 0, {0.2, 0.2}, 5.0);
-    s.w.OnTarget(Ack(s.w.tick()));
-    ASSERT_EQ(s.w.Poll(5.0), WorldStep::Wait::kComplete);
-  }
+  s.w.ApplyAndStep();
+  for (int i = 0; i < 20; ++i) Tick(s.w, 5.0, {WheelSpeeds{0.2, 0.2}, std::nullopt});
   EXPECT_DOUBLE_EQ(s.w.sim().wheel_speeds(1).left, 0.0);
   EXPECT_DOUBLE_EQ(s.w.sim().wheel_speeds(1).right, 0.0);
   EXPECT_GT(s.w.sim().wheel_speeds(0).left, 0.1);
@@ -177,15 +186,7 @@ TEST(WorldStepTest, ALiveRobotThatDidNotAnswerHoldsStill) {
 
 TEST(WorldStepTest, CommandsAboveTheTopSpeedAreClampedAndCounted) {
   Started s;
-  for (int i = 0; i < 7; ++i) {
-    s.w.Sense();
-    s.w.BeginTick(1.0);
-    Answer(s.w, 0, {5.0, 5.0}, 1.0);
-    Answer(s.w, 1, {0.1, 0.1}, 1.0);
-    s.w.OnTarget(Ack(s.w.tick()));
-    ASSERT_EQ(s.w.Poll(1.0), WorldStep::Wait::kComplete);
-    s.w.ApplyAndStep();
-  }
+  for (int i = 0; i < 7; ++i) Tick(s.w, 1.0, {WheelSpeeds{5.0, 5.0}, WheelSpeeds{0.1, 0.1}});
   EXPECT_EQ(s.w.clamped(), 7);
 }
 
