@@ -16,7 +16,7 @@ void Lockstep::BeginTick(int64_t tick, double now_s) {
   }
 }
 
-Lockstep::CommandResult Lockstep::OnCommand(int robot, int64_t tick, uint64_t session,
+Lockstep::CommandResult Lockstep::OnCommand(int robot, int64_t tick, uint64_t writer,
                                             WheelSpeeds speeds, double now_s) {
   if (robot < 0 || robot >= robots()) {
     ++dropped_;
@@ -28,12 +28,12 @@ Lockstep::CommandResult Lockstep::OnCommand(int robot, int64_t tick, uint64_t se
     // A hello, or any answer, from a robot that is not live: its agent (re)joined. It is waited
     // for from the current tick on; the timeout counts from now.
     s.live = true;
-    s.session = session;
+    s.writer = writer;
     s.answered = false;
     s.waiting_since_s = now_s;
     joined = true;
-  } else if (s.session != session) {
-    s.session = session;  // restarted faster than it was noticed gone
+  } else if (s.writer != writer) {
+    s.writer = writer;  // restarted faster than it was noticed gone
   }
   if (tick < 0) return joined ? CommandResult::kJoined : CommandResult::kHello;
   if (tick < tick_) {
@@ -58,11 +58,11 @@ Lockstep::CommandResult Lockstep::OnCommand(int robot, int64_t tick, uint64_t se
   return joined ? CommandResult::kJoined : CommandResult::kAccepted;
 }
 
-bool Lockstep::OnAgentGone(int robot, uint64_t session) {
+bool Lockstep::OnAgentGone(int robot, uint64_t writer) {
   if (robot < 0 || robot >= robots()) return false;
   Slot& s = slots_[robot];
   if (!s.live) return false;
-  if (session != 0 && s.session != session) return false;  // an older process of this id
+  if (writer != 0 && s.writer != writer) return false;  // an older process of this id
   s.live = false;
   s.answered = false;
   s.command = WheelSpeeds{};

@@ -33,14 +33,14 @@ class Lockstep {
 
   // Starts waiting for tick `tick` (clears the answers) at wall time now_s.
   void BeginTick(int64_t tick, double now_s);
-  // A motor command sample for `robot` answering `tick` (-1: hello) from the writer `session`
+  // A motor command sample for `robot` answering `tick` (-1: hello) from `writer`
   // (its DDS publication handle).
-  CommandResult OnCommand(int robot, int64_t tick, uint64_t session, WheelSpeeds speeds,
+  CommandResult OnCommand(int robot, int64_t tick, uint64_t writer, WheelSpeeds speeds,
                           double now_s);
-  // DDS reports the robot's command writer `session` gone (disposed, or no writers left); a
-  // report about an older writer of a restarted agent is ignored (session 0 matches any).
+  // DDS reports the robot's command `writer` gone (disposed, or no writers left); a
+  // report about an older writer of a restarted agent is ignored (writer 0 matches any).
   // Returns true if the robot was live.
-  bool OnAgentGone(int robot, uint64_t session);
+  bool OnAgentGone(int robot, uint64_t writer);
   // The supervisor acknowledged `tick`.
   void OnSupervisorAck(int64_t tick);
   // Drops live agents that have not answered within the timeout; returns their ids.
@@ -64,7 +64,7 @@ class Lockstep {
   struct Slot {
     bool live = false;
     bool answered = false;
-    uint64_t session = 0;  // the DDS publication handle of the agent's command writer
+    uint64_t writer = 0;  // the DDS publication handle of the agent's command writer
     WheelSpeeds command;
     double waiting_since_s = 0.0;
   };
