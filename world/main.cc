@@ -7,9 +7,8 @@
 //         bioforage_WorldState     (ground truth per tick: poses, travelled distance, liveness)
 //         bioforage_TargetContact  (a robot's centre entered the active target)
 //
-// Tick k: publish the frames and the world state of tick k; wait until the step says the tick
-// is complete; step one control period. No wall-clock sleep decides the outcome (--realtime
-// only paces the ticks), so a run is deterministic for a given config and seed.
+// Tick k: publish tick k; wait until the step says it is complete; step. No wall-clock sleep
+// decides the outcome (--realtime only paces), so a run is deterministic for a config and seed.
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -78,7 +77,7 @@ class WorldNode {
         if (w == WorldStep::Wait::kWaiting) waitset_.Wait(std::chrono::milliseconds(100));
       }
       const int64_t tick = step_.tick();
-      if (step_.finished()) return Finish(start);
+      if (step_.finished()) break;
       step_.ApplyAndStep();
       if (opt_.realtime) {
         const double due = start + step_.sim().sim_time();
@@ -87,10 +86,6 @@ class WorldNode {
       }
       if (opt_.log_every > 0 && tick % opt_.log_every == 0) step_.LogProgress(tick);
     }
-  }
-
- private:
-  int Finish(double start) {
     Publish(/*finished=*/true);
     step_.LogFinished(NowSeconds() - start);
     // Give the agents a moment to read the final frame before the writers go.
@@ -98,6 +93,7 @@ class WorldNode {
     return kExitOk;
   }
 
+ private:
   void Publish(bool finished) {
     step_.Sense();
     if (opt_.camera_every > 0 && step_.tick() % opt_.camera_every == 0) {
@@ -154,15 +150,14 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", opt.realtime, "Pace the ticks at the simulated rate (wall s = sim s)");
   app.add_option("--camera-png-dir", opt.camera_dir, "Folder for camera PNGs (none if empty)")
       ->type_name("DIR");
-  app.add_option("--camera-png-every", opt.camera_every,
-                 "Save every robot's camera PNG every K ticks (0: never)")
-      ->type_name("K")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  app.add_option("--log-every", opt.log_every, "Log progress every K ticks (0: never)")
-      ->type_name("K")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  auto ticks = [&](const char* name, long long* value, const char* help) {
+    app.add_option(name, *value, help)
+        ->type_name("K")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+  };
+  ticks("--camera-png-every", &opt.camera_every, "Save the camera PNGs every K ticks (0: never)");
+  ticks("--log-every", &opt.log_every, "Log progress every K ticks (0: never)");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(opt.config);
