@@ -65,7 +65,7 @@ void AgentStep::SaveStateTo(const std::string& path) const {
 bool AgentStep::LoadStateFrom(const std::string& path) {
   if (!std::filesystem::exists(path)) return false;
   std::ifstream in(path);
-  brain_.LoadState(std::string(std::istreambuf_iterator<char>(in), {}));
+  brain_.LoadState(std::string(std::istreambuf_iterator<char>(in), {}), path);
   return true;
 }
 

@@ -23,7 +23,9 @@ function(bioforage_add_tests glob label timeout prefix)
     if(label STREQUAL "integration")
       add_dependencies(${_name} world agent supervisor bioforage)
     endif()
-    gtest_discover_tests(${_name} PROPERTIES LABELS ${label} TIMEOUT ${timeout}
+    # Test names carry the executable: ctest -R agent_brain_test, or -R integration_run_test.
+    gtest_discover_tests(${_name} TEST_PREFIX "${_name}." PROPERTIES LABELS ${label}
+                         TIMEOUT ${timeout}
                          DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
