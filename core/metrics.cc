@@ -30,7 +30,33 @@ int CountActive(const std::vector<float>& thresholds, double i_ina) {
   return n;
 }
 
+struct StatusNames {
+  RunStatus status;
+  const char* name;
+  const char* reason;
+};
+constexpr StatusNames kStatusNames[] = {
+    {RunStatus::kPending, "pending", "pending"},
+    {RunStatus::kRunning, "running", "running"},
+    {RunStatus::kOk, "ok", "cycles done"},
+    {RunStatus::kMaxSimTime, "max_sim_time", "max sim time"},
+    {RunStatus::kFailed, "failed", "failed"},
+    {RunStatus::kInterrupted, "interrupted", "interrupted"},
+    {RunStatus::kWorldGone, "world_gone", "world gone"},
+};
+
+const StatusNames& NamesOf(RunStatus status) {
+  for (const StatusNames& n : kStatusNames) {
+    if (n.status == status) return n;
+  }
+  return kStatusNames[static_cast<int>(RunStatus::kFailed)];
+}
+
 }  // namespace
+
+int SolutionWindow(size_t cycles, int window) {
+  return static_cast<int>(std::max<size_t>(1, std::min<size_t>(std::max(window, 1), cycles)));
+}
 
 Solution SolutionOverWindow(const std::vector<CycleRecord>& cycles, int robots, size_t end,
                             int window, double min_share) {
@@ -173,6 +199,42 @@ int RiseTime(const std::vector<double>& series, double fraction) {
     if (series[k] >= level - 1e-12 * std::max(1.0, std::abs(level))) return static_cast<int>(k);
   }
   return -1;
+}
+
+DiversitySeries DiversityOverCycles(const std::vector<Thresholds>& received,
+                                    const std::vector<size_t>& neurons, double initial,
+                                    double i_ina) {
+  DiversitySeries out;
+  Thresholds& current = out.last;
+  for (size_t n : neurons) current.emplace_back(n, static_cast<float>(initial));
+  out.diversity.push_back(Diversity(current, i_ina));
+  out.caste_diversity.push_back(CasteDiversity(current, i_ina));
+  for (const Thresholds& cycle : received) {
+    for (size_t r = 0; r < current.size() && r < cycle.size(); ++r) {
+      if (cycle[r].empty()) continue;
+      current[r] = cycle[r];
+      out.has_telemetry = true;
+    }
+    out.diversity.push_back(Diversity(current, i_ina));
+    out.caste_diversity.push_back(CasteDiversity(current, i_ina));
+  }
+  out.rise = RiseTime(out.diversity);
+  out.caste_rise = RiseTime(out.caste_diversity);
+  return out;
+}
+
+std::string RunStatusName(RunStatus status) { return NamesOf(status).name; }
+std::string RunStatusReason(RunStatus status) { return NamesOf(status).reason; }
+
+std::optional<RunStatus> ParseRunStatus(const std::string& text) {
+  for (const StatusNames& n : kStatusNames) {
+    if (text == n.name || text == n.reason) return n.status;
+  }
+  return std::nullopt;
+}
+
+bool IsSuccess(RunStatus status) {
+  return status == RunStatus::kOk || status == RunStatus::kMaxSimTime;
 }
 
 double SocialEntropy(const Solution& solution) {

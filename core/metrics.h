@@ -1,9 +1,13 @@
 // The paper's measures, computed from a run's events: the emerging solution (notation
 // R_{B,V} - R_Y - R_R), the specialisation index S(w) (eq. 6), the behavioural diversity D(k)
-// (eqs. 7 and 8) with its rise time, and Balch's simple social entropy. Pure functions.
+// (eqs. 7 and 8) with its rise time, and Balch's simple social entropy; and a run's status. Pure
+// functions. summary.json (supervisor/run_log.cc) and the report (app/report/) both compute
+// their measures here, so the two agree for the same run.
 #ifndef BIOFORAGE_METRICS_H_
 #define BIOFORAGE_METRICS_H_
 
+#include <cstddef>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -22,6 +26,13 @@ struct CycleRecord {
 
 // A solution: for each robot id, the set of colours (config::Colour values) it takes.
 using Solution = std::vector<std::set<int>>;
+
+// The paper's solution window w, in Rw cycles.
+inline constexpr int kSolutionWindow = 10;
+
+// The window used for a run of `cycles` cycles: w cut to the run's length, at least 1. The
+// solution and S(w) of a run are taken over it.
+int SolutionWindow(size_t cycles, int window = kSolutionWindow);
 
 // The solution over cycles [end - window, end): robot i takes colour c if it retrieved c in at
 // least `min_share` of those cycles. `robots` sizes the result.
@@ -61,6 +72,48 @@ Solution ActiveSets(const std::vector<std::vector<int>>& colours,
 // Cycles from the first value of a series to the first at which it reaches
 // lo + fraction * (hi - lo), hi and lo the series' max and min; -1 if never (flat series).
 int RiseTime(const std::vector<double>& series, double fraction = 0.9);
+
+// Vision-neuron thresholds (g_a V_th) per robot: thresholds[robot][neuron].
+using Thresholds = std::vector<std::vector<float>>;
+
+// D(k) and the caste diversity of a run, k = 0 .. K (K = received.size(), the completed cycles).
+struct DiversitySeries {
+  std::vector<double> diversity;        // D(k), eq. 7 as printed
+  std::vector<double> caste_diversity;  // CasteDiversity at k
+  int rise = -1;                        // RiseTime(diversity), cycles
+  int caste_rise = -1;                  // RiseTime(caste_diversity)
+  Thresholds last;                      // every robot's thresholds at k = K
+  bool has_telemetry = false;           // any threshold was received
+};
+
+// The one definition of D(k) over a run. k = 0 is the start: robot r has neurons[r] vision
+// neurons, every threshold at `initial` (brain.vth_initial). k >= 1 is after Rw k: received[k-1][r]
+// is robot r's telemetry for cycle k (its thresholds after that Rw), or empty if none arrived;
+// a robot without telemetry for a cycle keeps its last known thresholds (carried forward), and
+// keeps the initial ones until its first telemetry. So the series always has K + 1 values, and a
+// cycle with no telemetry at all repeats the previous value.
+DiversitySeries DiversityOverCycles(const std::vector<Thresholds>& received,
+                                    const std::vector<size_t>& neurons, double initial,
+                                    double i_ina);
+
+// How a run ended, or where it stands in a campaign. Each status has one name (runs.csv, the
+// report) and one reason (the record's End.reason and summary.json's end_reason, as the
+// supervisor has always written them).
+enum class RunStatus {
+  kPending,      // pending / pending: not started yet
+  kRunning,      // running / running
+  kOk,           // ok / cycles done: every cycle asked for
+  kMaxSimTime,   // max_sim_time / max sim time: stopped by max_sim_time_s, a success
+  kFailed,       // failed / failed
+  kInterrupted,  // interrupted / interrupted: SIGINT or SIGTERM
+  kWorldGone,    // world_gone / world gone: the world process vanished
+};
+std::string RunStatusName(RunStatus status);
+std::string RunStatusReason(RunStatus status);
+// Either spelling of a status; nullopt for anything else.
+std::optional<RunStatus> ParseRunStatus(const std::string& text);
+// kOk or kMaxSimTime.
+bool IsSuccess(RunStatus status);
 
 // Balch's simple social entropy H = -sum_k p_k log2 p_k over the classes of robots with the
 // same colour set (robots with identical sets are one caste).

@@ -1,7 +1,7 @@
-#!/usr/bin/python3
+#!/usr/bin/env python3
 """Draws the plots of `bioforage report` from the data it computed.
 
-usage: /usr/bin/python3 scripts/report_plots.py DATA.json OUTDIR
+usage: PYTHON report_plots.py DATA.json OUTDIR   (bioforage report runs it with --python PATH)
 
 DATA.json is written by `bioforage report` (format bioforage-report-data/1): one group per arena
 class x group size x alpha, with per-run improvements and rise times and the mean and SEM

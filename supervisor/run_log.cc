@@ -6,17 +6,16 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "core/colours.h"
 #include "core/config.h"
-#include "core/json_writer.h"
 #include "core/metrics.h"
 
 namespace bioforage::supervisor {
 namespace {
-
-constexpr int kSolutionWindow = 10;
 
 std::string UtcNow() {
   const std::time_t t = std::time(nullptr);
@@ -50,7 +49,7 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
   last_robots_.resize(config.robots());
   start_wall_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  WriteSummary(false, "running", 0, 0.0, 0.0);
+  WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), 0, 0.0, 0.0);
 }
 
 RunLog::~RunLog() {
@@ -114,7 +113,8 @@ void RunLog::OnRw(const RwEvent& e) {
   c->set_space(e.space);
   for (int r : e.retrievers) c->add_retriever(r);
   record_->Write(entry);
-  WriteSummary(false, "running", e.tick, e.sim_time, 0.0);
+  WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), e.tick, e.sim_time,
+               0.0);
 }
 
 void RunLog::OnTelemetry(const TelemetryEntry& t) {
@@ -148,6 +148,13 @@ int RunLog::telemetry_cycle(int robot) const {
 }
 
 void RunLog::Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s) {
+  const std::optional<metrics::RunStatus> status = metrics::ParseRunStatus(reason);
+  if (!status) throw std::invalid_argument("RunLog::Finish: unknown end reason \"" + reason + "\"");
+  Finish(*status, ticks, sim_time, wall_time_s);
+}
+
+void RunLog::Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s) {
+  const std::string reason = metrics::RunStatusReason(status);
   record::RecordEntry entry;
   record::End* end = entry.mutable_end();
   end->set_cycles_completed(cycles_completed());
@@ -171,12 +178,37 @@ void RunLog::WriteSummary(bool finished, const std::string& reason, int64_t tick
   std::filesystem::rename(tmp, path);
 }
 
-std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_t ticks,
-                                double sim_time, double wall_time_s) const {
-  const int robots = config_.robots();
-  std::vector<int> sequence;
-  for (config::Colour c : ParseSequence(config_.sequence())) sequence.push_back(c);
+namespace {
 
+using Json = nlohmann::ordered_json;
+
+// The cycles and their retrievals, as summary.json lists them.
+Json CyclesJson(const std::vector<RwEvent>& cycles, const std::vector<RetrievalEvent>& retrievals) {
+  Json out = Json::array();
+  size_t next_retrieval = 0;
+  for (const RwEvent& e : cycles) {
+    Json c;
+    c["cycle"] = e.cycle;
+    c["tick"] = e.tick;
+    c["sim_time_s"] = e.sim_time;
+    c["rw_time_s"] = e.rw_time_s;
+    c["distance_m"] = e.distance_m;
+    c["space"] = e.space;
+    Json rs = Json::array();
+    while (next_retrieval < retrievals.size() && retrievals[next_retrieval].cycle <= e.cycle) {
+      const RetrievalEvent& r = retrievals[next_retrieval++];
+      if (r.cycle != e.cycle) continue;
+      rs.push_back({{"colour", Letter1(r.colour)}, {"robot", r.robot}, {"tick", r.tick}});
+    }
+    c["retrievals"] = rs;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<metrics::CycleRecord> RunLog::CycleRecords() const {
   std::vector<metrics::CycleRecord> records;
   for (const RwEvent& e : cycles_) {
     metrics::CycleRecord r;
@@ -188,131 +220,105 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
     r.retrievers = e.retrievers;
     records.push_back(r);
   }
-  const metrics::Solution solution =
-      metrics::SolutionOverWindow(records, robots, records.size(), kSolutionWindow);
+  return records;
+}
 
-  JsonWriter j;
-  j.BeginObject();
-  j.Field("format", "bioforage-summary/1");
-  j.Field("seed", static_cast<uint64_t>(config_.seed()));
-  j.Field("robot_count", robots);  // "robots" is the per-robot array below
-  j.Field("cycles_requested", config_.cycles());
-  j.Field("cycles_completed", cycles_completed());
-  j.Field("finished", finished);
-  j.Field("end_reason", reason);
-  j.Field("arena", config_.arena().name());
-  j.Field("arena_class", config_.arena().arena_class());
-  j.Field("sequence", config_.sequence());
-  j.Field("alpha", config_.brain().alpha());
-  j.Field("ticks", ticks);
-  j.Field("sim_time_s", sim_time);
-  j.Field("wall_time_s", wall_time_s);
-  j.Field("ticks_per_second", wall_time_s > 0 ? static_cast<double>(ticks) / wall_time_s : 0.0);
-  j.Field("domain", domain_);
-  j.Field("config", ExperimentToText(config_));
-
-  j.Key("cycles").BeginArray();
-  size_t next_retrieval = 0;
-  for (const RwEvent& e : cycles_) {
-    j.BeginObject();
-    j.Field("cycle", e.cycle);
-    j.Field("tick", e.tick);
-    j.Field("sim_time_s", e.sim_time);
-    j.Field("rw_time_s", e.rw_time_s);
-    j.Key("distance_m").Array(e.distance_m);
-    j.Field("space", e.space);
-    j.Key("retrievals").BeginArray();
-    while (next_retrieval < retrievals_.size() && retrievals_[next_retrieval].cycle <= e.cycle) {
-      const RetrievalEvent& r = retrievals_[next_retrieval++];
-      if (r.cycle != e.cycle) continue;
-      j.BeginObject();
-      j.Field("colour", Letter1(r.colour));
-      j.Field("robot", r.robot);
-      j.Field("tick", r.tick);
-      j.EndObject();
-    }
-    j.EndArray();
-    j.EndObject();
-  }
-  j.EndArray();
-
-  j.Key("robots").BeginArray();
-  for (int r = 0; r < robots; ++r) {
-    j.BeginObject();
-    j.Field("id", r);
-    j.Field("alive", r < static_cast<int>(last_robots_.size()) && last_robots_[r].alive);
-    j.Field("distance_m",
-            r < static_cast<int>(last_robots_.size()) ? last_robots_[r].travelled_m : 0.0);
-    j.Key("retrieved").BeginObject();
-    for (const config::Target& t : config_.target()) {
-      int n = 0;
-      for (const RetrievalEvent& e : retrievals_) n += (e.robot == r && e.colour == t.colour());
-      j.Field(Letter1(t.colour()), n);
-    }
-    j.EndObject();
-    const int tc = telemetry_cycle(r);
-    j.Key("thresholds").BeginObject();
-    if (tc >= 0) {
-      const TelemetryEntry& t = telemetry_.at({r, tc});
-      for (size_t i = 0; i < t.colours.size() && i < t.thresholds.size(); ++i) {
-        j.Field(Letter1(t.colours[i]), static_cast<double>(t.thresholds[i]));
-      }
-    }
-    j.EndObject();
-    j.Field("telemetry_cycle", tc);
-    std::string colours;
-    if (r < static_cast<int>(solution.size())) {
-      for (int c : sequence) {
-        if (solution[r].count(c)) colours += Letter(c);
-      }
-    }
-    j.Field("solution_colours", colours);
-    j.EndObject();
-  }
-  j.EndArray();
-
-  j.Field("solution", metrics::SolutionString(solution, sequence));
-  j.Field("solution_window", kSolutionWindow);
-  j.Key("specialisation").BeginObject();
-  j.Field("window", kSolutionWindow);
-  j.Key("values").Array(metrics::SpecialisationIndex(records, solution, kSolutionWindow));
-  j.EndObject();
-
-  // D(k) per Rw from the telemetry: each robot's thresholds after Rw k (the latest at or before
-  // k; the initial thresholds before its first telemetry).
-  std::vector<double> diversity;
-  std::vector<double> caste_diversity;
-  for (const RwEvent& e : cycles_) {
-    std::vector<std::vector<float>> th(robots);
-    bool any = false;
+metrics::DiversitySeries RunLog::Diversity() const {
+  const int robots = config_.robots();
+  std::vector<metrics::Thresholds> received(cycles_.size(), metrics::Thresholds(robots));
+  for (size_t k = 0; k < cycles_.size(); ++k) {
     for (int r = 0; r < robots; ++r) {
-      for (int c = e.cycle; c >= 1; --c) {
-        auto it = telemetry_.find({r, c});
-        if (it != telemetry_.end()) {
-          th[r] = it->second.thresholds;
-          any = true;
-          break;
-        }
-      }
-      if (th[r].empty()) {
-        th[r].assign(config_.target_size(), static_cast<float>(config_.brain().vth_initial()));
-      }
+      const auto it = telemetry_.find({r, cycles_[k].cycle});
+      if (it != telemetry_.end()) received[k][r] = it->second.thresholds;
     }
-    if (!any) continue;
-    diversity.push_back(metrics::Diversity(th, config_.brain().i_ina()));
-    caste_diversity.push_back(metrics::CasteDiversity(th, config_.brain().i_ina()));
   }
-  j.Key("diversity").BeginObject();
-  j.Key("values").Array(diversity);
-  j.Field("rise_time_cycles", metrics::RiseTime(diversity));
-  j.Key("caste_values").Array(caste_diversity);
-  j.Field("caste_rise_time_cycles", metrics::RiseTime(caste_diversity));
-  j.EndObject();
+  // Every robot has one vision neuron per target colour (the colours its telemetry names).
+  std::vector<size_t> neurons(robots, static_cast<size_t>(config_.target_size()));
+  for (const auto& [key, t] : telemetry_) {
+    if (key.first >= 0 && key.first < robots) neurons[key.first] = t.thresholds.size();
+  }
+  return metrics::DiversityOverCycles(received, neurons, config_.brain().vth_initial(),
+                                      config_.brain().i_ina());
+}
+
+Json RunLog::RobotJson(int r, const metrics::Solution& solution,
+                       const std::vector<int>& sequence) const {
+  Json j;
+  j["id"] = r;
+  j["alive"] = r < static_cast<int>(last_robots_.size()) && last_robots_[r].alive;
+  j["distance_m"] = r < static_cast<int>(last_robots_.size()) ? last_robots_[r].travelled_m : 0.0;
+  Json retrieved = Json::object();
+  for (const config::Target& t : config_.target()) {
+    int n = 0;
+    for (const RetrievalEvent& e : retrievals_) n += (e.robot == r && e.colour == t.colour());
+    retrieved[Letter1(t.colour())] = n;
+  }
+  j["retrieved"] = retrieved;
+  const int tc = telemetry_cycle(r);
+  Json thresholds = Json::object();
+  if (tc >= 0) {
+    const TelemetryEntry& t = telemetry_.at({r, tc});
+    for (size_t i = 0; i < t.colours.size() && i < t.thresholds.size(); ++i) {
+      thresholds[Letter1(t.colours[i])] = static_cast<double>(t.thresholds[i]);
+    }
+  }
+  j["thresholds"] = thresholds;
+  j["telemetry_cycle"] = tc;
+  std::string colours;
+  if (r < static_cast<int>(solution.size())) {
+    for (int c : sequence) {
+      if (solution[r].count(c)) colours += Letter(c);
+    }
+  }
+  j["solution_colours"] = colours;
+  return j;
+}
+
+std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_t ticks,
+                                double sim_time, double wall_time_s) const {
+  const int robots = config_.robots();
+  std::vector<int> sequence;
+  for (config::Colour c : ParseSequence(config_.sequence())) sequence.push_back(c);
+  const std::vector<metrics::CycleRecord> records = CycleRecords();
+  const int window = metrics::SolutionWindow(records.size());
+  const metrics::Solution solution =
+      metrics::SolutionOverWindow(records, robots, records.size(), window);
+
+  Json j;
+  j["format"] = "bioforage-summary/1";
+  j["seed"] = static_cast<uint64_t>(config_.seed());
+  j["robot_count"] = robots;  // "robots" is the per-robot array below
+  j["cycles_requested"] = config_.cycles();
+  j["cycles_completed"] = cycles_completed();
+  j["finished"] = finished;
+  j["end_reason"] = reason;
+  j["arena"] = config_.arena().name();
+  j["arena_class"] = config_.arena().arena_class();
+  j["sequence"] = config_.sequence();
+  j["alpha"] = config_.brain().alpha();
+  j["ticks"] = ticks;
+  j["sim_time_s"] = sim_time;
+  j["wall_time_s"] = wall_time_s;
+  j["ticks_per_second"] = wall_time_s > 0 ? static_cast<double>(ticks) / wall_time_s : 0.0;
+  j["domain"] = domain_;
+  j["config"] = ExperimentToText(config_);
+  j["cycles"] = CyclesJson(cycles_, retrievals_);
+  j["robots"] = Json::array();
+  for (int r = 0; r < robots; ++r) j["robots"].push_back(RobotJson(r, solution, sequence));
+  j["solution"] = metrics::SolutionString(solution, sequence);
+  j["solution_window"] = window;
+  j["specialisation"] = {{"window", window},
+                         {"values", metrics::SpecialisationIndex(records, solution, window)}};
+  // D(k), k = 0 (the start) .. cycles_completed: metrics::DiversityOverCycles, as the report.
+  const metrics::DiversitySeries d = Diversity();
+  j["diversity"] = {{"values", d.diversity},
+                    {"rise_time_cycles", d.rise},
+                    {"caste_values", d.caste_diversity},
+                    {"caste_rise_time_cycles", d.caste_rise}};
   // Balch's simple social entropy of the robots' target sets (robots with the same set are one
   // caste), over the solution of the last window.
-  j.Field("social_entropy_bits", metrics::SocialEntropy(solution));
-  j.EndObject();
-  return j.str();
+  j["social_entropy_bits"] = metrics::SocialEntropy(solution);
+  return j.dump(2);
 }
 
 }  // namespace bioforage::supervisor

@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "core/metrics.h"
 #include "core/proto/config.pb.h"
 #include "core/record_io.h"
 #include "core/types.h"
@@ -47,18 +49,26 @@ class RunLog {
   void OnRw(const RwEvent& event);
   void OnTelemetry(const TelemetryEntry& telemetry);
   void OnLiveness(int64_t tick, int robot, bool alive);
-  // Ends the record and writes the final summary.
+  // Ends the record and writes the final summary. `reason` is a metrics::RunStatus spelling
+  // ("cycles done", "max sim time", "interrupted", "world gone"); throws std::invalid_argument
+  // for any other.
   void Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s);
+  void Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s);
 
   int cycles_completed() const { return static_cast<int>(cycles_.size()); }
   // Latest telemetry cycle seen per robot (-1 none).
   int telemetry_cycle(int robot) const;
 
-  // The summary as JSON (also written to summary.json).
+  // The summary as JSON (also written to summary.json, keys in docs/outputs.md). Its D(k) series
+  // is metrics::DiversityOverCycles, the one the report uses.
   std::string SummaryJson(bool finished, const std::string& reason, int64_t ticks, double sim_time,
                           double wall_time_s) const;
 
  private:
+  std::vector<metrics::CycleRecord> CycleRecords() const;
+  metrics::DiversitySeries Diversity() const;
+  nlohmann::ordered_json RobotJson(int robot, const metrics::Solution& solution,
+                                   const std::vector<int>& sequence) const;
   void WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,
                     double wall_time_s) const;
   std::string out_dir_;

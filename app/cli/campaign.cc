@@ -1,32 +1,23 @@
-// bioforage campaign SPEC --jobs J --out DIR [--shard i/n]: every run of a campaign spec, J at a
-// time, each as `bioforage run` (this binary) on its own DDS domain. The logic is in
-// app/campaign/campaign.cc.
-#include "app/campaign/campaign.h"
-
-#include <unistd.h>
-
-#include <climits>
+// bioforage campaign SPEC --out DIR [--jobs J] [--shard i/n]: every run of a campaign spec, J at
+// a time, each as `bioforage run` (this binary) on its own DDS domain. The logic is in
+// app/campaign/ (command.cc: the flags; runner.cc: the runs).
+#include <filesystem>
 #include <string>
 
+#include "app/campaign/command.h"
 #include "app/cli/commands.h"
+#include "process/paths.h"
 
 namespace bioforage::cli {
 
-namespace {
-
-std::string SelfExe() {
-  char buf[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return "";
-  return std::string(buf, static_cast<size_t>(n));
-}
-
-}  // namespace
-
+// What `campaign` and `report` find on this machine: this binary, the data folder, the Python
+// found when bioforage was configured.
 campaign::CommandEnv CommandEnvironment() {
   campaign::CommandEnv env;
-  env.exe = SelfExe();
-  env.repo_root = campaign::FindRepoRoot(env.exe, BIOFORAGE_SOURCE_DIR);
+  std::error_code ec;
+  env.exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  env.data_dir = DataDir();
+  env.python = DefaultPython();
   return env;
 }
 

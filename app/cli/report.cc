@@ -1,6 +1,6 @@
 // bioforage report DIR [DIR2 ...] [--out DIR]: the paper's tables and figures from one or more
-// campaign folders. The logic is in app/campaign/campaign.cc.
-#include "app/campaign/campaign.h"
+// campaign folders. The logic is in app/report/ (app/campaign/command.cc: the flags).
+#include "app/campaign/command.h"
 #include "app/cli/commands.h"
 
 namespace bioforage::cli {

@@ -4,7 +4,8 @@
 // are on distinct DDS domains, and the report has every table filled. A second test stops a
 // campaign with SIGTERM: exit 130 and every process of its runs gone.
 //
-// Every wait has a deadline; on a failure the campaign's processes are killed.
+// Every wait is for a state, with a deadline; the deadlines of a test add up to less than the
+// ctest timeout (600 s), and on a failure the campaign's processes are killed and reaped.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -20,7 +21,11 @@
 #include <sstream>
 #include <thread>
 
-#include "app/campaign/campaign.h"
+#include "app/campaign/process_seam.h"
+#include "app/campaign/records.h"
+#include "app/campaign/runs_csv.h"
+#include "app/campaign/spec.h"
+#include "app/report/plots.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage::campaign {
@@ -33,93 +38,40 @@ using bioforage::testing::ScratchDir;
 using bioforage::testing::SourceDir;
 
 std::string SmokeSpec() { return SourceDir() + "/configs/campaigns/smoke.textproto"; }
+std::string DataDir() { return BinDir() + "/../share/bioforage"; }  // the build tree's
 
-// Starts `bioforage ARGS...` in its own process group, output to `log`.
+using Clock = std::chrono::steady_clock;
+Clock::time_point After(double seconds) {
+  return Clock::now() +
+         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+}
+
+// Starts `bioforage ARGS...` in its own process group, output to `log`; it gets SIGTERM if this
+// test process dies.
 pid_t Start(const std::vector<std::string>& args, const std::string& log) {
   std::vector<std::string> all = {BinDir() + "/bioforage"};
   all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (const std::string& a : all) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-    }
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  setpgid(pid, pid);
-  return pid;
+  return SpawnChild(all, log, /*stop_with_parent=*/true);
 }
 
-// Waits for a child up to `seconds`; its exit code (128 + signal if killed), or nullopt.
-std::optional<int> Wait(pid_t pid, double seconds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (std::chrono::steady_clock::now() < deadline) {
-    int status = 0;
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) {
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    if (r < 0) return std::nullopt;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  return std::nullopt;
+// Waits for a child until `deadline`; its exit code (128 + signal if killed), or nullopt after
+// killing and reaping it.
+std::optional<int> Wait(pid_t pid, Clock::time_point deadline) {
+  return WaitChild(pid,
+                   std::max(0.0, std::chrono::duration<double>(deadline - Clock::now()).count()));
 }
 
-// Kills a campaign that overstayed (its runs get SIGTERM by their parent-death signal).
-void KillGroup(pid_t pid) {
-  kill(-pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
+// Kills a campaign's process group and reaps it (its runs get SIGTERM by their parent-death
+// signal).
+void KillAndReap(pid_t pid) {
+  KillGroup(pid, SIGKILL);
+  WaitChild(pid, 10);
 }
 
-// Kills the campaign on the way out of a test that failed while it ran.
-struct Reaper {
-  pid_t pid = -1;
-  ~Reaper() {
-    if (pid > 0) KillGroup(pid);
-  }
-};
+// runs.csv as id -> column -> value (the campaign's own reader).
+std::map<std::string, CsvRow> Csv(const std::string& out) { return ReadRunsCsv(out + "/runs.csv"); }
 
-// runs.csv as id -> column -> value.
-std::map<std::string, std::map<std::string, std::string>> Csv(const std::string& out) {
-  std::map<std::string, std::map<std::string, std::string>> rows;
-  std::istringstream in(ReadFile(out + "/runs.csv"));
-  std::string line;
-  std::vector<std::string> header;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::string cell;
-    bool quoted = false;
-    for (char c : l) {
-      if (c == '"') {
-        quoted = !quoted;
-      } else if (c == ',' && !quoted) {
-        f.push_back(cell);
-        cell.clear();
-      } else {
-        cell += c;
-      }
-    }
-    f.push_back(cell);
-    return f;
-  };
-  if (!std::getline(in, line)) return rows;
-  header = split(line);
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    for (size_t i = 0; i < f.size() && i < header.size(); ++i) rows[f[0]][header[i]] = f[i];
-  }
-  return rows;
-}
-
-int CountStatus(const std::map<std::string, std::map<std::string, std::string>>& csv,
-                const std::string& status) {
+int CountStatus(const std::map<std::string, CsvRow>& csv, const std::string& status) {
   int n = 0;
   for (const auto& [id, row] : csv) n += row.at("status") == status;
   return n;
@@ -139,6 +91,18 @@ bool LockFree(const std::string& out, double seconds) {
   return free;
 }
 
+// Kills and reaps the campaign on the way out of a test that failed while it ran, then waits
+// (bounded) until its runs' processes, which hold the folder's lock, are gone too.
+struct Reaper {
+  pid_t pid = -1;
+  std::string out;
+  ~Reaper() {
+    if (pid <= 0) return;
+    KillAndReap(pid);
+    if (!out.empty()) LockFree(out, 20);
+  }
+};
+
 // Every table row of a Markdown document has no empty cell.
 void ExpectEveryTableFilled(const std::string& md) {
   std::istringstream in(md);
@@ -153,50 +117,69 @@ void ExpectEveryTableFilled(const std::string& md) {
   EXPECT_GT(rows, 40);
 }
 
+// True once a run that runs.csv says is running has at least one cycle in its record.
+bool ARunningRunHasACycle(const std::string& out, const std::map<std::string, CsvRow>& csv) {
+  for (const auto& [id, row] : csv) {
+    if (row.at("status") != "running") continue;
+    try {
+      if (!ReadRunRecord(out + "/runs/" + id + "/run.pb").cycles.empty()) return true;
+    } catch (const std::exception&) {
+    }
+  }
+  return false;
+}
+
+// Deadlines, in s from the start of the test: they add up to less than the ctest timeout (600).
+constexpr double kKillBy = 240;    // two runs done and a third one a cycle in
+constexpr double kResumeBy = 500;  // the resumed campaign done
+constexpr double kReportBy = 560;  // the report written
+
 TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
+  const auto t0 = Clock::now();
+  auto by = [&](double s) {
+    return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  };
   ScratchDir dir("int-campaign");
   const std::string out = dir.path() + "/smoke";
-  const std::string log = dir.path() + "/campaign.log";
+  std::string log = dir.path() + "/campaign.log";
   const int first_domain = bioforage::testing::UniqueDomains(2);
   const std::vector<std::string> args = {
       "campaign", SmokeSpec(), "--jobs",         "2",
       "--out",    out,         "--first-domain", std::to_string(first_domain)};
-  const Campaign smoke = LoadCampaign(SmokeSpec(), SourceDir());
+  const Campaign smoke = LoadCampaign(SmokeSpec(), DataDir());
   ASSERT_EQ(smoke.runs.size(), 8u);
 
-  // 1. Start it and kill it (SIGKILL to its process group) once two runs are done.
+  // 1. Start it and kill it (SIGKILL to its process group) once two runs are done and a running
+  // one has recorded a cycle.
   pid_t pid = Start(args, log);
-  Reaper reaper{pid};
+  Reaper reaper{pid, out};
   std::map<std::string, fs::file_time_type> finished_before;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(8);
   for (;;) {
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << ReadFile(log);
+    ASSERT_LT(Clock::now(), by(kKillBy)) << ReadFile(log);
     int status = 0;
     ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the campaign ended early:\n" << ReadFile(log);
-    if (fs::exists(out + "/runs.csv")) {
-      const auto csv = Csv(out);
-      ASSERT_EQ(CountStatus(csv, "failed"), 0) << ReadFile(log);
-      const int done = CountStatus(csv, "ok") + CountStatus(csv, "max_sim_time");
-      if (done >= 2 && CountStatus(csv, "running") >= 1) {
-        for (const auto& [id, row] : csv) {
-          if (row.at("status") == "ok" || row.at("status") == "max_sim_time") {
-            finished_before[id] = fs::last_write_time(out + "/runs/" + id + "/run.pb");
-          }
+    const auto csv = Csv(out);
+    ASSERT_EQ(CountStatus(csv, "failed"), 0) << ReadFile(log);
+    const int done = CountStatus(csv, "ok") + CountStatus(csv, "max_sim_time");
+    if (done >= 2 && ARunningRunHasACycle(out, csv)) {
+      for (const auto& [id, row] : csv) {
+        if (row.at("status") == "ok" || row.at("status") == "max_sim_time") {
+          finished_before[id] = fs::last_write_time(out + "/runs/" + id + "/run.pb");
         }
-        break;
       }
+      break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // let the running ones write a little
-  KillGroup(pid);
+  KillAndReap(pid);
   reaper.pid = -1;
 
   // 2. Start it again: it waits for the killed runs' processes, redoes the unfinished runs and
   // keeps the finished ones.
+  log = dir.path() + "/resumed.log";
   pid = Start(args, log);
   reaper.pid = pid;
-  const std::optional<int> rc = Wait(pid, 12 * 60);
+  const std::optional<int> rc = Wait(pid, by(kResumeBy));
   if (rc) reaper.pid = -1;
   ASSERT_TRUE(rc.has_value()) << "the resumed campaign did not finish:\n" << ReadFile(log);
   ASSERT_EQ(*rc, 0) << ReadFile(log);
@@ -219,22 +202,22 @@ TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
     const auto& row = csv.at(run.id);
     // A run whose robots got stuck may end at the spec's max_sim_time_s: a success too.
     EXPECT_TRUE(row.at("status") == "ok" || row.at("status") == "max_sim_time") << run.id;
-    const int cycles = std::stoi(row.at("cycles_completed"));
+    const int cycles = static_cast<int>(CsvNumber(row, "cycles_completed", -1));
     EXPECT_GE(cycles, 1) << run.id;
     if (row.at("status") == "ok") {
       EXPECT_EQ(cycles, run.cycles) << run.id;
     }
     EXPECT_EQ(CheckRun(out + "/runs/" + run.id, run), RunState::kComplete) << run.id;
-    const int domain = std::stoi(row.at("domain"));
+    const int domain = static_cast<int>(CsvNumber(row, "domain", -1));
     domains.insert(domain);
     EXPECT_TRUE(domain == first_domain || domain == first_domain + 1) << domain;
     const RunRecord rec = ReadRunRecord(out + "/runs/" + run.id + "/run.pb");
     EXPECT_EQ(rec.domain, domain) << run.id;
-    const double start = std::stod(row.at("start_unix_s"));
-    const double end = std::stod(row.at("end_unix_s"));
+    const double start = CsvNumber(row, "start_unix_s", 0);
+    const double end = CsvNumber(row, "end_unix_s", 0);
     for (const auto& [other_id, other] : csv) {
       if (other_id == run.id) continue;
-      if (start < std::stod(other.at("end_unix_s")) && std::stod(other.at("start_unix_s")) < end) {
+      if (start < CsvNumber(other, "end_unix_s", 0) && CsvNumber(other, "start_unix_s", 0) < end) {
         overlapped = true;
         EXPECT_NE(other.at("domain"), row.at("domain")) << run.id << " and " << other_id;
       }
@@ -244,8 +227,12 @@ TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
   EXPECT_TRUE(overlapped) << "two jobs should have run at once";
 
   // 4. The report.
-  const std::optional<int> report_rc = Wait(Start({"report", out}, log), 300);
-  ASSERT_TRUE(report_rc.has_value());
+  log = dir.path() + "/report.log";
+  const pid_t report = Start({"report", out}, log);
+  Reaper report_reaper{report, ""};
+  const std::optional<int> report_rc = Wait(report, by(kReportBy));
+  ASSERT_TRUE(report_rc.has_value()) << ReadFile(log);
+  report_reaper.pid = -1;
   EXPECT_EQ(*report_rc, 0) << ReadFile(log);
   const std::string md = ReadFile(out + "/report.md");
   EXPECT_NE(md.find("Runs: 8 complete; 0 incomplete"), std::string::npos) << md.substr(0, 600);
@@ -255,7 +242,9 @@ TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
         "## Table 4 like", "## Table 5 like", "## Fig. 4 like"}) {
     EXPECT_NE(md.find(heading), std::string::npos) << heading;
   }
-  for (const std::string& png : PlotFiles()) EXPECT_TRUE(fs::exists(out + "/" + png)) << png;
+  for (const std::string& png : report::PlotFiles()) {
+    EXPECT_TRUE(fs::exists(out + "/" + png)) << png;
+  }
 }
 
 TEST(IntegrationCampaign, SigtermStopsEveryProcessAndExits130) {
@@ -266,21 +255,21 @@ TEST(IntegrationCampaign, SigtermStopsEveryProcessAndExits130) {
   const pid_t pid = Start({"campaign", SmokeSpec(), "--jobs", "2", "--out", out, "--first-domain",
                            std::to_string(first_domain)},
                           log);
-  Reaper reaper{pid};
-  // Wait until two runs have started writing their records.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
+  Reaper reaper{pid, out};
+  // Wait until two runs have started writing their records (deadline 180 s).
+  const auto deadline = After(180);
   for (;;) {
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "no run started:\n" << ReadFile(log);
+    ASSERT_LT(Clock::now(), deadline) << "no run started:\n" << ReadFile(log);
     int started = 0;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(out + "/runs", ec)) {
       started += fs::exists(e.path() / "run.pb");
     }
     if (started >= 2) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   kill(pid, SIGTERM);
-  const std::optional<int> rc = Wait(pid, 60);
+  const std::optional<int> rc = Wait(pid, After(60));  // the runner's own limit is 30 s
   if (rc) reaper.pid = -1;
   ASSERT_TRUE(rc.has_value()) << "SIGTERM did not stop the campaign:\n" << ReadFile(log);
   EXPECT_EQ(*rc, 130) << ReadFile(log);

@@ -1,19 +1,29 @@
-// `bioforage report` on synthetic campaign folders whose numbers are known: report.md exists,
-// every table is filled, and the numbers match the data; shards are merged; without a working
-// python the tables are still written and the command says the plots are missing.
+// `bioforage report` on synthetic campaign folders whose numbers are known: every table is
+// filled, and the numbers match the data; shards are merged; without a working python the
+// tables are still written and the command says the plots are missing; report_data.json parses.
+// No Python runs here (tests/integration/report_test.cc draws the plots).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/campaign/campaign.h"
+#include "app/campaign/command.h"
+#include "app/campaign/runs.h"
+#include "app/report/analyse.h"
+#include "app/report/markdown.h"
+#include "app/report/plots.h"
+#include "app/report/report_json.h"
 #include "core/config.h"
 #include "core/record_io.h"
 #include "tests/util/test_util.h"
 
-namespace bioforage::campaign {
+namespace bioforage::report {
 namespace {
+
+using campaign::CommandEnv;
+using campaign::RunId;
 
 namespace fs = std::filesystem;
 using bioforage::testing::ReadFile;
@@ -118,16 +128,18 @@ Synthetic FourRobots(const std::string& arena, const std::string& cls, double al
   return s;
 }
 
-int Report(const std::vector<std::string>& args, const std::string& python = "/usr/bin/python3") {
+// The report command with a python that cannot run: it never starts a process.
+constexpr char kNoPython[] = "/nonexistent/python3";
+int Report(const std::vector<std::string>& args) {
   CommandEnv env;
-  env.repo_root = SourceDir();
-  env.python = python;
+  env.data_dir = SourceDir();  // scripts/report_plots.py
+  env.python = kNoPython;
   std::vector<std::string> all = {"report"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (const std::string& a : all) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  return ReportCommand(static_cast<int>(all.size()), argv.data(), env);
+  return campaign::ReportCommand(static_cast<int>(all.size()), argv.data(), env);
 }
 
 // Every Markdown table row has as many cells as its header, none empty.
@@ -183,9 +195,13 @@ class ReportTest : public ::testing::Test {
   ScratchDir d2_{"report-2"};
 };
 
+// The report as `bioforage report` writes it once the plots are drawn.
+std::string Markdown(const std::vector<std::string>& dirs, int window = 10) {
+  return ReportMarkdown(CollectRuns(dirs, window), PlotFiles(), "");
+}
+
 TEST_F(ReportTest, TablesMatchTheSyntheticRuns) {
-  ASSERT_EQ(Report({d1_.path(), d2_.path()}), 0) << ReadFile(d1_.path() + "/report_plots.log");
-  const std::string md = ReadFile(d1_.path() + "/report.md");
+  const std::string md = Markdown({d1_.path(), d2_.path()});
   ASSERT_FALSE(md.empty());
   ExpectEveryTableFilled(md);
   auto has = [&](const std::string& s) {
@@ -232,16 +248,39 @@ TEST_F(ReportTest, TablesMatchTheSyntheticRuns) {
       "|");
   EXPECT_EQ(md.find("999.0"), std::string::npos) << "the duplicate from the second shard is used";
   EXPECT_EQ(md.find("Plots missing"), std::string::npos);
-  for (const std::string& png : PlotFiles()) {
-    EXPECT_TRUE(fs::file_size(fs::path(d1_.path()) / png) > 1000) << png;
-    has("](" + png + ")");
+  for (const std::string& png : PlotFiles()) has("](" + png + ")");
+}
+
+TEST_F(ReportTest, TheDataForThePlotsParses) {
+  const nlohmann::json js = nlohmann::json::parse(ReportJson(CollectRuns({d1_.path()})));
+  EXPECT_EQ(js.at("format"), "bioforage-report-data/1");
+  EXPECT_EQ(js.at("window"), 10);
+  EXPECT_EQ(js.at("classes"), nlohmann::json({"asymmetric", "competitive", "symmetric"}));
+  EXPECT_EQ(js.at("robots"), nlohmann::json({3, 4}));
+  const nlohmann::json* three = nullptr;
+  for (const auto& g : js.at("groups")) {
+    if (g.at("arena_class") == "asymmetric" && g.at("robots") == 3 && g.at("alpha") == 1.0) {
+      three = &g;
+    }
   }
-  EXPECT_TRUE(fs::exists(d1_.path() + "/report_data.json"));
+  ASSERT_NE(three, nullptr) << js.dump(1);
+  EXPECT_EQ(three->at("runs"), 2);
+  EXPECT_EQ(three->at("memory"), "STM (alpha = 1)");
+  // Rw time 110 -> 55 on average: 50 % better in both runs; D rose at Rw 5 in both.
+  EXPECT_EQ(three->at("rw_improvement"), nlohmann::json({50.0, 50.0}));
+  EXPECT_EQ(three->at("rise"), nlohmann::json({5, 5}));
+  // D(k), k = 0 .. 20: 1 - 1/3 at the start, 23/24 from Rw 5.
+  const auto& d = three->at("d_mean");
+  ASSERT_EQ(d.size(), 21u);
+  EXPECT_NEAR(d[0].get<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(d[5].get<double>(), 23.0 / 24.0, 1e-12);
+  EXPECT_EQ(three->at("s_end").front(), 10);
+  EXPECT_EQ(three->at("s_mean").back(), 1.0);
 }
 
 TEST_F(ReportTest, OutFolderAndWindow) {
   ScratchDir out("report-out");
-  ASSERT_EQ(Report({d1_.path(), "--out", out.path() + "/r", "--window", "5"}), 0);
+  ASSERT_EQ(Report({d1_.path(), "--out", out.path() + "/r", "--window", "5"}), 1) << "no plots";
   const std::string md = ReadFile(out.path() + "/r/report.md");
   ExpectEveryTableFilled(md);
   EXPECT_FALSE(fs::exists(d1_.path() + "/report.md"));
@@ -254,7 +293,7 @@ TEST_F(ReportTest, OutFolderAndWindow) {
 }
 
 TEST_F(ReportTest, WithoutPythonTheTablesAreWrittenAndItExitsOne) {
-  ASSERT_EQ(Report({d1_.path()}, "/nonexistent/python3"), 1);
+  ASSERT_EQ(Report({d1_.path()}), 1);
   const std::string md = ReadFile(d1_.path() + "/report.md");
   ExpectEveryTableFilled(md);
   EXPECT_NE(md.find("**Plots missing**: cannot run /nonexistent/python3"), std::string::npos) << md;
@@ -274,8 +313,7 @@ TEST(Report, RunsEndedByMaxSimTimeAreKept) {
   cut.requested = 20;
   cut.reason = "interrupted";  // not a complete run
   WriteRun(dir.path(), cut);
-  ASSERT_EQ(Report({dir.path(), "--window", "4"}), 0);
-  const std::string md = ReadFile(dir.path() + "/report.md");
+  const std::string md = Markdown({dir.path()}, 4);
   ExpectEveryTableFilled(md, 9);
   EXPECT_NE(md.find("Runs: 1 complete; 1 incomplete or not started (left out); 1 of the complete "
                     "runs were ended by max_sim_time_s"),
@@ -286,21 +324,24 @@ TEST(Report, RunsEndedByMaxSimTimeAreKept) {
 
 TEST(Report, BadInputExitsTwo) {
   ScratchDir empty("report-empty");
+  ::testing::internal::CaptureStderr();
   EXPECT_EQ(Report({}), kExitBadInput);
   EXPECT_EQ(Report({empty.path()}), kExitBadInput);  // no runs/
   EXPECT_EQ(Report({empty.path(), "--window", "0"}), kExitBadInput);
   EXPECT_EQ(Report({empty.path(), "--bogus"}), kExitBadInput);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("not a campaign folder"), std::string::npos) << err;
+  EXPECT_NE(err.find("--window"), std::string::npos) << err;
 }
 
 TEST(Report, AnEmptyCampaignStillFillsEveryTable) {
   ScratchDir dir("report-none");
   fs::create_directories(dir.path() + "/runs");
-  ASSERT_EQ(Report({dir.path()}), 0) << ReadFile(dir.path() + "/report_plots.log");
-  const std::string md = ReadFile(dir.path() + "/report.md");
+  const std::string md = Markdown({dir.path()});
   ExpectEveryTableFilled(md, 9);
   EXPECT_NE(md.find("Runs: 0 complete"), std::string::npos);
   EXPECT_NE(md.find("n/a (no runs)"), std::string::npos);
 }
 
 }  // namespace
-}  // namespace bioforage::campaign
+}  // namespace bioforage::report

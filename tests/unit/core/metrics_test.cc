@@ -173,5 +173,64 @@ TEST(SocialEntropy, BalchSimpleEntropy) {
   EXPECT_DOUBLE_EQ(SocialEntropy({}), 0.0);
 }
 
+TEST(DiversityOverCycles, StartsAtTheInitialThresholdsAndCarriesTelemetryForward) {
+  const double i_ina = 14.0;
+  // Three robots of four neurons, initial threshold 20 (all active): D(0) = 1 - 1/3.
+  // Rw 1: robot 0 silences two neurons; Rw 2: no telemetry at all; Rw 3: robot 1 keeps one,
+  // robot 0 sends nothing (keeps its Rw 1 thresholds), robot 2 keeps one.
+  const std::vector<Thresholds> received = {
+      {{20, 20, 0, 0}, {}, {}},
+      {{}, {}, {}},
+      {{}, {0, 20, 0, 0}, {0, 0, 20, 0}},
+  };
+  const DiversitySeries d = DiversityOverCycles(received, {4, 4, 4}, 20.0, i_ina);
+  ASSERT_EQ(d.diversity.size(), 4u) << "k = 0 .. 3";
+  EXPECT_NEAR(d.diversity[0], 1.0 - 1.0 / 3.0, 1e-12);
+  // Rw 1: q = 1/2, 1, 1: 1 - (1/6)^2 - 2 (1/3)^2.
+  const double d1 = 1.0 - 1.0 / 36.0 - 2.0 / 9.0;
+  EXPECT_NEAR(d.diversity[1], d1, 1e-12);
+  EXPECT_DOUBLE_EQ(d.diversity[2], d.diversity[1]) << "a cycle without telemetry repeats D";
+  EXPECT_NEAR(d.diversity[3], 23.0 / 24.0, 1e-12);  // q = 1/2, 1/4, 1/4
+  EXPECT_EQ(d.rise, 3);
+  EXPECT_EQ(d.rise, RiseTime(d.diversity));
+  EXPECT_DOUBLE_EQ(d.caste_diversity[0], 0.0);
+  EXPECT_NEAR(d.caste_diversity[3], 2.0 / 3.0, 1e-12);  // three castes of one
+  EXPECT_EQ(d.last[0], (std::vector<float>{20, 20, 0, 0}));
+  EXPECT_TRUE(d.has_telemetry);
+  // No cycle: only the start; no telemetry: a flat series.
+  EXPECT_EQ(DiversityOverCycles({}, {4, 4}, 20.0, i_ina).diversity.size(), 1u);
+  const DiversitySeries none = DiversityOverCycles({{{}, {}}, {{}, {}}}, {4, 4}, 20.0, i_ina);
+  EXPECT_FALSE(none.has_telemetry);
+  EXPECT_EQ(none.rise, -1);
+}
+
+TEST(SolutionWindow, TheNominalWindowCutToTheRun) {
+  EXPECT_EQ(SolutionWindow(150), kSolutionWindow);
+  EXPECT_EQ(SolutionWindow(7), 7);
+  EXPECT_EQ(SolutionWindow(0), 1);
+  EXPECT_EQ(SolutionWindow(12, 5), 5);
+}
+
+TEST(RunStatus, OneNameAndOneReasonEach) {
+  const RunStatus all[] = {RunStatus::kPending,    RunStatus::kRunning, RunStatus::kOk,
+                           RunStatus::kMaxSimTime, RunStatus::kFailed,  RunStatus::kInterrupted,
+                           RunStatus::kWorldGone};
+  std::set<std::string> names;
+  for (RunStatus s : all) {
+    EXPECT_EQ(ParseRunStatus(RunStatusName(s)), s);
+    EXPECT_EQ(ParseRunStatus(RunStatusReason(s)), s);
+    EXPECT_TRUE(names.insert(RunStatusName(s)).second);
+  }
+  // What runs.csv and the supervisor's record have always said.
+  EXPECT_EQ(RunStatusName(RunStatus::kMaxSimTime), "max_sim_time");
+  EXPECT_EQ(RunStatusReason(RunStatus::kMaxSimTime), "max sim time");
+  EXPECT_EQ(RunStatusName(RunStatus::kOk), "ok");
+  EXPECT_EQ(RunStatusReason(RunStatus::kOk), "cycles done");
+  EXPECT_EQ(ParseRunStatus("max sim time"), ParseRunStatus("max_sim_time"));
+  EXPECT_FALSE(ParseRunStatus("max-sim-time").has_value());
+  EXPECT_TRUE(IsSuccess(RunStatus::kMaxSimTime));
+  EXPECT_FALSE(IsSuccess(RunStatus::kInterrupted));
+}
+
 }  // namespace
 }  // namespace bioforage::metrics

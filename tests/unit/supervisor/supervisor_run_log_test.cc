@@ -2,7 +2,10 @@
 // keys and the fields docs/outputs.md promises.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "core/config.h"
 #include "core/record_io.h"
@@ -13,6 +16,23 @@ namespace bioforage::supervisor {
 namespace {
 
 using testing::ReadFile;
+using Json = nlohmann::json;
+
+// Parses JSON, failing the test for a key given twice in one object.
+Json ParseUniqueKeys(const std::string& text) {
+  std::vector<std::set<std::string>> objects;
+  return Json::parse(text, [&](int, Json::parse_event_t event, Json& parsed) {
+    if (event == Json::parse_event_t::object_start) objects.emplace_back();
+    if (event == Json::parse_event_t::object_end) objects.pop_back();
+    if (event == Json::parse_event_t::key) {
+      const std::string key = parsed.get<std::string>();
+      EXPECT_TRUE(objects.back().insert(key).second) << "key given twice: " << key;
+    }
+    return true;
+  });
+}
+
+std::vector<float> t_thresholds() { return {21.8f, 19.4f, 21.8f, 19.4f}; }
 
 TEST(RunLogTest, WritesEventsRecordAndAValidSummary) {
   testing::ScratchDir dir("runlog");
@@ -22,8 +42,9 @@ TEST(RunLogTest, WritesEventsRecordAndAValidSummary) {
   {
     RunLog log(dir.path(), cfg, 42);
     // Written at once, so a run that dies early still has a summary.
-    ASSERT_NE(ReadFile(dir.path() + "/summary.json").find("\"finished\": false"),
-              std::string::npos);
+    const Json first = ParseUniqueKeys(ReadFile(dir.path() + "/summary.json"));
+    EXPECT_EQ(first.at("finished"), false);
+    EXPECT_EQ(first.at("end_reason"), "running");
     std::vector<RobotTick> robots(2);
     robots[0].alive = robots[1].alive = true;
     Sequencer seq(cfg);
@@ -40,9 +61,10 @@ TEST(RunLogTest, WritesEventsRecordAndAValidSummary) {
     t.robot = 0;
     t.cycle = 1;
     t.colours = {1, 2, 3, 4};
-    t.thresholds = {21.8f, 19.4f, 21.8f, 19.4f};
+    t.thresholds = t_thresholds();
     log.OnTelemetry(t);
     log.Finish("cycles done", 31, 1.5, 0.25);
+    EXPECT_THROW(log.Finish("no such reason", 31, 1.5, 0.25), std::invalid_argument);
   }
   const std::string events = ReadFile(dir.path() + "/events.csv");
   EXPECT_EQ(events,
@@ -53,23 +75,33 @@ TEST(RunLogTest, WritesEventsRecordAndAValidSummary) {
             "retrieval,1,30,1.500,1,3,V,3,\n"
             "rw,1,30,1.500,,,,,1.500\n");
   // The summary parses as JSON with no key given twice, and has what the docs promise.
-  const std::string check =
-      "/usr/bin/python3 -c \"import json,sys\n"
-      "def pairs(p):\n"
-      "  keys=[k for k,_ in p]\n"
-      "  assert len(keys)==len(set(keys)), keys\n"
-      "  return dict(p)\n"
-      "d=json.load(open(sys.argv[1]), object_pairs_hook=pairs)\n"
-      "assert d['cycles_completed']==1 and d['robot_count']==2 and d['seed']==1, d\n"
-      "assert d['finished'] is True and d['end_reason']=='cycles done'\n"
-      "assert len(d['robots'])==2 and d['robots'][0]['thresholds']['B']>21.7\n"
-      "assert d['robots'][0]['retrieved']=={'B':1,'Y':0,'R':1,'V':0}\n"
-      "assert d['cycles'][0]['distance_m']==[2.0,2.0] and d['domain']==42\n"
-      "assert d['solution']=='R_{B,R} - R_{Y,V}', d['solution']\n"
-      "\" " +
-      dir.path() + "/summary.json";
-  EXPECT_EQ(testing::RunCommand(check, dir.path() + "/check.log"), 0)
-      << ReadFile(dir.path() + "/check.log") << ReadFile(dir.path() + "/summary.json");
+  const Json d = ParseUniqueKeys(ReadFile(dir.path() + "/summary.json"));
+  EXPECT_EQ(d.at("format"), "bioforage-summary/1");
+  EXPECT_EQ(d.at("cycles_completed"), 1);
+  EXPECT_EQ(d.at("robot_count"), 2);
+  EXPECT_EQ(d.at("seed"), 1);
+  EXPECT_EQ(d.at("finished"), true);
+  EXPECT_EQ(d.at("end_reason"), "cycles done");
+  EXPECT_EQ(d.at("domain"), 42);
+  EXPECT_DOUBLE_EQ(d.at("wall_time_s").get<double>(), 0.25);
+  ASSERT_EQ(d.at("robots").size(), 2u);
+  // Thresholds are floats written as doubles: they read back exactly.
+  EXPECT_EQ(d.at("robots")[0].at("thresholds").at("B").get<double>(), static_cast<double>(21.8f));
+  EXPECT_EQ(d.at("robots")[0].at("retrieved"), Json({{"B", 1}, {"Y", 0}, {"R", 1}, {"V", 0}}));
+  EXPECT_EQ(d.at("robots")[0].at("telemetry_cycle"), 1);
+  EXPECT_EQ(d.at("robots")[1].at("telemetry_cycle"), -1);
+  EXPECT_EQ(d.at("cycles")[0].at("distance_m"), Json({2.0, 2.0}));
+  EXPECT_EQ(d.at("cycles")[0].at("retrievals").size(), 4u);
+  EXPECT_EQ(d.at("solution"), "R_{B,R} - R_{Y,V}");
+  // D(k), k = 0 (every threshold at vth_initial) and k = 1 (robot 0's telemetry; robot 1 has
+  // none and keeps its initial thresholds): metrics::DiversityOverCycles.
+  const auto& dk = d.at("diversity").at("values");
+  ASSERT_EQ(dk.size(), 2u);
+  const metrics::DiversitySeries expected = metrics::DiversityOverCycles(
+      {{t_thresholds(), {}}}, {4, 4}, cfg.brain().vth_initial(), cfg.brain().i_ina());
+  EXPECT_EQ(dk[0].get<double>(), expected.diversity[0]);
+  EXPECT_EQ(dk[1].get<double>(), expected.diversity[1]);
+  EXPECT_EQ(d.at("diversity").at("rise_time_cycles"), expected.rise);
   // The record reads back: header, poses, four retrievals, the cycle, telemetry, the end.
   int retrievals = 0, cycles = 0, ends = 0, telemetry = 0;
   EXPECT_TRUE(ReadRecord(dir.path() + "/run.pb", [&](const record::RecordEntry& e) {

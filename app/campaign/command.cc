@@ -1,0 +1,130 @@
+#include "app/campaign/command.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <stdexcept>
+
+#include "app/campaign/runner.h"
+#include "app/campaign/spec.h"
+#include "app/report/report.h"
+#include "core/config.h"
+#include "core/metrics.h"
+#include "process/flags.h"
+
+namespace bioforage::campaign {
+namespace {
+
+// RunApp installs a logger named after the command; a second command in the same process (the
+// tests) needs the name free again.
+int RunCommand(CLI::App& app, CommonFlags& common, int argc, char** argv,
+               const std::function<int()>& body) {
+  spdlog::drop(common.name);
+  return RunApp(app, common, argc, argv, body);
+}
+
+void AddPythonFlag(CLI::App& app, std::string* python, const CommandEnv& env) {
+  app.add_option("--python", *python,
+                 "Python 3 with numpy and matplotlib that draws the plots (DATA_DIR/scripts/"
+                 "report_plots.py); default: the one found when bioforage was configured")
+      ->type_name("PATH")
+      ->default_str(env.python);
+}
+
+}  // namespace
+
+int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
+  CLI::App app(
+      "Runs every combination of SPEC (arenas x robots x sequences x alphas x seeds), J at a "
+      "time, each as `bioforage run` on its own DDS domain (first_domain .. first_domain + J - 1). "
+      "DIR/runs/<id>/ holds each run; DIR/runs.csv lists them. Runs already complete in DIR are "
+      "skipped, so a stopped campaign resumes. Arenas named in SPEC are found beside SPEC, then "
+      "in DATA_DIR/arenas (" +
+          env.data_dir +
+          "). Exit: 0 all runs succeeded, 1 some failed, 2 "
+          "bad input, 130 interrupted (SIGINT or SIGTERM).",
+      "bioforage campaign");
+  CommonFlags common;
+  AddCommonFlags(app, "bioforage campaign", &common);
+  RunnerOptions o;
+  o.exe = env.exe;
+  std::string shard = "0/1";
+  int first_domain = -1;
+  bool report = false;
+  std::string python = env.python;
+  app.add_option("spec", o.spec_path, "The campaign spec (core/proto/campaign.proto, text)")
+      ->type_name("SPEC")
+      ->required();
+  app.add_option("--out", o.out_dir, "The campaign folder (created; resumed if it exists)")
+      ->type_name("DIR")
+      ->required();
+  app.add_option("-j,--jobs", o.jobs, "Runs at a time (one DDS domain each)")
+      ->type_name("J")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--shard", shard, "Run only the runs with index % n == i, 0 <= i < n")
+      ->type_name("i/n")
+      ->capture_default_str();
+  app.add_option("--first-domain", first_domain, "The first DDS domain id, 0..232")
+      ->type_name("D")
+      ->check(CLI::Range(0, kMaxDomain))
+      ->default_str("the spec's first_domain");
+  app.add_flag("--report", report,
+               "Write DIR/report.md (bioforage report DIR) when every run "
+               "succeeded");
+  AddPythonFlag(app, &python, env);
+  return RunCommand(app, common, argc, argv, [&]() -> int {
+    try {
+      o.shard = ParseShard(shard);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    const Campaign campaign = LoadCampaign(o.spec_path, env.data_dir);  // ConfigError: exit 2
+    o.first_domain = first_domain >= 0 ? first_domain : campaign.spec.first_domain();
+    if (o.first_domain + o.jobs - 1 > kMaxDomain) {
+      throw UsageError("DDS domains " + std::to_string(o.first_domain) + ".." +
+                       std::to_string(o.first_domain + o.jobs - 1) + " do not fit in 0.." +
+                       std::to_string(kMaxDomain) + " (first_domain, --jobs)");
+    }
+    if (o.exe.empty() || ::access(o.exe.c_str(), X_OK) != 0) {
+      spdlog::error("cannot run the bioforage binary \"{}\"", o.exe);
+      return kExitFailure;
+    }
+    const int rc = RunCampaign(campaign, o);
+    if (rc != kExitOk || !report) return rc;
+    return MakeReport({o.out_dir}, o.out_dir, metrics::kSolutionWindow, python, env.data_dir);
+  });
+}
+
+int ReportCommand(int argc, char** argv, const CommandEnv& env) {
+  CLI::App app(
+      "Reads the runs of one or more campaign folders (shards are merged) and writes "
+      "OUTDIR/report.md with the paper's tables, OUTDIR/report_data.json, and PNG plots drawn by "
+      "DATA_DIR/scripts/report_plots.py (" +
+          env.data_dir +
+          "/scripts). Exit: 0 done, 1 the "
+          "plots could not be drawn (report.md says why), 2 bad input.",
+      "bioforage report");
+  CommonFlags common;
+  AddCommonFlags(app, "bioforage report", &common);
+  std::vector<std::string> dirs;
+  std::string out_dir;
+  int window = metrics::kSolutionWindow;
+  std::string python = env.python;
+  app.add_option("dirs", dirs, "Campaign folders (each with runs/)")
+      ->type_name("DIR...")
+      ->required();
+  app.add_option("--out", out_dir, "Where the report goes")
+      ->type_name("OUTDIR")
+      ->default_str("the first DIR");
+  app.add_option("--window", window, "The solution window w, in Rw cycles")
+      ->type_name("W")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  AddPythonFlag(app, &python, env);
+  return RunCommand(app, common, argc, argv, [&] {
+    return MakeReport(dirs, out_dir.empty() ? dirs.front() : out_dir, window, python, env.data_dir);
+  });
+}
+
+}  // namespace bioforage::campaign

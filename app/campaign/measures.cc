@@ -1,0 +1,111 @@
+#include "app/campaign/measures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "app/campaign/format.h"
+#include "app/campaign/runs.h"
+#include "core/colours.h"
+#include "core/config.h"
+
+namespace bioforage::campaign {
+namespace {
+
+double MeanOf(const std::vector<metrics::CycleRecord>& cycles, size_t begin, size_t end,
+              double metrics::CycleRecord::*field) {
+  if (end <= begin) return std::nan("");
+  double sum = 0.0;
+  for (size_t k = begin; k < end; ++k) sum += cycles[k].*field;
+  return sum / static_cast<double>(end - begin);
+}
+
+// "BY = 1.98, BR = 2.49, ...": the distance between every two targets.
+std::string TargetDistances(const config::Experiment& c) {
+  std::string distances;
+  for (int i = 0; i < c.target_size(); ++i) {
+    for (int j = i + 1; j < c.target_size(); ++j) {
+      const auto& a = c.target(i);
+      const auto& b = c.target(j);
+      if (a.colour() < 1 || a.colour() > kNumColours || b.colour() < 1 ||
+          b.colour() > kNumColours) {
+        continue;
+      }
+      if (!distances.empty()) distances += ", ";
+      distances +=
+          std::string(1, Letter(a.colour())) + Letter(b.colour()) + " = " +
+          Num(std::hypot(a.position().x() - b.position().x(), a.position().y() - b.position().y()),
+              2);
+    }
+  }
+  return distances;
+}
+
+// D(k), caste D and the learned sets, from the telemetry (metrics::DiversityOverCycles).
+void AddDiversity(const RunRecord& record, RunMetrics* m) {
+  const config::Experiment& c = record.config;
+  const size_t robots = static_cast<size_t>(std::max(m->robots, 0));
+  std::vector<int> arena_colours;
+  for (const config::Target& t : c.target()) arena_colours.push_back(t.colour());
+  std::vector<std::vector<int>> colours(robots, arena_colours);
+  std::vector<size_t> neurons(robots);
+  for (size_t r = 0; r < robots; ++r) {
+    if (r < record.telemetry_colours.size() && !record.telemetry_colours[r].empty()) {
+      colours[r] = record.telemetry_colours[r];
+    }
+    neurons[r] = colours[r].size();
+  }
+  const metrics::DiversitySeries d = metrics::DiversityOverCycles(
+      record.telemetry, neurons, c.brain().vth_initial(), c.brain().i_ina());
+  m->diversity = d.diversity;
+  m->caste_diversity = d.caste_diversity;
+  m->diversity_rise = d.rise;
+  m->caste_diversity_rise = d.caste_rise;
+  m->has_telemetry = d.has_telemetry;
+  m->learned_entropy =
+      metrics::SocialEntropy(metrics::ActiveSets(colours, d.last, c.brain().i_ina()));
+}
+
+}  // namespace
+
+RunMetrics AnalyseRun(const RunRecord& record, int window) {
+  RunMetrics m;
+  const config::Experiment& c = record.config;
+  m.arena = c.arena().name();
+  m.arena_class = c.arena().arena_class();
+  m.robots = c.robots();
+  m.sequence = c.sequence();
+  try {
+    const auto seq = ParseSequence(c.sequence());
+    m.sequence = NormalisedSequence(seq);
+    for (config::Colour col : seq) m.sequence_colours.push_back(col);
+  } catch (const std::invalid_argument&) {
+  }
+  m.alpha = c.brain().alpha();
+  m.seed = c.seed();
+  m.cycles_requested = c.cycles();
+  const size_t n = record.cycles.size();
+  m.cycles = static_cast<int>(n);
+  m.complete = IsComplete(record) && n > 0;
+  window = std::max(window, 1);
+  m.window = n == 0 ? 0 : metrics::SolutionWindow(n, window);
+  m.early_window = n >= 2 ? static_cast<int>(std::min<size_t>(static_cast<size_t>(window), n / 2))
+                          : static_cast<int>(n);
+  m.solution = metrics::SolutionOverWindow(record.cycles, m.robots, n, std::max(m.window, 1));
+  m.solution_string = metrics::SolutionString(m.solution, m.sequence_colours);
+  if (m.window >= 1) {
+    m.specialisation = metrics::SpecialisationIndex(record.cycles, m.solution, m.window);
+  }
+  m.solution_entropy = metrics::SocialEntropy(m.solution);
+
+  const size_t ew = static_cast<size_t>(m.early_window);
+  m.rw_time_first = MeanOf(record.cycles, 0, ew, &metrics::CycleRecord::rw_time_s);
+  m.rw_time_last = MeanOf(record.cycles, n - ew, n, &metrics::CycleRecord::rw_time_s);
+  m.space_first = MeanOf(record.cycles, 0, ew, &metrics::CycleRecord::space);
+  m.space_last = MeanOf(record.cycles, n - ew, n, &metrics::CycleRecord::space);
+  AddDiversity(record, &m);
+  m.target_distances = TargetDistances(c);
+  return m;
+}
+
+}  // namespace bioforage::campaign

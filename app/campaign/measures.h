@@ -1,0 +1,49 @@
+// The measures of one run, from its record (core/metrics.h defines each of them once).
+#ifndef BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
+#define BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "app/campaign/records.h"
+#include "core/metrics.h"
+
+namespace bioforage::campaign {
+
+struct RunMetrics {
+  std::string arena;
+  std::string arena_class;
+  int robots = 0;
+  std::string sequence;
+  double alpha = 1.0;
+  uint64_t seed = 0;
+  int cycles_requested = 0;
+  int cycles = 0;         // completed cycles in the record
+  bool complete = false;  // End present with every requested cycle
+  std::vector<int> sequence_colours;
+  int window = 0;                       // metrics::SolutionWindow(cycles, w)
+  int early_window = 0;                 // cycles averaged for "early" and "late": min(w, cycles/2)
+  metrics::Solution solution;           // over the last `window` cycles
+  std::string solution_string;          // the paper's notation
+  std::vector<double> specialisation;   // S(w), window ends window..cycles
+  std::vector<double> diversity;        // D(k) eq. 7 as printed, k = 0 (start) .. cycles
+  std::vector<double> caste_diversity;  // CasteDiversity(k), k = 0 .. cycles
+  int diversity_rise = -1;              // RiseTime(diversity), cycles
+  int caste_diversity_rise = -1;
+  double solution_entropy = 0.0;  // SocialEntropy(solution)
+  double learned_entropy = 0.0;   // SocialEntropy of the final active sets
+  bool has_telemetry = false;
+  double rw_time_first = 0.0;  // mean Rw time (s) over the first early_window cycles
+  double rw_time_last = 0.0;   // ... over the last early_window cycles
+  double space_first = 0.0;    // mean normalised group space, same windows
+  double space_last = 0.0;
+  std::string target_distances;  // "BY = 1.98, BR = 2.49, ..." in the arena config's order
+};
+
+// The measures of one run; `window` is the nominal w (10 in the paper).
+RunMetrics AnalyseRun(const RunRecord& record, int window = metrics::kSolutionWindow);
+
+}  // namespace bioforage::campaign
+
+#endif  // BIOFORAGE_APP_CAMPAIGN_MEASURES_H_

@@ -1,0 +1,47 @@
+// What the report and the resume logic read from a run's binary record (run.pb), and whether a
+// run folder holds a complete run.
+#ifndef BIOFORAGE_APP_CAMPAIGN_RECORDS_H_
+#define BIOFORAGE_APP_CAMPAIGN_RECORDS_H_
+
+#include <string>
+#include <vector>
+
+#include "app/campaign/spec.h"
+#include "core/metrics.h"
+#include "core/proto/config.pb.h"
+
+namespace bioforage::campaign {
+
+struct RunRecord {
+  bool has_header = false;
+  config::Experiment config;
+  int domain = -1;
+  std::vector<metrics::CycleRecord> cycles;  // in order
+  // telemetry[k][robot]: robot's thresholds after the Rw of cycles[k] (empty if none was
+  // received); telemetry_colours[robot]: the colours of those thresholds.
+  std::vector<metrics::Thresholds> telemetry;
+  std::vector<std::vector<int>> telemetry_colours;
+  bool has_end = false;
+  int cycles_completed = 0;
+  metrics::RunStatus end_status = metrics::RunStatus::kFailed;  // End.reason (kFailed: unknown)
+  double wall_time_s = 0.0;
+  bool truncated = false;  // the file ended inside an entry
+};
+
+// Reads a record; throws std::runtime_error if it is missing or not a record.
+RunRecord ReadRunRecord(const std::string& path);
+
+// True if the record has its End with every cycle asked for, or was ended by max_sim_time_s.
+bool IsComplete(const RunRecord& record);
+
+enum class RunState {
+  kMissing,   // no run.pb (never started)
+  kPartial,   // a record without End, or with fewer cycles than asked, or for another run
+  kComplete,  // End with cycles_completed == cycles (or ended by max sim time)
+};
+// The state of run `run` in its folder `run_dir` (which holds run.pb).
+RunState CheckRun(const std::string& run_dir, const Run& run);
+
+}  // namespace bioforage::campaign
+
+#endif  // BIOFORAGE_APP_CAMPAIGN_RECORDS_H_

@@ -1,0 +1,36 @@
+// The campaign runner: every run of a campaign (or of one shard) not yet complete in OUT_DIR,
+// J at a time, each as `bioforage run` in its own process group on its own DDS domain
+// (first_domain .. first_domain + J - 1, each held by its host-wide lock file), with the
+// progress on stderr and OUT_DIR/runs.csv rewritten at every change. SIGINT or SIGTERM stops the
+// running runs (a second one, or 30 s, kills them) and exits 130; a new session resumes.
+#ifndef BIOFORAGE_APP_CAMPAIGN_RUNNER_H_
+#define BIOFORAGE_APP_CAMPAIGN_RUNNER_H_
+
+#include <string>
+
+#include "app/campaign/runs.h"
+#include "app/campaign/spec.h"
+
+namespace bioforage::campaign {
+
+struct RunnerOptions {
+  std::string spec_path;  // copied to OUT_DIR/campaign.textproto
+  std::string out_dir;
+  int jobs = 1;
+  Shard shard;
+  int first_domain = 0;
+  std::string exe;                // the bioforage binary: `exe run --config ... --out ...`
+  double dir_lock_wait_s = 60.0;  // for another campaign's processes to leave OUT_DIR
+  double domain_lock_wait_s = 2.0;
+};
+
+// Exit: 0 every run succeeded (ok or max_sim_time), 1 some failed or the folder or a domain is
+// in use, 130 stopped by SIGINT or SIGTERM.
+int RunCampaign(const Campaign& campaign, const RunnerOptions& options);
+
+// The host-wide lock file of DDS domain `domain` (the one `bioforage run` takes too).
+std::string DomainLockPath(int domain);
+
+}  // namespace bioforage::campaign
+
+#endif  // BIOFORAGE_APP_CAMPAIGN_RUNNER_H_

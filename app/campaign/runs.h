@@ -1,0 +1,34 @@
+// Run ids, the alpha and sequence notation in them, and shards (--shard i/n).
+#ifndef BIOFORAGE_APP_CAMPAIGN_RUNS_H_
+#define BIOFORAGE_APP_CAMPAIGN_RUNS_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/proto/config.pb.h"
+
+namespace bioforage::campaign {
+
+// "A1-r3-BYRV-a1.0-s1". Characters other than letters, digits, '_' and '.' in the arena name
+// become '_'.
+std::string RunId(const std::string& arena, int robots, const std::string& sequence, double alpha,
+                  uint64_t seed);
+// Shortest decimal that reads back as v, always with a '.': 1 -> "1.0", 0.5 -> "0.5".
+std::string FormatAlpha(double alpha);
+// "B-Y-R-V".
+std::string NormalisedSequence(const std::vector<config::Colour>& colours);
+
+// --shard i/n: the runs with index % n == i.
+struct Shard {
+  int index = 0;
+  int count = 1;
+};
+// "i/n" with 0 <= i < n; throws std::invalid_argument otherwise.
+Shard ParseShard(const std::string& text);
+std::vector<size_t> ShardIndices(size_t total, const Shard& shard);
+
+}  // namespace bioforage::campaign
+
+#endif  // BIOFORAGE_APP_CAMPAIGN_RUNS_H_

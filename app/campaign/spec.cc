@@ -1,0 +1,337 @@
+#include "app/campaign/spec.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "app/campaign/format.h"
+#include "app/campaign/runs.h"
+#include "core/colours.h"
+#include "core/config.h"
+
+namespace bioforage::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using google::protobuf::FieldDescriptor;
+using google::protobuf::TextFormat;
+
+// Collects the first parse error with its line (the parser reports 0-based lines).
+class FirstError : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, google::protobuf::io::ColumnNumber, const std::string& message) override {
+    if (!has_error_) {
+      has_error_ = true;
+      line_ = line + 1;
+      message_ = message;
+    }
+  }
+  void AddWarning(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
+  bool has_error() const { return has_error_; }
+  int line() const { return line_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  bool has_error_ = false;
+  int line_ = 0;
+  std::string message_;
+};
+
+// Lines of the spec's fields, for errors.
+class SpecLocator {
+ public:
+  SpecLocator(const TextFormat::ParseInfoTree* tree, std::string file, const std::string& text)
+      : tree_(tree), file_(std::move(file)) {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) lines_.push_back(line);
+  }
+
+  // The 1-based line of element `index` of a field (a list written as [a, b] has one location
+  // for all its elements); for a field not written, the line that names it (an empty list) or
+  // else the last line of the file.
+  int Line(const char* field_name, int index = 0) const {
+    const FieldDescriptor* field = Spec::descriptor()->FindFieldByName(field_name);
+    if (field != nullptr && tree_ != nullptr) {
+      const int first = field->is_repeated() ? index : -1;
+      for (int i = first; i >= (field->is_repeated() ? 0 : -1); --i) {
+        const auto loc = tree_->GetLocation(field, i);
+        if (loc.line >= 0) return loc.line + 1;
+        if (!field->is_repeated()) break;
+      }
+    }
+    const std::string name(field_name);
+    for (size_t i = 0; i < lines_.size(); ++i) {
+      std::string l = lines_[i];
+      const size_t hash = l.find('#');
+      if (hash != std::string::npos) l.resize(hash);
+      l = Trim(l);
+      if (l.rfind(name, 0) == 0) {
+        const std::string rest = Trim(l.substr(name.size()));
+        if (!rest.empty() && (rest[0] == ':' || rest[0] == '[')) return static_cast<int>(i) + 1;
+      }
+    }
+    return std::max<int>(1, static_cast<int>(lines_.size()));
+  }
+
+  [[noreturn]] void Fail(const char* field, int index, const std::string& message) const {
+    throw ConfigError(file_, Line(field, index), message);
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  const TextFormat::ParseInfoTree* tree_;
+  std::string file_;
+  std::vector<std::string> lines_;
+};
+
+using Sequences = std::vector<std::vector<config::Colour>>;
+
+struct ArenaEntry {
+  std::string name;
+  std::string file;
+  config::Experiment config;
+  int line = 0;
+};
+
+// Every set must name something: an empty one gives no run at all. Then the scalar fields.
+void CheckSetsAndScalars(const Spec& spec, const SpecLocator& at) {
+  const char* kEmpty = "; an empty set gives no run";
+  if (spec.arena_size() == 0) {
+    at.Fail("arena", 0, std::string("the spec lists no arena (e.g. arena: \"A1\")") + kEmpty);
+  }
+  if (spec.robots_size() == 0) {
+    at.Fail("robots", 0, std::string("the spec lists no group size (e.g. robots: 4)") + kEmpty);
+  }
+  if (spec.sequence_size() == 0) {
+    at.Fail(
+        "sequence", 0,
+        std::string("the spec lists no activation sequence (e.g. sequence: \"B-Y-R-V\")") + kEmpty);
+  }
+  if (spec.alpha_size() == 0) {
+    at.Fail("alpha", 0, std::string("the spec lists no alpha (e.g. alpha: 1.0)") + kEmpty);
+  }
+  if (spec.seed_size() == 0) {
+    at.Fail("seed", 0, std::string("the spec lists no seed (e.g. seed: 1)") + kEmpty);
+  }
+  if (spec.cycles() < 1) {
+    at.Fail("cycles", 0, "cycles must be at least 1, got " + std::to_string(spec.cycles()));
+  }
+  if (spec.first_domain() < 0 || spec.first_domain() > kMaxDomain) {
+    at.Fail("first_domain", 0,
+            "first_domain must be in 0.." + std::to_string(kMaxDomain) + ", got " +
+                std::to_string(spec.first_domain()));
+  }
+  if (!(spec.max_sim_time_s() >= 0)) at.Fail("max_sim_time_s", 0, "max_sim_time_s must be >= 0");
+  if (spec.record_pose_every() < 0) {
+    at.Fail("record_pose_every", 0, "record_pose_every must be >= 0 (0 keeps the arena's)");
+  }
+}
+
+// Group sizes >= 1, alphas in [0, 1], seeds: none listed twice.
+void CheckValues(const Spec& spec, const SpecLocator& at) {
+  std::set<int> robots_seen;
+  for (int i = 0; i < spec.robots_size(); ++i) {
+    const int r = spec.robots(i);
+    if (r < 1) at.Fail("robots", i, "robots must be at least 1, got " + std::to_string(r));
+    if (!robots_seen.insert(r).second) {
+      at.Fail("robots", i, "group size " + std::to_string(r) + " is listed twice");
+    }
+  }
+  std::set<std::string> alphas_seen;
+  for (int i = 0; i < spec.alpha_size(); ++i) {
+    const double a = spec.alpha(i);
+    if (!(a >= 0.0 && a <= 1.0)) {
+      at.Fail("alpha", i, "alpha must be in [0, 1], got " + FormatAlpha(a));
+    }
+    if (!alphas_seen.insert(FormatAlpha(a)).second) {
+      at.Fail("alpha", i, "alpha " + FormatAlpha(a) + " is listed twice");
+    }
+  }
+  std::set<uint64_t> seeds_seen;
+  for (int i = 0; i < spec.seed_size(); ++i) {
+    if (!seeds_seen.insert(spec.seed(i)).second) {
+      at.Fail("seed", i, "seed " + std::to_string(spec.seed(i)) + " is listed twice");
+    }
+  }
+}
+
+Sequences ParseSequences(const Spec& spec, const SpecLocator& at) {
+  Sequences sequences;
+  std::set<std::string> seen;
+  for (int i = 0; i < spec.sequence_size(); ++i) {
+    std::vector<config::Colour> seq;
+    try {
+      seq = ParseSequence(spec.sequence(i));
+    } catch (const std::invalid_argument& e) {
+      at.Fail("sequence", i, e.what());
+    }
+    std::set<int> colours;
+    for (config::Colour c : seq) {
+      if (!colours.insert(c).second) {
+        at.Fail("sequence", i,
+                "sequence \"" + spec.sequence(i) + "\" names " + Letter(c) + " twice");
+      }
+    }
+    if (!seen.insert(NormalisedSequence(seq)).second) {
+      at.Fail("sequence", i, "sequence " + NormalisedSequence(seq) + " is listed twice");
+    }
+    sequences.push_back(seq);
+  }
+  return sequences;
+}
+
+ArenaEntry LoadArena(const Spec& spec, int i, const Sequences& sequences, const SpecLocator& at,
+                     const std::string& spec_dir, const std::string& data_dir) {
+  const std::string& entry = spec.arena(i);
+  ArenaEntry arena;
+  arena.line = at.Line("arena", i);
+  arena.file = ResolveArena(entry, spec_dir, data_dir);
+  if (arena.file.empty()) {
+    std::string where = "in " + (spec_dir.empty() ? std::string(".") : spec_dir);
+    if (!data_dir.empty()) where += " or in " + (fs::path(data_dir) / "arenas").string();
+    throw ConfigError(
+        at.file(), arena.line,
+        "unknown arena \"" + entry + "\": no " + entry + " or " + entry + ".textproto " + where);
+  }
+  arena.config = LoadExperiment(arena.file);  // its errors name the arena file and line
+  arena.name = arena.config.arena().name();
+  if (arena.name.empty()) arena.name = fs::path(arena.file).stem().string();
+  std::set<int> colours;
+  for (const config::Target& t : arena.config.target()) colours.insert(t.colour());
+  for (size_t s = 0; s < sequences.size(); ++s) {
+    for (config::Colour c : sequences[s]) {
+      if (colours.count(c)) continue;
+      at.Fail("sequence", static_cast<int>(s),
+              "sequence " + NormalisedSequence(sequences[s]) + " names " + Info(c).name + " (" +
+                  Letter(c) + ") but arena " + arena.name + " (" + arena.file + ") has no " +
+                  Info(c).name + " target");
+    }
+  }
+  return arena;
+}
+
+// The run's experiment: the arena config with the run's values and the spec's overrides.
+config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, const Run& run) {
+  config::Experiment e = arena.config;
+  e.set_robots(run.robots);
+  e.set_sequence(run.sequence);
+  e.mutable_brain()->set_alpha(run.alpha);
+  e.set_seed(run.seed);
+  e.set_cycles(run.cycles);
+  if (spec.max_sim_time_s() > 0) e.set_max_sim_time_s(spec.max_sim_time_s());
+  if (spec.record_pose_every() > 0) {
+    e.mutable_timing()->set_record_pose_every(spec.record_pose_every());
+  }
+  if (!spec.keep_start_poses()) {
+    e.clear_start();
+  } else {
+    auto* starts = e.mutable_start();
+    for (int k = starts->size() - 1; k >= 0; --k) {
+      if (starts->Get(k).id() >= run.robots) starts->DeleteSubrange(k, 1);
+    }
+  }
+  return e;
+}
+
+// Every combination of one arena, seed varying fastest.
+void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLocator& at,
+             Campaign* campaign, std::set<std::string>* ids) {
+  const Spec& spec = campaign->spec;
+  for (int r = 0; r < spec.robots_size(); ++r) {
+    for (const auto& sequence : sequences) {
+      for (int a = 0; a < spec.alpha_size(); ++a) {
+        for (int sd = 0; sd < spec.seed_size(); ++sd) {
+          Run run;
+          run.index = campaign->runs.size();
+          run.arena = arena.name;
+          run.arena_class = arena.config.arena().arena_class();
+          run.arena_file = arena.file;
+          run.robots = spec.robots(r);
+          run.sequence = NormalisedSequence(sequence);
+          run.alpha = spec.alpha(a);
+          run.seed = spec.seed(sd);
+          run.cycles = spec.cycles();
+          run.id = RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed);
+          if (!ids->insert(run.id).second) {
+            throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
+          }
+          run.experiment = RunExperiment(spec, arena, run);
+          try {
+            ValidateExperiment(run.experiment, run.id);
+          } catch (const ConfigError& err) {
+            throw ConfigError(at.file(), at.Line("robots", r),
+                              "run " + run.id + " (arena " + arena.file + "): " + err.message());
+          }
+          campaign->runs.push_back(std::move(run));
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::string ResolveArena(const std::string& entry, const std::string& spec_dir,
+                         const std::string& data_dir) {
+  if (entry.empty()) return "";
+  std::vector<fs::path> bases;
+  const fs::path p(entry);
+  if (p.is_absolute()) {
+    bases.push_back(p);
+  } else {
+    bases.push_back(fs::path(spec_dir.empty() ? "." : spec_dir) / p);
+    if (!data_dir.empty()) bases.push_back(fs::path(data_dir) / "arenas" / p);
+  }
+  for (const fs::path& base : bases) {
+    if (IsFile(base)) return base.lexically_normal().string();
+    fs::path with_ext = base;
+    with_ext += ".textproto";
+    if (IsFile(with_ext)) return with_ext.lexically_normal().string();
+  }
+  return "";
+}
+
+Campaign ParseCampaign(const std::string& text, const std::string& name,
+                       const std::string& spec_dir, const std::string& data_dir) {
+  Campaign campaign;
+  campaign.spec_file = name;
+  TextFormat::Parser parser;
+  FirstError errors;
+  TextFormat::ParseInfoTree tree;
+  parser.RecordErrorsTo(&errors);
+  parser.WriteLocationsTo(&tree);
+  if (!parser.ParseFromString(text, &campaign.spec)) {
+    throw ConfigError(name, errors.line(),
+                      errors.has_error() ? errors.message() : "cannot parse the campaign spec");
+  }
+  const Spec& spec = campaign.spec;
+  const SpecLocator at(&tree, name, text);
+  CheckSetsAndScalars(spec, at);
+  CheckValues(spec, at);
+  const Sequences sequences = ParseSequences(spec, at);
+  std::vector<ArenaEntry> arenas;
+  std::set<std::string> arena_names;
+  for (int i = 0; i < spec.arena_size(); ++i) {
+    arenas.push_back(LoadArena(spec, i, sequences, at, spec_dir, data_dir));
+    if (!arena_names.insert(arenas.back().name).second) {
+      throw ConfigError(name, arenas.back().line, "two arenas are named " + arenas.back().name);
+    }
+  }
+  std::set<std::string> ids;
+  for (const ArenaEntry& arena : arenas) AddRuns(arena, sequences, at, &campaign, &ids);
+  return campaign;
+}
+
+Campaign LoadCampaign(const std::string& path, const std::string& data_dir) {
+  const std::string text = ReadFileOrThrow(path);
+  return ParseCampaign(text, path, fs::path(path).parent_path().string(), data_dir);
+}
+
+}  // namespace bioforage::campaign

@@ -1,0 +1,85 @@
+// The report's input: the complete runs of one or more campaign folders with their measures
+// (app/campaign/measures.h), and how the paper's tables group them.
+#ifndef BIOFORAGE_APP_REPORT_ANALYSE_H_
+#define BIOFORAGE_APP_REPORT_ANALYSE_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "app/campaign/measures.h"
+#include "core/metrics.h"
+
+namespace bioforage::report {
+
+using campaign::RunMetrics;
+
+// A run found in a campaign folder.
+struct ReportRun {
+  std::string id;
+  std::string dir;
+  RunMetrics metrics;
+};
+
+struct ReportInput {
+  std::string title;
+  std::vector<std::string> sources;  // the campaign folders
+  std::vector<ReportRun> runs;       // complete runs, sorted by id
+  int incomplete = 0;                // run folders without a complete record (left out)
+  int unreadable = 0;                // run folders whose run.pb could not be read
+  int duplicates = 0;                // the same run id in more than one folder (first kept)
+  int stopped_by_time = 0;           // complete runs that max_sim_time_s ended early (kept)
+  std::vector<std::string> notes;    // one line each, shown in the report
+  int window = metrics::kSolutionWindow;
+};
+
+// Reads every DIR/runs/*/run.pb of the folders. Throws ConfigError(dir, 0, ...) for a folder
+// that is not a campaign folder (no runs/).
+ReportInput CollectRuns(const std::vector<std::string>& dirs,
+                        int window = metrics::kSolutionWindow);
+
+// What the report is grouped by.
+struct Axes {
+  std::vector<std::string> classes;  // the three of the paper, then any other found
+  std::vector<int> robots;           // group sizes found ({3, 4} if none)
+  std::vector<double> alphas;        // found, descending ({1} if none)
+  std::vector<double> memories;      // 1 and 0.5 always, then any other found
+  std::vector<std::string> arenas;   // found, by class then name
+  std::map<std::string, std::string> arena_class;
+};
+Axes MakeAxes(const ReportInput& input);
+
+// The runs of the input for which pred(metrics) holds.
+template <typename Pred>
+std::vector<const RunMetrics*> Select(const ReportInput& input, Pred pred) {
+  std::vector<const RunMetrics*> out;
+  for (const ReportRun& r : input.runs) {
+    if (pred(r.metrics)) out.push_back(&r.metrics);
+  }
+  return out;
+}
+
+// f(run) for each run.
+template <typename F>
+std::vector<double> Values(const std::vector<const RunMetrics*>& runs, F f) {
+  std::vector<double> out;
+  for (const RunMetrics* m : runs) out.push_back(f(*m));
+  return out;
+}
+
+// "STM (alpha = 1)", "LTM only (alpha = 0)", "STM + LTM (alpha = 0.5)".
+std::string MemoryLabel(double alpha);
+// The class, or "unclassified".
+std::string ClassLabel(const std::string& arena_class);
+// S(w) of the window that ends at Rw `end`; NaN if the run has none.
+double SpecialisationAt(const RunMetrics& m, int end);
+// d[k]; NaN outside the series.
+double DiversityAt(const std::vector<double>& d, int k);
+// Window ends of S(w) shown in Table 4: multiples of w and each run's last end.
+std::vector<int> SpecialisationRows(const ReportInput& input);
+// The k of D(k) shown in Table 5: every k up to 6 cycles, else six evenly spaced.
+std::vector<int> DiversitySamples(const ReportInput& input);
+
+}  // namespace bioforage::report
+
+#endif  // BIOFORAGE_APP_REPORT_ANALYSE_H_

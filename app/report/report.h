@@ -1,0 +1,20 @@
+// `bioforage report` without its flags: collect the runs, write report_data.json, draw the
+// plots, write report.md.
+#ifndef BIOFORAGE_APP_REPORT_REPORT_H_
+#define BIOFORAGE_APP_REPORT_REPORT_H_
+
+#include <string>
+#include <vector>
+
+namespace bioforage::campaign {
+
+// The report of the campaign folders `dirs` into `out_dir` with window w; the plots by
+// `python` running DATA_DIR/scripts/report_plots.py. Returns 0 with every table and plot
+// written, 1 if the plots could not be made (report.md says why) or report.md could not be
+// written; throws ConfigError for a folder that is not a campaign folder.
+int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir, int window,
+               const std::string& python, const std::string& data_dir);
+
+}  // namespace bioforage::campaign
+
+#endif  // BIOFORAGE_APP_REPORT_REPORT_H_

@@ -1,0 +1,96 @@
+// One real `bioforage run`, then `bioforage report` on it (the built binary, which finds the
+// plotting script in the build tree's share/bioforage and runs the configured Python): the
+// run's summary.json (supervisor/run_log.cc) and the report's per-run measures
+// (app/campaign/measures.cc) give the same D(k) series and the same rise times, because both
+// are metrics::DiversityOverCycles; report.md, report_data.json and the plots agree with them.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/campaign/measures.h"
+#include "app/campaign/process_seam.h"
+#include "app/campaign/records.h"
+#include "app/report/plots.h"
+#include "tests/util/test_util.h"
+
+namespace bioforage::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using bioforage::testing::BinDir;
+using bioforage::testing::ReadFile;
+using bioforage::testing::ScratchDir;
+using Json = nlohmann::json;
+
+constexpr int kCycles = 20;
+constexpr double kRunDeadlineS = 300;     // the run (about 20 s here)
+constexpr double kReportDeadlineS = 200;  // the report with its plots
+
+// `bioforage ARGS...` to completion (killed and reaped after `seconds`); its exit code or -1.
+int Bioforage(const std::vector<std::string>& args, const std::string& log, double seconds) {
+  std::vector<std::string> all = {BinDir() + "/bioforage"};
+  all.insert(all.end(), args.begin(), args.end());
+  const pid_t pid = SpawnChild(all, log, /*stop_with_parent=*/true);
+  return WaitChild(pid, seconds).value_or(-1);
+}
+
+std::vector<double> Doubles(const Json& array) { return array.get<std::vector<double>>(); }
+
+TEST(IntegrationReport, SummaryAndReportGiveTheSameDiversityAndRiseTime) {
+  ScratchDir dir("int-report");
+  const std::string run_dir = dir.path() + "/runs/one";  // a campaign folder of one run
+  ASSERT_EQ(Bioforage({"run", "--robots", "3", "--cycles", std::to_string(kCycles), "--seed", "1",
+                       "--alpha", "0.5", "--out", run_dir, "--domain",
+                       std::to_string(bioforage::testing::UniqueDomain()), "--quiet"},
+                      dir.path() + "/run.log", kRunDeadlineS),
+            0)
+      << ReadFile(dir.path() + "/run.log");
+
+  const Json summary = Json::parse(ReadFile(run_dir + "/summary.json"));
+  const RunMetrics m = AnalyseRun(ReadRunRecord(run_dir + "/run.pb"));
+  ASSERT_EQ(summary.at("cycles_completed"), kCycles);
+  ASSERT_TRUE(m.has_telemetry) << "the agents' thresholds were recorded";
+  const std::vector<double> d = Doubles(summary.at("diversity").at("values"));
+  ASSERT_EQ(d.size(), static_cast<size_t>(kCycles + 1)) << "k = 0 (the start) .. cycles";
+  EXPECT_EQ(d, m.diversity);  // exactly: summary.json's doubles round-trip
+  EXPECT_EQ(Doubles(summary.at("diversity").at("caste_values")), m.caste_diversity);
+  EXPECT_EQ(summary.at("diversity").at("rise_time_cycles"), m.diversity_rise);
+  EXPECT_EQ(summary.at("diversity").at("caste_rise_time_cycles"), m.caste_diversity_rise);
+  EXPECT_EQ(summary.at("solution"), m.solution_string);
+  EXPECT_EQ(Doubles(summary.at("specialisation").at("values")), m.specialisation);
+  EXPECT_EQ(summary.at("social_entropy_bits").get<double>(), m.solution_entropy);
+
+  // The report, from another working directory: the same numbers in report.md and the data.
+  const std::string log = dir.path() + "/report.log";
+  ASSERT_EQ(Bioforage({"report", dir.path()}, log, kReportDeadlineS), 0) << ReadFile(log);
+  const std::string md = ReadFile(dir.path() + "/report.md");
+  const std::string rise =
+      m.diversity_rise >= 0 ? std::to_string(m.diversity_rise) : "n/a (never rose)";
+  EXPECT_NE(md.find("| one | " + std::to_string(kCycles) + " | `" + m.solution_string + "` | "),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find(" | " + rise + " | "), std::string::npos) << md;
+  const Json data = Json::parse(ReadFile(dir.path() + "/report_data.json"));
+  int groups_with_the_run = 0;
+  for (const Json& g : data.at("groups")) {
+    if (g.at("runs") != 1) continue;
+    ++groups_with_the_run;
+    EXPECT_EQ(Doubles(g.at("d_mean")), d);
+    if (m.diversity_rise >= 0) {
+      EXPECT_EQ(Doubles(g.at("rise")), std::vector<double>{1.0 * m.diversity_rise});
+    }
+  }
+  EXPECT_EQ(groups_with_the_run, 1);
+  for (const std::string& png : report::PlotFiles()) {
+    EXPECT_GT(fs::file_size(fs::path(dir.path()) / png), 1000u) << png;
+    EXPECT_NE(md.find("](" + png + ")"), std::string::npos) << png;
+  }
+  EXPECT_EQ(md.find("Plots missing"), std::string::npos) << md;
+}
+
+}  // namespace
+}  // namespace bioforage::campaign
