@@ -134,6 +134,64 @@ constexpr double kKillBy = 240;    // two runs done and a third one a cycle in
 constexpr double kResumeBy = 500;  // the resumed campaign done
 constexpr double kReportBy = 560;  // the report written
 
+// Every run complete, on one of the two domains; runs that overlapped in time on distinct
+// ones; the record says the domain runs.csv says.
+void ExpectEveryRunComplete(const std::string& out, const Campaign& smoke, int first_domain) {
+  const auto csv = Csv(out);
+  ASSERT_EQ(csv.size(), 8u);
+  std::set<int> domains;
+  bool overlapped = false;
+  for (const campaign::Run& run : smoke.runs) {
+    ASSERT_TRUE(csv.count(run.id)) << run.id;
+    const auto& row = csv.at(run.id);
+    // A run whose robots got stuck may end at the spec's max_sim_time_s: a success too.
+    EXPECT_TRUE(row.at("status") == "ok" || row.at("status") == "max_sim_time") << run.id;
+    const int cycles = static_cast<int>(CsvNumber(row, "cycles_completed", -1));
+    EXPECT_GE(cycles, 1) << run.id;
+    if (row.at("status") == "ok") {
+      EXPECT_EQ(cycles, run.cycles) << run.id;
+    }
+    EXPECT_EQ(CheckRun(out + "/runs/" + run.id, run), RunState::kComplete) << run.id;
+    const int domain = static_cast<int>(CsvNumber(row, "domain", -1));
+    domains.insert(domain);
+    EXPECT_TRUE(domain == first_domain || domain == first_domain + 1) << domain;
+    const RunRecord rec = ReadRunRecord(out + "/runs/" + run.id + "/run.pb");
+    EXPECT_EQ(rec.domain, domain) << run.id;
+    const double start = CsvNumber(row, "start_unix_s", 0);
+    const double end = CsvNumber(row, "end_unix_s", 0);
+    for (const auto& [other_id, other] : csv) {
+      if (other_id == run.id) continue;
+      if (start < CsvNumber(other, "end_unix_s", 0) && CsvNumber(other, "start_unix_s", 0) < end) {
+        overlapped = true;
+        EXPECT_NE(other.at("domain"), row.at("domain")) << run.id << " and " << other_id;
+      }
+    }
+  }
+  EXPECT_EQ(domains.size(), 2u);
+  EXPECT_TRUE(overlapped) << "two jobs should have run at once";
+}
+
+// `bioforage report OUT` writes every table and plot before `deadline`.
+void ExpectReport(const std::string& out, const std::string& log, Clock::time_point deadline) {
+  const pid_t report = Start({"report", out}, log);
+  Reaper report_reaper{report, ""};
+  const std::optional<int> report_rc = Wait(report, deadline);
+  ASSERT_TRUE(report_rc.has_value()) << ReadFile(log);
+  report_reaper.pid = -1;
+  EXPECT_EQ(*report_rc, 0) << ReadFile(log);
+  const std::string md = ReadFile(out + "/report.md");
+  EXPECT_NE(md.find("Runs: 8 complete; 0 incomplete"), std::string::npos) << md.substr(0, 600);
+  ExpectEveryTableFilled(md);
+  for (const char* heading :
+       {"## Tables 1-3 like", "### Table 1 like: asymmetric arenas", "## Fig. 3 like",
+        "## Table 4 like", "## Table 5 like", "## Fig. 4 like"}) {
+    EXPECT_NE(md.find(heading), std::string::npos) << heading;
+  }
+  for (const std::string& png : report::PlotFiles()) {
+    EXPECT_TRUE(fs::exists(out + "/" + png)) << png;
+  }
+}
+
 TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
   const auto t0 = Clock::now();
   auto by = [&](double s) {
@@ -191,60 +249,9 @@ TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
     EXPECT_EQ(fs::last_write_time(out + "/runs/" + id + "/run.pb"), mtime) << id << " was rerun";
   }
 
-  // 3. Every run complete, on one of the two domains; runs that overlapped in time on distinct
-  // ones; the record says the domain runs.csv says.
-  const auto csv = Csv(out);
-  ASSERT_EQ(csv.size(), 8u);
-  std::set<int> domains;
-  bool overlapped = false;
-  for (const campaign::Run& run : smoke.runs) {
-    ASSERT_TRUE(csv.count(run.id)) << run.id;
-    const auto& row = csv.at(run.id);
-    // A run whose robots got stuck may end at the spec's max_sim_time_s: a success too.
-    EXPECT_TRUE(row.at("status") == "ok" || row.at("status") == "max_sim_time") << run.id;
-    const int cycles = static_cast<int>(CsvNumber(row, "cycles_completed", -1));
-    EXPECT_GE(cycles, 1) << run.id;
-    if (row.at("status") == "ok") {
-      EXPECT_EQ(cycles, run.cycles) << run.id;
-    }
-    EXPECT_EQ(CheckRun(out + "/runs/" + run.id, run), RunState::kComplete) << run.id;
-    const int domain = static_cast<int>(CsvNumber(row, "domain", -1));
-    domains.insert(domain);
-    EXPECT_TRUE(domain == first_domain || domain == first_domain + 1) << domain;
-    const RunRecord rec = ReadRunRecord(out + "/runs/" + run.id + "/run.pb");
-    EXPECT_EQ(rec.domain, domain) << run.id;
-    const double start = CsvNumber(row, "start_unix_s", 0);
-    const double end = CsvNumber(row, "end_unix_s", 0);
-    for (const auto& [other_id, other] : csv) {
-      if (other_id == run.id) continue;
-      if (start < CsvNumber(other, "end_unix_s", 0) && CsvNumber(other, "start_unix_s", 0) < end) {
-        overlapped = true;
-        EXPECT_NE(other.at("domain"), row.at("domain")) << run.id << " and " << other_id;
-      }
-    }
-  }
-  EXPECT_EQ(domains.size(), 2u);
-  EXPECT_TRUE(overlapped) << "two jobs should have run at once";
-
+  ExpectEveryRunComplete(out, smoke, first_domain);
   // 4. The report.
-  log = dir.path() + "/report.log";
-  const pid_t report = Start({"report", out}, log);
-  Reaper report_reaper{report, ""};
-  const std::optional<int> report_rc = Wait(report, by(kReportBy));
-  ASSERT_TRUE(report_rc.has_value()) << ReadFile(log);
-  report_reaper.pid = -1;
-  EXPECT_EQ(*report_rc, 0) << ReadFile(log);
-  const std::string md = ReadFile(out + "/report.md");
-  EXPECT_NE(md.find("Runs: 8 complete; 0 incomplete"), std::string::npos) << md.substr(0, 600);
-  ExpectEveryTableFilled(md);
-  for (const char* heading :
-       {"## Tables 1-3 like", "### Table 1 like: asymmetric arenas", "## Fig. 3 like",
-        "## Table 4 like", "## Table 5 like", "## Fig. 4 like"}) {
-    EXPECT_NE(md.find(heading), std::string::npos) << heading;
-  }
-  for (const std::string& png : report::PlotFiles()) {
-    EXPECT_TRUE(fs::exists(out + "/" + png)) << png;
-  }
+  ExpectReport(out, dir.path() + "/report.log", by(kReportBy));
 }
 
 TEST(IntegrationCampaign, SigtermStopsEveryProcessAndExits130) {

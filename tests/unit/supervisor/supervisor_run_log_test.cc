@@ -34,6 +34,36 @@ Json ParseUniqueKeys(const std::string& text) {
 
 std::vector<float> t_thresholds() { return {21.8f, 19.4f, 21.8f, 19.4f}; }
 
+// The final summary of the run below has what docs/outputs.md promises.
+void ExpectFinalSummary(const Json& d, const config::Experiment& cfg) {
+  EXPECT_EQ(d.at("format"), "bioforage-summary/1");
+  EXPECT_EQ(d.at("cycles_completed"), 1);
+  EXPECT_EQ(d.at("robot_count"), 2);
+  EXPECT_EQ(d.at("seed"), 1);
+  EXPECT_EQ(d.at("finished"), true);
+  EXPECT_EQ(d.at("end_reason"), "cycles done");
+  EXPECT_EQ(d.at("domain"), 42);
+  EXPECT_DOUBLE_EQ(d.at("wall_time_s").get<double>(), 0.25);
+  ASSERT_EQ(d.at("robots").size(), 2u);
+  // Thresholds are floats written as doubles: they read back exactly.
+  EXPECT_EQ(d.at("robots")[0].at("thresholds").at("B").get<double>(), static_cast<double>(21.8f));
+  EXPECT_EQ(d.at("robots")[0].at("retrieved"), Json({{"B", 1}, {"Y", 0}, {"R", 1}, {"V", 0}}));
+  EXPECT_EQ(d.at("robots")[0].at("telemetry_cycle"), 1);
+  EXPECT_EQ(d.at("robots")[1].at("telemetry_cycle"), -1);
+  EXPECT_EQ(d.at("cycles")[0].at("distance_m"), Json({2.0, 2.0}));
+  EXPECT_EQ(d.at("cycles")[0].at("retrievals").size(), 4u);
+  EXPECT_EQ(d.at("solution"), "R_{B,R} - R_{Y,V}");
+  // D(k), k = 0 (every threshold at vth_initial) and k = 1 (robot 0's telemetry; robot 1 has
+  // none and keeps its initial thresholds): metrics::DiversityOverCycles.
+  const auto& dk = d.at("diversity").at("values");
+  ASSERT_EQ(dk.size(), 2u);
+  const metrics::DiversitySeries expected = metrics::DiversityOverCycles(
+      {{t_thresholds(), {}}}, {4, 4}, cfg.brain().vth_initial(), cfg.brain().i_ina());
+  EXPECT_EQ(dk[0].get<double>(), expected.diversity[0]);
+  EXPECT_EQ(dk[1].get<double>(), expected.diversity[1]);
+  EXPECT_EQ(d.at("diversity").at("rise_time_cycles"), expected.rise);
+}
+
 TEST(RunLogTest, WritesEventsRecordAndAValidSummary) {
   testing::ScratchDir dir("runlog");
   config::Experiment cfg = DefaultExperiment();
@@ -74,34 +104,7 @@ TEST(RunLogTest, WritesEventsRecordAndAValidSummary) {
             "retrieval,1,20,1.000,0,2,R,2,\n"
             "retrieval,1,30,1.500,1,3,V,3,\n"
             "rw,1,30,1.500,,,,,1.500\n");
-  // The summary parses as JSON with no key given twice, and has what the docs promise.
-  const Json d = ParseUniqueKeys(ReadFile(dir.path() + "/summary.json"));
-  EXPECT_EQ(d.at("format"), "bioforage-summary/1");
-  EXPECT_EQ(d.at("cycles_completed"), 1);
-  EXPECT_EQ(d.at("robot_count"), 2);
-  EXPECT_EQ(d.at("seed"), 1);
-  EXPECT_EQ(d.at("finished"), true);
-  EXPECT_EQ(d.at("end_reason"), "cycles done");
-  EXPECT_EQ(d.at("domain"), 42);
-  EXPECT_DOUBLE_EQ(d.at("wall_time_s").get<double>(), 0.25);
-  ASSERT_EQ(d.at("robots").size(), 2u);
-  // Thresholds are floats written as doubles: they read back exactly.
-  EXPECT_EQ(d.at("robots")[0].at("thresholds").at("B").get<double>(), static_cast<double>(21.8f));
-  EXPECT_EQ(d.at("robots")[0].at("retrieved"), Json({{"B", 1}, {"Y", 0}, {"R", 1}, {"V", 0}}));
-  EXPECT_EQ(d.at("robots")[0].at("telemetry_cycle"), 1);
-  EXPECT_EQ(d.at("robots")[1].at("telemetry_cycle"), -1);
-  EXPECT_EQ(d.at("cycles")[0].at("distance_m"), Json({2.0, 2.0}));
-  EXPECT_EQ(d.at("cycles")[0].at("retrievals").size(), 4u);
-  EXPECT_EQ(d.at("solution"), "R_{B,R} - R_{Y,V}");
-  // D(k), k = 0 (every threshold at vth_initial) and k = 1 (robot 0's telemetry; robot 1 has
-  // none and keeps its initial thresholds): metrics::DiversityOverCycles.
-  const auto& dk = d.at("diversity").at("values");
-  ASSERT_EQ(dk.size(), 2u);
-  const metrics::DiversitySeries expected = metrics::DiversityOverCycles(
-      {{t_thresholds(), {}}}, {4, 4}, cfg.brain().vth_initial(), cfg.brain().i_ina());
-  EXPECT_EQ(dk[0].get<double>(), expected.diversity[0]);
-  EXPECT_EQ(dk[1].get<double>(), expected.diversity[1]);
-  EXPECT_EQ(d.at("diversity").at("rise_time_cycles"), expected.rise);
+  ExpectFinalSummary(ParseUniqueKeys(ReadFile(dir.path() + "/summary.json")), cfg);
   // The record reads back: header, poses, four retrievals, the cycle, telemetry, the end.
   int retrievals = 0, cycles = 0, ends = 0, telemetry = 0;
   EXPECT_TRUE(ReadRecord(dir.path() + "/run.pb", [&](const record::RecordEntry& e) {
