@@ -1,0 +1,74 @@
+#include "core/util/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+namespace bioforage {
+namespace {
+
+// Closes the descriptor and removes the temporary file unless the rename happened.
+class TempFile {
+ public:
+  explicit TempFile(const std::string& path) : path_(path + ".tmp-XXXXXX") {
+    fd_ = mkstemp(path_.data());
+    if (fd_ < 0) Fail("cannot create");
+  }
+  ~TempFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!renamed_) ::unlink(path_.c_str());
+  }
+  void Write(const std::string& text) {
+    size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) Fail("cannot write");
+      done += static_cast<size_t>(n);
+    }
+    // mkstemp makes the file 0600; written files are as ofstream would make them.
+    if (::fchmod(fd_, 0644) != 0 || ::fsync(fd_) != 0) Fail("cannot sync");
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) Fail("cannot close");
+  }
+  void RenameTo(const std::string& path) {
+    if (std::rename(path_.c_str(), path.c_str()) != 0) {
+      throw std::runtime_error("cannot write " + path + ": rename from " + path_ + ": " +
+                               std::strerror(errno));
+    }
+    renamed_ = true;
+  }
+
+ private:
+  [[noreturn]] void Fail(const char* what) {
+    throw std::runtime_error(std::string(what) + " " + path_ + ": " + std::strerror(errno));
+  }
+  std::string path_;
+  int fd_ = -1;
+  bool renamed_ = false;
+};
+
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  TempFile tmp(path);
+  tmp.Write(text);
+  tmp.RenameTo(path);
+  // The rename itself survives a crash once the folder is synced (best effort).
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+}  // namespace bioforage
