@@ -1,16 +1,20 @@
 #include "core/record_io.h"
 
 #include <fcntl.h>
-#include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/util/delimited_message_util.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <limits>
 #include <stdexcept>
 
 namespace bioforage {
+
+using google::protobuf::util::ParseDelimitedFromZeroCopyStream;
+using google::protobuf::util::SerializeDelimitedToZeroCopyStream;
 
 RecordWriter::RecordWriter(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "wb");
@@ -26,40 +30,47 @@ RecordWriter::~RecordWriter() {
 void RecordWriter::Write(const record::RecordEntry& entry) {
   std::string bytes;
   {
-    google::protobuf::io::StringOutputStream raw(&bytes);
-    google::protobuf::io::CodedOutputStream out(&raw);
-    out.WriteVarint32(static_cast<uint32_t>(entry.ByteSizeLong()));
-    entry.SerializeWithCachedSizes(&out);
+    google::protobuf::io::StringOutputStream out(&bytes);
+    if (!SerializeDelimitedToZeroCopyStream(entry, &out)) {
+      throw std::runtime_error("cannot encode a record entry for " + path_);
+    }
   }
+  // One write and a flush per entry: a reader (or a crash) sees whole entries but the last.
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() ||
       std::fflush(file_) != 0) {
     throw std::runtime_error("cannot write record " + path_ + ": " + std::strerror(errno));
   }
 }
 
-bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
+bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f,
+                RecordReadStats* stats) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw std::runtime_error("cannot read record " + path + ": " + std::strerror(errno));
-  google::protobuf::io::FileInputStream raw(fd);
-  raw.SetCloseOnDelete(true);
-  google::protobuf::io::CodedInputStream in(&raw);
-  in.SetTotalBytesLimit(std::numeric_limits<int>::max());
-  bool first = true;
+  struct stat st = {};
+  const int64_t size = ::fstat(fd, &st) == 0 ? static_cast<int64_t>(st.st_size) : -1;
+  google::protobuf::io::FileInputStream in(fd);
+  in.SetCloseOnDelete(true);
+  RecordReadStats local;
+  RecordReadStats& s = stats != nullptr ? *stats : local;
+  s = RecordReadStats{};
   for (;;) {
-    uint32_t size = 0;
-    if (!in.ReadVarint32(&size)) return true;  // the end of the file
-    const auto limit = in.PushLimit(static_cast<int>(size));
     record::RecordEntry entry;
-    const bool ok = entry.ParseFromCodedStream(&in) && in.BytesUntilLimit() == 0;
-    in.PopLimit(limit);
-    if (!ok) {
-      if (first) throw std::runtime_error(path + " is not a bioforage record");
+    bool clean_eof = false;
+    if (!ParseDelimitedFromZeroCopyStream(&entry, &in, &clean_eof)) {
+      if (clean_eof) return true;  // the end of the file, after a whole entry
+      if (in.GetErrno() != 0) {
+        throw std::runtime_error("cannot read record " + path + ": " +
+                                 std::strerror(in.GetErrno()));
+      }
+      if (s.entries == 0) throw std::runtime_error(path + " is not a bioforage record");
+      s.bytes_skipped = size >= 0 ? size - s.bytes_read : 0;
       return false;  // truncated tail
     }
-    if (first && !entry.has_header()) {
+    if (s.entries == 0 && !entry.has_header()) {
       throw std::runtime_error(path + " is not a bioforage record (no header first)");
     }
-    first = false;
+    ++s.entries;
+    s.bytes_read = in.ByteCount();
     f(entry);
   }
 }

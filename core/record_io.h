@@ -1,8 +1,11 @@
-// Writing and reading the binary run record (core/proto/record.proto): length-delimited
-// RecordEntry messages, each flushed to the file as it is written.
+// Writing and reading the binary run record (core/proto/record.proto): RecordEntry messages,
+// each preceded by its size as a varint (protobuf's delimited-message format, the one
+// google::protobuf::util::SerializeDelimitedToZeroCopyStream writes), each flushed to the file as
+// it is written.
 #ifndef BIOFORAGE_RECORD_IO_H_
 #define BIOFORAGE_RECORD_IO_H_
 
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -26,10 +29,18 @@ class RecordWriter {
   std::FILE* file_;
 };
 
+// What ReadRecord read.
+struct RecordReadStats {
+  int64_t entries = 0;        // entries read whole (and passed to f)
+  int64_t bytes_read = 0;     // the bytes of those entries, size prefixes included
+  int64_t bytes_skipped = 0;  // the bytes after them: a truncated last entry (0 if complete)
+};
+
 // Calls f for each entry of a record file in order. A truncated last entry (a run that died
 // while writing it) ends the read quietly and returns false; a file that is not a record throws
-// std::runtime_error. Returns true if the whole file was read.
-bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f);
+// std::runtime_error. Returns true if the whole file was read. `stats`, if given, says how much.
+bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f,
+                RecordReadStats* stats = nullptr);
 
 }  // namespace bioforage
 

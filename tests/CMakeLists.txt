@@ -4,7 +4,7 @@ include(GoogleTest)
 find_package(GTest REQUIRED)
 
 add_library(bioforage_test_util STATIC util/test_util.cc)
-target_link_libraries(bioforage_test_util PUBLIC bioforage_core)
+target_link_libraries(bioforage_test_util PUBLIC bioforage_process)
 target_compile_definitions(bioforage_test_util PRIVATE
     BIOFORAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BIOFORAGE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
@@ -34,6 +34,7 @@ bioforage_add_tests(unit/agent/*_test.cc unit 120 "" bioforage_agent)
 bioforage_add_tests(unit/supervisor/*_test.cc unit 120 "" bioforage_supervisor)
 bioforage_add_tests(unit/viz/*_test.cc unit 120 viz_ bioforage_viz bioforage_world bioforage_cli)
 bioforage_add_tests(unit/app/*_test.cc unit 120 app_ bioforage_cli)
+bioforage_add_tests(unit/process/*_test.cc unit 120 "" bioforage_process)
 bioforage_add_tests(integration/*_test.cc integration 600 integration_
                     bioforage_cli bioforage_world bioforage_agent bioforage_supervisor)
 
