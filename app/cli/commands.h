@@ -1,5 +1,6 @@
-// The subcommands of the `bioforage` tool. Each returns the process exit code: 0 success,
-// 2 bad input (kExitBadInput), 1 any other failure.
+// The subcommands of the `bioforage` tool. Each parses its flags with CLI11 through
+// process/flags.h (`bioforage COMMAND --help` lists them) and returns the process exit code
+// (core/exit_codes.h): 0 success, 2 bad input (kExitBadInput), 1 any other failure.
 #ifndef BIOFORAGE_CLI_COMMANDS_H_
 #define BIOFORAGE_CLI_COMMANDS_H_
 

@@ -1,6 +1,7 @@
 #include "app/cli/live_view.h"
 
 #include <bioforage.h>
+#include <spdlog/spdlog.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/colours.h"
+#include "core/util/clock.h"
 #include "transport/dds.h"
 #include "transport/topics.h"
 #include "viz/topdown.h"
@@ -17,7 +19,7 @@
 namespace bioforage::cli {
 
 struct Observer::Impl {
-  Impl(int domain, const config::Experiment& c, const Flags& flags, const std::string& out_dir)
+  Impl(int domain, const config::Experiment& c, const ViewOptions& view, const std::string& out_dir)
       : cfg(c),
         participant(domain),
         target_topic(participant, &bioforage_msg_TargetState_desc, topics::kTargetState),
@@ -31,17 +33,16 @@ struct Observer::Impl {
     waitset.Attach(targets);
     waitset.Attach(rewards);
     waitset.Attach(contacts);
-    snapshot_every = static_cast<int>(flags.GetInt("snapshot-every", 0));
-    if (snapshot_every < 0) throw UsageError("--snapshot-every must be >= 0");
-    if (flags.Has("view")) {
+    snapshot_every = view.snapshot_every;
+    if (view.view) {
       const char* display = std::getenv("DISPLAY");
       if (display != nullptr && *display != '\0') {
         window = true;
       } else if (snapshot_every == 0) {
-        std::fprintf(stderr,
-                     "bioforage: --view: no display (DISPLAY is unset); writing a "
-                     "snapshot after every Rw into %s/snapshots instead\n",
-                     out.c_str());
+        spdlog::warn(
+            "--view: no display (DISPLAY is unset); writing a snapshot after every Rw into "
+            "{}/snapshots instead",
+            out);
         snapshot_every = 1;
       }
     }
@@ -89,8 +90,7 @@ struct Observer::Impl {
     picture.caption = caption;
     const cv::Mat img = viz::DrawTopDown(cfg, picture);
     if (!path.empty()) {
-      if (!cv::imwrite(path, img))
-        std::fprintf(stderr, "bioforage: cannot write %s\n", path.c_str());
+      if (!cv::imwrite(path, img)) spdlog::error("cannot write {}", path);
     }
     if (window) {
       cv::imshow("bioforage", img);
@@ -160,9 +160,9 @@ struct Observer::Impl {
   long long state_tick = 0;
 };
 
-Observer::Observer(int domain, const config::Experiment& cfg, const Flags& flags,
+Observer::Observer(int domain, const config::Experiment& cfg, const ViewOptions& view,
                    const std::string& out)
-    : impl_(std::make_unique<Impl>(domain, cfg, flags, out)) {}
+    : impl_(std::make_unique<Impl>(domain, cfg, view, out)) {}
 Observer::~Observer() = default;
 void Observer::Poll(std::chrono::milliseconds timeout) { impl_->Poll(timeout); }
 int Observer::cycle() const { return impl_->cycle; }

@@ -7,14 +7,20 @@
 #include <memory>
 #include <string>
 
-#include "process/process.h"
 #include "core/proto/config.pb.h"
 
 namespace bioforage::cli {
 
+// What to draw: --view (a window, or snapshots without a display) and --snapshot-every K.
+struct ViewOptions {
+  bool view = false;
+  int snapshot_every = 0;  // Rw cycles between snapshots into OUT/snapshots; 0: none
+};
+
 class Observer {
  public:
-  Observer(int domain, const config::Experiment& cfg, const Flags& flags, const std::string& out);
+  Observer(int domain, const config::Experiment& cfg, const ViewOptions& view,
+           const std::string& out);
   ~Observer();
   // Takes what arrived, waiting up to `timeout` for something.
   void Poll(std::chrono::milliseconds timeout);

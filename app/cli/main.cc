@@ -4,35 +4,57 @@
 //   bioforage render    draw a recorded run (PNG or video)
 //   bioforage campaign  run every combination of a campaign spec, J at a time
 //   bioforage report    the paper's tables and figures from campaign folders
+// Each subcommand parses its own flags (process/flags.h): `bioforage COMMAND --help`.
 #include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "app/cli/commands.h"
+#include "process/flags.h"
 
 namespace {
 
-constexpr char kUsage[] =
-    "usage: bioforage COMMAND [ARGS]\n"
-    "  run       run one experiment (bioforage run --help)\n"
-    "  record    print a run record: bioforage record DIR/run.pb [--only KIND]\n"
-    "  render    draw a recorded run: bioforage render DIR/run.pb --out FILE.png|.mp4\n"
-    "  campaign  run a campaign: bioforage campaign SPEC --jobs J --out DIR\n"
-    "  report    tables and figures: bioforage report DIR\n";
+struct Command {
+  const char* name;
+  const char* help;
+  int (*main)(int argc, char** argv);
+};
+
+constexpr Command kCommands[] = {
+    {"run", "Run one experiment: the world, the supervisor and N agents over DDS",
+     bioforage::cli::RunMain},
+    {"record", "Print a run record (DIR/run.pb), one entry per line", bioforage::cli::RecordMain},
+    {"render", "Draw a recorded run top-down: a PNG of one cycle or a video",
+     bioforage::cli::RenderMain},
+    {"campaign", "Run every combination of a campaign spec, J runs at a time",
+     bioforage::cli::CampaignMain},
+    {"report", "The paper's tables and figures from campaign folders", bioforage::cli::ReportMain},
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
+  // A subcommand gets the rest of the command line, its own name as argv[0].
+  if (argc >= 2) {
+    for (const Command& c : kCommands) {
+      if (std::strcmp(argv[1], c.name) == 0) return c.main(argc - 1, argv + 1);
+    }
+    if (argv[1][0] != '-') {
+      std::fprintf(stderr, "bioforage: unknown command '%s'; run bioforage --help for the list\n",
+                   argv[1]);
+      return bioforage::kExitBadInput;
+    }
   }
-  const std::string command = argv[1];
-  if (command == "run") return bioforage::cli::RunMain(argc - 1, argv + 1);
-  if (command == "record") return bioforage::cli::RecordMain(argc - 1, argv + 1);
-  if (command == "render") return bioforage::cli::RenderMain(argc - 1, argv + 1);
-  if (command == "campaign") return bioforage::cli::CampaignMain(argc - 1, argv + 1);
-  if (command == "report") return bioforage::cli::ReportMain(argc - 1, argv + 1);
-  std::fprintf(stderr, "bioforage: unknown command '%s'\n%s", command.c_str(), kUsage);
-  return 2;
+  CLI::App app(
+      "bioforage: the emergence of diversity in a group of identical bio-robots, "
+      "reproduced over DDS",
+      "bioforage");
+  bioforage::CommonFlags common;
+  bioforage::AddCommonFlags(app, "bioforage", &common);
+  for (const Command& c : kCommands) app.add_subcommand(c.name, c.help);
+  app.require_subcommand(1);
+  app.footer("Run `bioforage COMMAND --help` for the flags of each command.");
+  return bioforage::RunApp(app, common, argc, argv, [] {
+    return bioforage::kExitOk;  // not reached: a known command was dispatched above
+  });
 }

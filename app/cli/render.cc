@@ -4,9 +4,7 @@
 // Draws a recorded run top-down (world/topdown.h): a PNG of the arena at the end of one cycle
 // with that cycle's trails, or a video (.mp4 with the mp4v codec, .avi with MJPG) over a range of
 // cycles, one frame per recorded pose (or every N-th), the trails restarting at each cycle.
-#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -20,46 +18,15 @@
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/record_io.h"
+#include "process/flags.h"
 #include "viz/topdown.h"
 
 namespace bioforage::cli {
 namespace {
 
-constexpr char kUsage[] =
-    "usage: bioforage render RECORD --out FILE [--cycle K | --from K1 --to K2]\n"
-    "                        [--fps N] [--px-per-m N] [--every N]\n"
-    "  RECORD        a run record (DIR/run.pb)\n"
-    "  --out FILE    .png: the arena at the end of cycle K with that cycle's trails;\n"
-    "                .mp4 (mp4v) or .avi (MJPG): a video over cycles K1..K2\n"
-    "  --cycle K     the cycle to draw (1-based; default: the last completed one)\n"
-    "  --from, --to  the cycles of a video (default: all)\n"
-    "  --fps N       video frames per second (default 25)\n"
-    "  --px-per-m N  scale (default 200)\n"
-    "  --every N     video: one frame every N recorded poses (default 1)\n";
-
 int BadInput(const std::string& message) {
   std::fprintf(stderr, "bioforage render: %s\n", message.c_str());
   return kExitBadInput;
-}
-
-bool ParseInt(const std::string& text, long long lo, long long hi, long long* out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (errno != 0 || *end != '\0' || v < lo || v > hi) return false;
-  *out = v;
-  return true;
-}
-
-bool ParseDouble(const std::string& text, double lo, double hi, double* out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (errno != 0 || *end != '\0' || !(v >= lo && v <= hi)) return false;
-  *out = v;
-  return true;
 }
 
 std::string Lower(std::string s) {
@@ -180,140 +147,130 @@ void Frames(const Record& rec, const Cycles& cycles, int k1, int k2, bool all_fr
   }
 }
 
-}  // namespace
-
-int RenderMain(int argc, char** argv) {
-  std::string record_path, out;
-  long long cycle = 0, from = 0, to = 0, every = 1;
+struct RenderFlags {
+  std::string record_path;
+  std::string out;
+  int cycle = 0, from = 0, to = 0, every = 1;
   double fps = 25.0, px_per_m = 200.0;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if (arg.rfind("--", 0) != 0) {
-      if (!record_path.empty()) return BadInput("more than one record given: " + arg);
-      record_path = arg;
-      continue;
-    }
-    std::string value;
-    const size_t eq = arg.find('=');
-    if (eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-    } else if (i + 1 < argc) {
-      value = argv[++i];
-    } else {
-      return BadInput(arg + " needs a value\n" + kUsage);
-    }
-    constexpr long long kMax = std::numeric_limits<int>::max();
-    if (arg == "--out") {
-      out = value;
-    } else if (arg == "--cycle") {
-      if (!ParseInt(value, 1, kMax, &cycle)) return BadInput("--cycle wants a cycle >= 1");
-    } else if (arg == "--from") {
-      if (!ParseInt(value, 1, kMax, &from)) return BadInput("--from wants a cycle >= 1");
-    } else if (arg == "--to") {
-      if (!ParseInt(value, 1, kMax, &to)) return BadInput("--to wants a cycle >= 1");
-    } else if (arg == "--fps") {
-      if (!ParseDouble(value, 0.1, 1000, &fps)) return BadInput("--fps wants 0.1 .. 1000");
-    } else if (arg == "--px-per-m") {
-      if (!ParseDouble(value, 10, 2000, &px_per_m)) return BadInput("--px-per-m wants 10 .. 2000");
-    } else if (arg == "--every") {
-      if (!ParseInt(value, 1, kMax, &every)) return BadInput("--every wants N >= 1");
-    } else {
-      return BadInput("unknown flag " + arg + "\n" + kUsage);
-    }
-  }
-  if (record_path.empty()) return BadInput(std::string("no record given\n") + kUsage);
-  if (out.empty()) return BadInput(std::string("--out FILE is required\n") + kUsage);
-  const std::string ext = Lower(std::filesystem::path(out).extension().string());
-  const bool png = ext == ".png";
-  const bool video = ext == ".mp4" || ext == ".avi";
-  if (!png && !video) return BadInput("--out must end in .png, .mp4 or .avi: " + out);
-  if (cycle > 0 && (from > 0 || to > 0)) return BadInput("give --cycle or --from/--to, not both");
-  if (png && (from > 0 || to > 0)) return BadInput("--from/--to make a video; use --cycle K");
+};
 
+void AddRenderFlags(CLI::App& app, RenderFlags* f) {
+  constexpr int kMax = std::numeric_limits<int>::max();
+  app.add_option("RECORD", f->record_path, "A run record (DIR/run.pb)")
+      ->required()
+      ->type_name("FILE");
+  app.add_option("--out", f->out,
+                 ".png: the arena at the end of cycle K with that cycle's trails; .mp4 (mp4v) or "
+                 ".avi (MJPG): a video over cycles K1..K2")
+      ->required()
+      ->type_name("FILE");
+  auto* cycle = app.add_option("--cycle", f->cycle, "The cycle to draw (1-based)")
+                    ->type_name("K")
+                    ->check(CLI::Range(1, kMax))
+                    ->default_str("the last completed one");
+  auto* from = app.add_option("--from", f->from, "The first cycle of a video")
+                   ->type_name("K1")
+                   ->check(CLI::Range(1, kMax))
+                   ->default_str("1");
+  auto* to = app.add_option("--to", f->to, "The last cycle of a video")
+                 ->type_name("K2")
+                 ->check(CLI::Range(1, kMax))
+                 ->default_str("the last one");
+  cycle->excludes(from)->excludes(to);
+  app.add_option("--fps", f->fps, "Video frames per second")
+      ->type_name("N")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  app.add_option("--px-per-m", f->px_per_m, "Scale (pixels per metre)")
+      ->type_name("N")
+      ->check(CLI::Range(10.0, 2000.0))
+      ->capture_default_str();
+  app.add_option("--every", f->every, "Video: one frame every N recorded poses")
+      ->type_name("N")
+      ->check(CLI::Range(1, kMax))
+      ->capture_default_str();
+  app.footer("Exit codes: 0 written, 1 cannot write, 2 bad input (flags, record, cycle range).");
+}
+
+// Reads the record's config, poses, cycles and retrievals; throws std::runtime_error.
+Record LoadRecord(const std::string& path) {
   Record rec;
   bool have_header = false;
-  try {
-    ReadRecord(record_path, [&](const record::RecordEntry& e) {
-      switch (e.entry_case()) {
-        case record::RecordEntry::kHeader:
-          if (!have_header) rec.config = e.header().config();
-          have_header = true;
-          break;
-        case record::RecordEntry::kPoses:
-          rec.poses.push_back(e.poses());
-          break;
-        case record::RecordEntry::kCycle:
-          rec.cycles.push_back(e.cycle());
-          break;
-        case record::RecordEntry::kRetrieval:
-          rec.retrievals.push_back(e.retrieval());
-          break;
-        default:
-          break;
-      }
-    });
-  } catch (const std::exception& e) {
-    return BadInput(e.what());
-  }
-  if (!have_header) return BadInput(record_path + " has no header");
-  try {
-    ValidateExperiment(rec.config, record_path + " (header config)");
-  } catch (const ConfigError& e) {
-    return BadInput(e.what());
-  }
-  const Cycles cycles = CountCycles(rec);
-  if (cycles.available == 0) return BadInput(record_path + " has no poses to draw");
-  auto check = [&](long long k, const char* what) {
-    if (k > cycles.available) {
-      BadInput(std::string(what) + " " + std::to_string(k) + " is out of range: " + record_path +
-               " has cycles 1.." + std::to_string(cycles.available) +
-               (cycles.available > cycles.complete ? " (the last incomplete)" : ""));
-      return false;
+  ReadRecord(path, [&](const record::RecordEntry& e) {
+    switch (e.entry_case()) {
+      case record::RecordEntry::kHeader:
+        if (!have_header) rec.config = e.header().config();
+        have_header = true;
+        break;
+      case record::RecordEntry::kPoses:
+        rec.poses.push_back(e.poses());
+        break;
+      case record::RecordEntry::kCycle:
+        rec.cycles.push_back(e.cycle());
+        break;
+      case record::RecordEntry::kRetrieval:
+        rec.retrievals.push_back(e.retrieval());
+        break;
+      default:
+        break;
     }
-    return true;
-  };
-  viz::TopDownStyle style;
-  style.px_per_m = px_per_m;
+  });
+  if (!have_header) throw std::runtime_error(path + " has no header");
+  ValidateExperiment(rec.config, path + " (header config)");
+  return rec;
+}
 
-  if (png) {
-    const int k = cycle > 0 ? static_cast<int>(cycle) : std::max(cycles.complete, 1);
-    if (!check(k, "cycle")) return kExitBadInput;
-    cv::Mat last;
-    Frames(rec, cycles, k, k, false, 1, style, [&](const cv::Mat& img) { last = img; });
-    if (last.empty()) return BadInput("cycle " + std::to_string(k) + " has no poses");
-    try {
-      if (!cv::imwrite(out, last)) {
-        std::fprintf(stderr, "bioforage render: cannot write %s\n", out.c_str());
-        return 1;
-      }
-    } catch (const cv::Exception& e) {
-      std::fprintf(stderr, "bioforage render: cannot write %s: %s\n", out.c_str(), e.what());
-      return 1;
-    }
-    std::printf("wrote %s (cycle %d, %dx%d px)\n", out.c_str(), k, last.cols, last.rows);
-    return 0;
+// Empty if cycle k can be drawn, else why not.
+std::string OutOfRange(const Cycles& cycles, long long k, const char* what,
+                       const std::string& path) {
+  if (k <= cycles.available) return "";
+  return std::string(what) + " " + std::to_string(k) + " is out of range: " + path +
+         " has cycles 1.." + std::to_string(cycles.available) +
+         (cycles.available > cycles.complete ? " (the last incomplete)" : "");
+}
+
+int WritePng(const RenderFlags& f, const Record& rec, const Cycles& cycles,
+             const viz::TopDownStyle& style) {
+  const int k = f.cycle > 0 ? f.cycle : std::max(cycles.complete, 1);
+  if (const std::string why = OutOfRange(cycles, k, "cycle", f.record_path); !why.empty()) {
+    return BadInput(why);
   }
+  cv::Mat last;
+  Frames(rec, cycles, k, k, false, 1, style, [&](const cv::Mat& img) { last = img; });
+  if (last.empty()) return BadInput("cycle " + std::to_string(k) + " has no poses");
+  try {
+    if (!cv::imwrite(f.out, last)) {
+      std::fprintf(stderr, "bioforage render: cannot write %s\n", f.out.c_str());
+      return kExitFailure;
+    }
+  } catch (const cv::Exception& e) {
+    std::fprintf(stderr, "bioforage render: cannot write %s: %s\n", f.out.c_str(), e.what());
+    return kExitFailure;
+  }
+  std::printf("wrote %s (cycle %d, %dx%d px)\n", f.out.c_str(), k, last.cols, last.rows);
+  return kExitOk;
+}
 
+int WriteVideo(const RenderFlags& f, const Record& rec, const Cycles& cycles,
+               const viz::TopDownStyle& style, bool mp4) {
   int k1 = 1, k2 = cycles.available;
-  if (cycle > 0) k1 = k2 = static_cast<int>(cycle);
-  if (from > 0) k1 = static_cast<int>(from);
-  if (to > 0) k2 = static_cast<int>(to);
-  if (!check(k1, "--from") || !check(k2, "--to")) return kExitBadInput;
-  if (k1 > k2)
+  if (f.cycle > 0) k1 = k2 = f.cycle;
+  if (f.from > 0) k1 = f.from;
+  if (f.to > 0) k2 = f.to;
+  for (const std::string& why : {OutOfRange(cycles, k1, "--from", f.record_path),
+                                 OutOfRange(cycles, k2, "--to", f.record_path)}) {
+    if (!why.empty()) return BadInput(why);
+  }
+  if (k1 > k2) {
     return BadInput("--from " + std::to_string(k1) + " is after --to " + std::to_string(k2));
-  const bool mp4 = ext == ".mp4";
+  }
   const int fourcc = mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
                          : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
   const cv::Size size = viz::TopDownSize(rec.config, style);
   cv::VideoWriter writer;
   try {
-    writer.open(out, cv::CAP_FFMPEG, fourcc, fps, size);
-    if (!writer.isOpened()) writer.open(out, fourcc, fps, size);
+    writer.open(f.out, cv::CAP_FFMPEG, fourcc, f.fps, size);
+    if (!writer.isOpened()) writer.open(f.out, fourcc, f.fps, size);
   } catch (const cv::Exception& e) {
     std::fprintf(stderr, "bioforage render: %s\n", e.what());
   }
@@ -321,26 +278,59 @@ int RenderMain(int argc, char** argv) {
     std::fprintf(stderr,
                  "bioforage render: cannot open a video writer for %s with the %s codec: this "
                  "OpenCV has no encoder for it%s\n",
-                 out.c_str(), mp4 ? "mp4v" : "MJPG",
+                 f.out.c_str(), mp4 ? "mp4v" : "MJPG",
                  mp4 ? "; try --out with .avi (MJPG), or render PNGs" : "; try .mp4");
-    return 1;
+    return kExitFailure;
   }
   long long frames = 0;
-  Frames(rec, cycles, k1, k2, true, static_cast<int>(every), style, [&](const cv::Mat& img) {
+  Frames(rec, cycles, k1, k2, true, f.every, style, [&](const cv::Mat& img) {
     writer.write(img);
     ++frames;
   });
   writer.release();
   std::error_code ec;
-  if (frames == 0 || !std::filesystem::exists(out, ec) ||
-      std::filesystem::file_size(out, ec) == 0) {
+  if (frames == 0 || !std::filesystem::exists(f.out, ec) ||
+      std::filesystem::file_size(f.out, ec) == 0) {
     std::fprintf(stderr, "bioforage render: the video writer produced no file at %s\n",
-                 out.c_str());
-    return 1;
+                 f.out.c_str());
+    return kExitFailure;
   }
-  std::printf("wrote %s (cycles %d..%d, %lld frames at %.3g fps, %dx%d px)\n", out.c_str(), k1, k2,
-              frames, fps, size.width, size.height);
-  return 0;
+  std::printf("wrote %s (cycles %d..%d, %lld frames at %.3g fps, %dx%d px)\n", f.out.c_str(), k1,
+              k2, frames, f.fps, size.width, size.height);
+  return kExitOk;
+}
+
+int Render(const RenderFlags& f) {
+  const std::string ext = Lower(std::filesystem::path(f.out).extension().string());
+  const bool png = ext == ".png";
+  const bool video = ext == ".mp4" || ext == ".avi";
+  if (!png && !video) return BadInput("--out must end in .png, .mp4 or .avi: " + f.out);
+  if (png && (f.from > 0 || f.to > 0)) return BadInput("--from/--to make a video; use --cycle K");
+  Record rec;
+  try {
+    rec = LoadRecord(f.record_path);
+  } catch (const std::exception& e) {  // unreadable, not a record, a bad header config
+    return BadInput(e.what());
+  }
+  const Cycles cycles = CountCycles(rec);
+  if (cycles.available == 0) return BadInput(f.record_path + " has no poses to draw");
+  viz::TopDownStyle style;
+  style.px_per_m = f.px_per_m;
+  return png ? WritePng(f, rec, cycles, style) : WriteVideo(f, rec, cycles, style, ext == ".mp4");
+}
+
+}  // namespace
+
+int RenderMain(int argc, char** argv) {
+  CLI::App app(
+      "bioforage render: draws a recorded run top-down, a PNG of one cycle or a video over a "
+      "range of cycles (one frame per recorded pose, the trails restarting at each cycle)",
+      "bioforage render");
+  CommonFlags common;
+  AddCommonFlags(app, "bioforage render", &common);
+  RenderFlags flags;
+  AddRenderFlags(app, &flags);
+  return RunApp(app, common, argc, argv, [&] { return Render(flags); });
 }
 
 }  // namespace bioforage::cli

@@ -4,95 +4,161 @@
 // Reads (as an observer only): bioforage_TargetState, bioforage_Reward, bioforage_TargetContact,
 //                              bioforage_WorldState (with --view / --snapshot-every)
 // Writes: nothing on DDS.
-#include <bioforage.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/file.h>
-#include <sys/wait.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <random>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "app/cli/commands.h"
 #include "app/cli/live_view.h"
-#include "core/colours.h"
 #include "core/config.h"
-#include "transport/dds.h"
-#include "process/process.h"
-#include "transport/topics.h"
+#include "core/util/atomic_file.h"
+#include "core/util/clock.h"
+#include "process/child.h"
+#include "process/domain_lock.h"
+#include "process/flags.h"
+#include "process/paths.h"
+#include "process/signals.h"
 
 namespace bioforage::cli {
 namespace {
 
-constexpr char kUsage[] =
-    "usage: bioforage run [--config FILE] [--robots N] [--cycles K] [--seed S] [--alpha A]\n"
-    "                     [--sequence B-Y-R-V] [--out DIR] [--domain D] [--realtime] [--quiet]\n"
-    "                     [--view] [--snapshot-every K] [--kill-agent ID@CYCLE]\n"
-    "                     [--agent-state] [--max-sim-time S]\n"
-    "Starts the world, the supervisor and N agents over DDS. Exit codes: 0 when K Rw cycles are\n"
-    "done, 2 bad input, 3 stopped at --max-sim-time first, 130 interrupted, 1 a process failed.\n";
+using std::chrono::milliseconds;
+using std::chrono::seconds;
 
-struct Child {
-  std::string name;
-  pid_t pid = 0;
-  bool running = false;
-  int exit_code = 0;
+// Domains `bioforage run` picks from when --domain is not given (tests use 150..229, campaigns
+// their own first_domain).
+constexpr int kFirstRunDomain = 1;
+constexpr int kLastRunDomain = 99;
+
+struct RunFlags {
+  std::string config;
+  int robots = 0;
+  int cycles = 0;
+  long long seed = 0;
+  double alpha = 1.0;
+  std::string sequence;
+  double max_sim_time_s = 0;
+  std::string out;
+  int domain = 0;
+  bool realtime = false;
+  bool quiet = false;
+  bool agent_state = false;
+  std::string kill_agent;
+  ViewOptions view;
+  // Which of the experiment's fields the command line overrides.
+  CLI::Option* robots_opt = nullptr;
+  CLI::Option* cycles_opt = nullptr;
+  CLI::Option* seed_opt = nullptr;
+  CLI::Option* alpha_opt = nullptr;
+  CLI::Option* sequence_opt = nullptr;
+  CLI::Option* max_sim_time_opt = nullptr;
+  CLI::Option* domain_opt = nullptr;
 };
 
-pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    // Own process group, so the terminal's Ctrl-C reaches only the launcher, which then stops
-    // the children in order.
-    setpgid(0, 0);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
+void AddRunFlags(CLI::App& app, RunFlags* f) {
+  AddConfigFlag(app, &f->config);
+  f->robots_opt = app.add_option("--robots", f->robots, "Number of robots (and agents)")
+                      ->type_name("N")
+                      ->default_str("the config's, 4 in the default experiment");
+  f->cycles_opt = app.add_option("--cycles", f->cycles, "Rw cycles to run")
+                      ->type_name("K")
+                      ->default_str("the config's, 5 in the default experiment");
+  f->seed_opt = app.add_option("--seed", f->seed, "Random seed (start poses, noise)")
+                    ->type_name("S")
+                    ->check(CLI::NonNegativeNumber)
+                    ->default_str("the config's");
+  f->alpha_opt = app.add_option("--alpha", f->alpha, "Learning rate alpha of the STM/LTM rule")
+                     ->type_name("A")
+                     ->default_str("the config's, 1.0 in the default experiment");
+  f->sequence_opt = app.add_option("--sequence", f->sequence,
+                                   "Activation sequence of the targets by colour letter")
+                        ->type_name("B-Y-R-V")
+                        ->default_str("the config's");
+  f->max_sim_time_opt =
+      app.add_option("--max-sim-time", f->max_sim_time_s,
+                     "Stop after this much simulated time (s), exit 3; 0: no limit")
+          ->type_name("S")
+          ->check(CLI::NonNegativeNumber)
+          ->default_str("the config's");
+  app.add_option("--out", f->out, "Output folder")
+      ->type_name("DIR")
+      ->default_str("runs/YYYYmmdd-HHMMSS-seedS");
+  f->domain_opt = AddDomainFlag(app, &f->domain, "a free one in 1..99, held by a lock file");
+  app.add_flag("--realtime", f->realtime,
+               "Pace the world to the wall clock (default: as fast "
+               "as the processes go)");
+  app.add_flag("--quiet", f->quiet, "No progress line");
+  app.add_flag("--view", f->view.view,
+               "Live top-down window (without a display: a snapshot after every Rw)");
+  app.add_option("--snapshot-every", f->view.snapshot_every,
+                 "Write OUT/snapshots/cycle-K.png every K Rw cycles; 0: never")
+      ->type_name("K")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--kill-agent", f->kill_agent,
+                 "Fault injection: SIGKILL agent ID once CYCLE Rw cycles are done")
+      ->type_name("ID@CYCLE");
+  app.add_flag("--agent-state", f->agent_state,
+               "Each agent saves its learned thresholds to OUT/agent-ID.state");
+  app.footer(
+      "Starts the world, the supervisor and N agents over DDS (loopback). Exit codes: 0 when K "
+      "Rw cycles are done, 1 a process failed, 2 bad input, 3 stopped at --max-sim-time first, "
+      "130 interrupted (SIGINT), 143 terminated (SIGTERM).");
+}
+
+// The experiment of --config with the command line's overrides, validated.
+config::Experiment ExperimentFromFlags(const RunFlags& f) {
+  config::Experiment cfg = LoadConfigOrDefault(f.config);
+  if (f.robots_opt->count() > 0) {
+    cfg.set_robots(f.robots);
+    // Explicit starts for robots that no longer exist would be invalid.
+    auto* starts = cfg.mutable_start();
+    for (int i = starts->size() - 1; i >= 0; --i) {
+      if (starts->Get(i).id() >= cfg.robots()) starts->DeleteSubrange(i, 1);
     }
-    const int null = open("/dev/null", O_RDONLY);
-    if (null >= 0) dup2(null, 0);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(exe.c_str()));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    std::fprintf(stderr, "cannot start %s: %s\n", exe.c_str(), std::strerror(errno));
-    _exit(127);
   }
-  setpgid(pid, pid);
-  return pid;
+  if (f.cycles_opt->count() > 0) cfg.set_cycles(f.cycles);
+  if (f.seed_opt->count() > 0) cfg.set_seed(static_cast<uint64_t>(f.seed));
+  if (f.alpha_opt->count() > 0) cfg.mutable_brain()->set_alpha(f.alpha);
+  if (f.sequence_opt->count() > 0) cfg.set_sequence(f.sequence);
+  if (f.max_sim_time_opt->count() > 0) cfg.set_max_sim_time_s(f.max_sim_time_s);
+  ValidateExperiment(cfg, "command line");
+  return cfg;
 }
 
-int ExitCodeOf(int status) {
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return 1;
-}
+struct KillAgent {
+  int id = -1;
+  int cycle = 0;
+  bool done = false;
+};
 
-// Takes a DDS domain in 1..99 that no other bioforage run on this host holds (a lock file held
-// for the life of this process).
-int PickDomain() {
-  std::random_device rd;
-  const int start = static_cast<int>(rd() % 99);
-  for (int i = 0; i < 99; ++i) {
-    const int domain = 1 + (start + i) % 99;
-    const std::string path = "/tmp/bioforage-domain-" + std::to_string(domain) + ".lock";
-    const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0644);
-    if (fd < 0) continue;
-    if (flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;
-    close(fd);
+KillAgent ParseKillAgent(const std::string& v, int robots) {
+  KillAgent k;
+  if (v.empty()) return k;
+  const size_t at = v.find('@');
+  try {
+    if (at == std::string::npos) throw std::invalid_argument("no @");
+    size_t used = 0;
+    k.id = std::stoi(v.substr(0, at), &used);
+    if (used != at) throw std::invalid_argument("id");
+    k.cycle = std::stoi(v.substr(at + 1), &used);
+    if (used != v.size() - at - 1) throw std::invalid_argument("cycle");
+  } catch (const std::exception&) {
+    throw UsageError("--kill-agent wants ID@CYCLE, e.g. 1@2, got '" + v + "'");
   }
-  throw std::runtime_error("no free DDS domain in 1..99");
+  if (k.id < 0 || k.id >= robots || k.cycle < 0) {
+    throw UsageError("--kill-agent " + v + ": no such robot or cycle");
+  }
+  return k;
 }
 
 std::string DefaultOutDir(uint64_t seed) {
@@ -104,193 +170,155 @@ std::string DefaultOutDir(uint64_t seed) {
 
 class Launcher {
  public:
-  Launcher(config::Experiment cfg, const Flags& flags) : cfg_(std::move(cfg)), flags_(flags) {}
+  Launcher(config::Experiment cfg, const RunFlags& flags)
+      : cfg_(std::move(cfg)),
+        flags_(flags),
+        kill_(ParseKillAgent(flags.kill_agent, cfg_.robots())) {}
 
   int Run() {
-    domain_ = flags_.Has("domain") ? DomainFlag(flags_) : PickDomain();
-    out_ = flags_.Get("out", DefaultOutDir(cfg_.seed()));
+    if (flags_.domain_opt->count() > 0) {
+      domain_ = flags_.domain;
+    } else {
+      // Held (and inherited by the run's processes) until the run is over.
+      lock_.emplace(DomainLock::TakeFree(kFirstRunDomain, kLastRunDomain));
+      domain_ = lock_->first();
+    }
+    out_ = flags_.out.empty() ? DefaultOutDir(cfg_.seed()) : flags_.out;
     std::filesystem::create_directories(out_ + "/logs");
-    const std::string config_path = out_ + "/config.textproto";
-    {
-      std::ofstream out(config_path, std::ios::trunc);
-      out << "# The config of this run, every default filled in (written by bioforage run).\n"
-          << ExperimentToText(cfg_);
-      if (!out) throw std::runtime_error("cannot write " + config_path);
-    }
-    quiet_ = flags_.Has("quiet");
-    tty_ = isatty(2) && !quiet_;
-    ParseKillAgent();
-
-    const std::string bin = ExecutableDir();
-    const std::vector<std::string> common = {"--config", config_path, "--domain",
-                                             std::to_string(domain_)};
-    auto args = [&](std::vector<std::string> extra) {
-      std::vector<std::string> a = common;
-      a.insert(a.end(), extra.begin(), extra.end());
-      return a;
-    };
+    config_path_ = out_ + "/config.textproto";
+    WriteFileAtomically(config_path_,
+                        "# The config of this run, every default filled in (written by bioforage "
+                        "run).\n" +
+                            ExperimentToText(cfg_));
+    tty_ = isatty(1) && !flags_.quiet;
     // The observer joins first so it sees every event of the run.
-    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_, out_);
-    std::vector<std::string> world_args;
-    if (flags_.Has("realtime")) world_args.push_back("--realtime");
-    StartChild("world", bin + "/world", args(world_args));
-    StartChild("supervisor", bin + "/supervisor", args({"--out", out_}));
-    for (int r = 0; r < cfg_.robots(); ++r) {
-      std::vector<std::string> extra = {"--id", std::to_string(r)};
-      if (flags_.Has("agent-state")) {
-        extra.push_back("--state");
-        extra.push_back(out_ + "/agent-" + std::to_string(r) + ".state");
-      }
-      StartChild("agent-" + std::to_string(r), bin + "/agent", args(extra));
-    }
-    WriteProcessList();
-    Say("bioforage: %d robots, %d cycles, seed %llu, domain %d, output in %s\n", cfg_.robots(),
-        cfg_.cycles(), static_cast<unsigned long long>(cfg_.seed()), domain_, out_.c_str());
-
+    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_);
+    StartProcesses();
+    spdlog::info("{} robots, {} cycles, seed {}, domain {}, output in {}", cfg_.robots(),
+                 cfg_.cycles(), cfg_.seed(), domain_, out_);
     const double start = NowSeconds();
-    int result = -1;
-    while (result < 0) {
-      if (StopRequested()) {
-        Say("\nbioforage: interrupted; stopping the processes\n");
-        StopAll();
-        return 130;
-      }
-      observer_->Poll(std::chrono::milliseconds(100));
-      MaybeKillAgent();
-      ShowProgress(start, false);
-      result = ReapChildren();
-    }
+    const int result = FollowRun(start);
+    if (interrupted_) return result;
     ShowProgress(start, true);
     // The supervisor is done: the world and the agents exit on their own; then make sure.
-    WaitOthers(10.0);
-    StopAll();
+    children_.WaitAll(seconds(10));
+    children_.StopAll(seconds(5));
     const double wall = NowSeconds() - start;
-    if (result == 0) {
-      Say("bioforage: %d Rw cycles in %.1f s wall, start-up included (%.0f ticks/s); results in %s "
-          "(summary.json, events.csv, run.pb, logs/)\n",
+    if (result == kExitOk) {
+      std::printf(
+          "bioforage: %d Rw cycles in %.1f s wall, start-up included (%.0f ticks/s); results in "
+          "%s (summary.json, events.csv, run.pb, logs/)\n",
           observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
-      return 0;
+      std::fflush(stdout);
     }
     return result;
   }
 
  private:
-  void StartChild(const std::string& name, const std::string& exe,
-                  const std::vector<std::string>& args) {
-    Child c;
-    c.name = name;
-    c.pid = Spawn(exe, args, out_ + "/logs/" + name + ".log");
-    c.running = true;
-    children_.push_back(c);
+  void StartProcesses() {
+    const std::string bin = ExecutableDir();
+    auto start = [&](const std::string& name, const std::string& exe,
+                     std::vector<std::string> extra) {
+      std::vector<std::string> args = {bin + "/" + exe, "--config", config_path_, "--domain",
+                                       std::to_string(domain_)};
+      args.insert(args.end(), extra.begin(), extra.end());
+      ChildOptions options;
+      options.log = out_ + "/logs/" + name + ".log";
+      children_.Add(name, Child::Spawn(args, options));
+    };
+    std::vector<std::string> world_args;
+    if (flags_.realtime) world_args.push_back("--realtime");
+    start("world", "world", world_args);
+    start("supervisor", "supervisor", {"--out", out_});
+    for (int r = 0; r < cfg_.robots(); ++r) {
+      std::vector<std::string> extra = {"--id", std::to_string(r)};
+      if (flags_.agent_state) {
+        extra.push_back("--state");
+        extra.push_back(out_ + "/agent-" + std::to_string(r) + ".state");
+      }
+      start("agent-" + std::to_string(r), "agent", extra);
+    }
+    std::ostringstream list;
+    for (size_t i = 0; i < children_.size(); ++i) {
+      list << children_.name(i) << " " << children_.at(i).pid() << "\n";
+    }
+    WriteFileAtomically(out_ + "/processes.txt", list.str());
   }
 
-  void WriteProcessList() const {
-    std::ofstream out(out_ + "/processes.txt", std::ios::trunc);
-    for (const Child& c : children_) out << c.name << " " << c.pid << "\n";
+  // Follows the run until the supervisor ends it, a process fails or a stop signal arrives;
+  // returns the launcher's exit code.
+  int FollowRun(double start) {
+    for (;;) {
+      if (StopRequested()) {
+        EndProgressLine();
+        spdlog::warn("interrupted; stopping the processes");
+        children_.StopAll(seconds(5));
+        interrupted_ = true;
+        return ExitCodeForSignal(StopSignal());
+      }
+      observer_->Poll(milliseconds(100));
+      MaybeKillAgent();
+      ShowProgress(start, false);
+      for (int i; (i = children_.WaitAny(milliseconds(0))) >= 0;) {
+        const int result = OnChildEnded(static_cast<size_t>(i));
+        if (result >= 0) return result;
+      }
+    }
   }
 
   // Returns -1 while the run goes on; otherwise the launcher's exit code.
-  int ReapChildren() {
-    for (Child& c : children_) {
-      if (!c.running) continue;
-      int status = 0;
-      if (waitpid(c.pid, &status, WNOHANG) != c.pid) continue;
-      c.running = false;
-      c.exit_code = ExitCodeOf(status);
-      if (c.name == "supervisor") {
-        if (c.exit_code == 0) return 0;
-        if (c.exit_code == 3) {
-          Say("\nbioforage: stopped at the max simulated time (%.0f s) after %d of %d cycles\n",
-              cfg_.max_sim_time_s(), observer_->cycle(), cfg_.cycles());
-          return 3;
-        }
-        Say("\nbioforage: the supervisor failed (exit %d); see %s/logs/supervisor.log\n",
-            c.exit_code, out_.c_str());
-        return 1;
+  int OnChildEnded(size_t i) {
+    const std::string& name = children_.name(i);
+    const int code = children_.at(i).exit_code();
+    const std::string status = DescribeStatus(children_.at(i).status());
+    if (name == "supervisor") {
+      if (code == kExitOk) return kExitOk;
+      EndProgressLine();
+      if (code == kExitMaxSimTime) {
+        spdlog::warn("stopped at the max simulated time ({:.0f} s) after {} of {} cycles",
+                     cfg_.max_sim_time_s(), observer_->cycle(), cfg_.cycles());
+        return kExitMaxSimTime;
       }
-      if (c.name == "world") {
-        if (c.exit_code != 0) {
-          Say("\nbioforage: the world failed (exit %d); see %s/logs/world.log\n", c.exit_code,
-              out_.c_str());
-          return 1;
-        }
-        continue;  // finished: the supervisor follows
-      }
-      if (c.exit_code != 0) {
-        Say("\nbioforage: %s exited (code %d); the run goes on without it\n", c.name.c_str(),
-            c.exit_code);
-      }
+      spdlog::error("the supervisor failed ({}); see {}/logs/supervisor.log", status, out_);
+      return kExitFailure;
+    }
+    if (name == "world") {
+      if (code == kExitOk) return -1;  // finished: the supervisor follows
+      EndProgressLine();
+      spdlog::error("the world failed ({}); see {}/logs/world.log", status, out_);
+      return kExitFailure;
+    }
+    if (code != kExitOk) {
+      EndProgressLine();
+      spdlog::warn("{} exited ({}); the run goes on without it", name, status);
     }
     return -1;
   }
 
-  void WaitOthers(double seconds) {
-    const double start = NowSeconds();
-    for (;;) {
-      bool any = false;
-      for (Child& c : children_) {
-        if (!c.running) continue;
-        int status = 0;
-        if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
-          c.running = false;
-          c.exit_code = ExitCodeOf(status);
-        } else {
-          any = true;
-        }
-      }
-      if (!any || NowSeconds() - start > seconds) return;
-      usleep(20000);
-    }
-  }
-
-  void StopAll() {
-    for (Child& c : children_) {
-      if (c.running) kill(c.pid, SIGTERM);
-    }
-    WaitOthers(5.0);
-    for (Child& c : children_) {
-      if (c.running) {
-        kill(c.pid, SIGKILL);
-        int status = 0;
-        waitpid(c.pid, &status, 0);
-        c.running = false;
-      }
-    }
-  }
-
-  void ParseKillAgent() {
-    if (!flags_.Has("kill-agent")) return;
-    const std::string v = flags_.Get("kill-agent");
-    const size_t at = v.find('@');
-    try {
-      if (at == std::string::npos) throw std::invalid_argument("no @");
-      kill_id_ = std::stoi(v.substr(0, at));
-      kill_cycle_ = std::stoi(v.substr(at + 1));
-    } catch (const std::exception&) {
-      throw UsageError("--kill-agent wants ID@CYCLE, e.g. 1@2, got '" + v + "'");
-    }
-    if (kill_id_ < 0 || kill_id_ >= cfg_.robots() || kill_cycle_ < 0) {
-      throw UsageError("--kill-agent " + v + ": no such robot or cycle");
-    }
-  }
-
   // Fault injection: SIGKILL one agent once the given number of Rw cycles is done.
   void MaybeKillAgent() {
-    if (kill_id_ < 0 || killed_ || observer_->cycle() < kill_cycle_) return;
-    for (Child& c : children_) {
-      if (c.name == "agent-" + std::to_string(kill_id_) && c.running) {
-        kill(c.pid, SIGKILL);
-        Say("\nbioforage: killed agent %d (pid %d) after Rw %d (--kill-agent)\n", kill_id_, c.pid,
-            observer_->cycle());
-      }
+    if (kill_.id < 0 || kill_.done || observer_->cycle() < kill_.cycle) return;
+    kill_.done = true;
+    const std::string name = "agent-" + std::to_string(kill_.id);
+    for (size_t i = 0; i < children_.size(); ++i) {
+      Child& c = children_.at(i);
+      if (children_.name(i) != name || !c.Running()) continue;
+      c.Signal(SIGKILL);
+      EndProgressLine();
+      spdlog::info("killed agent {} (pid {}) after Rw {} (--kill-agent)", kill_.id, c.pid(),
+                   observer_->cycle());
     }
-    killed_ = true;
+  }
+
+  // A log line after a progress line drawn in place starts on a line of its own.
+  void EndProgressLine() {
+    if (tty_ && shown_cycle_ >= 0) std::fputs("\n", stdout);
   }
 
   void ShowProgress(double start, bool final) {
     const int cycle = observer_->cycle();
     const bool changed = cycle != shown_cycle_;
-    if (quiet_ || (!tty_ && !changed && !final)) return;
+    if (flags_.quiet || (!tty_ && !changed && !final)) return;
     const double now = NowSeconds();
     if (tty_ && !final && !changed && now - last_shown_ < 0.2) return;
     last_shown_ = now;
@@ -303,73 +331,42 @@ class Launcher {
     line += buf;
     if (!observer_->last_takers().empty()) line += " | " + observer_->last_takers();
     if (tty_) {
-      std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final ? "\n" : "");
+      std::printf("\r\033[K%s%s", line.c_str(), final ? "\n" : "");
     } else {
-      std::fprintf(stderr, "%s\n", line.c_str());
+      std::printf("%s\n", line.c_str());
     }
-    std::fflush(stderr);
-  }
-
-  template <typename... A>
-  void Say(const char* fmt, A... a) {
-    std::fprintf(stderr, fmt, a...);
-    std::fflush(stderr);
+    std::fflush(stdout);
   }
 
   config::Experiment cfg_;
-  const Flags& flags_;
+  const RunFlags& flags_;
+  KillAgent kill_;
+  std::optional<DomainLock> lock_;
   int domain_ = 0;
   std::string out_;
-  bool quiet_ = false;
+  std::string config_path_;
   bool tty_ = false;
-  std::vector<Child> children_;
+  bool interrupted_ = false;
+  ChildGroup children_;  // each reaped (its group killed) when the launcher goes
   std::unique_ptr<Observer> observer_;
   int shown_cycle_ = -1;
   double last_shown_ = 0.0;
-  int kill_id_ = -1;
-  int kill_cycle_ = 0;
-  bool killed_ = false;
 };
 
 }  // namespace
 
 int RunMain(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-  }
+  CLI::App app(
+      "bioforage run: one experiment, the world, the supervisor and one agent per robot as "
+      "separate processes over DDS, with a live progress line",
+      "bioforage run");
+  CommonFlags common;
+  AddCommonFlags(app, "bioforage run", &common);
+  RunFlags flags;
+  AddRunFlags(app, &flags);
   InstallStopHandlers();
-  return GuardedMain("bioforage run", kUsage, [&] {
-    const Flags flags(argc, argv,
-                      {"config", "robots", "cycles", "seed", "alpha", "sequence", "out", "domain",
-                       "snapshot-every", "kill-agent", "max-sim-time"},
-                      {"realtime", "quiet", "view", "agent-state"});
-    if (!flags.positional().empty()) {
-      throw UsageError("unexpected argument '" + flags.positional().front() + "'");
-    }
-    config::Experiment cfg =
-        flags.Has("config") ? LoadExperiment(flags.Get("config")) : DefaultExperiment();
-    if (flags.Has("robots")) {
-      cfg.set_robots(static_cast<int>(flags.GetInt("robots", 0)));
-      // Explicit starts for robots that no longer exist would be invalid.
-      auto* starts = cfg.mutable_start();
-      for (int i = starts->size() - 1; i >= 0; --i) {
-        if (starts->Get(i).id() >= cfg.robots()) starts->DeleteSubrange(i, 1);
-      }
-    }
-    if (flags.Has("cycles")) cfg.set_cycles(static_cast<int>(flags.GetInt("cycles", 0)));
-    if (flags.Has("seed")) {
-      const long long seed = flags.GetInt("seed", 0);
-      if (seed < 0) throw UsageError("--seed must be >= 0");
-      cfg.set_seed(static_cast<uint64_t>(seed));
-    }
-    if (flags.Has("alpha")) cfg.mutable_brain()->set_alpha(flags.GetDouble("alpha", 1.0));
-    if (flags.Has("sequence")) cfg.set_sequence(flags.Get("sequence"));
-    if (flags.Has("max-sim-time")) cfg.set_max_sim_time_s(flags.GetDouble("max-sim-time", 0));
-    ValidateExperiment(cfg, "command line");
-    Launcher launcher(cfg, flags);
+  return RunApp(app, common, argc, argv, [&] {
+    Launcher launcher(ExperimentFromFlags(flags), flags);
     return launcher.Run();
   });
 }

@@ -17,17 +17,17 @@ TEST_P(IntegrationArenasTest, CompletesACycle) {
   testing::ScratchDir dir("arena-" + arena);
   const std::string out = dir.path() + "/out";
   const std::string log = dir.path() + "/launcher.log";
-  const int rc = testing::RunCommand(
-      testing::BinDir() + "/bioforage run --config " + testing::SourceDir() + "/configs/arenas/" +
-          arena + ".textproto --robots " + std::to_string(robots) +
-          " --cycles 1 --seed 5 --max-sim-time 1500 --quiet --out " + out + " --domain " +
-          std::to_string(testing::UniqueDomain()),
-      log);
+  const int rc =
+      testing::RunCommand(testing::BinDir() + "/bioforage run --config " + testing::DataDir() +
+                              "/arenas/" + arena + ".textproto --robots " + std::to_string(robots) +
+                              " --cycles 1 --seed 5 --max-sim-time 1500 --quiet --out " + out +
+                              " --domain " + std::to_string(testing::UniqueDomain()),
+                          log, 400);  // one deadline under the ctest timeout (600 s)
   ASSERT_EQ(rc, 0) << ReadFile(log) << ReadFile(out + "/logs/world.log");
-  const std::string summary = ReadFile(out + "/summary.json");
-  EXPECT_NE(summary.find("\"arena\": \"" + arena + "\""), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"robot_count\": " + std::to_string(robots)), std::string::npos);
-  EXPECT_NE(summary.find("\"cycles_completed\": 1"), std::string::npos);
+  const nlohmann::json summary = testing::ReadJson(out + "/summary.json");
+  EXPECT_EQ(summary.at("arena"), arena) << summary.dump(2);
+  EXPECT_EQ(summary.at("robot_count"), robots);
+  EXPECT_EQ(summary.at("cycles_completed"), 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(SixArenas, IntegrationArenasTest,

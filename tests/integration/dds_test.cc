@@ -10,9 +10,9 @@
 #include <set>
 #include <thread>
 
-#include "process/process.h"
-#include "transport/topics.h"
+#include "core/util/clock.h"
 #include "tests/util/test_util.h"
+#include "transport/topics.h"
 
 namespace bioforage::dds {
 namespace {

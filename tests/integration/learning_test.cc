@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/record_io.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage {
@@ -19,53 +20,42 @@ TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
   testing::ScratchDir dir("learn");
   const std::string out = dir.path() + "/out";
   const std::string log = dir.path() + "/launcher.log";
+  // One deadline under the ctest timeout (600 s); the run takes about a minute here.
   ASSERT_EQ(testing::RunCommand(testing::BinDir() +
                                     "/bioforage run --robots 4 --cycles 150 "
                                     "--seed 1 --max-sim-time 20000 --quiet --out " +
                                     out + " --domain " + std::to_string(testing::UniqueDomain()),
-                                log),
+                                log, 500),
             0)
       << ReadFile(log);
-  const std::string summary = ReadFile(out + "/summary.json");
-  // Each robot's thresholds block: exactly one colour above 14, and no colour kept twice.
-  const std::regex block("\"thresholds\": \\{([^}]*)\\}");
-  const std::regex entry("\"([BYRV])\": ([0-9.eE+-]+)");
+  const nlohmann::json summary = testing::ReadJson(out + "/summary.json");
+  // Each robot's thresholds: exactly one colour above 14, and no colour kept twice.
   std::set<std::string> kept;
-  int robots = 0;
-  for (auto it = std::sregex_iterator(summary.begin(), summary.end(), block);
-       it != std::sregex_iterator(); ++it) {
-    ++robots;
-    const std::string body = (*it)[1];
+  ASSERT_EQ(summary.at("robots").size(), 4u) << summary.dump(2);
+  for (const nlohmann::json& robot : summary.at("robots")) {
+    const nlohmann::json& thresholds = robot.at("thresholds");
+    EXPECT_EQ(thresholds.size(), 4u) << robot.dump(2);
     int above = 0;
-    int colours = 0;
-    for (auto e = std::sregex_iterator(body.begin(), body.end(), entry);
-         e != std::sregex_iterator(); ++e) {
-      ++colours;
-      if (std::stod((*e)[2]) > 14.0) {
+    for (const auto& [colour, value] : thresholds.items()) {
+      if (value.get<double>() > 14.0) {
         ++above;
-        EXPECT_TRUE(kept.insert((*e)[1]).second) << "two robots keep " << (*e)[1] << summary;
+        EXPECT_TRUE(kept.insert(colour).second) << "two robots keep " << colour << "\n"
+                                                << summary.at("robots").dump(2);
       }
     }
-    EXPECT_EQ(colours, 4) << body;
-    EXPECT_EQ(above, 1) << body;
+    EXPECT_EQ(above, 1) << robot.dump(2);
   }
-  EXPECT_EQ(robots, 4) << summary;
   EXPECT_EQ(kept.size(), 4u);
   // The solution: four robots with one colour each.
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(summary, m, std::regex("\"solution\": \"([^\"]*)\"")));
-  EXPECT_TRUE(
-      std::regex_match(std::string(m[1]), std::regex("R_[BYRV] - R_[BYRV] - R_[BYRV] - R_[BYRV]")))
-      << m[1];
-  EXPECT_NE(summary.find("\"cycles_completed\": 150"), std::string::npos);
+  EXPECT_TRUE(std::regex_match(summary.at("solution").get<std::string>(),
+                               std::regex("R_[BYRV] - R_[BYRV] - R_[BYRV] - R_[BYRV]")))
+      << summary.at("solution");
+  EXPECT_EQ(summary.at("cycles_completed"), 150);
   // Learning made the group faster: the last ten Rw times are shorter than the first ten.
   std::vector<double> rw_times;
-  const std::string events = ReadFile(out + "/events.csv");
-  const std::regex rw("rw,[0-9]+,[0-9]+,[0-9.]+,,,,,([0-9.]+)");
-  for (auto it = std::sregex_iterator(events.begin(), events.end(), rw);
-       it != std::sregex_iterator(); ++it) {
-    rw_times.push_back(std::stod((*it)[1]));
-  }
+  ReadRecord(out + "/run.pb", [&](const record::RecordEntry& e) {
+    if (e.has_cycle()) rw_times.push_back(e.cycle().rw_time_s());
+  });
   ASSERT_EQ(rw_times.size(), 150u);
   double first = 0, last = 0;
   for (int i = 0; i < 10; ++i) {

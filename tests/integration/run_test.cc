@@ -1,46 +1,76 @@
 // Multi-process integration tests: the real world, supervisor and agent executables, started by
-// the real launcher, over real Cyclone DDS on loopback, each test on its own domain.
+// the real launcher, over real Cyclone DDS on loopback, each test on its own domain. Every
+// process a test starts is a Child (process/child.h): killed with its group when the test ends,
+// passed or not. Every wait is for a state (a line in a log, a process ending) with a deadline,
+// and a test's deadlines add up to less than its ctest timeout (600 s).
 #include <bioforage.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <regex>
-#include <sstream>
-#include <thread>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
 
-#include "transport/dds.h"
-#include "process/process.h"
-#include "transport/topics.h"
+#include "core/exit_codes.h"
+#include "core/record_io.h"
+#include "core/util/clock.h"
+#include "process/child.h"
 #include "tests/util/test_util.h"
+#include "transport/dds.h"
+#include "transport/topics.h"
 
 namespace bioforage {
 namespace {
 
+using std::chrono::milliseconds;
+using std::chrono::seconds;
 using testing::BinDir;
+using testing::CountLines;
 using testing::ReadFile;
 using testing::RunCommand;
 using testing::ScratchDir;
 using testing::UniqueDomain;
+using testing::WaitForText;
 
 std::string Launcher() { return BinDir() + "/bioforage"; }
 
-int CountLines(const std::string& text, const std::string& prefix) {
-  std::istringstream in(text);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += line.rfind(prefix, 0) == 0;
-  return n;
-}
-
 // Runs `bioforage run` with the given arguments on a fresh domain; returns its exit code.
-int RunLauncher(const std::string& args, const std::string& out, const std::string& log) {
+int RunLauncher(const std::string& args, const std::string& out, const std::string& log,
+                double timeout_s = 150) {
   return RunCommand(Launcher() + " run " + args + " --out " + out + " --domain " +
                         std::to_string(UniqueDomain()) + " --quiet --max-sim-time 2000",
-                    log);
+                    log, timeout_s);
+}
+
+// Starts `bioforage run ARGS` in its own process group, output to `log`.
+Child StartLauncher(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> argv = {Launcher(), "run"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return testing::Start(argv, log);
+}
+
+// The run's record entries by kind.
+struct Recorded {
+  std::vector<record::Retrieval> retrievals;
+  std::vector<record::Cycle> cycles;
+  std::vector<record::Telemetry> telemetry;
+  record::End end;
+  bool complete = false;
+};
+
+Recorded ReadRun(const std::string& out) {
+  Recorded r;
+  r.complete = ReadRecord(out + "/run.pb", [&](const record::RecordEntry& e) {
+    if (e.has_retrieval()) r.retrievals.push_back(e.retrieval());
+    if (e.has_cycle()) r.cycles.push_back(e.cycle());
+    if (e.has_telemetry()) r.telemetry.push_back(e.telemetry());
+    if (e.has_end()) r.end = e.end();
+  });
+  return r;
 }
 
 TEST(IntegrationRunTest, FourRobotsCompleteTheRequestedCycles) {
@@ -52,37 +82,44 @@ TEST(IntegrationRunTest, FourRobotsCompleteTheRequestedCycles) {
   for (const char* name : {"world", "supervisor", "agent-0", "agent-1", "agent-2", "agent-3"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/logs/" + name + ".log")) << name;
   }
-  const std::string events = ReadFile(out + "/events.csv");
-  EXPECT_EQ(CountLines(events, "rw,"), 3) << events;
+  EXPECT_EQ(CountLines(ReadFile(out + "/events.csv"), "rw,"), 3);
+  const Recorded rec = ReadRun(out);
+  EXPECT_TRUE(rec.complete);
+  ASSERT_EQ(rec.cycles.size(), 3u);
   // Each cycle retrieves the four targets in the sequence's order, B-Y-R-V.
-  EXPECT_EQ(CountLines(events, "retrieval,"), 12) << events;
-  EXPECT_NE(events.find("retrieval,1,"), std::string::npos);
-  const std::regex order(
-      "retrieval,1,[0-9]+,[0-9.]+,[0-9],0,B,0,\n"
-      "retrieval,1,[0-9]+,[0-9.]+,[0-9],1,Y,1,\n"
-      "retrieval,1,[0-9]+,[0-9.]+,[0-9],2,R,2,\n"
-      "retrieval,1,[0-9]+,[0-9.]+,[0-9],3,V,3,\n"
-      "rw,1,");
-  EXPECT_TRUE(std::regex_search(events, order)) << events;
+  ASSERT_EQ(rec.retrievals.size(), 12u);
+  const std::string letters = "BYRV";
+  for (size_t i = 0; i < rec.retrievals.size(); ++i) {
+    const record::Retrieval& r = rec.retrievals[i];
+    EXPECT_EQ(r.cycle(), static_cast<int>(i / 4)) << r.DebugString();
+    EXPECT_EQ(r.sequence_pos(), static_cast<int>(i % 4)) << r.DebugString();
+    EXPECT_EQ(r.target(), static_cast<int>(i % 4)) << r.DebugString();
+    EXPECT_LE(r.tick(), rec.cycles[i / 4].tick());
+  }
+  EXPECT_EQ(rec.end.cycles_completed(), 3);
+  // Every agent reported its thresholds after each Rw.
+  EXPECT_EQ(rec.telemetry.size(), 12u);
 
-  const std::string summary = ReadFile(out + "/summary.json");
-  EXPECT_NE(summary.find("\"cycles_completed\": 3"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"finished\": true"), std::string::npos);
-  EXPECT_NE(summary.find("\"seed\": 1"), std::string::npos);
-  EXPECT_NE(summary.find("\"robot_count\": 4"), std::string::npos);
-  EXPECT_NE(summary.find("\"thresholds\": {\n"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"solution\": \"R_"), std::string::npos) << summary;
-  // Every agent reported its thresholds after the last Rw.
-  EXPECT_EQ(CountLines(summary, "      \"telemetry_cycle\": 3"), 4) << summary;
+  const nlohmann::json summary = testing::ReadJson(out + "/summary.json");
+  EXPECT_EQ(summary.at("cycles_completed"), 3) << summary.dump(2);
+  EXPECT_EQ(summary.at("finished"), true);
+  EXPECT_EQ(summary.at("seed"), 1);
+  EXPECT_EQ(summary.at("robot_count"), 4);
+  EXPECT_EQ(summary.at("solution").get<std::string>().rfind("R_", 0), 0u) << summary.dump(2);
+  ASSERT_EQ(summary.at("robots").size(), 4u);
+  for (const nlohmann::json& robot : summary.at("robots")) {
+    EXPECT_EQ(robot.at("telemetry_cycle"), 3) << robot.dump(2);
+    EXPECT_EQ(robot.at("thresholds").size(), 4u) << robot.dump(2);
+  }
 
-  // The record reads back and ends with the End entry.
+  // The record prints back and ends with the End entry.
   const std::string printed = dir.path() + "/record.txt";
-  ASSERT_EQ(RunCommand(Launcher() + " record " + out + "/run.pb", printed), 0);
-  const std::string record = ReadFile(printed);
-  EXPECT_EQ(record.rfind("header {", 0), 0u);
-  EXPECT_EQ(CountLines(record, "cycle {"), 3);
-  EXPECT_EQ(CountLines(record, "telemetry {"), 12);
-  EXPECT_NE(record.find("end { cycles_completed: 3"), std::string::npos) << record.substr(0, 400);
+  ASSERT_EQ(RunCommand(Launcher() + " record " + out + "/run.pb", printed, 60), 0);
+  const std::string text = ReadFile(printed);
+  EXPECT_EQ(text.rfind("header {", 0), 0u);
+  EXPECT_EQ(CountLines(text, "cycle {"), 3);
+  EXPECT_EQ(CountLines(text, "telemetry {"), 12);
+  EXPECT_NE(text.find("end { cycles_completed: 3"), std::string::npos) << text.substr(0, 400);
 }
 
 TEST(IntegrationRunTest, SameSeedGivesIdenticalEvents) {
@@ -109,65 +146,66 @@ TEST(IntegrationRunTest, KilledAgentDoesNotStopTheRun) {
                         dir.path() + "/launcher.log"),
             0)
       << ReadFile(dir.path() + "/launcher.log");
-  const std::string events = ReadFile(out + "/events.csv");
-  EXPECT_EQ(CountLines(events, "rw,"), 3);
+  EXPECT_NE(ReadFile(dir.path() + "/launcher.log").find("killed agent 1"), std::string::npos);
   const std::string world = ReadFile(out + "/logs/world.log");
-  EXPECT_NE(world.find("agent 1 "), std::string::npos) << world;
   EXPECT_TRUE(world.find("agent 1 is gone") != std::string::npos ||
               world.find("agent 1 silent") != std::string::npos)
       << world;
-  // After the kill (during cycle 2 at the latest), robot 1 retrieves nothing more.
-  std::istringstream in(events);
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("retrieval,3,", 0) == 0) {
-      EXPECT_EQ(line.find("retrieval,3,", 0), 0u);
-      std::vector<std::string> cols;
-      std::stringstream ss(line);
-      for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-      ASSERT_GE(cols.size(), 5u);
-      EXPECT_NE(cols[4], "1") << line;
-    }
+  const Recorded rec = ReadRun(out);
+  EXPECT_EQ(rec.cycles.size(), 3u);
+  EXPECT_EQ(rec.end.cycles_completed(), 3);
+  // Killed after Rw 1 (during cycle 2 at the latest), robot 1 retrieves nothing in cycle 3.
+  int third_cycle = 0;
+  for (const record::Retrieval& r : rec.retrievals) {
+    if (r.cycle() < 2) continue;
+    ++third_cycle;
+    EXPECT_NE(r.robot_id(), 1) << r.DebugString();
   }
-  EXPECT_NE(ReadFile(out + "/summary.json").find("\"cycles_completed\": 3"), std::string::npos);
+  EXPECT_EQ(third_cycle, 4);
+  EXPECT_EQ(testing::ReadJson(out + "/summary.json").at("cycles_completed"), 3);
 }
 
 TEST(IntegrationRunTest, RestartedAgentRejoins) {
   ScratchDir dir("rejoin");
   const std::string out = dir.path() + "/out";
-  const int domain = UniqueDomain();
-  // The launcher kills agent 0 after the first Rw; this test then starts a new agent 0.
-  const pid_t launcher = fork();
-  ASSERT_GE(launcher, 0);
-  if (launcher == 0) {
-    const std::string log = dir.path() + "/launcher.log";
-    freopen(log.c_str(), "w", stderr);
-    const std::string exe = Launcher();
-    const std::string d = std::to_string(domain);
-    execl(exe.c_str(), exe.c_str(), "run", "--robots", "2", "--cycles", "4", "--seed", "3",
-          "--kill-agent", "0@1", "--max-sim-time", "2000", "--out", out.c_str(), "--domain",
-          d.c_str(), "--quiet", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const std::string d = std::to_string(UniqueDomain());
   const std::string world_log = out + "/logs/world.log";
+  // The launcher kills agent 0 after the first Rw of twelve; this test then starts a new agent
+  // 0 and waits for the world to take it back while the run still has cycles to go.
+  Child launcher =
+      StartLauncher({"--robots", "2", "--cycles", "12", "--seed", "3", "--kill-agent", "0@1",
+                     "--max-sim-time", "4000", "--out", out, "--domain", d, "--quiet"},
+                    dir.path() + "/launcher.log");
+  const bool gone = WaitForText(world_log, "agent 0 is gone", 120, &launcher) ||
+                    WaitForText(world_log, "agent 0 silent", 10, &launcher);
+  ASSERT_TRUE(gone) << ReadFile(world_log) << ReadFile(dir.path() + "/launcher.log");
+  Child again = testing::Start(
+      {BinDir() + "/agent", "--id", "0", "--config", out + "/config.textproto", "--domain", d},
+      dir.path() + "/agent0-again.log");
+  // The rejoin is the second "agent 0 joined" line, after the one at the start.
   const double start = NowSeconds();
-  while (ReadFile(world_log).find("agent 0 is gone") == std::string::npos &&
-         ReadFile(world_log).find("agent 0 silent") == std::string::npos &&
-         NowSeconds() - start < 240) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  bool rejoined = false;
+  while (!rejoined && NowSeconds() - start < 90 && launcher.Running()) {
+    const std::string log = ReadFile(world_log);
+    const size_t gone_line = log.find("agent 0 is gone") != std::string::npos
+                                 ? log.find("agent 0 is gone")
+                                 : log.find("agent 0 silent");
+    rejoined = log.find("agent 0 joined at tick", gone_line) != std::string::npos;
+    if (!rejoined) launcher.Wait(milliseconds(20));
   }
-  ASSERT_LT(NowSeconds() - start, 240) << ReadFile(world_log);
-  const std::string agent = BinDir() + "/agent --id 0 --config " + out +
-                            "/config.textproto --domain " + std::to_string(domain) + " > " +
-                            dir.path() + "/agent0-again.log 2>&1 &";
-  ASSERT_EQ(RunCommand(agent), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(launcher, &status, 0), launcher);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << ReadFile(dir.path() + "/launcher.log");
-  EXPECT_NE(ReadFile(world_log).find("agent 0 joined at tick"), std::string::npos)
-      << ReadFile(world_log);
+  ASSERT_TRUE(rejoined) << (launcher.Running() ? "no rejoin within 90 s\n"
+                                               : "the run ended before agent 0 rejoined\n")
+                        << ReadFile(world_log);
+  ASSERT_TRUE(launcher.Wait(seconds(200))) << ReadFile(world_log);
+  EXPECT_EQ(launcher.exit_code(), kExitOk) << ReadFile(dir.path() + "/launcher.log");
   EXPECT_NE(ReadFile(dir.path() + "/agent0-again.log").find("first frame"), std::string::npos);
-  EXPECT_EQ(CountLines(ReadFile(out + "/events.csv"), "rw,"), 4);
+  const Recorded rec = ReadRun(out);
+  EXPECT_EQ(rec.cycles.size(), 12u);
+  // The new agent 0 reported thresholds after Rw cycles of the run.
+  bool reported = false;
+  for (const record::Telemetry& t : rec.telemetry) reported |= t.robot_id() == 0 && t.cycle() > 1;
+  EXPECT_TRUE(reported);
+  EXPECT_TRUE(again.Wait(seconds(30)));  // it ends with the run
 }
 
 TEST(IntegrationRunTest, BadConfigExitsWithTwoAndSaysWhere) {
@@ -178,113 +216,148 @@ TEST(IntegrationRunTest, BadConfigExitsWithTwoAndSaysWhere) {
                      "target { colour: BLUE position { x: 0 y: 0 } }\n"
                      "sequence: \"B-Y\"\n");
   const std::string log = dir.path() + "/log";
-  EXPECT_EQ(RunCommand(Launcher() + " run --config " + config + " --out " + dir.path() + "/o", log),
-            2);
+  EXPECT_EQ(
+      RunCommand(Launcher() + " run --config " + config + " --out " + dir.path() + "/o", log, 60),
+      kExitBadInput);
   EXPECT_NE(ReadFile(log).find(config + ":3: sequence names yellow (Y) but no target has that "
                                         "colour"),
             std::string::npos)
       << ReadFile(log);
-  EXPECT_EQ(RunCommand(Launcher() + " run --robots -1", log), 2);
+  EXPECT_EQ(RunCommand(Launcher() + " run --robots -1", log, 60), kExitBadInput);
   EXPECT_NE(ReadFile(log).find("robots must be at least 1"), std::string::npos) << ReadFile(log);
-  EXPECT_EQ(RunCommand(Launcher() + " run --bogus", log), 2);
-  EXPECT_NE(ReadFile(log).find("unknown option --bogus"), std::string::npos);
+  EXPECT_EQ(RunCommand(Launcher() + " run --bogus", log, 60), kExitBadInput);
+  EXPECT_NE(ReadFile(log).find("--bogus"), std::string::npos) << ReadFile(log);
+  EXPECT_EQ(RunCommand(Launcher() + " run --kill-agent 7@1", log, 60), kExitBadInput);
+  EXPECT_NE(ReadFile(log).find("--kill-agent 7@1: no such robot"), std::string::npos)
+      << ReadFile(log);
   // Each executable alone rejects bad input the same way.
-  EXPECT_EQ(RunCommand(BinDir() + "/world --config " + config, log), 2);
+  EXPECT_EQ(RunCommand(BinDir() + "/world --config " + config, log, 60), kExitBadInput);
   EXPECT_NE(ReadFile(log).find(config + ":3:"), std::string::npos);
-  EXPECT_EQ(RunCommand(BinDir() + "/agent --id 9", log), 2);
+  EXPECT_EQ(RunCommand(BinDir() + "/agent --id 9", log, 60), kExitBadInput);
   EXPECT_NE(ReadFile(log).find("--id must be in 0..3"), std::string::npos) << ReadFile(log);
-  EXPECT_EQ(RunCommand(BinDir() + "/supervisor", log), 2);
+  EXPECT_EQ(RunCommand(BinDir() + "/supervisor", log, 60), kExitBadInput);
 }
 
 TEST(IntegrationRunTest, WorldGoneMakesTheOthersExitWithAMessage) {
   ScratchDir dir("gone");
   const std::string config = dir.path() + "/c.textproto";
-  testing::WriteFile(config, ReadFile(testing::SourceDir() + "/configs/default.textproto") +
+  testing::WriteFile(config, ReadFile(testing::DataDir() + "/default.textproto") +
                                  "timing { peer_timeout_s: 2 startup_timeout_s: 3 }\n");
-  const int domain = UniqueDomain();
-  const std::string d = std::to_string(domain);
+  const std::string d = std::to_string(UniqueDomain());
   const std::string bin = BinDir();
   // A supervisor and an agent with no world: both give up after the startup timeout.
-  const std::string sup_log = dir.path() + "/sup.log";
-  const std::string agent_log = dir.path() + "/agent.log";
   const double start = NowSeconds();
-  ASSERT_EQ(RunCommand("(" + bin + "/supervisor --config " + config + " --domain " + d + " --out " +
-                       dir.path() + "/o > " + sup_log + " 2>&1; echo $? > " + dir.path() +
-                       "/sup.rc) & " + bin + "/agent --id 0 --config " + config + " --domain " + d +
-                       " > " + agent_log + " 2>&1; echo $? > " + dir.path() + "/agent.rc; wait"),
-            0);
+  Child sup = testing::Start(
+      {bin + "/supervisor", "--config", config, "--domain", d, "--out", dir.path() + "/o"},
+      dir.path() + "/sup.log");
+  Child agent = testing::Start({bin + "/agent", "--id", "0", "--config", config, "--domain", d},
+                               dir.path() + "/agent.log");
+  ASSERT_TRUE(sup.Wait(seconds(60)));
+  ASSERT_TRUE(agent.Wait(seconds(30)));
   EXPECT_LT(NowSeconds() - start, 20.0);
-  EXPECT_EQ(ReadFile(dir.path() + "/sup.rc"), "1\n");
-  EXPECT_EQ(ReadFile(dir.path() + "/agent.rc"), "1\n");
-  EXPECT_NE(ReadFile(sup_log).find("the world is gone"), std::string::npos) << ReadFile(sup_log);
-  EXPECT_NE(ReadFile(agent_log).find("the world is gone"), std::string::npos)
-      << ReadFile(agent_log);
+  EXPECT_EQ(sup.exit_code(), kExitFailure);
+  EXPECT_EQ(agent.exit_code(), kExitFailure);
+  EXPECT_NE(ReadFile(dir.path() + "/sup.log").find("the world is gone"), std::string::npos)
+      << ReadFile(dir.path() + "/sup.log");
+  EXPECT_NE(ReadFile(dir.path() + "/agent.log").find("the world is gone"), std::string::npos)
+      << ReadFile(dir.path() + "/agent.log");
   // A world with no supervisor gives up too.
   const std::string world_log = dir.path() + "/world.log";
-  EXPECT_EQ(RunCommand(bin + "/world --config " + config + " --domain " + d, world_log), 1);
+  EXPECT_EQ(RunCommand(bin + "/world --config " + config + " --domain " + d, world_log, 60),
+            kExitFailure);
   EXPECT_NE(ReadFile(world_log).find("no supervisor"), std::string::npos) << ReadFile(world_log);
 }
 
-// Starts `bioforage run ARGS` in the background; returns its pid.
-pid_t StartLauncher(const std::vector<std::string>& args, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    freopen(log.c_str(), "w", stderr);
-    std::vector<char*> argv;
-    const std::string exe = Launcher();
-    argv.push_back(const_cast<char*>(exe.c_str()));
-    argv.push_back(const_cast<char*>("run"));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-bool WaitForText(const std::string& path, const std::string& text, double seconds) {
+// The world's latest tick, as the supervisor acknowledges it (transient-local: a late reader
+// gets the last one), waiting up to `timeout_s` for one at or after `at_least`.
+int64_t WaitForTick(int domain, int64_t at_least, double timeout_s) {
+  dds::Participant p(domain);
+  dds::Topic<bioforage_msg_TargetState> t(p, &bioforage_msg_TargetState_desc, topics::kTargetState);
+  dds::Reader<bioforage_msg_TargetState> r(p, t, topics::LockstepQos());
+  int64_t tick = -1;
   const double start = NowSeconds();
-  while (NowSeconds() - start < seconds) {
-    if (ReadFile(path).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  while (tick < at_least && NowSeconds() - start < timeout_s) {
+    r.Wait(milliseconds(100));
+    r.TakeAll([&](const bioforage_msg_TargetState* s, const dds_sample_info_t&) {
+      if (s != nullptr && s->tick > tick) tick = s->tick;
+    });
   }
-  return false;
+  return tick;
 }
 
 TEST(IntegrationRunTest, BadCommandSamplesAreDroppedCountedAndLogged) {
   ScratchDir dir("badcmd");
   const std::string out = dir.path() + "/out";
   const int domain = UniqueDomain();
-  const pid_t launcher =
-      StartLauncher({"--robots", "2", "--cycles", "3", "--seed", "4", "--max-sim-time", "2000",
+  // Paced to the wall clock and stopped by its max simulated time (10 s): time enough for the
+  // rogue samples, and the world then logs how many samples it dropped.
+  Child launcher =
+      StartLauncher({"--robots", "2", "--cycles", "3", "--seed", "4", "--max-sim-time", "10",
                      "--realtime", "--out", out, "--domain", std::to_string(domain), "--quiet"},
                     dir.path() + "/launcher.log");
-  ASSERT_GT(launcher, 0);
   const std::string world_log = out + "/logs/world.log";
-  ASSERT_TRUE(WaitForText(world_log, "starting with 2 of 2 agents", 60)) << ReadFile(world_log);
+  ASSERT_TRUE(WaitForText(world_log, "starting with 2 of 2 agents", 60, &launcher))
+      << ReadFile(world_log);
+  const int64_t now = WaitForTick(domain, 5, 30);
+  ASSERT_GE(now, 5) << ReadFile(world_log);
   {
-    // A rogue writer on the run's domain: an unknown robot, a stale tick, a future tick.
+    // A rogue writer on the run's domain: two unknown robots, a stale tick, a future tick. A
+    // sample for a live robot can be replaced in the world's reader by that robot's own answer
+    // before the world takes it, so each is sent again until the world has logged it.
     dds::Participant p(domain);
     dds::Topic<bioforage_msg_MotorCommand> t(p, &bioforage_msg_MotorCommand_desc,
                                              topics::kMotorCommand);
     dds::Writer<bioforage_msg_MotorCommand> w(p, t, topics::LockstepQos());
-    bioforage_msg_MotorCommand c{};
-    c.robot_id = 99;
-    c.tick = 1;
-    w.Write(c);
-    c.robot_id = -5;
-    w.Write(c);
-    EXPECT_TRUE(WaitForText(world_log, "dropped a command from robot 99", 10))
-        << ReadFile(world_log);
-    EXPECT_TRUE(WaitForText(world_log, "dropped a command from robot -5", 10));
+    const std::vector<std::tuple<int, int64_t, std::string>> rogue = {
+        {99, 1, "dropped a command from robot 99 for tick 1 at tick"},
+        {-5, 1, "dropped a command from robot -5 for tick 1 at tick"},
+        {1, 1, "dropped a command from robot 1 for tick 1 at tick"},
+        {1, 1000000, "dropped a command from robot 1 for tick 1000000"},
+    };
+    for (const auto& [robot, tick, line] : rogue) {
+      bioforage_msg_MotorCommand sample{};
+      sample.robot_id = robot;
+      sample.tick = tick;
+      bool logged = false;
+      for (int attempt = 0; attempt < 20 && !logged; ++attempt) {
+        w.Write(sample);
+        logged = WaitForText(world_log, line, 1.0, &launcher);
+      }
+      EXPECT_TRUE(logged) << line << "\n" << ReadFile(world_log);
+    }
     dds_wait_for_acks(w.handle(), DDS_SECS(2));
   }
-  // The run stops early by --realtime pacing; interrupt it (Ctrl-C) and check the clean stop.
-  kill(launcher, SIGINT);
-  int status = 0;
-  ASSERT_EQ(waitpid(launcher, &status, 0), launcher);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130) << ReadFile(dir.path() + "/launcher.log");
+  const std::string log = ReadFile(world_log);
+  EXPECT_NE(log.find("robot 99 for tick 1 at tick "), std::string::npos);
+  EXPECT_NE(log.find(": unknown robot id"), std::string::npos) << log;
+  EXPECT_NE(log.find("robot 1 for tick 1 at tick"), std::string::npos);
+  EXPECT_NE(log.find(": stale tick"), std::string::npos) << log;
+  EXPECT_NE(log.find(": future tick"), std::string::npos) << log;
+  // The run ends at its max simulated time; the world's count of dropped samples is the number
+  // of drops it logged (each one, up to 50), at least the four rogue ones.
+  ASSERT_TRUE(launcher.Wait(seconds(120))) << ReadFile(world_log);
+  EXPECT_EQ(launcher.exit_code(), kExitMaxSimTime) << ReadFile(dir.path() + "/launcher.log");
+  const std::string final_log = ReadFile(world_log);
+  const int logged = CountLines(final_log, "world: dropped a command from robot");
+  EXPECT_GE(logged, 4);
+  EXPECT_NE(final_log.find(", " + std::to_string(logged) + " samples dropped"), std::string::npos)
+      << final_log;
+}
+
+TEST(IntegrationRunTest, InterruptStopsEveryProcessAndKeepsTheRecord) {
+  ScratchDir dir("sigint");
+  const std::string out = dir.path() + "/out";
+  Child launcher = StartLauncher(
+      {"--robots", "2", "--cycles", "3", "--seed", "4", "--max-sim-time", "2000", "--realtime",
+       "--out", out, "--domain", std::to_string(UniqueDomain()), "--quiet"},
+      dir.path() + "/launcher.log");
+  const std::string world_log = out + "/logs/world.log";
+  ASSERT_TRUE(WaitForText(world_log, "starting with 2 of 2 agents", 60, &launcher))
+      << ReadFile(world_log);
+  // Paced by --realtime, the run is far from done: interrupt it (Ctrl-C) and check the stop.
+  kill(launcher.pid(), SIGINT);
+  ASSERT_TRUE(launcher.Wait(seconds(60)));
+  EXPECT_EQ(launcher.exit_code(), kExitSigint) << ReadFile(dir.path() + "/launcher.log");
   EXPECT_NE(ReadFile(dir.path() + "/launcher.log").find("interrupted"), std::string::npos);
   // Every process of the run is gone, and each said why.
   const std::string processes = ReadFile(out + "/processes.txt");
@@ -298,29 +371,31 @@ TEST(IntegrationRunTest, BadCommandSamplesAreDroppedCountedAndLogged) {
   EXPECT_NE(ReadFile(world_log).find("stopped by signal 15"), std::string::npos)
       << ReadFile(world_log);
   // What was recorded before the stop is kept: the record reads back and ends "interrupted".
-  const std::string printed = dir.path() + "/record.txt";
-  ASSERT_EQ(RunCommand(Launcher() + " record " + out + "/run.pb --only end", printed), 0);
-  EXPECT_NE(ReadFile(printed).find("reason: \"interrupted\""), std::string::npos)
-      << ReadFile(printed);
+  EXPECT_EQ(ReadRun(out).end.reason(), "interrupted");
 }
 
 TEST(IntegrationRunTest, NonFiniteWheelSpeedsHoldTheRobotAndAreLogged) {
   // A fake agent 1 answers every frame with NaN speeds; the run must go on (robot 1 holds
   // still, and the world logs it) while agent 0 does the work.
   ScratchDir dir("nan");
+  std::string cfg = ReadFile(testing::DataDir() + "/default.textproto");
+  cfg = testing::ReplaceOnce(cfg, "\nrobots: 4\n", "\nrobots: 2\n");
+  cfg = testing::ReplaceOnce(cfg, "\ncycles: 5\n", "\ncycles: 1\n");
   const std::string config = dir.path() + "/c.textproto";
-  testing::WriteFile(config, ReadFile(testing::SourceDir() + "/configs/default.textproto") +
-                                 "max_sim_time_s: 120\n");
+  testing::WriteFile(config, cfg + "max_sim_time_s: 120\n");
   const int domain = UniqueDomain();
   const std::string d = std::to_string(domain);
   const std::string bin = BinDir();
-  ASSERT_EQ(RunCommand("sed -i 's/^robots: 4/robots: 2/; s/^cycles: 5/cycles: 1/' " + config), 0);
-  const std::string launch = "(" + bin + "/world --config " + config + " --domain " + d + " > " +
-                             dir.path() + "/world.log 2>&1 &) ; (" + bin + "/supervisor --config " +
-                             config + " --domain " + d + " --out " + dir.path() + "/o > " +
-                             dir.path() + "/sup.log 2>&1 &) ; " + bin + "/agent --id 0 --config " +
-                             config + " --domain " + d + " > " + dir.path() + "/agent0.log 2>&1 &";
-  ASSERT_EQ(RunCommand(launch), 0);
+  const std::vector<std::string> common = {"--config", config, "--domain", d};
+  auto start = [&](const std::string& exe, std::vector<std::string> extra, const char* log) {
+    std::vector<std::string> args = {bin + "/" + exe};
+    args.insert(args.end(), common.begin(), common.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return testing::Start(args, dir.path() + "/" + log);
+  };
+  Child world = start("world", {}, "world.log");
+  Child sup = start("supervisor", {"--out", dir.path() + "/o"}, "sup.log");
+  Child agent0 = start("agent", {"--id", "0"}, "agent0.log");
   dds::Participant p(domain);
   dds::Topic<bioforage_msg_SensorFrame> ft(p, &bioforage_msg_SensorFrame_desc,
                                            topics::kSensorFrame);
@@ -333,9 +408,9 @@ TEST(IntegrationRunTest, NonFiniteWheelSpeedsHoldTheRobotAndAreLogged) {
   c.tick = -1;
   commands.Write(c);
   bool finished = false;
-  const double start = NowSeconds();
-  while (!finished && NowSeconds() - start < 120) {
-    frames.Wait(std::chrono::milliseconds(100));
+  const double begin = NowSeconds();
+  while (!finished && NowSeconds() - begin < 240 && world.Running()) {
+    frames.Wait(milliseconds(100));
     frames.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
       if (f == nullptr) return;
       if (f->finished) finished = true;
@@ -348,14 +423,15 @@ TEST(IntegrationRunTest, NonFiniteWheelSpeedsHoldTheRobotAndAreLogged) {
   EXPECT_TRUE(finished) << ReadFile(dir.path() + "/world.log");
   EXPECT_TRUE(WaitForText(dir.path() + "/world.log", "non-finite wheel speeds", 5))
       << ReadFile(dir.path() + "/world.log");
-  // The run ends normally (here by its max simulated time: one robot alone is slow).
-  EXPECT_TRUE(WaitForText(dir.path() + "/sup.log", "Rw cycles in", 10))
+  // The run ends normally: one cycle done, or its max simulated time (one robot alone is slow).
+  ASSERT_TRUE(sup.Wait(seconds(60))) << ReadFile(dir.path() + "/sup.log");
+  EXPECT_TRUE(sup.exit_code() == kExitOk || sup.exit_code() == kExitMaxSimTime)
+      << DescribeStatus(sup.status()) << "\n"
       << ReadFile(dir.path() + "/sup.log");
   // Robot 1 never moved: every retrieval is robot 0's.
-  const std::string events = ReadFile(dir.path() + "/o/events.csv");
-  EXPECT_GE(CountLines(events, "retrieval,1,"), 1) << events;
-  EXPECT_FALSE(std::regex_search(events, std::regex("retrieval,[0-9]+,[0-9]+,[0-9.]+,1,")))
-      << events;
+  const Recorded rec = ReadRun(dir.path() + "/o");
+  EXPECT_GE(rec.retrievals.size(), 1u);
+  for (const record::Retrieval& r : rec.retrievals) EXPECT_EQ(r.robot_id(), 0) << r.DebugString();
 }
 
 }  // namespace

@@ -1,21 +1,47 @@
 #include "tests/util/test_util.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+
+#include "core/util/clock.h"
+#include "process/domain_lock.h"
+#include "process/paths.h"
 
 namespace bioforage::testing {
+namespace {
+
+constexpr int kFirstTestDomain = 150;
+constexpr int kLastTestDomain = 229;
+
+// The domains this test process took, held until it exits.
+int KeepDomains(DomainLock lock) {
+  static std::mutex mu;
+  static std::vector<DomainLock>* held = new std::vector<DomainLock>;  // never destroyed
+  const std::lock_guard<std::mutex> guard(mu);
+  held->push_back(std::move(lock));
+  return held->back().first();
+}
+
+DomainLockOptions TestDomains() {
+  DomainLockOptions options;
+  options.prefix = DomainLock::kTestPrefix;
+  return options;
+}
+
+}  // namespace
 
 std::string SourceDir() { return BIOFORAGE_SOURCE_DIR; }
 std::string BinDir() { return BIOFORAGE_BIN_DIR; }
+std::string DataDir() { return bioforage::DataDir(); }
 
 ScratchDir::ScratchDir(const std::string& tag) {
   std::string templ = (std::filesystem::temp_directory_path() / ("bioforage-" + tag + "-XXXXXX"));
@@ -31,44 +57,12 @@ ScratchDir::~ScratchDir() {
 }
 
 int UniqueDomain() {
-  // Lock files in /tmp make domains unique across the test processes ctest runs in parallel;
-  // the lock is held until this process exits.
-  std::random_device rd;
-  const int start = static_cast<int>(rd() % 80);
-  for (int i = 0; i < 80; ++i) {
-    const int domain = 150 + (start + i) % 80;
-    const std::string path = "/tmp/bioforage-test-domain-" + std::to_string(domain) + ".lock";
-    const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0644);
-    if (fd < 0) continue;
-    if (flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;  // fd stays open: lock held
-    close(fd);
-  }
-  throw std::runtime_error("no free DDS domain in 150..229");
+  return KeepDomains(DomainLock::TakeFree(kFirstTestDomain, kLastTestDomain, TestDomains()));
 }
 
 int UniqueDomains(int count) {
-  std::random_device rd;
-  const int span = 80 - count + 1;
-  if (count < 1 || span < 1) throw std::runtime_error("bad domain count");
-  const int start = static_cast<int>(rd() % static_cast<unsigned>(span));
-  for (int i = 0; i < span; ++i) {
-    const int first = 150 + (start + i) % span;
-    std::vector<int> fds;
-    bool all = true;
-    for (int d = first; d < first + count && all; ++d) {
-      const std::string path = "/tmp/bioforage-test-domain-" + std::to_string(d) + ".lock";
-      const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0644);
-      if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0) {
-        fds.push_back(fd);
-      } else {
-        if (fd >= 0) close(fd);
-        all = false;
-      }
-    }
-    if (all) return first;  // the fds stay open: the locks are held
-    for (int fd : fds) close(fd);
-  }
-  throw std::runtime_error("no " + std::to_string(count) + " free DDS domains in 150..229");
+  return KeepDomains(
+      DomainLock::TakeConsecutive(count, kFirstTestDomain, kLastTestDomain, TestDomains()));
 }
 
 std::string ReadFile(const std::string& path) {
@@ -84,13 +78,68 @@ void WriteFile(const std::string& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
-int RunCommand(const std::string& command, const std::string& log) {
-  std::string cmd = command;
-  if (!log.empty()) cmd += " > '" + log + "' 2>&1";
-  const int status = std::system(cmd.c_str());
-  if (status == -1) return -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + WTERMSIG(status);
+std::string ReplaceOnce(const std::string& text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("ReplaceOnce: '" + from + "' not found");
+  if (text.find(from, at + 1) != std::string::npos) {
+    throw std::runtime_error("ReplaceOnce: '" + from + "' occurs more than once");
+  }
+  return text.substr(0, at) + to + text.substr(at + from.size());
+}
+
+int RunCommand(const std::string& command, const std::string& log, double timeout_s) {
+  ChildOptions options;
+  options.log = log;
+  options.truncate_log = true;
+  Child child = Child::Spawn({"/bin/sh", "-c", command}, options);
+  if (!child.Wait(std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000)))) {
+    child.Signal(SIGKILL);
+    child.Wait(std::chrono::milliseconds(-1));
+    if (!log.empty()) {
+      std::ofstream(log, std::ios::app)
+          << "\nRunCommand: killed after " << timeout_s << " s: " << command << "\n";
+    }
+    return kTimedOut;
+  }
+  return child.exit_code();
+}  // ~Child kills whatever the command left running in its group
+
+Child Start(const std::vector<std::string>& args, const std::string& log) {
+  ChildOptions options;
+  options.log = log;
+  options.truncate_log = true;
+  return Child::Spawn(args, options);
+}
+
+bool WaitForText(const std::string& path, const std::string& text, double timeout_s, Child* watch) {
+  const double deadline = NowSeconds() + timeout_s;
+  for (;;) {
+    if (ReadFile(path).find(text) != std::string::npos) return true;
+    if (NowSeconds() >= deadline) return false;
+    if (watch != nullptr && watch->valid()) {
+      // The pause is a wait on the child: a child that ends wakes it at once.
+      if (watch->Wait(std::chrono::milliseconds(20))) {
+        return ReadFile(path).find(text) != std::string::npos;
+      }
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  try {
+    return nlohmann::json::parse(ReadFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+int CountLines(const std::string& text, const std::string& prefix) {
+  std::istringstream in(text);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += line.rfind(prefix, 0) == 0;
+  return n;
 }
 
 }  // namespace bioforage::testing
