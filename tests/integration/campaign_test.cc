@@ -5,8 +5,6 @@
 // campaign with SIGTERM: exit 130 and every process of its runs gone.
 //
 // Every wait has a deadline; on a failure the campaign's processes are killed.
-#include "app/campaign/campaign.h"
-
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -22,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/campaign/campaign.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage::campaign {
