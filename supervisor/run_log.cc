@@ -5,7 +5,6 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -13,6 +12,7 @@
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/metrics.h"
+#include "core/util/atomic_file.h"
 
 namespace bioforage::supervisor {
 namespace {
@@ -168,14 +168,8 @@ void RunLog::Finish(metrics::RunStatus status, int64_t ticks, double sim_time, d
 
 void RunLog::WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,
                           double wall_time_s) const {
-  const std::string path = out_dir_ + "/summary.json";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << SummaryJson(finished, reason, ticks, sim_time, wall_time_s) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  WriteFileAtomically(out_dir_ + "/summary.json",
+                      SummaryJson(finished, reason, ticks, sim_time, wall_time_s) + "\n");
 }
 
 namespace {

@@ -8,14 +8,17 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <optional>
 
 #include "app/campaign/format.h"
-#include "app/campaign/process_seam.h"
 #include "app/campaign/progress.h"
 #include "app/campaign/records.h"
 #include "app/campaign/runs_csv.h"
 #include "core/config.h"
 #include "core/exit_codes.h"
+#include "core/util/atomic_file.h"
+#include "process/child.h"
+#include "process/domain_lock.h"
 
 namespace bioforage::campaign {
 namespace {
@@ -65,13 +68,8 @@ double SecondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-void Sleep(long ms) {
-  struct timespec ts = {0, ms * 1000 * 1000};
-  nanosleep(&ts, nullptr);  // a signal ends it early
-}
-
 struct Slot {
-  pid_t pid = -1;
+  Child child;     // the run's `bioforage run`, valid while the slot is taken
   size_t row = 0;  // index into rows
   Clock::time_point started;
 };
@@ -93,9 +91,6 @@ class Runner {
  public:
   Runner(const Campaign& campaign, const RunnerOptions& options)
       : campaign_(campaign), o_(options), progress_(0, options.jobs) {}
-  ~Runner() {
-    for (int fd : locks_) ::close(fd);
-  }
   Runner(const Runner&) = delete;
   Runner& operator=(const Runner&) = delete;
 
@@ -107,7 +102,7 @@ class Runner {
     WriteRunsCsv(o_.out_dir, rows_);
     progress_ = Progress(rows_.size(), o_.jobs);
     progress_.set_done(already_);
-    slots_.assign(static_cast<size_t>(o_.jobs), Slot{});
+    slots_.resize(static_cast<size_t>(o_.jobs));
     Loop();
     if (Stopped()) return Stop();
     progress_.End();
@@ -123,30 +118,36 @@ class Runner {
 
   // The folder's lock (another campaign, or the processes of a stopped one) and the domains'.
   int TakeLocks() {
-    const std::string dir_lock = (fs::path(o_.out_dir) / ".campaign.lock").string();
-    const int fd = LockFile(dir_lock, o_.dir_lock_wait_s, Stopped, [&] {
+    DomainLockOptions folder;
+    folder.prefix = FolderLockPrefix(o_.out_dir);
+    dir_lock_ = DomainLock::TryTake(0, 1, folder);
+    if (!dir_lock_) {
       spdlog::warn(
           "{} is locked by another campaign or by the processes of a stopped one; "
           "waiting up to {:.0f} s",
           o_.out_dir, o_.dir_lock_wait_s);
-    });
-    if (fd < 0) {
+      folder.wait_s = o_.dir_lock_wait_s;
+      folder.stop = Stopped;
+      dir_lock_ = DomainLock::TryTake(0, 1, folder);
+    }
+    if (!dir_lock_) {
       if (Stopped()) return kExitSigint;
       spdlog::error("{} is in use by another campaign", o_.out_dir);
       return kExitFailure;
     }
-    locks_.push_back(fd);
-    for (int d = o_.first_domain; d < o_.first_domain + o_.jobs; ++d) {
-      const int dfd = LockFile(DomainLockPath(d), o_.domain_lock_wait_s, Stopped);
-      if (dfd < 0) {
-        if (Stopped()) return kExitSigint;
-        spdlog::error(
-            "DDS domain {} is in use by another bioforage process on this host ({}); "
-            "choose other domains with --first-domain or first_domain",
-            d, DomainLockPath(d));
-        return kExitFailure;
-      }
-      locks_.push_back(dfd);
+    int taken = -1;
+    DomainLockOptions domains;
+    domains.prefix = DomainLock::kRunPrefix;
+    domains.wait_s = o_.domain_lock_wait_s;
+    domains.stop = Stopped;
+    domain_locks_ = DomainLock::TryTake(o_.first_domain, o_.jobs, domains, &taken);
+    if (!domain_locks_) {
+      if (Stopped()) return kExitSigint;
+      spdlog::error(
+          "DDS domain {} is in use by another bioforage process on this host ({}); "
+          "choose other domains with --first-domain or first_domain",
+          taken, DomainLock::LockPath(DomainLock::kRunPrefix, taken));
+      return kExitFailure;
     }
     return kExitOk;
   }
@@ -217,15 +218,18 @@ class Runner {
     row.has_metrics = false;
     const std::string input = (run_dir / "input.textproto").string();
     Slot& slot = slots_[slot_index];
+    ChildOptions options;
+    options.log = (run_dir / "launcher.log").string();
+    options.truncate_log = true;
+    options.die_with_parent = true;  // the campaign died (even by SIGKILL): stop the run
     try {
       WriteFileAtomically(input, "# Run " + run.id + " of campaign " + campaign_.spec_file +
                                      " (arena " + run.arena_file + ")\n" +
                                      ExperimentToText(run.experiment));
-      slot.pid = SpawnChild({o_.exe, "run", "--config", input, "--out", run_dir.string(),
-                             "--domain", std::to_string(row.domain), "--quiet"},
-                            (run_dir / "launcher.log").string(), /*stop_with_parent=*/true);
+      slot.child = Child::Spawn({o_.exe, "run", "--config", input, "--out", run_dir.string(),
+                                 "--domain", std::to_string(row.domain), "--quiet"},
+                                options);
     } catch (const std::exception& e) {
-      slot.pid = -1;
       FailToStart(row, e.what());
       return;
     }
@@ -236,11 +240,11 @@ class Runner {
     progress_.set_running(running_);
   }
 
-  void Finish(Slot& slot, int exit_code) {
+  void Finish(Slot& slot) {
     RunRow& row = rows_[slot.row];
     const double seconds = SecondsSince(slot.started);
     row.end_unix_s = NowUnix();
-    row.exit_code = exit_code;
+    row.exit_code = slot.child.exit_code();
     const std::string run_dir = RunDir(row.run->id).string();
     const RunState state = CheckRun(run_dir, *row.run);
     LoadRowRecord(run_dir, &row);
@@ -252,7 +256,7 @@ class Runner {
                     (row.exit_code == kExitOk || (row.exit_code == kExitMaxSimTime && by_time));
     row.status = ok ? (by_time ? RunStatus::kMaxSimTime : RunStatus::kOk) : RunStatus::kFailed;
     if (!ok) any_failed_ = true;
-    slot.pid = -1;
+    slot.child = Child();  // reaps it and whatever is left of its group
     --running_;
     progress_.set_running(running_);
     std::string line = row.run->id + " " + metrics::RunStatusName(row.status) + " in " +
@@ -266,29 +270,41 @@ class Runner {
     SaveCsv();
   }
 
+  // The running children (for WaitForAny).
+  std::vector<Child*> Running() {
+    std::vector<Child*> out;
+    for (Slot& slot : slots_) {
+      if (slot.child.valid()) out.push_back(&slot.child);
+    }
+    return out;
+  }
+
   void Loop() {
     while ((!pending_.empty() || running_ > 0) && !Stopped()) {
       bool changed = false;
       for (size_t s = 0; s < slots_.size() && !pending_.empty() && !Stopped(); ++s) {
-        if (slots_[s].pid >= 0) continue;
+        if (slots_[s].child.valid()) continue;
         const size_t row_index = pending_.front();
         pending_.pop_front();
         Start(s, row_index);
         changed = true;
       }
       if (changed) SaveCsv();
+      // Until a run ends, a signal arrives or the progress bar is due.
+      if (const auto children = Running(); !children.empty()) {
+        WaitForAny(children, std::chrono::milliseconds(250));
+      }
       double elapsed = 0.0;
       for (Slot& slot : slots_) {
-        if (slot.pid < 0) continue;
-        if (const auto rc = PollChild(slot.pid)) {
-          Finish(slot, *rc);
-        } else {
+        if (!slot.child.valid()) continue;
+        if (slot.child.Running()) {
           elapsed += SecondsSince(slot.started);
+        } else {
+          Finish(slot);
         }
       }
       progress_.set_running_elapsed(elapsed);
       progress_.Draw();
-      if (running_ > 0 || !pending_.empty()) Sleep(100);
     }
   }
 
@@ -296,27 +312,24 @@ class Runner {
   int Stop() {
     progress_.End();
     spdlog::warn("{}: stopping {} running run(s)", strsignal(g_stop_signal), running_);
-    for (Slot& slot : slots_) KillGroup(slot.pid, SIGTERM);
+    for (Child* child : Running()) child->Signal(SIGTERM);
     const auto deadline = Clock::now() + std::chrono::seconds(30);
     const int count_at_stop = g_stop_count;
     while (running_ > 0) {
+      WaitForAny(Running(), std::chrono::milliseconds(100));
       for (Slot& slot : slots_) {
-        if (slot.pid < 0) continue;
-        const auto rc = PollChild(slot.pid);
-        if (!rc) continue;
+        if (!slot.child.valid() || slot.child.Running()) continue;
         RunRow& row = rows_[slot.row];
         row.status = RunStatus::kInterrupted;
-        row.exit_code = *rc;
+        row.exit_code = slot.child.exit_code();
         row.end_unix_s = NowUnix();
         row.wall_time_s = SecondsSince(slot.started);
-        slot.pid = -1;
+        slot.child = Child();
         --running_;
       }
-      if (running_ == 0) break;
-      if (Clock::now() > deadline || g_stop_count > count_at_stop) {
-        for (Slot& slot : slots_) KillGroup(slot.pid, SIGKILL);  // too slow, or a second Ctrl-C
+      if (running_ > 0 && (Clock::now() > deadline || g_stop_count > count_at_stop)) {
+        for (Child* child : Running()) child->Signal(SIGKILL);  // too slow, or a second Ctrl-C
       }
-      Sleep(50);
     }
     SaveCsv();
     spdlog::warn("interrupted; run it again to resume");
@@ -326,7 +339,8 @@ class Runner {
   const Campaign& campaign_;
   const RunnerOptions& o_;
   StopSignals signals_;
-  std::vector<int> locks_;
+  std::optional<DomainLock> dir_lock_;      // held (and inherited by the runs) until the end
+  std::optional<DomainLock> domain_locks_;  // first_domain .. first_domain + jobs - 1
   std::vector<RunRow> rows_;
   std::deque<size_t> pending_;  // indices into rows_
   std::vector<Slot> slots_;
@@ -338,8 +352,8 @@ class Runner {
 
 }  // namespace
 
-std::string DomainLockPath(int domain) {
-  return "/tmp/bioforage-domain-" + std::to_string(domain) + ".lock";
+std::string FolderLockPrefix(const std::string& out_dir) {
+  return (fs::path(out_dir) / ".campaign-").string();
 }
 
 int RunCampaign(const Campaign& campaign, const RunnerOptions& options) {

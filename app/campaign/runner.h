@@ -1,6 +1,6 @@
 // The campaign runner: every run of a campaign (or of one shard) not yet complete in OUT_DIR,
 // J at a time, each as `bioforage run` in its own process group on its own DDS domain
-// (first_domain .. first_domain + J - 1, each held by its host-wide lock file), with the
+// (first_domain .. first_domain + J - 1, each held by its process/domain_lock.h lock), with the
 // progress on stderr and OUT_DIR/runs.csv rewritten at every change. SIGINT or SIGTERM stops the
 // running runs (a second one, or 30 s, kills them) and exits 130; a new session resumes.
 #ifndef BIOFORAGE_APP_CAMPAIGN_RUNNER_H_
@@ -28,8 +28,10 @@ struct RunnerOptions {
 // in use, 130 stopped by SIGINT or SIGTERM.
 int RunCampaign(const Campaign& campaign, const RunnerOptions& options);
 
-// The host-wide lock file of DDS domain `domain` (the one `bioforage run` takes too).
-std::string DomainLockPath(int domain);
+// The campaign folder's lock, DomainLock::LockPath(FolderLockPrefix(dir), 0): held by the
+// campaign and inherited by every process of its runs, so a second campaign in DIR waits until
+// the first one's processes are all gone. (The domains' locks: DomainLock::kRunPrefix.)
+std::string FolderLockPrefix(const std::string& out_dir);
 
 }  // namespace bioforage::campaign
 

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "app/campaign/format.h"
-#include "app/campaign/process_seam.h"
 #include "app/campaign/runs.h"
+#include "core/util/atomic_file.h"
 
 namespace bioforage::campaign {
 

@@ -2,16 +2,17 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <deque>
 #include <fstream>
 
 #include "app/campaign/format.h"
-#include "app/campaign/process_seam.h"
+#include "process/child.h"
 
 namespace bioforage::report {
 namespace {
 
-constexpr double kPlotTimeoutS = 600.0;
+constexpr std::chrono::minutes kPlotTimeout(10);
 
 // The last lines of a log, joined with " / ".
 std::string LogTail(const std::string& path, size_t lines) {
@@ -39,17 +40,24 @@ std::string RunPlots(const std::string& python, const std::string& script, const
   if (::access(python.c_str(), X_OK) != 0) {
     return "cannot run " + python + " (a python3 with numpy and matplotlib is needed; --python)";
   }
-  pid_t pid = -1;
+  ChildOptions options;
+  options.log = log_path;
+  options.truncate_log = true;
+  options.die_with_parent = true;
+  Child child;
   try {
-    pid = campaign::SpawnChild({python, script, data, out_dir}, log_path, true);
+    child = Child::Spawn({python, script, data, out_dir}, options);
   } catch (const std::exception& e) {
-    return std::string(e.what()) + " to run " + python;
+    return e.what();
   }
-  const auto rc = campaign::WaitChild(pid, kPlotTimeoutS);
-  if (!rc) return python + " " + script + " took more than 10 minutes";
-  if (*rc != 0) {
+  if (!child.Wait(kPlotTimeout)) {
+    child.Stop(std::chrono::seconds(1));
+    return python + " " + script + " took more than 10 minutes";
+  }
+  const int rc = child.exit_code();
+  if (rc != 0) {
     const std::string tail = LogTail(log_path, 4);
-    return python + " " + script + " exited with " + std::to_string(*rc) +
+    return python + " " + script + " exited with " + std::to_string(rc) +
            (tail.empty() ? "" : ": " + tail) + " (log: " + log_path + ")";
   }
   return "";

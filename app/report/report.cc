@@ -5,12 +5,12 @@
 #include <filesystem>
 
 #include "app/campaign/format.h"
-#include "app/campaign/process_seam.h"
 #include "app/report/analyse.h"
 #include "app/report/markdown.h"
 #include "app/report/plots.h"
 #include "app/report/report_json.h"
 #include "core/exit_codes.h"
+#include "core/util/atomic_file.h"
 
 namespace bioforage::campaign {
 

@@ -2,15 +2,14 @@
 // prepared record into the run's folder): two jobs on distinct domains, resume, failures, a stop
 // by max_sim_time, a domain in use, SIGTERM. It forks (the fake), so it is an integration test;
 // no DDS. Every wait is for a state with a deadline.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -23,6 +22,7 @@
 #include "app/campaign/spec.h"
 #include "core/config.h"
 #include "core/record_io.h"
+#include "process/domain_lock.h"
 #include "tests/unit/app/campaign_fixtures.h"
 #include "tests/util/test_util.h"
 
@@ -243,17 +243,17 @@ TEST_F(Runner, AStopByMaxSimTimeIsASuccess) {
 }
 
 TEST_F(Runner, ADomainInUseOnTheHostExitsOne) {
-  const std::string lock = DomainLockPath(first_ + 1);
-  const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR, 0644);
-  ASSERT_GE(fd, 0);
-  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  DomainLockOptions run_prefix;
+  run_prefix.prefix = DomainLock::kRunPrefix;
+  std::optional<DomainLock> taken = DomainLock::TryTake(first_ + 1, 1, run_prefix);
+  ASSERT_TRUE(taken.has_value());
   EXPECT_EQ(Campaign(2), 1);
   EXPECT_NE(stderr_.find("DDS domain " + std::to_string(first_ + 1) + " is in use"),
             std::string::npos)
       << stderr_;
   EXPECT_TRUE(Invocations().empty());
   EXPECT_EQ(Campaign(1), 0) << "one job needs only the first domain: " << stderr_;
-  ::close(fd);
+  taken.reset();
 }
 
 TEST_F(Runner, SigtermStopsTheRunsAndExits130) {
@@ -282,11 +282,12 @@ TEST_F(Runner, SigtermStopsTheRunsAndExits130) {
   int interrupted = 0;
   for (const auto& [id, f] : csv) interrupted += f.at("status") == "interrupted";
   EXPECT_EQ(interrupted, 2);
-  // Every process it started is gone: they held the folder's lock.
-  const int fd = ::open((out_ + "/.campaign.lock").c_str(), O_RDWR);
-  ASSERT_GE(fd, 0);
-  EXPECT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
-  ::close(fd);
+  // Every process it started goes (a killed run's last process may still be exiting when the
+  // campaign returns): they hold the folder's lock.
+  DomainLockOptions folder;
+  folder.prefix = FolderLockPrefix(out_);
+  folder.wait_s = 5;
+  EXPECT_TRUE(DomainLock::TryTake(0, 1, folder).has_value());
 }
 
 }  // namespace

@@ -6,12 +6,8 @@
 //
 // Every wait is for a state, with a deadline; the deadlines of a test add up to less than the
 // ctest timeout (600 s), and on a failure the campaign's processes are killed and reaped.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/file.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -21,11 +17,13 @@
 #include <sstream>
 #include <thread>
 
-#include "app/campaign/process_seam.h"
 #include "app/campaign/records.h"
+#include "app/campaign/runner.h"
 #include "app/campaign/runs_csv.h"
 #include "app/campaign/spec.h"
 #include "app/report/plots.h"
+#include "process/child.h"
+#include "process/domain_lock.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage::campaign {
@@ -35,10 +33,9 @@ namespace fs = std::filesystem;
 using bioforage::testing::BinDir;
 using bioforage::testing::ReadFile;
 using bioforage::testing::ScratchDir;
-using bioforage::testing::SourceDir;
 
-std::string SmokeSpec() { return SourceDir() + "/configs/campaigns/smoke.textproto"; }
-std::string DataDir() { return BinDir() + "/../share/bioforage"; }  // the build tree's
+// The smoke campaign as the build tree's data folder holds it (share/bioforage, as installed).
+std::string SmokeSpec() { return bioforage::testing::DataDir() + "/campaigns/smoke.textproto"; }
 
 using Clock = std::chrono::steady_clock;
 Clock::time_point After(double seconds) {
@@ -46,26 +43,23 @@ Clock::time_point After(double seconds) {
          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
 }
 
-// Starts `bioforage ARGS...` in its own process group, output to `log`; it gets SIGTERM if this
-// test process dies.
-pid_t Start(const std::vector<std::string>& args, const std::string& log) {
+// Starts `bioforage ARGS...` in its own process group, output to `log`. The Child kills the
+// group and reaps it when it goes (a failed test leaves no campaign behind), and the campaign
+// gets SIGTERM if this test process dies (a test killed at the ctest timeout does not orphan it).
+Child Start(const std::vector<std::string>& args, const std::string& log) {
   std::vector<std::string> all = {BinDir() + "/bioforage"};
   all.insert(all.end(), args.begin(), args.end());
-  return SpawnChild(all, log, /*stop_with_parent=*/true);
+  ChildOptions options;
+  options.log = log;
+  options.truncate_log = true;
+  options.die_with_parent = true;
+  return Child::Spawn(all, options);
 }
 
-// Waits for a child until `deadline`; its exit code (128 + signal if killed), or nullopt after
-// killing and reaping it.
-std::optional<int> Wait(pid_t pid, Clock::time_point deadline) {
-  return WaitChild(pid,
-                   std::max(0.0, std::chrono::duration<double>(deadline - Clock::now()).count()));
-}
-
-// Kills a campaign's process group and reaps it (its runs get SIGTERM by their parent-death
-// signal).
-void KillAndReap(pid_t pid) {
-  KillGroup(pid, SIGKILL);
-  WaitChild(pid, 10);
+// Waits for a child until `deadline`; true if it ended.
+bool Wait(Child& child, Clock::time_point deadline) {
+  return child.Wait(std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::max(Clock::duration::zero(), deadline - Clock::now())));
 }
 
 // runs.csv as id -> column -> value (the campaign's own reader).
@@ -77,30 +71,21 @@ int CountStatus(const std::map<std::string, CsvRow>& csv, const std::string& sta
   return n;
 }
 
-// True once no process holds the campaign folder's lock (every run process inherits it).
+// True once no process holds the campaign folder's lock (every run process inherits it),
+// waiting up to `seconds`.
 bool LockFree(const std::string& out, double seconds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  const int fd = ::open((out + "/.campaign.lock").c_str(), O_RDWR);
-  if (fd < 0) return false;
-  bool free = false;
-  while (!free && std::chrono::steady_clock::now() < deadline) {
-    free = flock(fd, LOCK_EX | LOCK_NB) == 0;
-    if (!free) std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  ::close(fd);
-  return free;
+  DomainLockOptions options;
+  options.prefix = FolderLockPrefix(out);
+  options.wait_s = seconds;
+  return DomainLock::TryTake(0, 1, options).has_value();
 }
 
-// Kills and reaps the campaign on the way out of a test that failed while it ran, then waits
-// (bounded) until its runs' processes, which hold the folder's lock, are gone too.
-struct Reaper {
-  pid_t pid = -1;
+// On the way out of a test, even a failed one, waits (bounded) until the processes of the
+// campaign's runs, which hold the folder's lock, are gone. Declared before the campaign's Child,
+// so it runs after the Child has killed and reaped the campaign.
+struct RunsGone {
   std::string out;
-  ~Reaper() {
-    if (pid <= 0) return;
-    KillAndReap(pid);
-    if (!out.empty()) LockFree(out, 20);
-  }
+  ~RunsGone() { LockFree(out, 20); }
 };
 
 // Every table row of a Markdown document has no empty cell.
@@ -173,12 +158,9 @@ void ExpectEveryRunComplete(const std::string& out, const Campaign& smoke, int f
 
 // `bioforage report OUT` writes every table and plot before `deadline`.
 void ExpectReport(const std::string& out, const std::string& log, Clock::time_point deadline) {
-  const pid_t report = Start({"report", out}, log);
-  Reaper report_reaper{report, ""};
-  const std::optional<int> report_rc = Wait(report, deadline);
-  ASSERT_TRUE(report_rc.has_value()) << ReadFile(log);
-  report_reaper.pid = -1;
-  EXPECT_EQ(*report_rc, 0) << ReadFile(log);
+  Child report = Start({"report", out}, log);
+  ASSERT_TRUE(Wait(report, deadline)) << ReadFile(log);
+  EXPECT_EQ(report.exit_code(), 0) << ReadFile(log);
   const std::string md = ReadFile(out + "/report.md");
   EXPECT_NE(md.find("Runs: 8 complete; 0 incomplete"), std::string::npos) << md.substr(0, 600);
   ExpectEveryTableFilled(md);
@@ -204,18 +186,17 @@ TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
   const std::vector<std::string> args = {
       "campaign", SmokeSpec(), "--jobs",         "2",
       "--out",    out,         "--first-domain", std::to_string(first_domain)};
-  const Campaign smoke = LoadCampaign(SmokeSpec(), DataDir());
+  const Campaign smoke = LoadCampaign(SmokeSpec(), bioforage::testing::DataDir());
   ASSERT_EQ(smoke.runs.size(), 8u);
 
   // 1. Start it and kill it (SIGKILL to its process group) once two runs are done and a running
   // one has recorded a cycle.
-  pid_t pid = Start(args, log);
-  Reaper reaper{pid, out};
+  RunsGone runs_gone{out};
+  Child campaign = Start(args, log);
   std::map<std::string, fs::file_time_type> finished_before;
   for (;;) {
     ASSERT_LT(Clock::now(), by(kKillBy)) << ReadFile(log);
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the campaign ended early:\n" << ReadFile(log);
+    ASSERT_TRUE(campaign.Running()) << "the campaign ended early:\n" << ReadFile(log);
     const auto csv = Csv(out);
     ASSERT_EQ(CountStatus(csv, "failed"), 0) << ReadFile(log);
     const int done = CountStatus(csv, "ok") + CountStatus(csv, "max_sim_time");
@@ -229,18 +210,15 @@ TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  KillAndReap(pid);
-  reaper.pid = -1;
+  campaign = Child();  // SIGKILL to its process group, reaped
 
   // 2. Start it again: it waits for the killed runs' processes, redoes the unfinished runs and
   // keeps the finished ones.
   log = dir.path() + "/resumed.log";
-  pid = Start(args, log);
-  reaper.pid = pid;
-  const std::optional<int> rc = Wait(pid, by(kResumeBy));
-  if (rc) reaper.pid = -1;
-  ASSERT_TRUE(rc.has_value()) << "the resumed campaign did not finish:\n" << ReadFile(log);
-  ASSERT_EQ(*rc, 0) << ReadFile(log);
+  campaign = Start(args, log);
+  ASSERT_TRUE(Wait(campaign, by(kResumeBy))) << "the resumed campaign did not finish:\n"
+                                             << ReadFile(log);
+  ASSERT_EQ(campaign.exit_code(), 0) << ReadFile(log);
   const std::string text = ReadFile(log);
   EXPECT_NE(text.find(std::to_string(finished_before.size()) + " already complete"),
             std::string::npos)
@@ -249,8 +227,8 @@ TEST(IntegrationCampaign, SmokeCampaignKilledResumedAndReported) {
     EXPECT_EQ(fs::last_write_time(out + "/runs/" + id + "/run.pb"), mtime) << id << " was rerun";
   }
 
+  // 3. Every run complete; 4. the report.
   ExpectEveryRunComplete(out, smoke, first_domain);
-  // 4. The report.
   ExpectReport(out, dir.path() + "/report.log", by(kReportBy));
 }
 
@@ -259,10 +237,10 @@ TEST(IntegrationCampaign, SigtermStopsEveryProcessAndExits130) {
   const std::string out = dir.path() + "/smoke";
   const std::string log = dir.path() + "/campaign.log";
   const int first_domain = bioforage::testing::UniqueDomains(2);
-  const pid_t pid = Start({"campaign", SmokeSpec(), "--jobs", "2", "--out", out, "--first-domain",
-                           std::to_string(first_domain)},
-                          log);
-  Reaper reaper{pid, out};
+  RunsGone runs_gone{out};
+  Child campaign = Start({"campaign", SmokeSpec(), "--jobs", "2", "--out", out, "--first-domain",
+                          std::to_string(first_domain)},
+                         log);
   // Wait until two runs have started writing their records (deadline 180 s).
   const auto deadline = After(180);
   for (;;) {
@@ -275,11 +253,10 @@ TEST(IntegrationCampaign, SigtermStopsEveryProcessAndExits130) {
     if (started >= 2) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  kill(pid, SIGTERM);
-  const std::optional<int> rc = Wait(pid, After(60));  // the runner's own limit is 30 s
-  if (rc) reaper.pid = -1;
-  ASSERT_TRUE(rc.has_value()) << "SIGTERM did not stop the campaign:\n" << ReadFile(log);
-  EXPECT_EQ(*rc, 130) << ReadFile(log);
+  kill(campaign.pid(), SIGTERM);
+  // The runner's own limit is 30 s.
+  ASSERT_TRUE(Wait(campaign, After(60))) << "SIGTERM did not stop the campaign:\n" << ReadFile(log);
+  EXPECT_EQ(campaign.exit_code(), 130) << ReadFile(log);
   EXPECT_TRUE(LockFree(out, 20)) << "processes of the stopped runs are still alive";
   const auto csv = Csv(out);
   EXPECT_EQ(CountStatus(csv, "interrupted"), 2) << ReadFile(out + "/runs.csv");

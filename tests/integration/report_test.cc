@@ -4,7 +4,6 @@
 // (app/campaign/measures.cc) give the same D(k) series and the same rise times, because both
 // are metrics::DiversityOverCycles; report.md, report_data.json and the plots agree with them.
 #include <gtest/gtest.h>
-#include <signal.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -12,7 +11,6 @@
 #include <vector>
 
 #include "app/campaign/measures.h"
-#include "app/campaign/process_seam.h"
 #include "app/campaign/records.h"
 #include "app/report/plots.h"
 #include "tests/util/test_util.h"
@@ -30,12 +28,12 @@ constexpr int kCycles = 20;
 constexpr double kRunDeadlineS = 300;     // the run (about 20 s here)
 constexpr double kReportDeadlineS = 200;  // the report with its plots
 
-// `bioforage ARGS...` to completion (killed and reaped after `seconds`); its exit code or -1.
+// `bioforage ARGS...` to completion in its own process group (testing::RunCommand: killed at
+// the deadline, nothing left behind); its exit code, or kTimedOut.
 int Bioforage(const std::vector<std::string>& args, const std::string& log, double seconds) {
-  std::vector<std::string> all = {BinDir() + "/bioforage"};
-  all.insert(all.end(), args.begin(), args.end());
-  const pid_t pid = SpawnChild(all, log, /*stop_with_parent=*/true);
-  return WaitChild(pid, seconds).value_or(-1);
+  std::string command = BinDir() + "/bioforage";
+  for (const std::string& a : args) command += " '" + a + "'";
+  return bioforage::testing::RunCommand(command, log, seconds);
 }
 
 std::vector<double> Doubles(const Json& array) { return array.get<std::vector<double>>(); }
