@@ -12,6 +12,9 @@ void SetupLogging(const std::string& name, const std::string& level) {
   if (lvl == spdlog::level::off && level != "off") {
     throw UsageError("--log-level: unknown level '" + level + "'");
   }
+  // A tool that runs a command twice in one process (tests call RenderMain in-process) sets up
+  // the same logger again: the new one replaces the old.
+  spdlog::drop(name);
   auto logger = spdlog::stdout_logger_mt(name);
   logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %l %n: %v");
   logger->set_level(lvl);

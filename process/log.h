@@ -10,7 +10,7 @@ namespace bioforage {
 
 // Installs the default logger named `name` at `level` (trace, debug, info, warn, error, off).
 // Throws UsageError for an unknown level. Messages are flushed at once (logs are read live and
-// survive a killed process).
+// survive a killed process). Calling it again replaces the logger.
 void SetupLogging(const std::string& name, const std::string& level);
 
 }  // namespace bioforage

@@ -224,6 +224,8 @@ class Launcher {
       args.insert(args.end(), extra.begin(), extra.end());
       ChildOptions options;
       options.log = out_ + "/logs/" + name + ".log";
+      // A launcher killed outright (SIGKILL, a test's deadline) still stops its run.
+      options.die_with_parent = true;
       children_.Add(name, Child::Spawn(args, options));
     };
     std::vector<std::string> world_args;

@@ -20,7 +20,7 @@ TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
   testing::ScratchDir dir("learn");
   const std::string out = dir.path() + "/out";
   const std::string log = dir.path() + "/launcher.log";
-  // One deadline under the ctest timeout (600 s); the run takes about a minute here.
+  // One deadline under the ctest timeout (600 s); the run takes about 15 s here.
   ASSERT_EQ(testing::RunCommand(testing::BinDir() +
                                     "/bioforage run --robots 4 --cycles 150 "
                                     "--seed 1 --max-sim-time 20000 --quiet --out " +

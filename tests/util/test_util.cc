@@ -91,6 +91,7 @@ int RunCommand(const std::string& command, const std::string& log, double timeou
   ChildOptions options;
   options.log = log;
   options.truncate_log = true;
+  options.die_with_parent = true;  // a test killed at its ctest timeout stops what it ran
   Child child = Child::Spawn({"/bin/sh", "-c", command}, options);
   if (!child.Wait(std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000)))) {
     child.Signal(SIGKILL);
@@ -108,6 +109,7 @@ Child Start(const std::vector<std::string>& args, const std::string& log) {
   ChildOptions options;
   options.log = log;
   options.truncate_log = true;
+  options.die_with_parent = true;
   return Child::Spawn(args, options);
 }
 

@@ -46,11 +46,13 @@ inline constexpr int kTimedOut = -2;
 // Runs `command` through /bin/sh in its own process group and returns its exit code (128 +
 // signal if a signal ended it); output goes to `log` (truncated) if given. After `timeout_s` the
 // whole group is killed and kTimedOut returned (the log then ends with a line saying so). The
-// group is killed on return in any case, so nothing the command started outlives it.
+// group is killed on return in any case, so nothing the command started outlives it; if the test
+// itself is killed (its ctest timeout), the command gets SIGTERM.
 int RunCommand(const std::string& command, const std::string& log = "", double timeout_s = 300);
 
 // Starts `args` (args[0] a path) with stdout and stderr to `log` (truncated): a child that is
-// killed with its process group when the returned object goes.
+// killed with its process group when the returned object goes, and gets SIGTERM if the test
+// process dies first.
 Child Start(const std::vector<std::string>& args, const std::string& log);
 
 // Waits until `path` contains `text`, up to `timeout_s`; false at the deadline, or at once if
