@@ -170,10 +170,11 @@ TEST(IntegrationRunTest, RestartedAgentRejoins) {
   const std::string out = dir.path() + "/out";
   const std::string d = std::to_string(UniqueDomain());
   const std::string world_log = out + "/logs/world.log";
-  // The launcher kills agent 0 after the first Rw of twelve; this test then starts a new agent
-  // 0 and waits for the world to take it back while the run still has cycles to go.
+  // The launcher kills agent 0 after the first Rw of twenty; this test then starts a new agent
+  // 0 and waits for the world to take it back while the run still has cycles to go (here the
+  // rejoin takes 2-5 s, DDS discovery included, about 7 of the 19 cycles left).
   Child launcher =
-      StartLauncher({"--robots", "2", "--cycles", "12", "--seed", "3", "--kill-agent", "0@1",
+      StartLauncher({"--robots", "2", "--cycles", "20", "--seed", "3", "--kill-agent", "0@1",
                      "--max-sim-time", "4000", "--out", out, "--domain", d, "--quiet"},
                     dir.path() + "/launcher.log");
   const bool gone = WaitForText(world_log, "agent 0 is gone", 120, &launcher) ||
@@ -200,7 +201,7 @@ TEST(IntegrationRunTest, RestartedAgentRejoins) {
   EXPECT_EQ(launcher.exit_code(), kExitOk) << ReadFile(dir.path() + "/launcher.log");
   EXPECT_NE(ReadFile(dir.path() + "/agent0-again.log").find("first frame"), std::string::npos);
   const Recorded rec = ReadRun(out);
-  EXPECT_EQ(rec.cycles.size(), 12u);
+  EXPECT_EQ(rec.cycles.size(), 20u);
   // The new agent 0 reported thresholds after Rw cycles of the run.
   bool reported = false;
   for (const record::Telemetry& t : rec.telemetry) reported |= t.robot_id() == 0 && t.cycle() > 1;
