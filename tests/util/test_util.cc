@@ -39,7 +39,15 @@ DomainLockOptions TestDomains() {
 
 }  // namespace
 
-std::string SourceDir() { return BIOFORAGE_SOURCE_DIR; }
+std::string SourceDir() {
+  // The build tree's share/bioforage links into the checkout (see the top CMakeLists.txt):
+  // default.textproto -> CHECKOUT/configs/default.textproto.
+  std::error_code ec;
+  const std::filesystem::path config =
+      std::filesystem::canonical(DataDir() + "/default.textproto", ec);
+  if (ec) throw std::runtime_error("no checkout behind " + DataDir() + ": " + ec.message());
+  return config.parent_path().parent_path().string();
+}
 std::string BinDir() { return BIOFORAGE_BIN_DIR; }
 std::string DataDir() { return bioforage::DataDir(); }
 

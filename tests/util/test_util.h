@@ -11,7 +11,8 @@
 
 namespace bioforage::testing {
 
-// LEGACY: the checkout (for the tests that still read it); new tests use DataDir().
+// LEGACY: the checkout, found through the build tree's links into it (for the tests that still
+// read it); new tests use DataDir().
 std::string SourceDir();
 std::string BinDir();   // where world, agent, supervisor and bioforage were built
 std::string DataDir();  // share/bioforage beside BinDir(): configs, arenas, campaigns, scripts
