@@ -39,7 +39,15 @@ DomainLockOptions TestDomains() {
 
 }  // namespace
 
-std::string SourceDir() { return BIOFORAGE_SOURCE_DIR; }
+std::string SourceDir() {
+  // The build tree's share/bioforage links into the checkout (see the top CMakeLists.txt):
+  // default.textproto -> CHECKOUT/configs/default.textproto.
+  std::error_code ec;
+  const std::filesystem::path config =
+      std::filesystem::canonical(DataDir() + "/default.textproto", ec);
+  if (ec) throw std::runtime_error("no checkout behind " + DataDir() + ": " + ec.message());
+  return config.parent_path().parent_path().string();
+}
 std::string BinDir() { return BIOFORAGE_BIN_DIR; }
 std::string DataDir() { return bioforage::DataDir(); }
 
@@ -91,6 +99,7 @@ int RunCommand(const std::string& command, const std::string& log, double timeou
   ChildOptions options;
   options.log = log;
   options.truncate_log = true;
+  options.die_with_parent = true;  // a test killed at its ctest timeout stops what it ran
   Child child = Child::Spawn({"/bin/sh", "-c", command}, options);
   if (!child.Wait(std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000)))) {
     child.Signal(SIGKILL);
@@ -108,6 +117,7 @@ Child Start(const std::vector<std::string>& args, const std::string& log) {
   ChildOptions options;
   options.log = log;
   options.truncate_log = true;
+  options.die_with_parent = true;
   return Child::Spawn(args, options);
 }
 
