@@ -2,9 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <exception>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
+
+#include "core/config.h"
+#include "core/util/atomic_file.h"
 
 namespace bioforage::agent {
 
@@ -50,22 +52,16 @@ MotorCommandMsg AgentStep::Act() {
 }
 
 void AgentStep::SaveStateTo(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << brain_.SaveState();
-    if (!out) {
-      spdlog::error("cannot write {}", tmp);
-      return;
-    }
+  try {
+    WriteFileAtomically(path, brain_.SaveState());
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());  // the run goes on; the state is saved again at the next Rw
   }
-  std::filesystem::rename(tmp, path);
 }
 
 bool AgentStep::LoadStateFrom(const std::string& path) {
   if (!std::filesystem::exists(path)) return false;
-  std::ifstream in(path);
-  brain_.LoadState(std::string(std::istreambuf_iterator<char>(in), {}), path);
+  brain_.LoadState(ReadFileOrThrow(path), path);
   return true;
 }
 

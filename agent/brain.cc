@@ -1,6 +1,5 @@
 #include "agent/brain.h"
 
-#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/proto/agent_state.pb.h"
+#include "core/util/text_proto.h"
 
 namespace bioforage::agent {
 namespace {
@@ -24,23 +24,6 @@ namespace {
 constexpr const char* kStateHeader =
     "# bioforage agent state: bioforage.agent.AgentState (core/proto/agent_state.proto)\n";
 constexpr const char* kOldStateHeader = "bioforage-agent-state 1";
-
-// The first parse error of a text-format message, with its 1-based line.
-class FirstParseError : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column,
-                const std::string& message) override {
-    if (line_ > 0) return;
-    line_ = line + 1;
-    message_ = "column " + std::to_string(column + 1) + ": " + message;
-  }
-  int line() const { return line_; }
-  const std::string& message() const { return message_; }
-
- private:
-  int line_ = 0;
-  std::string message_ = "cannot parse the agent state";
-};
 
 // An agent state parsed from text, with the location of each field for errors.
 class StateText {
@@ -51,13 +34,7 @@ class StateText {
                         "an agent state in the old line format, no longer read; delete the file "
                         "to start the robot naive");
     }
-    google::protobuf::TextFormat::Parser parser;
-    FirstParseError error;
-    parser.RecordErrorsTo(&error);
-    parser.WriteLocationsTo(&tree_);
-    if (!parser.ParseFromString(text, &state_)) {
-      throw ConfigError(name_, error.line(), error.message());
-    }
+    ParseTextProto(text, name_, &state_, &tree_);
   }
 
   const AgentState& state() const { return state_; }

@@ -1,7 +1,6 @@
 #include "core/config.h"
 
 #include <google/protobuf/descriptor.h>
-#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
 #include <cmath>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "core/colours.h"
+#include "core/util/text_proto.h"
 
 namespace bioforage {
 
@@ -26,31 +26,6 @@ using google::protobuf::FieldDescriptor;
 using google::protobuf::Message;
 using google::protobuf::Reflection;
 using google::protobuf::TextFormat;
-
-// Collects the first parse error with its line (the parser reports 0-based lines).
-class FirstError : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column,
-                const std::string& message) override {
-    if (!has_error_) {
-      has_error_ = true;
-      line_ = line + 1;
-      column_ = column + 1;
-      message_ = message;
-    }
-  }
-  void AddWarning(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
-  bool has_error() const { return has_error_; }
-  int line() const { return line_; }
-  int column() const { return column_; }
-  const std::string& message() const { return message_; }
-
- private:
-  bool has_error_ = false;
-  int line_ = 0;
-  int column_ = 0;
-  std::string message_;
-};
 
 // A path into the config: field names, with an index after repeated fields.
 using PathPart = std::variant<const char*, int>;
@@ -374,15 +349,8 @@ std::string ReadFileOrThrow(const std::string& path) {
 
 config::Experiment ParseExperiment(const std::string& text, const std::string& name) {
   config::Experiment experiment;
-  TextFormat::Parser parser;
-  FirstError errors;
   TextFormat::ParseInfoTree tree;
-  parser.RecordErrorsTo(&errors);
-  parser.WriteLocationsTo(&tree);
-  if (!parser.ParseFromString(text, &experiment)) {
-    throw ConfigError(name, errors.line(),
-                      errors.has_error() ? errors.message() : "cannot parse the config");
-  }
+  ParseTextProto(text, name, &experiment, &tree);
   Validate(experiment, Locator(&tree, name));
   FillDefaults(&experiment);
   return experiment;

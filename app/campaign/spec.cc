@@ -1,7 +1,6 @@
 #include "app/campaign/spec.h"
 
 #include <google/protobuf/descriptor.h>
-#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
@@ -14,6 +13,7 @@
 #include "app/campaign/runs.h"
 #include "core/colours.h"
 #include "core/config.h"
+#include "core/util/text_proto.h"
 
 namespace bioforage::campaign {
 namespace {
@@ -21,27 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using google::protobuf::FieldDescriptor;
 using google::protobuf::TextFormat;
-
-// Collects the first parse error with its line (the parser reports 0-based lines).
-class FirstError : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber, const std::string& message) override {
-    if (!has_error_) {
-      has_error_ = true;
-      line_ = line + 1;
-      message_ = message;
-    }
-  }
-  void AddWarning(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
-  bool has_error() const { return has_error_; }
-  int line() const { return line_; }
-  const std::string& message() const { return message_; }
-
- private:
-  bool has_error_ = false;
-  int line_ = 0;
-  std::string message_;
-};
 
 // Lines of the spec's fields, for errors.
 class SpecLocator {
@@ -302,15 +281,8 @@ Campaign ParseCampaign(const std::string& text, const std::string& name,
                        const std::string& spec_dir, const std::string& data_dir) {
   Campaign campaign;
   campaign.spec_file = name;
-  TextFormat::Parser parser;
-  FirstError errors;
   TextFormat::ParseInfoTree tree;
-  parser.RecordErrorsTo(&errors);
-  parser.WriteLocationsTo(&tree);
-  if (!parser.ParseFromString(text, &campaign.spec)) {
-    throw ConfigError(name, errors.line(),
-                      errors.has_error() ? errors.message() : "cannot parse the campaign spec");
-  }
+  ParseTextProto(text, name, &campaign.spec, &tree);
   const Spec& spec = campaign.spec;
   const SpecLocator at(&tree, name, text);
   CheckSetsAndScalars(spec, at);
