@@ -36,6 +36,7 @@ bioforage_add_tests(unit/viz/*_test.cc unit 120 viz_ bioforage_viz bioforage_wor
 bioforage_add_tests(unit/app/*_test.cc unit 120 app_ bioforage_cli)
 bioforage_add_tests(integration/*_test.cc integration 600 integration_
                     bioforage_cli bioforage_world bioforage_agent bioforage_supervisor)
+add_subdirectory(interop)  # Fast DDS reads and writes our topics; skipped (said so) without it
 
 # Benchmarks print figures; they assert nothing.
 add_executable(bench_world bench/bench_world.cc)

@@ -2,6 +2,9 @@
 #ifndef BIOFORAGE_TESTS_TEST_UTIL_H_
 #define BIOFORAGE_TESTS_TEST_UTIL_H_
 
+#include <sys/types.h>
+
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +35,25 @@ void WriteFile(const std::string& path, const std::string& text);
 
 // Runs a command through /bin/sh and returns its exit code; output goes to `log` if given.
 int RunCommand(const std::string& command, const std::string& log = "");
+
+// A child process (argv[0] is the executable's path), in its own process group, its stdout and
+// stderr appended to `log`. Leaves nothing behind: the destructor stops it if it still runs.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::string& log);
+  ~Child();
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  // Waits up to `seconds` for it to exit: its exit code (128 + signal if killed), or nullopt.
+  std::optional<int> Wait(double seconds);
+  // SIGTERM, up to `seconds` to exit, then SIGKILL; returns the exit code.
+  int Stop(double seconds = 5.0);
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+};
 
 }  // namespace bioforage::testing
 
