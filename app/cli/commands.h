@@ -3,6 +3,8 @@
 #ifndef BIOFORAGE_CLI_COMMANDS_H_
 #define BIOFORAGE_CLI_COMMANDS_H_
 
+#include <string>
+
 namespace bioforage::cli {
 
 // argv[0] is the subcommand's name; the rest are its arguments.
@@ -11,6 +13,11 @@ int RecordMain(int argc, char** argv);    // bioforage record FILE: print a run 
 int RenderMain(int argc, char** argv);    // bioforage render RECORD --out FILE: pictures
 int CampaignMain(int argc, char** argv);  // bioforage campaign SPEC --jobs J --out DIR
 int ReportMain(int argc, char** argv);    // bioforage report DIR
+int TopicsMain(int argc, char** argv);    // bioforage topics: a domain's topics, endpoints, rates
+int EchoMain(int argc, char** argv);      // bioforage echo TOPIC: its samples, one line each
+
+// docs/outputs.md's topic table (Markdown), generated from the topic table of app/cli/topics.cc.
+std::string TopicTableMarkdown();
 
 }  // namespace bioforage::cli
 

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   if (command == "render") return bioforage::cli::RenderMain(argc - 1, argv + 1);
   if (command == "campaign") return bioforage::cli::CampaignMain(argc - 1, argv + 1);
   if (command == "report") return bioforage::cli::ReportMain(argc - 1, argv + 1);
+  if (command == "topics") return bioforage::cli::TopicsMain(argc - 1, argv + 1);
+  if (command == "echo") return bioforage::cli::EchoMain(argc - 1, argv + 1);
   std::fprintf(stderr, "bioforage: unknown command '%s'\n%s", command.c_str(), kUsage);
   return 2;
 }
