@@ -280,7 +280,10 @@ int Observe(const Options& opt) {
     });
     TakeAll<msg::SensorFrame>(frames, [&](const msg::SensorFrame& f) {
       if (f.robot_id() != opt.robot) sf.Fail("a frame of robot " + std::to_string(f.robot_id()));
-      if (f.tick() <= sf.last_tick) sf.Fail("frame ticks not increasing");
+      // The run's last frame (finished) repeats the last tick.
+      if (f.tick() < sf.last_tick || (f.tick() == sf.last_tick && !f.finished())) {
+        sf.Fail("frame ticks not increasing");
+      }
       if (f.width() == 0 || f.image().size() != 3u * f.width() * f.height()) {
         sf.Fail("image of " + std::to_string(f.image().size()) + " bytes for " +
                 std::to_string(f.width()) + " x " + std::to_string(f.height()));
