@@ -137,25 +137,26 @@ std::string TelemetryLine(const bioforage_msg_AgentTelemetry& t, int robot) {
 // --- The table -------------------------------------------------------------------------------
 
 // One reader of one topic, whatever its type.
-class Subscription {
+class EchoReader {
  public:
-  virtual ~Subscription() = default;
+  virtual ~EchoReader() = default;
   // Takes what arrived: f(line, source timestamp) per valid sample for the robot asked.
   virtual void Take(const std::function<void(const std::string&, dds_time_t)>& f) = 0;
 };
 
-template <typename T>
-class TypedSubscription : public Subscription {
+// A reader of the topic of traits Tr (transport/topics.h) with Tr's QoS, except the partition:
+// robot N's, or every robot's ("robot*") for robot -1 where Tr has one partition per robot.
+template <typename Tr>
+class TypedEchoReader : public EchoReader {
  public:
-  using LineFn = std::string (*)(const T&, int);
-  TypedSubscription(const dds::Participant& p, dds::WaitSet& waitset,
-                    const dds_topic_descriptor_t* desc, const std::string& name,
-                    const dds::QosSpec& qos, LineFn line, int robot)
-      : topic_(p, desc, name), reader_(p, topic_, qos), line_(line), robot_(robot) {
+  using Sample = typename Tr::Sample;
+  using LineFn = std::string (*)(const Sample&, int);
+  TypedEchoReader(const dds::Participant& p, dds::WaitSet& waitset, LineFn line, int robot)
+      : topic_(p), reader_(p, topic_, ReaderQos(robot)), line_(line), robot_(robot) {
     waitset.Attach(reader_);
   }
   void Take(const std::function<void(const std::string&, dds_time_t)>& f) override {
-    reader_.TakeAll([&](const T* s, const dds_sample_info_t& info) {
+    reader_.TakeAll([&](const Sample* s, const dds_sample_info_t& info) {
       if (s == nullptr) return;
       const std::string text = line_(*s, robot_);
       if (!text.empty()) f(text, info.source_timestamp);
@@ -163,8 +164,13 @@ class TypedSubscription : public Subscription {
   }
 
  private:
-  dds::Topic<T> topic_;
-  dds::Reader<T> reader_;
+  static dds::QosSpec ReaderQos(int robot) {
+    dds::QosSpec q = Tr::Qos(robot < 0 ? 0 : robot);
+    if (robot < 0 && !q.partition.empty()) q.partition = "robot*";
+    return q;
+  }
+  topics::Topic<Tr> topic_;
+  dds::Reader<Sample> reader_;
   LineFn line_;
   int robot_;
 };
@@ -173,67 +179,50 @@ struct TopicEntry {
   std::string name;      // for people: world-state
   std::string dds_name;  // bioforage_WorldState
   const dds_topic_descriptor_t* desc;
-  std::string key, partition, writers, readers, rate;
   dds::QosSpec qos;  // as the writers and their readers use it (sensor frames: robot 0's)
+  std::string key, partition, writers, readers, rate;
   // A reader of this topic: for robot N (its partition, its samples) or every robot (-1).
-  std::function<std::unique_ptr<Subscription>(const dds::Participant&, dds::WaitSet&, int)>
-      subscribe;
+  std::function<std::unique_ptr<EchoReader>(const dds::Participant&, dds::WaitSet&, int)> subscribe;
 };
 
-template <typename T>
-TopicEntry Entry(std::string name, const char* dds_name, const dds_topic_descriptor_t* desc,
-                 dds::QosSpec qos, std::string key, std::string partition, std::string writers,
-                 std::string readers, std::string rate,
-                 typename TypedSubscription<T>::LineFn line) {
-  TopicEntry e{std::move(name),
-               dds_name,
-               desc,
-               std::move(key),
-               std::move(partition),
-               std::move(writers),
-               std::move(readers),
-               std::move(rate),
-               qos,
-               nullptr};
-  const bool per_robot = !qos.partition.empty();
-  e.subscribe = [=](const dds::Participant& p, dds::WaitSet& ws, int robot) {
-    dds::QosSpec q = qos;
-    if (per_robot) q.partition = robot < 0 ? "robot*" : topics::RobotPartition(robot);
-    return std::unique_ptr<Subscription>(
-        new TypedSubscription<T>(p, ws, desc, dds_name, q, line, robot));
-  };
-  return e;
+template <typename Tr>
+TopicEntry Entry(std::string name, std::string key, std::string partition, std::string writers,
+                 std::string readers, std::string rate, typename TypedEchoReader<Tr>::LineFn line) {
+  return TopicEntry{
+      std::move(name),
+      Tr::kName,
+      Tr::Descriptor(),
+      Tr::Qos(0),
+      std::move(key),
+      std::move(partition),
+      std::move(writers),
+      std::move(readers),
+      std::move(rate),
+      [line](const dds::Participant& p, dds::WaitSet& ws, int robot) {
+        return std::unique_ptr<EchoReader>(new TypedEchoReader<Tr>(p, ws, line, robot));
+      }};
 }
 
 const std::vector<TopicEntry>& Topics() {
-  using namespace topics;  // NOLINT: the names and QoS of transport/topics.h
+  using namespace topics;  // NOLINT: the topic traits of transport/topics.h
   static const std::vector<TopicEntry> table = {
-      Entry<bioforage_msg_WorldState>("world-state", kWorldState, &bioforage_msg_WorldState_desc,
-                                      LockstepQos(), "-", "default", "world",
-                                      "supervisor, `bioforage run` (--view, --snapshot-every)",
-                                      "1 per tick", WorldStateLine),
-      Entry<bioforage_msg_SensorFrame>("sensor-frame", kSensorFrame,
-                                       &bioforage_msg_SensorFrame_desc, SensorFrameQos(0),
-                                       "robot_id", "`robot<N>`", "world (one writer per robot)",
-                                       "agent N", "1 per robot per tick", SensorFrameLine),
-      Entry<bioforage_msg_MotorCommand>(
-          "motor-command", kMotorCommand, &bioforage_msg_MotorCommand_desc, LockstepQos(),
-          "robot_id", "default", "agent N", "world", "1 per robot per tick, and a hello (tick -1)",
-          MotorCommandLine),
-      Entry<bioforage_msg_TargetState>("target-state", kTargetState,
-                                       &bioforage_msg_TargetState_desc, LockstepQos(), "-",
-                                       "default", "supervisor", "world, `bioforage run`",
-                                       "1 per tick, and one at start (tick -1)", TargetStateLine),
-      Entry<bioforage_msg_Reward>("reward", kReward, &bioforage_msg_Reward_desc, RewardQos(), "-",
-                                  "default", "supervisor", "agents, `bioforage run`", "1 per Rw",
-                                  RewardLine),
-      Entry<bioforage_msg_TargetContact>(
-          "target-contact", kTargetContact, &bioforage_msg_TargetContact_desc, EventQos(), "-",
-          "default", "world", "`bioforage run`", "1 per tick per robot on the active target",
-          TargetContactLine),
-      Entry<bioforage_msg_AgentTelemetry>(
-          "agent-telemetry", kAgentTelemetry, &bioforage_msg_AgentTelemetry_desc, EventQos(),
-          "robot_id", "default", "agent N", "supervisor", "1 per agent per Rw", TelemetryLine),
+      Entry<WorldStateTopic>("world-state", "-", "default", "world",
+                             "supervisor, `bioforage run` (--view, --snapshot-every)", "1 per tick",
+                             WorldStateLine),
+      Entry<SensorFrameTopic>("sensor-frame", "robot_id", "`robot<N>`",
+                              "world (one writer per robot)", "agent N", "1 per robot per tick",
+                              SensorFrameLine),
+      Entry<MotorCommandTopic>("motor-command", "robot_id", "default", "agent N", "world",
+                               "1 per robot per tick, and a hello (tick -1)", MotorCommandLine),
+      Entry<TargetStateTopic>("target-state", "-", "default", "supervisor",
+                              "world, `bioforage run`", "1 per tick, and one at start (tick -1)",
+                              TargetStateLine),
+      Entry<RewardTopic>("reward", "-", "default", "supervisor", "agents, `bioforage run`",
+                         "1 per Rw", RewardLine),
+      Entry<TargetContactTopic>("target-contact", "-", "default", "world", "`bioforage run`",
+                                "1 per tick per robot on the active target", TargetContactLine),
+      Entry<AgentTelemetryTopic>("agent-telemetry", "robot_id", "default", "agent N", "supervisor",
+                                 "1 per agent per Rw", TelemetryLine),
   };
   return table;
 }
@@ -339,7 +328,7 @@ int ListTopics(int domain, double wait_s, bool rates) {
       dds::Check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr),
                  "read DCPSParticipant"));
   dds::WaitSet waitset(participant);
-  std::vector<std::unique_ptr<Subscription>> readers;
+  std::vector<std::unique_ptr<EchoReader>> readers;
   std::vector<Rate> rate(Topics().size());
   if (rates) {
     for (const TopicEntry& e : Topics()) readers.push_back(e.subscribe(participant, waitset, -1));
@@ -402,7 +391,7 @@ int Echo(const EchoOptions& opt) {
   if (e == nullptr) throw UsageError("TOPIC: no topic '" + opt.topic + "'");
   dds::Participant participant(opt.domain);
   dds::WaitSet waitset(participant);
-  std::unique_ptr<Subscription> sub = e->subscribe(participant, waitset, opt.robot);
+  std::unique_ptr<EchoReader> sub = e->subscribe(participant, waitset, opt.robot);
   std::fprintf(stderr, "bioforage echo: %s (%s) on domain %d%s; Ctrl-C stops\n", e->name.c_str(),
                e->dds_name.c_str(), opt.domain,
                opt.robot >= 0 ? (", robot " + std::to_string(opt.robot)).c_str() : "");
