@@ -3,6 +3,7 @@
 // read: the same seed gives the same events with and without them).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -12,11 +13,12 @@
 namespace bioforage {
 namespace {
 
+using std::chrono::seconds;
 using testing::BinDir;
-using testing::Child;
 using testing::ReadFile;
 using testing::RunCommand;
 using testing::ScratchDir;
+using testing::Start;
 using testing::UniqueDomain;
 
 std::vector<std::string> Lines(const std::string& text) {
@@ -46,8 +48,8 @@ std::vector<std::string> RunArgs(const std::string& domain, const std::string& o
 TEST(IntegrationEchoTest, EchoPrintsLivePosesAndTopicsListsTheRun) {
   ScratchDir dir("echo");
   const std::string d = std::to_string(UniqueDomain());
-  Child run(RunArgs(d, dir.path() + "/out", {"--cycles", "100", "--realtime"}),
-            dir.path() + "/run.log");
+  auto run = Start(RunArgs(d, dir.path() + "/out", {"--cycles", "100", "--realtime"}),
+                   dir.path() + "/run.log");
   std::string out;
   ASSERT_EQ(Tool(dir, "echo world-state --domain " + d + " --count 5 --timeout 60", &out), 0)
       << out << ReadFile(dir.path() + "/tool.err");
@@ -93,17 +95,20 @@ TEST(IntegrationEchoTest, EchoPrintsLivePosesAndTopicsListsTheRun) {
 TEST(IntegrationEchoTest, ObserversDoNotChangeTheRun) {
   ScratchDir dir("echo-same");
   const std::vector<std::string> seed = {"--cycles", "2", "--seed", "3"};
-  Child plain(RunArgs(std::to_string(UniqueDomain()), dir.path() + "/plain", seed),
-              dir.path() + "/plain.log");
-  ASSERT_EQ(plain.Wait(200), 0) << ReadFile(dir.path() + "/plain.log");
+  auto plain = Start(RunArgs(std::to_string(UniqueDomain()), dir.path() + "/plain", seed),
+                     dir.path() + "/plain.log");
+  ASSERT_TRUE(plain.Wait(seconds(200))) << ReadFile(dir.path() + "/plain.log");
+  ASSERT_EQ(plain.exit_code(), 0) << ReadFile(dir.path() + "/plain.log");
 
   const std::string d = std::to_string(UniqueDomain());
   const std::string bin = BinDir() + "/bioforage";
-  Child echo_commands({bin, "echo", "motor-command", "--domain", d}, dir.path() + "/mc.log");
-  Child echo_frames({bin, "echo", "sensor-frame", "--domain", d}, dir.path() + "/sf.log");
-  Child rates({bin, "topics", "--rate", "--wait", "100", "--domain", d}, dir.path() + "/rates.log");
-  Child observed(RunArgs(d, dir.path() + "/observed", seed), dir.path() + "/observed.log");
-  ASSERT_EQ(observed.Wait(200), 0) << ReadFile(dir.path() + "/observed.log");
+  auto echo_commands = Start({bin, "echo", "motor-command", "--domain", d}, dir.path() + "/mc.log");
+  auto echo_frames = Start({bin, "echo", "sensor-frame", "--domain", d}, dir.path() + "/sf.log");
+  auto rates =
+      Start({bin, "topics", "--rate", "--wait", "100", "--domain", d}, dir.path() + "/rates.log");
+  auto observed = Start(RunArgs(d, dir.path() + "/observed", seed), dir.path() + "/observed.log");
+  ASSERT_TRUE(observed.Wait(seconds(200))) << ReadFile(dir.path() + "/observed.log");
+  ASSERT_EQ(observed.exit_code(), 0) << ReadFile(dir.path() + "/observed.log");
   EXPECT_NE(ReadFile(dir.path() + "/mc.log").find("robot=1 tick="), std::string::npos);
   EXPECT_EQ(ReadFile(dir.path() + "/plain/events.csv"),
             ReadFile(dir.path() + "/observed/events.csv"));

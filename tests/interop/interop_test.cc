@@ -4,6 +4,7 @@
 // bioforage agent, it is that robot's agent and the world obeys its motor commands.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -13,10 +14,11 @@
 namespace bioforage {
 namespace {
 
+using std::chrono::seconds;
 using testing::BinDir;
-using testing::Child;
 using testing::ReadFile;
 using testing::ScratchDir;
+using testing::Start;
 using testing::UniqueDomain;
 
 // The peer's command line: the loopback profile, the domain, the mode and its flags.
@@ -38,24 +40,22 @@ TEST(InteropTest, FastDdsReadsWorldStateRwTargetStateAndFrames) {
   const config::Experiment cfg = DefaultExperiment();
   const std::string peer_log = dir.path() + "/peer.log";
   // The peer first, so it is there from the run's first tick.
-  Child peer(PeerArgs(domain, {"--robot", "2", "--robots", "3", "observe", "--samples", "50",
-                               "--arena-x", std::to_string(cfg.arena().width_m() / 2), "--arena-y",
-                               std::to_string(cfg.arena().height_m() / 2)}),
-             peer_log);
+  auto peer = Start(PeerArgs(domain, {"--robot", "2", "--robots", "3", "observe", "--samples", "50",
+                                      "--arena-x", std::to_string(cfg.arena().width_m() / 2),
+                                      "--arena-y", std::to_string(cfg.arena().height_m() / 2)}),
+                    peer_log);
   const std::string run_log = dir.path() + "/run.log";
-  Child run({BinDir() + "/bioforage", "run", "--robots", "3", "--cycles", "3", "--seed", "5",
-             "--domain", std::to_string(domain), "--quiet", "--out", dir.path() + "/out"},
-            run_log);
-  const auto peer_rc = peer.Wait(200);
-  ASSERT_TRUE(peer_rc.has_value()) << "the peer did not finish\n" << ReadFile(peer_log);
-  EXPECT_EQ(*peer_rc, 0) << ReadFile(peer_log);
+  auto run = Start({BinDir() + "/bioforage", "run", "--robots", "3", "--cycles", "3", "--seed", "5",
+                    "--domain", std::to_string(domain), "--quiet", "--out", dir.path() + "/out"},
+                   run_log);
+  ASSERT_TRUE(peer.Wait(seconds(200))) << "the peer did not finish\n" << ReadFile(peer_log);
+  EXPECT_EQ(peer.exit_code(), 0) << ReadFile(peer_log);
   const std::string log = ReadFile(peer_log);
   EXPECT_NE(log.find("image 64 x 32 (6144 bytes)"), std::string::npos) << log;
   EXPECT_NE(log.find("type bioforage::msg::WorldState"), std::string::npos) << log;
   EXPECT_NE(log.find("all bound to 127.0.0.1"), std::string::npos) << log;
-  const auto run_rc = run.Wait(200);
-  ASSERT_TRUE(run_rc.has_value()) << ReadFile(run_log);
-  EXPECT_EQ(*run_rc, 0) << ReadFile(run_log);
+  ASSERT_TRUE(run.Wait(seconds(200))) << ReadFile(run_log);
+  EXPECT_EQ(run.exit_code(), 0) << ReadFile(run_log);
 }
 
 TEST(InteropTest, WorldObeysAFastDdsAgentsMotorCommands) {
@@ -69,19 +69,20 @@ TEST(InteropTest, WorldObeysAFastDdsAgentsMotorCommands) {
   const std::string bin = BinDir();
   // Robot 0 has a bioforage agent; robot 1's agent is the Fast DDS peer.
   const std::string world_log = dir.path() + "/world.log";
-  Child world({bin + "/world", "--config", config, "--domain", d}, world_log);
-  Child supervisor({bin + "/supervisor", "--config", config, "--domain", d, "--out", dir.path()},
-                   dir.path() + "/supervisor.log");
-  Child agent({bin + "/agent", "--config", config, "--domain", d, "--id", "0"},
-              dir.path() + "/agent-0.log");
+  auto world = Start({bin + "/world", "--config", config, "--domain", d}, world_log);
+  auto supervisor =
+      Start({bin + "/supervisor", "--config", config, "--domain", d, "--out", dir.path()},
+            dir.path() + "/supervisor.log");
+  auto agent = Start({bin + "/agent", "--config", config, "--domain", d, "--id", "0"},
+                     dir.path() + "/agent-0.log");
   const std::string peer_log = dir.path() + "/peer.log";
-  Child peer(PeerArgs(std::stoi(d), {"--robot", "1", "--robots", "2", "drive", "--wheel-base",
-                                     std::to_string(cfg.robot().wheel_base_m()), "--period",
-                                     std::to_string(cfg.physics().control_period_s())}),
-             peer_log);
-  const auto peer_rc = peer.Wait(200);
-  ASSERT_TRUE(peer_rc.has_value()) << "the peer did not finish\n" << ReadFile(peer_log);
-  EXPECT_EQ(*peer_rc, 0) << ReadFile(peer_log) << ReadFile(world_log);
+  auto peer =
+      Start(PeerArgs(std::stoi(d), {"--robot", "1", "--robots", "2", "drive", "--wheel-base",
+                                    std::to_string(cfg.robot().wheel_base_m()), "--period",
+                                    std::to_string(cfg.physics().control_period_s())}),
+            peer_log);
+  ASSERT_TRUE(peer.Wait(seconds(200))) << "the peer did not finish\n" << ReadFile(peer_log);
+  EXPECT_EQ(peer.exit_code(), 0) << ReadFile(peer_log) << ReadFile(world_log);
   const std::string wlog = ReadFile(world_log);
   EXPECT_NE(wlog.find("starting with 2 of 2 agents"), std::string::npos) << wlog;
   EXPECT_NE(wlog.find("agent 1 joined"), std::string::npos) << wlog;

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace bioforage::testing {
 
@@ -96,57 +97,62 @@ int RunCommand(const std::string& command, const std::string& log) {
   return 128 + WTERMSIG(status);
 }
 
-Child::Child(const std::vector<std::string>& argv, const std::string& log) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_ = fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed for " + argv.at(0));
-  if (pid_ == 0) {
+Child Start(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed for " + args.at(0));
+  if (pid == 0) {
     setpgid(0, 0);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       dup2(fd, 1);
       dup2(fd, 2);
       close(fd);
     }
-    execv(args[0], args.data());
+    execv(argv[0], argv.data());
     _exit(127);
   }
-  setpgid(pid_, pid_);
+  setpgid(pid, pid);
+  return Child(pid);
 }
+
+Child::Child(Child&& other) noexcept
+    : pid_(std::exchange(other.pid_, -1)), ended_(other.ended_), exit_code_(other.exit_code_) {}
 
 Child::~Child() {
-  if (!exit_code_) Stop();
+  if (pid_ > 0 && !ended_) {
+    kill(-pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
 }
 
-std::optional<int> Child::Wait(double seconds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (!exit_code_) {
+bool Child::Wait(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!ended_) {
     int status = 0;
     const pid_t r = waitpid(pid_, &status, WNOHANG);
     if (r == pid_) {
+      ended_ = true;
       exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     } else if (r < 0 || std::chrono::steady_clock::now() >= deadline) {
-      break;
+      return false;
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
-  return exit_code_;
+  return true;
 }
 
-int Child::Stop(double seconds) {
-  if (!exit_code_) {
-    kill(pid_, SIGTERM);
-    if (!Wait(seconds)) {
-      kill(-pid_, SIGKILL);
-      int status = 0;
-      waitpid(pid_, &status, 0);
-      exit_code_ = 128 + SIGKILL;
-    }
+void Child::Stop(std::chrono::milliseconds grace) {
+  if (ended_) return;
+  kill(-pid_, SIGTERM);
+  if (!Wait(grace)) {
+    kill(-pid_, SIGKILL);
+    Wait(std::chrono::milliseconds(5000));
   }
-  return *exit_code_;
 }
 
 }  // namespace bioforage::testing

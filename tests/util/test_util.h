@@ -4,7 +4,7 @@
 
 #include <sys/types.h>
 
-#include <optional>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -36,24 +36,32 @@ void WriteFile(const std::string& path, const std::string& text);
 // Runs a command through /bin/sh and returns its exit code; output goes to `log` if given.
 int RunCommand(const std::string& command, const std::string& log = "");
 
-// A child process (argv[0] is the executable's path), in its own process group, its stdout and
-// stderr appended to `log`. Leaves nothing behind: the destructor stops it if it still runs.
+// A child process in its own process group, stdout and stderr to a log; the same calls as
+// process/child.h's Child on main, which replaces this one at the merge. Leaves nothing behind:
+// the destructor SIGKILLs its process group if it still runs, and reaps it.
 class Child {
  public:
-  Child(const std::vector<std::string>& argv, const std::string& log);
-  ~Child();
+  explicit Child(pid_t pid) : pid_(pid) {}
+  Child(Child&& other) noexcept;
+  Child& operator=(Child&&) = delete;
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
-  // Waits up to `seconds` for it to exit: its exit code (128 + signal if killed), or nullopt.
-  std::optional<int> Wait(double seconds);
-  // SIGTERM, up to `seconds` to exit, then SIGKILL; returns the exit code.
-  int Stop(double seconds = 5.0);
-  pid_t pid() const { return pid_; }
+  ~Child();
+  // Waits up to `timeout` for the child to end; true if it has.
+  bool Wait(std::chrono::milliseconds timeout);
+  // Its exit code once it ended (128 + signal if a signal ended it).
+  int exit_code() const { return exit_code_; }
+  // SIGTERM to the group, up to `grace` for the child to end, then SIGKILL.
+  void Stop(std::chrono::milliseconds grace);
 
  private:
   pid_t pid_ = -1;
-  std::optional<int> exit_code_;
+  bool ended_ = false;
+  int exit_code_ = 0;
 };
+
+// Starts `args` (args[0] a path) with stdout and stderr to `log` (truncated).
+Child Start(const std::vector<std::string>& args, const std::string& log);
 
 }  // namespace bioforage::testing
 
