@@ -50,6 +50,12 @@ TEST(IntegrationEchoTest, EchoPrintsLivePosesAndTopicsListsTheRun) {
   const std::string d = std::to_string(UniqueDomain());
   auto run = Start(RunArgs(d, dir.path() + "/out", {"--cycles", "100", "--realtime"}),
                    dir.path() + "/run.log");
+  // SIGTERM, so the launcher stops the world, supervisor and agents it started (each in its own
+  // process group) before it goes.
+  struct StopRun {
+    decltype(run)& child;
+    ~StopRun() { child.Stop(seconds(20)); }
+  } stop_run{run};
   std::string out;
   ASSERT_EQ(Tool(dir, "echo world-state --domain " + d + " --count 5 --timeout 60", &out), 0)
       << out << ReadFile(dir.path() + "/tool.err");
