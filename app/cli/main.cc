@@ -4,6 +4,8 @@
 //   bioforage render    draw a recorded run (PNG or video)
 //   bioforage campaign  run every combination of a campaign spec, J at a time
 //   bioforage report    the paper's tables and figures from campaign folders
+//   bioforage topics    a running experiment's DDS topics, writers and readers
+//   bioforage echo      a topic's samples live, one line each
 // Each subcommand parses its own flags (process/flags.h): `bioforage COMMAND --help`.
 #include <cstdio>
 #include <cstring>
@@ -29,6 +31,9 @@ constexpr Command kCommands[] = {
     {"campaign", "Run every combination of a campaign spec, J runs at a time",
      bioforage::cli::CampaignMain},
     {"report", "The paper's tables and figures from campaign folders", bioforage::cli::ReportMain},
+    {"topics", "List a running experiment's DDS topics with their writers and readers",
+     bioforage::cli::TopicsMain},
+    {"echo", "Print a topic's samples live, one line each (read-only)", bioforage::cli::EchoMain},
 };
 
 }  // namespace
