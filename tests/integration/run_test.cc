@@ -30,6 +30,7 @@ using std::chrono::milliseconds;
 using std::chrono::seconds;
 using testing::BinDir;
 using testing::CountLines;
+using testing::CountLinesContaining;
 using testing::ReadFile;
 using testing::RunCommand;
 using testing::ScratchDir;
@@ -339,7 +340,7 @@ TEST(IntegrationRunTest, BadCommandSamplesAreDroppedCountedAndLogged) {
   ASSERT_TRUE(launcher.Wait(seconds(120))) << ReadFile(world_log);
   EXPECT_EQ(launcher.exit_code(), kExitMaxSimTime) << ReadFile(dir.path() + "/launcher.log");
   const std::string final_log = ReadFile(world_log);
-  const int logged = CountLines(final_log, "world: dropped a command from robot");
+  const int logged = CountLinesContaining(final_log, "world: dropped a command from robot");
   EXPECT_GE(logged, 4);
   EXPECT_NE(final_log.find(", " + std::to_string(logged) + " samples dropped"), std::string::npos)
       << final_log;

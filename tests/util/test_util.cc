@@ -152,4 +152,11 @@ int CountLines(const std::string& text, const std::string& prefix) {
   return n;
 }
 
+int CountLinesContaining(const std::string& text, const std::string& part) {
+  std::istringstream in(text);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += line.find(part) != std::string::npos;
+  return n;
+}
+
 }  // namespace bioforage::testing

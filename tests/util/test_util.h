@@ -67,6 +67,8 @@ nlohmann::json ReadJson(const std::string& path);
 
 // The lines of `text` that start with `prefix`.
 int CountLines(const std::string& text, const std::string& prefix);
+// The number of lines of `text` that contain `part` anywhere (log lines carry a timestamp).
+int CountLinesContaining(const std::string& text, const std::string& part);
 
 }  // namespace bioforage::testing
 
