@@ -1,0 +1,22 @@
+// The report of one run folder (run.pb, summary.json, no runs/): the specialisation figure
+// (thresholds.png), Rw time and space per cycle (rw_time.png), the final top-down picture with
+// trails (topdown.png), report.md and report.html. Written by `bioforage run` at the end and by
+// `bioforage report RUN_DIR`.
+#ifndef BIOFORAGE_APP_REPORT_RUN_REPORT_H_
+#define BIOFORAGE_APP_REPORT_RUN_REPORT_H_
+
+#include <string>
+#include <vector>
+
+namespace bioforage::report {
+
+// Writes DIR's pictures and report.md/report.html (into `out_dir`, or DIR if empty); returns
+// the files written (full paths); never throws for a missing plotting interpreter (returns why
+// in *error, which may be null). `python` runs DATA_DIR/scripts/report_plots.py; "" means
+// DefaultPython(). Throws std::runtime_error only if DIR has no readable record.
+std::vector<std::string> WriteRunReport(const std::string& run_dir, const std::string& python,
+                                        std::string* error, const std::string& out_dir = "");
+
+}  // namespace bioforage::report
+
+#endif  // BIOFORAGE_APP_REPORT_RUN_REPORT_H_
