@@ -3,7 +3,7 @@
 # in-process; cli/main.cc is the `bioforage` executable.
 file(GLOB _campaign_srcs CONFIGURE_DEPENDS campaign/*.cc report/*.cc)
 add_library(bioforage_campaign STATIC ${_campaign_srcs})
-target_link_libraries(bioforage_campaign PUBLIC bioforage_core bioforage_process)
+target_link_libraries(bioforage_campaign PUBLIC bioforage_core bioforage_process bioforage_viz)
 target_compile_options(bioforage_campaign PRIVATE ${BIOFORAGE_WARNINGS})
 
 file(GLOB _cli_srcs CONFIGURE_DEPENDS cli/*.cc)

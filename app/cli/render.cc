@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <stdexcept>
@@ -15,10 +14,8 @@
 #include <vector>
 
 #include "app/cli/commands.h"
-#include "core/colours.h"
-#include "core/config.h"
-#include "core/record_io.h"
 #include "process/flags.h"
+#include "viz/record_frames.h"
 #include "viz/topdown.h"
 
 namespace bioforage::cli {
@@ -32,119 +29,6 @@ int BadInput(const std::string& message) {
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-struct Record {
-  config::Experiment config;
-  std::vector<record::Poses> poses;
-  std::vector<record::Cycle> cycles;  // in cycle order
-  std::vector<record::Retrieval> retrievals;
-};
-
-// Cycle k (1-based) covers the poses with tick in (T[k-1], T[k]], T being the Rw ticks; the
-// cycle after the last Rw, if poses follow it, is the incomplete cycle N + 1.
-struct Cycles {
-  std::vector<int64_t> rw_tick;  // rw_tick[k - 1] = tick of Rw k
-  int complete = 0;
-  int available = 0;
-  int64_t Begin(int k) const {  // exclusive
-    return k <= 1 ? std::numeric_limits<int64_t>::min() : rw_tick[k - 2];
-  }
-  int64_t End(int k) const {  // inclusive
-    return k <= complete ? rw_tick[k - 1] : std::numeric_limits<int64_t>::max();
-  }
-};
-
-Cycles CountCycles(const Record& rec) {
-  Cycles c;
-  for (const record::Cycle& cy : rec.cycles) c.rw_tick.push_back(cy.tick());
-  c.complete = static_cast<int>(c.rw_tick.size());
-  c.available = c.complete;
-  const int64_t last = c.complete > 0 ? c.rw_tick.back() : std::numeric_limits<int64_t>::min();
-  for (const record::Poses& p : rec.poses) {
-    if (p.tick() > last) {
-      c.available = c.complete + 1;
-      break;
-    }
-  }
-  return c;
-}
-
-std::string Caption(const Record& rec, const Cycles& cycles, int k, const record::Poses& at,
-                    const std::vector<int>& retrieved_by) {
-  const config::Experiment& cfg = rec.config;
-  char head[256];
-  std::snprintf(head, sizeof(head), "%s %s | seed %llu | %d robots | cycle %d/%d%s | t %.1f s",
-                cfg.arena().name().c_str(), cfg.arena().arena_class().c_str(),
-                static_cast<unsigned long long>(cfg.seed()), cfg.robots(), k, cycles.complete,
-                k > cycles.complete ? " (incomplete)" : "", at.sim_time());
-  std::string text = head;
-  std::string takers;
-  for (size_t i = 0; i < retrieved_by.size(); ++i) {
-    if (retrieved_by[i] < 0) continue;
-    const int colour = cfg.target(static_cast<int>(i)).colour();
-    takers += std::string(takers.empty() ? "" : " ") + Letter(colour) + ":" +
-              std::to_string(retrieved_by[i]);
-  }
-  if (!takers.empty()) text += " | " + takers;
-  return text;
-}
-
-// Draws cycles [k1, k2]; calls emit for each frame (every pose, or every `every`-th and the
-// cycle's last, when `all_frames`; otherwise only the cycle's last pose).
-template <typename Emit>
-void Frames(const Record& rec, const Cycles& cycles, int k1, int k2, bool all_frames, int every,
-            const viz::TopDownStyle& style, Emit emit) {
-  const config::Experiment& cfg = rec.config;
-  const int n = cfg.robots();
-  for (int k = k1; k <= k2; ++k) {
-    const int64_t begin = cycles.Begin(k), end = cycles.End(k);
-    viz::TopDownState state;
-    state.trails.assign(n, {});
-    state.alive.assign(n, true);
-    state.poses.assign(n, Pose2{});
-    state.retrieved_by.assign(cfg.target_size(), -1);
-    // The trail starts where the robot was when the cycle began.
-    const record::Poses* before = nullptr;
-    std::vector<const record::Poses*> in;
-    for (const record::Poses& p : rec.poses) {
-      if (p.tick() <= begin) before = &p;
-      if (p.tick() > begin && p.tick() <= end) in.push_back(&p);
-    }
-    if (in.empty()) continue;
-    if (before != nullptr) {
-      for (const record::RobotPose& rp : before->robot()) {
-        if (rp.robot_id() >= 0 && rp.robot_id() < n) {
-          state.trails[rp.robot_id()].push_back({rp.x(), rp.y()});
-        }
-      }
-    }
-    size_t next_retrieval = 0;
-    std::vector<const record::Retrieval*> taken;
-    for (const record::Retrieval& r : rec.retrievals) {
-      if (r.cycle() == k - 1) taken.push_back(&r);
-    }
-    for (size_t i = 0; i < in.size(); ++i) {
-      const record::Poses& p = *in[i];
-      for (const record::RobotPose& rp : p.robot()) {
-        if (rp.robot_id() < 0 || rp.robot_id() >= n) continue;
-        state.poses[rp.robot_id()] = {rp.x(), rp.y(), rp.theta()};
-        state.alive[rp.robot_id()] = !rp.has_alive() || rp.alive();
-        state.trails[rp.robot_id()].push_back({rp.x(), rp.y()});
-      }
-      while (next_retrieval < taken.size() && taken[next_retrieval]->tick() <= p.tick()) {
-        const record::Retrieval& r = *taken[next_retrieval++];
-        if (r.target() >= 0 && r.target() < cfg.target_size()) {
-          state.retrieved_by[r.target()] = r.robot_id();
-        }
-      }
-      const bool last = i + 1 == in.size();
-      if (!last && (!all_frames || i % every != 0)) continue;
-      state.active_target = p.active_target();
-      state.caption = Caption(rec, cycles, k, p, state.retrieved_by);
-      emit(viz::DrawTopDown(cfg, state, style));
-    }
-  }
 }
 
 struct RenderFlags {
@@ -192,36 +76,8 @@ void AddRenderFlags(CLI::App& app, RenderFlags* f) {
   app.footer("Exit codes: 0 written, 1 cannot write, 2 bad input (flags, record, cycle range).");
 }
 
-// Reads the record's config, poses, cycles and retrievals; throws std::runtime_error.
-Record LoadRecord(const std::string& path) {
-  Record rec;
-  bool have_header = false;
-  ReadRecord(path, [&](const record::RecordEntry& e) {
-    switch (e.entry_case()) {
-      case record::RecordEntry::kHeader:
-        if (!have_header) rec.config = e.header().config();
-        have_header = true;
-        break;
-      case record::RecordEntry::kPoses:
-        rec.poses.push_back(e.poses());
-        break;
-      case record::RecordEntry::kCycle:
-        rec.cycles.push_back(e.cycle());
-        break;
-      case record::RecordEntry::kRetrieval:
-        rec.retrievals.push_back(e.retrieval());
-        break;
-      default:
-        break;
-    }
-  });
-  if (!have_header) throw std::runtime_error(path + " has no header");
-  ValidateExperiment(rec.config, path + " (header config)");
-  return rec;
-}
-
 // Empty if cycle k can be drawn, else why not.
-std::string OutOfRange(const Cycles& cycles, long long k, const char* what,
+std::string OutOfRange(const viz::Cycles& cycles, long long k, const char* what,
                        const std::string& path) {
   if (k <= cycles.available) return "";
   return std::string(what) + " " + std::to_string(k) + " is out of range: " + path +
@@ -229,14 +85,13 @@ std::string OutOfRange(const Cycles& cycles, long long k, const char* what,
          (cycles.available > cycles.complete ? " (the last incomplete)" : "");
 }
 
-int WritePng(const RenderFlags& f, const Record& rec, const Cycles& cycles,
+int WritePng(const RenderFlags& f, const viz::DrawnRecord& rec, const viz::Cycles& cycles,
              const viz::TopDownStyle& style) {
   const int k = f.cycle > 0 ? f.cycle : std::max(cycles.complete, 1);
   if (const std::string why = OutOfRange(cycles, k, "cycle", f.record_path); !why.empty()) {
     return BadInput(why);
   }
-  cv::Mat last;
-  Frames(rec, cycles, k, k, false, 1, style, [&](const cv::Mat& img) { last = img; });
+  const cv::Mat last = viz::DrawCycleEnd(rec, cycles, k, style);
   if (last.empty()) return BadInput("cycle " + std::to_string(k) + " has no poses");
   try {
     if (!cv::imwrite(f.out, last)) {
@@ -251,7 +106,7 @@ int WritePng(const RenderFlags& f, const Record& rec, const Cycles& cycles,
   return kExitOk;
 }
 
-int WriteVideo(const RenderFlags& f, const Record& rec, const Cycles& cycles,
+int WriteVideo(const RenderFlags& f, const viz::DrawnRecord& rec, const viz::Cycles& cycles,
                const viz::TopDownStyle& style, bool mp4) {
   int k1 = 1, k2 = cycles.available;
   if (f.cycle > 0) k1 = k2 = f.cycle;
@@ -283,7 +138,7 @@ int WriteVideo(const RenderFlags& f, const Record& rec, const Cycles& cycles,
     return kExitFailure;
   }
   long long frames = 0;
-  Frames(rec, cycles, k1, k2, true, f.every, style, [&](const cv::Mat& img) {
+  viz::DrawFrames(rec, cycles, k1, k2, true, f.every, style, [&](const cv::Mat& img) {
     writer.write(img);
     ++frames;
   });
@@ -306,13 +161,13 @@ int Render(const RenderFlags& f) {
   const bool video = ext == ".mp4" || ext == ".avi";
   if (!png && !video) return BadInput("--out must end in .png, .mp4 or .avi: " + f.out);
   if (png && (f.from > 0 || f.to > 0)) return BadInput("--from/--to make a video; use --cycle K");
-  Record rec;
+  viz::DrawnRecord rec;
   try {
-    rec = LoadRecord(f.record_path);
+    rec = viz::LoadDrawnRecord(f.record_path);
   } catch (const std::exception& e) {  // unreadable, not a record, a bad header config
     return BadInput(e.what());
   }
-  const Cycles cycles = CountCycles(rec);
+  const viz::Cycles cycles = viz::CountCycles(rec);
   if (cycles.available == 0) return BadInput(f.record_path + " has no poses to draw");
   viz::TopDownStyle style;
   style.px_per_m = f.px_per_m;

@@ -81,7 +81,9 @@ ReportInput CollectRuns(const std::vector<std::string>& dirs, int window) {
     const fs::path runs_dir = fs::path(dir) / "runs";
     std::error_code ec;
     if (!fs::is_directory(runs_dir, ec)) {
-      throw ConfigError(dir, 0, "not a campaign folder: it has no runs/ folder");
+      throw ConfigError(dir, 0,
+                        "not a campaign folder: it has no runs/ folder (one run's folder, with "
+                        "run.pb, is reported on its own: bioforage report RUN_DIR)");
     }
     input.sources.push_back(dir);
     if (input.title.empty()) input.title = SpecTitle(dir);

@@ -7,36 +7,34 @@
 #include "app/report/stats.h"
 
 namespace bioforage::report {
+
+std::string MarkdownTable::str() const {
+  std::string out = Line(header_) + "|";
+  for (size_t i = 0; i < header_.size(); ++i) out += " --- |";
+  out += "\n";
+  for (const auto& r : rows_) out += Line(r);
+  return out + "\n";
+}
+
+std::string MarkdownTable::Line(const std::vector<std::string>& cells) const {
+  std::string out = "|";
+  for (const std::string& c : cells) {
+    const std::string cell = c.empty() ? empty_cell_ : c;
+    std::string escaped;
+    for (char ch : cell) escaped += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    out += " " + escaped + " |";
+  }
+  return out + "\n";
+}
+
 namespace {
 
 using campaign::Num;
 
 // A Markdown table; an empty cell is shown as kNoRuns.
-class Table {
+class Table : public MarkdownTable {
  public:
-  explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
-  void Row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
-  std::string str() const {
-    std::string out = Line(header_) + "|";
-    for (size_t i = 0; i < header_.size(); ++i) out += " --- |";
-    out += "\n";
-    for (const auto& r : rows_) out += Line(r);
-    return out + "\n";
-  }
-
- private:
-  static std::string Line(const std::vector<std::string>& cells) {
-    std::string out = "|";
-    for (const std::string& c : cells) {
-      const std::string cell = c.empty() ? kNoRuns : c;
-      std::string escaped;
-      for (char ch : cell) escaped += ch == '|' ? std::string("\\|") : std::string(1, ch);
-      out += " " + escaped + " |";
-    }
-    return out + "\n";
-  }
-  std::vector<std::string> header_;
-  std::vector<std::vector<std::string>> rows_;
+  explicit Table(std::vector<std::string> header) : MarkdownTable(std::move(header), kNoRuns) {}
 };
 
 using Runs = std::vector<const RunMetrics*>;

@@ -6,9 +6,12 @@
 
 #include "app/campaign/format.h"
 #include "app/report/analyse.h"
+#include "app/report/html.h"
 #include "app/report/markdown.h"
 #include "app/report/plots.h"
 #include "app/report/report_json.h"
+#include "app/report/run_report.h"
+#include "core/config.h"
 #include "core/exit_codes.h"
 #include "core/util/atomic_file.h"
 
@@ -16,8 +19,32 @@ namespace bioforage::campaign {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// `bioforage report RUN_DIR`: the single run's report (app/report/run_report.h).
+int MakeRunReport(const std::string& dir, const std::string& out_dir, const std::string& python) {
+  std::string error;
+  std::vector<std::string> written;
+  try {
+    written = report::WriteRunReport(dir, python, &error, out_dir);
+  } catch (const std::exception& e) {
+    throw ConfigError(dir, 0, std::string("not a readable run folder: ") + e.what());
+  }
+  for (const std::string& f : written) spdlog::info("wrote {}", f);
+  if (!error.empty()) {
+    spdlog::error("pictures missing: {}", error);
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
 int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir, int window,
                const std::string& python, const std::string& data_dir) {
+  if (dirs.size() == 1 && report::IsRunFolder(dirs.front())) {
+    return MakeRunReport(dirs.front(), out_dir, python);
+  }
   const report::ReportInput input = report::CollectRuns(dirs, window);
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -43,13 +70,16 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
   }
   const std::string report = (fs::path(out_dir) / "report.md").string();
   try {
-    WriteFileAtomically(report, report::ReportMarkdown(input, plots, plot_error));
+    const std::string md = report::ReportMarkdown(input, plots, plot_error);
+    WriteFileAtomically(report, md);
+    report::WriteHtmlReport(md, "Campaign report" + (input.title.empty() ? "" : ": " + input.title),
+                            out_dir);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kExitFailure;
   }
-  spdlog::info("{} runs ({} incomplete left out) -> {}", input.runs.size(), input.incomplete,
-               report);
+  spdlog::info("{} runs ({} incomplete left out) -> {} and report.html", input.runs.size(),
+               input.incomplete, report);
   if (!plot_error.empty()) {
     spdlog::error("plots missing: {}", plot_error);
     return kExitFailure;
