@@ -99,10 +99,12 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
 int ReportCommand(int argc, char** argv, const CommandEnv& env) {
   CLI::App app(
       "Reads the runs of one or more campaign folders (shards are merged) and writes "
-      "OUTDIR/report.md with the paper's tables, OUTDIR/report_data.json, and PNG plots drawn by "
+      "OUTDIR/report.md and report.html with the paper's tables, OUTDIR/report_data.json, and PNG "
+      "plots drawn by "
       "DATA_DIR/scripts/report_plots.py (" +
           env.data_dir +
-          "/scripts). Exit: 0 done, 1 the "
+          "/scripts). One run's folder (run.pb, no runs/) gets the run report: thresholds.png, "
+          "rw_time.png, topdown.png, report.md, report.html. Exit: 0 done, 1 the "
           "plots could not be drawn (report.md says why), 2 bad input.",
       "bioforage report");
   CommonFlags common;
@@ -111,7 +113,7 @@ int ReportCommand(int argc, char** argv, const CommandEnv& env) {
   std::string out_dir;
   int window = metrics::kSolutionWindow;
   std::string python = env.python;
-  app.add_option("dirs", dirs, "Campaign folders (each with runs/)")
+  app.add_option("dirs", dirs, "Campaign folders (each with runs/), or one run's folder")
       ->type_name("DIR...")
       ->required();
   app.add_option("--out", out_dir, "Where the report goes")
