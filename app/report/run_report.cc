@@ -125,6 +125,20 @@ std::string Emergence(const Json& summary) {
   const Json& e = summary["emergence"];
   if (e.is_number_integer()) return "The solution emerged at cycle " + e.dump() + ".";
   if (!e.is_object()) return "";
+  if (e.contains("cycle") && e["cycle"].is_number_integer()) {
+    std::string s = "The solution";
+    if (e.contains("solution") && e["solution"].is_string()) {
+      s += " **" + e["solution"].get<std::string>() + "**";
+    }
+    s += " emerged at cycle " + e["cycle"].dump();
+    for (const char* key : {"stable_window", "window"}) {
+      if (e.contains(key) && e[key].is_number_integer()) {
+        s += " (stable for " + e[key].dump() + " cycles after it)";
+        break;
+      }
+    }
+    return s + ".";
+  }
   std::string s = "Emergence:";
   for (const auto& [key, value] : e.items()) {
     s += " " + key + " = " + (value.is_string() ? value.get<std::string>() : value.dump()) + ";";
@@ -277,6 +291,7 @@ std::vector<std::string> WriteRunReport(const std::string& run_dir, const std::s
     errors.push_back(e.what());
   }
   try {
+    fs::remove(out / "topdown.png", ec);
     const std::string why = WriteTopDown(run_dir, (out / "topdown.png").string());
     (why.empty() ? pictures : errors).push_back(why.empty() ? "topdown.png" : why);
   } catch (const std::exception& e) {
