@@ -226,13 +226,17 @@ std::string RunMarkdown(const RunInput& in, const std::vector<std::string>& pict
      << (m.complete ? "" : " (incomplete)") << ". I_ina = " << Num(c.brain().i_ina(), 1) << ".\n\n";
   if (!plot_error.empty()) md << "**Pictures missing**: " << plot_error << "\n\n";
   md << "## Solution\n\n";
-  md << "**" << (m.solution_string.empty() ? "no robot kept a target" : m.solution_string)
-     << "** over the last " << m.window << " cycles (a robot keeps a colour it retrieved in at "
-     << "least 20 % of them)";
-  if (!m.specialisation.empty()) {
-    md << "; specialisation S(w) at the end = " << Num(m.specialisation.back(), 2);
+  if (m.cycles == 0) {
+    md << "No Rw cycle was completed: no solution yet.\n\n";
+  } else {
+    md << "**" << (m.solution_string.empty() ? "no robot kept a target" : m.solution_string)
+       << "** over the last " << m.window << " cycles (a robot keeps a colour it retrieved in at "
+       << "least 20 % of them)";
+    if (!m.specialisation.empty()) {
+      md << "; specialisation S(w) at the end = " << Num(m.specialisation.back(), 2);
+    }
+    md << ".\n\n";
   }
-  md << ".\n\n";
   if (const std::string e = Emergence(in.summary); !e.empty()) md << e << "\n\n";
   ThresholdTable(in, &md);
   md << image("thresholds.png", "Each robot's g_a V_th per colour against the Rw cycle");
