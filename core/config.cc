@@ -303,6 +303,10 @@ void Validate(const config::Experiment& e, const Locator& at) {
   if (!(tm.join_wait_s() >= 0)) at.Fail({"timing", "join_wait_s"}, "must be >= 0");
   if (tm.record_pose_every() < 1) at.Fail({"timing", "record_pose_every"}, "must be >= 1");
   if (!(e.max_sim_time_s() >= 0)) at.Fail({"max_sim_time_s"}, "max_sim_time_s must be >= 0");
+  if (e.until_stable_cycles() < 0) {
+    at.Fail({"until_stable_cycles"}, "until_stable_cycles must be >= 0 (0: off), got " +
+                                         std::to_string(e.until_stable_cycles()));
+  }
 }
 
 // Sets every unset singular field to its default, recursively.

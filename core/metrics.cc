@@ -43,6 +43,7 @@ constexpr StatusNames kStatusNames[] = {
     {RunStatus::kFailed, "failed", "failed"},
     {RunStatus::kInterrupted, "interrupted", "interrupted"},
     {RunStatus::kWorldGone, "world_gone", "world gone"},
+    {RunStatus::kStable, "stable", "stable"},
 };
 
 const StatusNames& NamesOf(RunStatus status) {
@@ -120,6 +121,17 @@ std::string SolutionString(const Solution& solution, const std::vector<int>& seq
     }
   }
   return out;
+}
+
+Solution SolutionAt(const std::vector<CycleRecord>& cycles, int robots, size_t end, int window) {
+  return SolutionOverWindow(cycles, robots, end, SolutionWindow(end, window));
+}
+
+void StableSolution::Add(const CycleRecord& cycle) {
+  cycles_.push_back(cycle);
+  Solution now = SolutionAt(cycles_, robots_, cycles_.size(), window_);
+  if (since_ == 0 || now != solution_) since_ = static_cast<int>(cycles_.size());
+  solution_ = std::move(now);
 }
 
 bool CycleMatches(const CycleRecord& cycle, const Solution& solution) {
@@ -234,7 +246,8 @@ std::optional<RunStatus> ParseRunStatus(const std::string& text) {
 }
 
 bool IsSuccess(RunStatus status) {
-  return status == RunStatus::kOk || status == RunStatus::kMaxSimTime;
+  return status == RunStatus::kOk || status == RunStatus::kMaxSimTime ||
+         status == RunStatus::kStable;
 }
 
 double SocialEntropy(const Solution& solution) {

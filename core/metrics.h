@@ -6,6 +6,7 @@
 #ifndef BIOFORAGE_METRICS_H_
 #define BIOFORAGE_METRICS_H_
 
+#include <algorithm>
 #include <cstddef>
 #include <optional>
 #include <set>
@@ -43,6 +44,37 @@ Solution SolutionOverWindow(const std::vector<CycleRecord>& cycles, int robots, 
 // their colours in `sequence` (colour values), colours inside a robot in sequence order, robots
 // with no colour left out; a single colour is written without braces.
 std::string SolutionString(const Solution& solution, const std::vector<int>& sequence);
+
+// The solution the summary would give had the run ended after `end` cycles: SolutionOverWindow
+// over the last SolutionWindow(end, window) cycles.
+Solution SolutionAt(const std::vector<CycleRecord>& cycles, int robots, size_t end,
+                    int window = kSolutionWindow);
+
+// The "stable for W cycles" rule of --until-stable (docs/model.md). After each Rw k, S_k is
+// SolutionAt(cycles, robots, k, W); the stretch is the run of Rw ending at k with S equal to S_k;
+// the solution is stable at k once that stretch is W Rw long (S_{k-W+1} = ... = S_k). A solution
+// with shared colours (R_{Y,R} and R_{R,V}) counts like any other: it is stable if it repeats.
+class StableSolution {
+ public:
+  StableSolution(int robots, int window) : robots_(robots), window_(std::max(window, 1)) {}
+  // Adds Rw k = cycles().size() + 1; its retrievers and colours are all that is used.
+  void Add(const CycleRecord& cycle);
+  const std::vector<CycleRecord>& cycles() const { return cycles_; }
+  const Solution& solution() const { return solution_; }  // S_k; empty sets before the first Rw
+  int window() const { return window_; }
+  int since() const { return since_; }  // first Rw of the current stretch; 0 before the first
+  int length() const {                  // Rw in the current stretch
+    return since_ == 0 ? 0 : static_cast<int>(cycles_.size()) - since_ + 1;
+  }
+  bool stable() const { return length() >= window_; }
+
+ private:
+  int robots_;
+  int window_;
+  std::vector<CycleRecord> cycles_;
+  Solution solution_;
+  int since_ = 0;
+};
 
 // True if every retrieval of the cycle was made by a robot whose solution has that colour.
 bool CycleMatches(const CycleRecord& cycle, const Solution& solution);
@@ -107,12 +139,13 @@ enum class RunStatus {
   kFailed,       // failed / failed
   kInterrupted,  // interrupted / interrupted: SIGINT or SIGTERM
   kWorldGone,    // world_gone / world gone: the world process vanished
+  kStable,       // stable / stable: the solution was stable for until_stable_cycles, a success
 };
 std::string RunStatusName(RunStatus status);
 std::string RunStatusReason(RunStatus status);
 // Either spelling of a status; nullopt for anything else.
 std::optional<RunStatus> ParseRunStatus(const std::string& text);
-// kOk or kMaxSimTime.
+// kOk, kMaxSimTime or kStable.
 bool IsSuccess(RunStatus status);
 
 // Balch's simple social entropy H = -sum_k p_k log2 p_k over the classes of robots with the

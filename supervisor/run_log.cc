@@ -162,6 +162,9 @@ void RunLog::Finish(metrics::RunStatus status, int64_t ticks, double sim_time, d
   end->set_sim_time(sim_time);
   end->set_wall_time_s(wall_time_s);
   end->set_reason(reason);
+  const metrics::StableSolution stability = Stability();
+  end->set_stable_window(stability.window());
+  end->set_stable_since_cycle(stability.since());
   record_->Write(entry);
   WriteSummary(true, reason, ticks, sim_time, wall_time_s);
 }
@@ -215,6 +218,13 @@ std::vector<metrics::CycleRecord> RunLog::CycleRecords() const {
     records.push_back(r);
   }
   return records;
+}
+
+metrics::StableSolution RunLog::Stability() const {
+  const int w = config_.until_stable_cycles();
+  metrics::StableSolution stability(config_.robots(), w > 0 ? w : metrics::kSolutionWindow);
+  for (const metrics::CycleRecord& r : CycleRecords()) stability.Add(r);
+  return stability;
 }
 
 metrics::DiversitySeries RunLog::Diversity() const {
@@ -301,6 +311,16 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
   for (int r = 0; r < robots; ++r) j["robots"].push_back(RobotJson(r, solution, sequence));
   j["solution"] = metrics::SolutionString(solution, sequence);
   j["solution_window"] = window;
+  // The --until-stable rule (docs/model.md): the solution of the last Rw, the first Rw of the
+  // stretch over which it has held (the emergence cycle) and whether that stretch reached W.
+  const metrics::StableSolution stability = Stability();
+  j["until_stable_cycles"] = config_.until_stable_cycles();
+  j["stable"] = {{"window", stability.window()},
+                 {"stable", stability.stable()},
+                 {"since_cycle", stability.since()},
+                 {"length_cycles", stability.length()},
+                 {"solution", metrics::SolutionString(stability.solution(), sequence)}};
+  j["i_ina"] = config_.brain().i_ina();
   j["specialisation"] = {{"window", window},
                          {"values", metrics::SpecialisationIndex(records, solution, window)}};
   // D(k), k = 0 (the start) .. cycles_completed: metrics::DiversityOverCycles, as the report.

@@ -67,6 +67,9 @@ class RunLog {
  private:
   std::vector<metrics::CycleRecord> CycleRecords() const;
   metrics::DiversitySeries Diversity() const;
+  // The cycles replayed through the --until-stable rule (window until_stable_cycles, or
+  // metrics::kSolutionWindow when off), as the sequencer applied it.
+  metrics::StableSolution Stability() const;
   nlohmann::ordered_json RobotJson(int robot, const metrics::Solution& solution,
                                    const std::vector<int>& sequence) const;
   void WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,

@@ -10,8 +10,11 @@ namespace bioforage::supervisor {
 Sequencer::Sequencer(const config::Experiment& config)
     : robots_(config.robots()),
       cycles_wanted_(config.cycles()),
+      until_stable_(config.until_stable_cycles()),
       max_sim_time_s_(config.max_sim_time_s()),
-      travelled_at_last_rw_(config.robots(), 0.0) {
+      travelled_at_last_rw_(config.robots(), 0.0),
+      stability_(config.robots(), config.until_stable_cycles() > 0 ? config.until_stable_cycles()
+                                                                   : metrics::kSolutionWindow) {
   for (config::Colour c : ParseSequence(config.sequence())) {
     int index = -1;
     for (int i = 0; i < config.target_size(); ++i) {
@@ -73,7 +76,15 @@ Sequencer::Result Sequencer::Step(int64_t tick, double sim_time, const std::vect
       last_rw_time_ = sim_time;
       retrievers_.assign(sequence_targets_.size(), -1);
       pos_ = 0;
-      if (cycles_ >= cycles_wanted_) {
+      metrics::CycleRecord record;
+      record.cycle = rw.cycle;
+      record.colours = rw.colours;
+      record.retrievers = rw.retrievers;
+      stability_.Add(record);
+      if (until_stable_ > 0 && stability_.stable()) {
+        finished_ = true;
+        end_reason_ = metrics::RunStatusReason(metrics::RunStatus::kStable);
+      } else if (cycles_ >= cycles_wanted_) {
         finished_ = true;
         end_reason_ = "cycles done";
       }

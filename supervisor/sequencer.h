@@ -1,6 +1,8 @@
 // The supervisor's pure logic: the activation sequence. Only one target is active at a time; when
 // a robot's centre enters it, it is retrieved and the next target of the sequence becomes active;
 // when the last one is retrieved the global reward Rw is given and the sequence starts again.
+// The run ends after `cycles` Rw, at max_sim_time_s, or (until_stable_cycles W > 0) once the
+// solution has been the same for W Rw (metrics::StableSolution), whichever comes first.
 #ifndef BIOFORAGE_SUPERVISOR_SEQUENCER_H_
 #define BIOFORAGE_SUPERVISOR_SEQUENCER_H_
 
@@ -9,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/metrics.h"
 #include "core/proto/config.pb.h"
 
 namespace bioforage::supervisor {
@@ -53,6 +56,9 @@ class Sequencer {
   int cycles_completed() const { return cycles_; }
   bool finished() const { return finished_; }
   const std::string& end_reason() const { return end_reason_; }
+  // The solution so far and its stretch (window until_stable_cycles, or metrics::kSolutionWindow
+  // when off); with until_stable_cycles > 0 the run ends "stable" once stability().stable().
+  const metrics::StableSolution& stability() const { return stability_; }
   // Length of the closed tour through the targets in sequence order, m (the normaliser of
   // `space`: the least distance one robot alone needs per cycle, from target centre to centre).
   double tour_length_m() const { return tour_length_m_; }
@@ -63,6 +69,7 @@ class Sequencer {
   std::vector<int> sequence_colours_;
   int robots_;
   int cycles_wanted_;
+  int until_stable_;
   double max_sim_time_s_;
   double tour_length_m_ = 0.0;
   int pos_ = 0;
@@ -72,6 +79,7 @@ class Sequencer {
   double last_rw_time_ = 0.0;
   std::vector<double> travelled_at_last_rw_;
   std::vector<int> retrievers_;
+  metrics::StableSolution stability_;
 };
 
 }  // namespace bioforage::supervisor

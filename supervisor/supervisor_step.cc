@@ -79,7 +79,14 @@ int SupervisorStep::Finish(double wall_s) {
   spdlog::info("{}: {} Rw cycles in {} ticks, {:.1f} s simulated, {:.2f} s wall, {:.0f} ticks/s",
                sequencer_.end_reason(), sequencer_.cycles_completed(), ticks(), last_sim_time_,
                wall_s, ticks() / std::max(1e-9, wall_s));
-  return sequencer_.cycles_completed() >= cfg_.cycles() ? kExitOk : kExitMaxSimTime;
+  const bool stable =
+      sequencer_.end_reason() == metrics::RunStatusReason(metrics::RunStatus::kStable);
+  if (stable) {
+    spdlog::info("the solution has held since Rw {} ({} Rw, --until-stable {})",
+                 sequencer_.stability().since(), sequencer_.stability().length(),
+                 sequencer_.stability().window());
+  }
+  return stable || sequencer_.cycles_completed() >= cfg_.cycles() ? kExitOk : kExitMaxSimTime;
 }
 
 }  // namespace bioforage::supervisor

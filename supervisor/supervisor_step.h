@@ -42,8 +42,8 @@ class SupervisorStep {
   bool finished() const { return sequencer_.finished(); }
   // Ends the run log early ("interrupted", "world gone").
   void Abort(const std::string& reason, double wall_s);
-  // Ends the run log after the sequencer finished; returns the exit code (kExitMaxSimTime if
-  // max_sim_time_s stopped the run before the cycles asked).
+  // Ends the run log after the sequencer finished; returns the exit code (kExitOk for "cycles
+  // done" and "stable", kExitMaxSimTime if max_sim_time_s stopped the run before either).
   int Finish(double wall_s);
 
   int64_t ticks() const { return last_tick_ + 1; }

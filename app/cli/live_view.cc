@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/colours.h"
+#include "core/metrics.h"
 #include "core/util/clock.h"
 #include "transport/dds.h"
 #include "transport/topics.h"
@@ -29,7 +30,10 @@ struct Observer::Impl {
         rewards(participant, reward_topic, topics::RewardQos()),
         contacts(participant, contact_topic, topics::EventQos()),
         waitset(participant),
-        out(out_dir) {
+        out(out_dir),
+        stability(c.robots(), c.until_stable_cycles() > 0 ? c.until_stable_cycles()
+                                                          : metrics::kSolutionWindow) {
+    for (config::Colour colour : ParseSequence(cfg.sequence())) sequence.push_back(colour);
     waitset.Attach(targets);
     waitset.Attach(rewards);
     waitset.Attach(contacts);
@@ -98,14 +102,42 @@ struct Observer::Impl {
     }
   }
 
+  // A retrieval into the record of its cycle (only the first robot on a target in a tick).
+  void Keep(const bioforage_msg_TargetContact& c) {
+    if (c.colour <= 0 || c.cycle < 0) return;
+    Retrievals& r = by_cycle[c.cycle + 1];
+    if (c.tick == r.last_tick) return;
+    r.last_tick = c.tick;
+    r.record.colours.push_back(c.colour);
+    r.record.retrievers.push_back(c.robot_id);
+  }
+
+  // Rw `cycle` closes its record: the solution so far moves on.
+  void CloseCycle(int cycle) {
+    const auto it = by_cycle.find(cycle);
+    metrics::CycleRecord record;
+    if (it != by_cycle.end()) record = std::move(it->second.record);
+    record.cycle = cycle;
+    stability.Add(record);
+    by_cycle.erase(by_cycle.begin(), by_cycle.upper_bound(cycle));
+  }
+
   void Poll(std::chrono::milliseconds timeout) {
     waitset.Wait(timeout);
     TakeStates();
+    // Retrievals are kept before the Rw they belong to closes them.
+    std::vector<bioforage_msg_TargetContact> fresh;
+    contacts.TakeAll([&](const bioforage_msg_TargetContact* c, const dds_sample_info_t&) {
+      if (c == nullptr) return;
+      fresh.push_back(*c);
+      Keep(*c);
+    });
     targets.TakeAll([&](const bioforage_msg_TargetState* t, const dds_sample_info_t&) {
       if (t != nullptr && t->tick > tick) tick = t->tick;
     });
     rewards.TakeAll([&](const bioforage_msg_Reward* r, const dds_sample_info_t&) {
       if (r == nullptr || r->cycle <= cycle) return;
+      for (int k = cycle + 1; k <= r->cycle; ++k) CloseCycle(k);
       cycle = r->cycle;
       last_rw_time = r->rw_time;
       last_cycle_takers = current_takers;
@@ -117,17 +149,18 @@ struct Observer::Impl {
       for (auto& t : picture.trails) t.clear();
       std::fill(picture.retrieved_by.begin(), picture.retrieved_by.end(), -1);
     });
-    contacts.TakeAll([&](const bioforage_msg_TargetContact* c, const dds_sample_info_t&) {
-      if (c == nullptr || c->colour <= 0) return;
+    for (const bioforage_msg_TargetContact& contact : fresh) {
+      const bioforage_msg_TargetContact* c = &contact;
+      if (c->colour <= 0) continue;
       // Only the first robot on the target retrieves it; later ones in the same tick do not.
-      if (c->tick == last_contact_tick) return;
+      if (c->tick == last_contact_tick) continue;
       last_contact_tick = c->tick;
       if (!current_takers.empty()) current_takers += " ";
       current_takers += std::string(1, Letter(c->colour)) + ":R" + std::to_string(c->robot_id);
       if (c->target >= 0 && c->target < static_cast<int>(picture.retrieved_by.size())) {
         picture.retrieved_by[c->target] = c->robot_id;
       }
-    });
+    }
     const double now = NowSeconds();
     if (window && now - last_drawn > 0.05) {
       last_drawn = now;
@@ -145,6 +178,13 @@ struct Observer::Impl {
   dds::Reader<bioforage_msg_TargetContact> contacts;
   dds::WaitSet waitset;
   std::string out;
+  struct Retrievals {
+    metrics::CycleRecord record;
+    long long last_tick = -1;
+  };
+  std::map<int, Retrievals> by_cycle;  // by Rw number, until that Rw arrives
+  metrics::StableSolution stability;
+  std::vector<int> sequence;  // colour values
   int cycle = 0;
   long long tick = 0;
   double last_rw_time = 0.0;
@@ -171,5 +211,11 @@ double Observer::last_rw_time() const { return impl_->last_rw_time; }
 std::string Observer::last_takers() const {
   return impl_->current_takers.empty() ? impl_->last_cycle_takers : impl_->current_takers;
 }
+
+std::string Observer::solution_so_far() const {
+  return metrics::SolutionString(impl_->stability.solution(), impl_->sequence);
+}
+int Observer::solution_held() const { return impl_->stability.length(); }
+int Observer::solution_window() const { return impl_->stability.window(); }
 
 }  // namespace bioforage::cli

@@ -28,6 +28,12 @@ class Observer {
   long long tick() const;           // latest tick acknowledged by the supervisor
   double last_rw_time() const;      // s between the last two Rw
   std::string last_takers() const;  // who took which target in the current/last cycle, "B:2 Y:0"
+  // The solution so far, from the retrievals seen, by the --until-stable rule of the run
+  // (metrics::StableSolution, window until_stable_cycles or metrics::kSolutionWindow): the
+  // paper's notation ("" before the first Rw), and the Rw it has held for, of window().
+  std::string solution_so_far() const;
+  int solution_held() const;
+  int solution_window() const;
 
  private:
   struct Impl;

@@ -13,12 +13,16 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
+#include "app/cli/closing_summary.h"
 #include "app/cli/commands.h"
 #include "app/cli/live_view.h"
+#include "app/report/run_report.h"
 #include "core/config.h"
 #include "core/util/atomic_file.h"
 #include "core/util/clock.h"
@@ -47,6 +51,7 @@ struct RunFlags {
   double alpha = 1.0;
   std::string sequence;
   double max_sim_time_s = 0;
+  int until_stable = 0;
   std::string out;
   int domain = 0;
   bool realtime = false;
@@ -61,6 +66,7 @@ struct RunFlags {
   CLI::Option* alpha_opt = nullptr;
   CLI::Option* sequence_opt = nullptr;
   CLI::Option* max_sim_time_opt = nullptr;
+  CLI::Option* until_stable_opt = nullptr;
   CLI::Option* domain_opt = nullptr;
 };
 
@@ -89,6 +95,13 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
           ->type_name("S")
           ->check(CLI::NonNegativeNumber)
           ->default_str("the config's");
+  f->until_stable_opt =
+      app.add_option("--until-stable", f->until_stable,
+                     "End the run (exit 0, status stable) once the solution has been the same for "
+                     "W Rw cycles; --cycles stays the maximum; 0: off")
+          ->type_name("W")
+          ->check(CLI::NonNegativeNumber)
+          ->default_str("the config's until_stable_cycles, 0 (off) in the default experiment");
   app.add_option("--out", f->out, "Output folder")
       ->type_name("DIR")
       ->default_str("runs/YYYYmmdd-HHMMSS-seedS");
@@ -110,8 +123,10 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
   app.add_flag("--agent-state", f->agent_state,
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
   app.footer(
-      "Starts the world, the supervisor and N agents over DDS (loopback). Exit codes: 0 when K "
-      "Rw cycles are done, 1 a process failed, 2 bad input, 3 stopped at --max-sim-time first, "
+      "Starts the world, the supervisor and N agents over DDS (loopback); at the end writes the "
+      "run's pictures and report.html into OUT and prints a closing summary. Exit codes: 0 when "
+      "K Rw cycles are done or the solution was stable for W, 1 a process failed, 2 bad input, 3 "
+      "stopped at --max-sim-time first, "
       "130 interrupted (SIGINT), 143 terminated (SIGTERM).");
 }
 
@@ -131,6 +146,7 @@ config::Experiment ExperimentFromFlags(const RunFlags& f) {
   if (f.alpha_opt->count() > 0) cfg.mutable_brain()->set_alpha(f.alpha);
   if (f.sequence_opt->count() > 0) cfg.set_sequence(f.sequence);
   if (f.max_sim_time_opt->count() > 0) cfg.set_max_sim_time_s(f.max_sim_time_s);
+  if (f.until_stable_opt->count() > 0) cfg.set_until_stable_cycles(f.until_stable);
   ValidateExperiment(cfg, "command line");
   return cfg;
 }
@@ -159,6 +175,32 @@ KillAgent ParseKillAgent(const std::string& v, int robots) {
     throw UsageError("--kill-agent " + v + ": no such robot or cycle");
   }
   return k;
+}
+
+// The place where `bioforage run` draws the run's pictures and report.html at its end:
+// report::WriteRunReport (app/report/run_report.h) on the run folder. Never throws: a failure
+// to draw is reported in the closing summary and does not fail the run.
+RunPictures WriteRunPictures(const std::string& out_dir) {
+  RunPictures pictures;
+  try {
+    pictures.files = report::WriteRunReport(out_dir, "", &pictures.error);
+    if (pictures.files.empty() && pictures.error.empty()) pictures.error = "nothing was drawn";
+  } catch (const std::exception& e) {
+    pictures.error = e.what();
+  }
+  return pictures;
+}
+
+// The closing summary from OUT/summary.json (the supervisor's, not the observer's view).
+std::string ClosingSummaryOf(const std::string& out_dir, const RunPictures& pictures) {
+  const std::string path = out_dir + "/summary.json";
+  std::ifstream in(path);
+  if (!in) return "bioforage: no summary: cannot read " + path + "\n";
+  try {
+    return ClosingSummary(nlohmann::json::parse(in), out_dir, pictures);
+  } catch (const std::exception& e) {
+    return "bioforage: no summary: " + path + ": " + e.what() + "\n";
+  }
 }
 
 std::string DefaultOutDir(uint64_t seed) {
@@ -209,6 +251,11 @@ class Launcher {
           "bioforage: %d Rw cycles in %.1f s wall, start-up included (%.0f ticks/s); results in "
           "%s (summary.json, events.csv, run.pb, logs/)\n",
           observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
+      std::fflush(stdout);
+    }
+    if (result == kExitOk || result == kExitMaxSimTime) {
+      const RunPictures pictures = WriteRunPictures(out_);
+      std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
       std::fflush(stdout);
     }
     return result;
@@ -331,7 +378,15 @@ class Launcher {
                   static_cast<long long>(observer_->tick()),
                   observer_->tick() / std::max(1e-9, now - start), observer_->last_rw_time());
     line += buf;
-    if (!observer_->last_takers().empty()) line += " | " + observer_->last_takers();
+    // Who took what until the first Rw, then the solution forming (one line on a terminal).
+    const std::string solution = observer_->solution_so_far();
+    if (solution.empty() && !observer_->last_takers().empty()) {
+      line += " | " + observer_->last_takers();
+    } else if (!solution.empty()) {
+      line += " | solution so far: " + solution + " (held " +
+              std::to_string(observer_->solution_held()) + " of " +
+              std::to_string(observer_->solution_window()) + " Rw)";
+    }
     if (tty_) {
       std::printf("\r\033[K%s%s", line.c_str(), final ? "\n" : "");
     } else {

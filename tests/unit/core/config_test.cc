@@ -125,6 +125,17 @@ TEST(ConfigTest, AlphaOutOfRange) {
   ExpectError(BasePlus("brain {\n  alpha: 1.5\n}\n"), 5, "alpha must be in [0, 1], got 1.5");
 }
 
+TEST(ConfigTest, NegativeUntilStable) {
+  ExpectError(BasePlus("until_stable_cycles: -1\n"), 4, "until_stable_cycles must be >= 0");
+}
+
+TEST(ConfigTest, UntilStableIsOffByDefault) {
+  EXPECT_EQ(ParseExperiment(kBase, "my.textproto").until_stable_cycles(), 0);
+  EXPECT_EQ(
+      ParseExperiment(BasePlus("until_stable_cycles: 10\n"), "my.textproto").until_stable_cycles(),
+      10);
+}
+
 TEST(ConfigTest, CircleArena) {
   const config::Experiment e = ParseExperiment(
       "arena { shape: CIRCLE diameter_m: 3 }\n"

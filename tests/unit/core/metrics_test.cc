@@ -214,7 +214,7 @@ TEST(SolutionWindow, TheNominalWindowCutToTheRun) {
 TEST(RunStatus, OneNameAndOneReasonEach) {
   const RunStatus all[] = {RunStatus::kPending,    RunStatus::kRunning, RunStatus::kOk,
                            RunStatus::kMaxSimTime, RunStatus::kFailed,  RunStatus::kInterrupted,
-                           RunStatus::kWorldGone};
+                           RunStatus::kWorldGone,  RunStatus::kStable};
   std::set<std::string> names;
   for (RunStatus s : all) {
     EXPECT_EQ(ParseRunStatus(RunStatusName(s)), s);
@@ -230,6 +230,57 @@ TEST(RunStatus, OneNameAndOneReasonEach) {
   EXPECT_FALSE(ParseRunStatus("max-sim-time").has_value());
   EXPECT_TRUE(IsSuccess(RunStatus::kMaxSimTime));
   EXPECT_FALSE(IsSuccess(RunStatus::kInterrupted));
+  EXPECT_TRUE(IsSuccess(RunStatus::kStable));
+  EXPECT_EQ(RunStatusName(RunStatus::kStable), "stable");
+}
+
+TEST(SolutionAt, TheSummarysSolutionHadTheRunEndedThere) {
+  std::vector<CycleRecord> cycles;
+  for (int k = 1; k <= 12; ++k)
+    cycles.push_back(
+        Cycle(k, k <= 2 ? std::vector<int>{0, 0, 0, 0} : std::vector<int>{0, 1, 2, 1}));
+  EXPECT_EQ(SolutionAt(cycles, 3, 1), (Solution{{B, Y, R, V}, {}, {}}));
+  // Over the last 10 of 12 cycles robot 0's {Y, R, V} of cycles 1-2 is below the 20 % share.
+  EXPECT_EQ(SolutionAt(cycles, 3, 12), (Solution{{B}, {Y, V}, {R}}));
+  EXPECT_EQ(SolutionAt(cycles, 3, 12), SolutionOverWindow(cycles, 3, 12, 10));
+}
+
+TEST(StableSolution, StableOnceTheSameSolutionHeldForTheWindow) {
+  StableSolution s(3, 3);
+  EXPECT_EQ(s.since(), 0);
+  EXPECT_FALSE(s.stable());
+  s.Add(Cycle(1, {0, 0, 0, 0}));  // S_1 = R_{B,Y,R,V}
+  EXPECT_EQ(s.since(), 1);
+  s.Add(Cycle(2, {0, 1, 2, 1}));  // S_2: both cycles count
+  EXPECT_EQ(s.since(), 2);
+  for (int k = 3; k <= 4; ++k) s.Add(Cycle(k, {0, 1, 2, 1}));
+  // S_3 (cycles 1-3) still holds cycle 1's robot-0 colours; S_4 (cycles 2-4) is the division.
+  EXPECT_EQ(s.since(), 4);
+  EXPECT_EQ(s.length(), 1);
+  EXPECT_FALSE(s.stable());
+  s.Add(Cycle(5, {0, 1, 2, 1}));
+  EXPECT_FALSE(s.stable());
+  s.Add(Cycle(6, {0, 1, 2, 1}));
+  EXPECT_TRUE(s.stable());
+  EXPECT_EQ(s.since(), 4);
+  EXPECT_EQ(s.length(), 3);
+  EXPECT_EQ(SolutionString(s.solution(), kBYRV), "R_B - R_{Y,V} - R_R");
+  // A different solution starts a new stretch.
+  s.Add(Cycle(7, {2, 1, 2, 1}));
+  EXPECT_EQ(s.since(), 7);
+  EXPECT_FALSE(s.stable());
+}
+
+TEST(StableSolution, SharedColoursAreStableIfTheyRepeat) {
+  // Robots 1 and 2 share yellow, taking it in turn: no cycle repeats the one before, but the
+  // solution over any 2 cycles is R_B - R_{Y,R} - R_{Y,V}.
+  StableSolution s(3, 2);
+  for (int k = 1; k <= 6; ++k) {
+    s.Add(Cycle(k, k % 2 ? std::vector<int>{0, 1, 1, 2} : std::vector<int>{0, 2, 1, 2}));
+  }
+  EXPECT_TRUE(s.stable());
+  EXPECT_EQ(s.since(), 2);
+  EXPECT_EQ(SolutionString(s.solution(), kBYRV), "R_B - R_{Y,R} - R_{Y,V}");
 }
 
 }  // namespace

@@ -95,5 +95,50 @@ TEST(SequencerTest, MaxSimTimeEndsTheRun) {
   EXPECT_EQ(s.end_reason(), "max sim time");
 }
 
+// Robot `robot` retrieves the three targets of one cycle, at ticks tick.. tick + 2.
+Sequencer::Result Cycle(Sequencer& s, int64_t& tick, int robot) {
+  Sequencer::Result last;
+  for (int i = 0; i < 3; ++i, ++tick) last = s.Step(tick, tick * 0.1, {robot}, {0, 0});
+  return last;
+}
+
+TEST(SequencerTest, UntilStableEndsOnceTheSolutionHeldForWCycles) {
+  config::Experiment e = ThreeTargets(100);
+  e.set_until_stable_cycles(2);
+  Sequencer s(e);
+  int64_t tick = 0;
+  Cycle(s, tick, 1);  // S_1: robot 1 takes all
+  Cycle(s, tick, 0);  // S_2: both take all (cycles 1-2)
+  EXPECT_FALSE(s.finished());
+  EXPECT_EQ(s.stability().since(), 2);
+  Cycle(s, tick, 0);  // S_3 (cycles 2-3): robot 0 alone, a new stretch
+  EXPECT_FALSE(s.finished());
+  EXPECT_EQ(s.stability().since(), 3);
+  ASSERT_TRUE(Cycle(s, tick, 0).rw.has_value());  // S_4 = S_3: stable for 2 Rw
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(s.end_reason(), "stable");
+  EXPECT_EQ(s.cycles_completed(), 4);
+  EXPECT_EQ(s.stability().since(), 3);
+}
+
+TEST(SequencerTest, WithoutUntilStableTheSameSolutionDoesNotEndTheRun) {
+  Sequencer s(ThreeTargets(4));
+  int64_t tick = 0;
+  for (int k = 0; k < 3; ++k) Cycle(s, tick, 0);
+  EXPECT_FALSE(s.finished());
+  Cycle(s, tick, 0);
+  EXPECT_EQ(s.end_reason(), "cycles done");
+}
+
+TEST(SequencerTest, TheCapStillHoldsWithUntilStable) {
+  config::Experiment e = ThreeTargets(3);
+  e.set_until_stable_cycles(10);
+  Sequencer s(e);
+  int64_t tick = 0;
+  for (int k = 0; k < 3; ++k) Cycle(s, tick, k % 2);
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(s.end_reason(), "cycles done");
+}
+
 }  // namespace
 }  // namespace bioforage::supervisor

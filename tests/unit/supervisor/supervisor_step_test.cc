@@ -108,15 +108,19 @@ TEST_F(SupervisorStepTest, ADeadAgentsTelemetryIsNotWaitedFor) {
   EXPECT_TRUE(step.TelemetryComplete());
 }
 
+// The step on the config `Make` returns.
+template <config::Experiment (*Make)()>
+class SupervisorStepWith : public SupervisorStepTest {
+ protected:
+  SupervisorStepWith() : SupervisorStepTest(Make()) {}
+};
+
 config::Experiment MaxSimTimeOneSecond() {
   config::Experiment cfg = TwoRobotsOneCycle();
   cfg.set_max_sim_time_s(1.0);
   return cfg;
 }
-class SupervisorStepMaxSimTimeTest : public SupervisorStepTest {
- protected:
-  SupervisorStepMaxSimTimeTest() : SupervisorStepTest(MaxSimTimeOneSecond()) {}
-};
+using SupervisorStepMaxSimTimeTest = SupervisorStepWith<MaxSimTimeOneSecond>;
 
 TEST_F(SupervisorStepMaxSimTimeTest, MaxSimTimeBeforeTheCyclesExitsWithItsCode) {
   for (int64_t tick = 0; tick <= 40 && !step.finished(); ++tick) {
@@ -125,6 +129,29 @@ TEST_F(SupervisorStepMaxSimTimeTest, MaxSimTimeBeforeTheCyclesExitsWithItsCode) 
   ASSERT_TRUE(step.finished());
   EXPECT_TRUE(out.last_ack.finished);
   EXPECT_EQ(step.Finish(1.0), kExitMaxSimTime);
+}
+
+config::Experiment UntilStableThree() {
+  config::Experiment cfg = TwoRobotsOneCycle();
+  cfg.set_cycles(50);
+  cfg.set_until_stable_cycles(3);
+  return cfg;
+}
+using SupervisorStepUntilStableTest = SupervisorStepWith<UntilStableThree>;
+
+TEST_F(SupervisorStepUntilStableTest, TheSameSolutionForWCyclesEndsTheRunStableWithExitOk) {
+  // Robot 0 retrieves every target, one per tick: S_1 = S_2 = S_3 = R_{B,Y,R,V}.
+  int64_t tick = 0;
+  step.OnWorldTick(State(tick++, {}), out);
+  while (!step.finished() && tick < 400) step.OnWorldTick(State(tick++, {0}), out);
+  ASSERT_TRUE(step.finished());
+  EXPECT_EQ(step.sequencer().cycles_completed(), 3);
+  EXPECT_TRUE(out.last_ack.finished);
+  EXPECT_EQ(step.Finish(1.0), kExitOk);
+  const std::string summary = ReadFile(dir.path() + "/summary.json");
+  EXPECT_NE(summary.find("\"end_reason\": \"stable\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"since_cycle\": 1"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"until_stable_cycles\": 3"), std::string::npos) << summary;
 }
 
 TEST_F(SupervisorStepTest, AnAbortedRunKeepsItsReason) {

@@ -1,0 +1,177 @@
+#include "app/cli/closing_summary.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace bioforage::cli {
+namespace {
+
+using Json = nlohmann::json;
+
+// "12.3 -> 4.5 (-63 %)": the early and late means and the change in percent of the early one.
+std::string EarlyLate(double early, double late) {
+  char buf[96];
+  if (early > 0) {
+    std::snprintf(buf, sizeof buf, "%.1f -> %.1f (%+.0f %%)", early, late,
+                  100.0 * (late - early) / early);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.1f -> %.1f", early, late);
+  }
+  return buf;
+}
+
+// Mean of `key` (or of key[index] when index >= 0) over cycles [begin, end).
+double Mean(const Json& cycles, size_t begin, size_t end, const char* key, int index = -1) {
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t k = begin; k < end && k < cycles.size(); ++k) {
+    const Json& v = cycles[k].contains(key) ? cycles[k][key] : Json();
+    const Json& x =
+        index < 0 ? v : (v.is_array() && index < static_cast<int>(v.size()) ? v[index] : Json());
+    if (x.is_number()) {
+      sum += x.get<double>();
+      ++n;
+    }
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
+
+// One column of the threshold table: the value right-aligned, then its mark.
+std::string Cell(const std::string& value, const char* mark) {
+  char cell[48];
+  std::snprintf(cell, sizeof cell, "  %6s %-4s", value.c_str(), mark);
+  return cell;
+}
+
+void TrimEnd(std::string& line) {
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+}
+
+std::string SolutionLines(const Json& s) {
+  const Json stable = s.value("stable", Json::object());
+  const int cycles = s.value("cycles_completed", 0);
+  const int window = stable.value("window", 0);
+  const std::string solution = stable.value("solution", std::string());
+  std::string out;
+  if (stable.value("stable", false) && !solution.empty()) {
+    out += "  solution: " + solution + ", emerged at cycle " +
+           std::to_string(stable.value("since_cycle", 0)) + " (unchanged for the last " +
+           std::to_string(stable.value("length_cycles", 0)) +
+           " Rw; stable: W = " + std::to_string(window) + ")\n";
+  } else {
+    out += "  no stable solution within " + std::to_string(cycles) + " cycles (stable means the " +
+           "same for " + std::to_string(window) + " Rw)";
+    if (!s.value("solution", std::string()).empty()) {
+      out += "; the last " + std::to_string(s.value("solution_window", 0)) +
+             " cycles: " + s.value("solution", std::string());
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+// The sequence's colour letters, then any other colour a robot has a threshold for.
+std::vector<std::string> ColourColumns(const Json& s) {
+  std::vector<std::string> letters;
+  for (char c : s.value("sequence", std::string())) {
+    if (c != '-') letters.emplace_back(1, c);
+  }
+  for (const Json& r : s.value("robots", Json::array())) {
+    const Json thresholds = r.value("thresholds", Json::object());
+    for (const auto& [letter, v] : thresholds.items()) {
+      if (std::find(letters.begin(), letters.end(), letter) == letters.end()) {
+        letters.push_back(letter);
+      }
+    }
+  }
+  return letters;
+}
+
+std::string ThresholdTable(const Json& s) {
+  const double i_ina = s.value("i_ina", 0.0);
+  const std::vector<std::string> letters = ColourColumns(s);
+  char head[120];
+  std::snprintf(head, sizeof head,
+                "  final thresholds g_a V_th per colour (attr: attracted, >= I_ina = %.2f; ign: "
+                "ignored):\n",
+                i_ina);
+  std::string out = head;
+  out += "    robot";
+  for (const std::string& l : letters) out += Cell(l, "");
+  TrimEnd(out);
+  out += "\n";
+  for (const Json& r : s.value("robots", Json::array())) {
+    char id[16];
+    std::snprintf(id, sizeof id, "    R%-4d", r.value("id", 0));
+    out += id;
+    const Json th = r.value("thresholds", Json::object());
+    for (const std::string& l : letters) {
+      if (!th.contains(l) || !th[l].is_number()) {
+        out += Cell("-", "");
+        continue;
+      }
+      const double v = th[l].get<double>();
+      char value[24];
+      std::snprintf(value, sizeof value, "%.2f", v);
+      out += Cell(value, v >= i_ina ? "attr" : "ign");
+    }
+    TrimEnd(out);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string EarlyLateLines(const Json& s) {
+  const Json cycles = s.value("cycles", Json::array());
+  const int k = static_cast<int>(cycles.size());
+  if (k < 2) return "  too few cycles to compare early with late\n";
+  const size_t w = static_cast<size_t>(EarlyLateWindow(k));
+  const size_t late = cycles.size() - w;
+  std::string out = "  early (cycles 1-" + std::to_string(w) + ") -> late (cycles " +
+                    std::to_string(late + 1) + "-" + std::to_string(k) + "), means:\n";
+  auto row = [&](const std::string& label, const char* key, int index) {
+    char head[40];
+    std::snprintf(head, sizeof head, "    %-18s ", (label + ":").c_str());
+    out +=
+        head + EarlyLate(Mean(cycles, 0, w, key, index), Mean(cycles, late, k, key, index)) + "\n";
+  };
+  row("Rw time, s", "rw_time_s", -1);
+  row("space (group)", "space", -1);
+  for (int r = 0; r < s.value("robot_count", 0); ++r) {
+    row("R" + std::to_string(r) + " distance, m", "distance_m", r);
+  }
+  return out;
+}
+
+std::string FilesLines(const std::string& run_dir, const RunPictures& pictures) {
+  std::string out = "  files in " + run_dir + ": summary.json, events.csv, run.pb, logs/\n";
+  if (!pictures.error.empty()) {
+    out += "  no pictures: " + pictures.error + "\n";
+  } else if (!pictures.files.empty()) {
+    out += "  pictures and report:";
+    for (const std::string& f : pictures.files) {
+      out += " " + std::filesystem::path(f).filename().string();
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+int EarlyLateWindow(int cycles) { return std::max(1, std::min(10, cycles / 2)); }
+
+std::string ClosingSummary(const Json& s, const std::string& run_dir, const RunPictures& pictures) {
+  std::string out = "run ended: " + s.value("end_reason", std::string("?")) + ", after " +
+                    std::to_string(s.value("cycles_completed", 0)) + " of " +
+                    std::to_string(s.value("cycles_requested", 0)) + " Rw cycles\n";
+  out += SolutionLines(s);
+  out += ThresholdTable(s);
+  out += EarlyLateLines(s);
+  out += FilesLines(run_dir, pictures);
+  return out;
+}
+
+}  // namespace bioforage::cli
