@@ -320,6 +320,12 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
                  {"since_cycle", stability.since()},
                  {"length_cycles", stability.length()},
                  {"solution", metrics::SolutionString(stability.solution(), sequence)}};
+  // Only once the solution was stable: what the run report states as the emergence.
+  if (stability.stable()) {
+    j["emergence"] = {{"cycle", stability.since()},
+                      {"solution", j["stable"]["solution"]},
+                      {"stable_window", stability.window()}};
+  }
   j["i_ina"] = config_.brain().i_ina();
   j["specialisation"] = {{"window", window},
                          {"values", metrics::SpecialisationIndex(records, solution, window)}};

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -152,6 +153,10 @@ TEST_F(SupervisorStepUntilStableTest, TheSameSolutionForWCyclesEndsTheRunStableW
   EXPECT_NE(summary.find("\"end_reason\": \"stable\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"since_cycle\": 1"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"until_stable_cycles\": 3"), std::string::npos) << summary;
+  const nlohmann::json j = nlohmann::json::parse(summary);
+  EXPECT_EQ(j["emergence"]["cycle"], 1);
+  EXPECT_EQ(j["emergence"]["stable_window"], 3);
+  EXPECT_EQ(j["emergence"]["solution"], "R_{B,Y,R,V}");
 }
 
 TEST_F(SupervisorStepTest, AnAbortedRunKeepsItsReason) {
