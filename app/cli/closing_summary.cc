@@ -147,14 +147,16 @@ std::string EarlyLateLines(const Json& s) {
 
 std::string FilesLines(const std::string& run_dir, const RunPictures& pictures) {
   std::string out = "  files in " + run_dir + ": summary.json, events.csv, run.pb, logs/\n";
-  if (!pictures.error.empty()) {
-    out += "  no pictures: " + pictures.error + "\n";
-  } else if (!pictures.files.empty()) {
+  if (!pictures.files.empty()) {
     out += "  pictures and report:";
     for (const std::string& f : pictures.files) {
       out += " " + std::filesystem::path(f).filename().string();
     }
     out += "\n";
+  }
+  if (!pictures.error.empty()) {
+    out += std::string(pictures.files.empty() ? "  no pictures: " : "  some pictures missing: ") +
+           pictures.error + "\n";
   }
   return out;
 }

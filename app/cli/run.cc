@@ -57,6 +57,7 @@ struct RunFlags {
   bool realtime = false;
   bool quiet = false;
   bool agent_state = false;
+  bool no_pictures = false;
   std::string kill_agent;
   ViewOptions view;
   // Which of the experiment's fields the command line overrides.
@@ -120,6 +121,8 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
   app.add_option("--kill-agent", f->kill_agent,
                  "Fault injection: SIGKILL agent ID once CYCLE Rw cycles are done")
       ->type_name("ID@CYCLE");
+  app.add_flag("--no-pictures", f->no_pictures,
+               "At the end, skip the run's pictures and report.html (the closing summary stays)");
   app.add_flag("--agent-state", f->agent_state,
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
   app.footer(
@@ -254,7 +257,8 @@ class Launcher {
       std::fflush(stdout);
     }
     if (result == kExitOk || result == kExitMaxSimTime) {
-      const RunPictures pictures = WriteRunPictures(out_);
+      const RunPictures pictures =
+          flags_.no_pictures ? RunPictures{{}, "--no-pictures"} : WriteRunPictures(out_);
       std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
       std::fflush(stdout);
     }

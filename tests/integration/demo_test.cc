@@ -3,6 +3,7 @@
 // record say when that solution emerged. One real run (about 35 Rw cycles, seconds here).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 #include <string>
 
@@ -55,6 +56,14 @@ TEST(DemoTest, UntilStableEndsStableBeforeTheCapWithTheSolutionAndItsEmergence) 
       << printed;
   EXPECT_NE(printed.find("final thresholds"), std::string::npos) << printed;
   EXPECT_NE(printed.find("solution so far: "), std::string::npos) << printed;
+
+  // The pictures and the page, drawn at the end of the run (the plots need Python; the top-down
+  // picture and report.html are written in any case).
+  EXPECT_TRUE(std::filesystem::exists(out + "/topdown.png")) << printed;
+  EXPECT_TRUE(std::filesystem::exists(out + "/report.html")) << printed;
+  if (printed.find("thresholds.png") != std::string::npos) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/thresholds.png")) << printed;
+  }
 
   // The record's end says the same.
   record::End end;

@@ -59,6 +59,10 @@ TEST(ClosingSummary, SaysWhenNoSolutionWasStableAndWhyThereAreNoPictures) {
   const std::string text = ClosingSummary(Fixture(false), "runs/x", {{}, "no python3"});
   EXPECT_NE(text.find("no stable solution within 4 cycles"), std::string::npos) << text;
   EXPECT_NE(text.find("no pictures: no python3"), std::string::npos) << text;
+  const std::string some =
+      ClosingSummary(Fixture(false), "runs/x", {{"/r/topdown.png", "/r/report.html"}, "no numpy"});
+  EXPECT_NE(some.find("pictures and report: topdown.png report.html\n"), std::string::npos) << some;
+  EXPECT_NE(some.find("some pictures missing: no numpy"), std::string::npos) << some;
 }
 
 TEST(ClosingSummary, ACycleOrNoneIsTooFewToCompare) {
