@@ -107,7 +107,8 @@ RunRecord ReadRunRecord(const std::string& path) {
 bool IsComplete(const RunRecord& record) {
   return record.has_header && record.has_end &&
          (record.cycles_completed >= record.config.cycles() ||
-          record.end_status == metrics::RunStatus::kMaxSimTime);
+          record.end_status == metrics::RunStatus::kMaxSimTime ||
+          record.end_status == metrics::RunStatus::kStable);
 }
 
 RunState CheckRun(const std::string& run_dir, const Run& run) {
@@ -127,6 +128,7 @@ RunState CheckRun(const std::string& run_dir, const Run& run) {
     return RunState::kPartial;  // a record of another run: redo it
   }
   if (rec.cycles_completed >= run.cycles) return RunState::kComplete;
+  if (rec.end_status == metrics::RunStatus::kStable) return RunState::kComplete;  // --until-stable
   if (run.experiment.max_sim_time_s() > 0 && rec.end_status == metrics::RunStatus::kMaxSimTime) {
     return RunState::kComplete;
   }
