@@ -101,7 +101,7 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
                      "End the run (exit 0, status stable) once the solution has been the same for "
                      "W Rw cycles; --cycles stays the maximum; 0: off")
           ->type_name("W")
-          ->check(CLI::NonNegativeNumber)
+          ->check(CLI::Range(0, 1000000))
           ->default_str("the config's until_stable_cycles, 0 (off) in the default experiment");
   app.add_option("--out", f->out, "Output folder")
       ->type_name("DIR")

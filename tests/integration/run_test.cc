@@ -228,6 +228,8 @@ TEST(IntegrationRunTest, BadConfigExitsWithTwoAndSaysWhere) {
   EXPECT_NE(ReadFile(log).find("robots must be at least 1"), std::string::npos) << ReadFile(log);
   EXPECT_EQ(RunCommand(Launcher() + " run --bogus", log, 60), kExitBadInput);
   EXPECT_NE(ReadFile(log).find("--bogus"), std::string::npos) << ReadFile(log);
+  EXPECT_EQ(RunCommand(Launcher() + " run --until-stable -3", log, 60), kExitBadInput);
+  EXPECT_NE(ReadFile(log).find("--until-stable"), std::string::npos) << ReadFile(log);
   EXPECT_EQ(RunCommand(Launcher() + " run --kill-agent 7@1", log, 60), kExitBadInput);
   EXPECT_NE(ReadFile(log).find("--kill-agent 7@1: no such robot"), std::string::npos)
       << ReadFile(log);
