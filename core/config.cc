@@ -87,7 +87,8 @@ bool DiscInside(const config::Arena& arena, double x, double y, double r) {
   return std::abs(x) + r <= arena.width_m() / 2.0 && std::abs(y) + r <= arena.height_m() / 2.0;
 }
 
-void Validate(const config::Experiment& e, const Locator& at) {
+// The arena's size and walls.
+void ValidateArena(const config::Experiment& e, const Locator& at) {
   const config::Arena& arena = e.arena();
   if (arena.shape() == config::Arena::RECTANGLE) {
     if (!(arena.width_m() > 0)) at.Fail({"arena", "width_m"}, "arena.width_m must be > 0");
@@ -101,8 +102,12 @@ void Validate(const config::Experiment& e, const Locator& at) {
   if (!(arena.wall_thickness_m() > 0)) {
     at.Fail({"arena", "wall_thickness_m"}, "arena.wall_thickness_m must be > 0");
   }
+}
 
-  // Robots.
+// The robots: their number, body and room in the arena. Returns the radius of a robot's
+// footprint (m).
+double ValidateRobots(const config::Experiment& e, const Locator& at) {
+  const config::Arena& arena = e.arena();
   if (e.robots() < 1) {
     at.Fail({"robots"}, "robots must be at least 1, got " + std::to_string(e.robots()));
   }
@@ -139,8 +144,12 @@ void Validate(const config::Experiment& e, const Locator& at) {
   if (!DiscInside(arena, 0, 0, robot_radius)) {
     at.Fail({"robot"}, "a robot does not fit inside the arena");
   }
+  return robot_radius;
+}
 
-  // Targets.
+// The targets: one per colour, inside the arena, not overlapping. Returns their colours.
+std::set<int> ValidateTargets(const config::Experiment& e, const Locator& at) {
+  const config::Arena& arena = e.arena();
   if (e.target_size() == 0) at.Fail({"target"}, "the config has no target");
   std::set<int> colours;
   for (int i = 0; i < e.target_size(); ++i) {
@@ -174,8 +183,12 @@ void Validate(const config::Experiment& e, const Locator& at) {
       }
     }
   }
+  return colours;
+}
 
-  // Activation sequence.
+// The activation sequence: known colours, each once.
+void ValidateSequence(const config::Experiment& e, const Locator& at,
+                      const std::set<int>& colours) {
   std::vector<config::Colour> seq;
   try {
     seq = ParseSequence(e.sequence());
@@ -192,8 +205,11 @@ void Validate(const config::Experiment& e, const Locator& at) {
       at.Fail({"sequence"}, std::string("sequence names ") + Info(c).letter + " twice");
     }
   }
+}
 
-  // Explicit starts.
+// Explicit start poses: known ids, inside the arena, not overlapping.
+void ValidateStarts(const config::Experiment& e, const Locator& at, double robot_radius) {
+  const config::Arena& arena = e.arena();
   std::set<int> ids;
   for (int i = 0; i < e.start_size(); ++i) {
     const config::RobotStart& s = e.start(i);
@@ -218,8 +234,10 @@ void Validate(const config::Experiment& e, const Locator& at) {
       }
     }
   }
+}
 
-  // Sensors.
+// The sensors and the physics step.
+void ValidateSensorsAndPhysics(const config::Experiment& e, const Locator& at) {
   const config::Sensors& sn = e.sensors();
   if (sn.camera_width_px() < 3 || sn.camera_width_px() > 1024) {
     at.Fail({"sensors", "camera_width_px"}, "sensors.camera_width_px must be in 3..1024");
@@ -250,8 +268,10 @@ void Validate(const config::Experiment& e, const Locator& at) {
     at.Fail({"physics", "substeps"}, "physics.substeps must be in 1..100");
   }
   if (!(ph.gravity_mps2() > 0)) at.Fail({"physics", "gravity_mps2"}, "gravity must be > 0");
+}
 
-  // Brain.
+// The brain and the timing of the run.
+void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
   const config::Brain& b = e.brain();
   if (!(b.alpha() >= 0 && b.alpha() <= 1)) {
     at.Fail({"brain", "alpha"}, "brain.alpha must be in [0, 1], got " + Num(b.alpha()));
@@ -282,6 +302,16 @@ void Validate(const config::Experiment& e, const Locator& at) {
     at.Fail({"until_stable_cycles"}, "until_stable_cycles must be >= 0 (0: off), got " +
                                          std::to_string(e.until_stable_cycles()));
   }
+}
+
+void Validate(const config::Experiment& e, const Locator& at) {
+  ValidateArena(e, at);
+  const double robot_radius = ValidateRobots(e, at);
+  const std::set<int> colours = ValidateTargets(e, at);
+  ValidateSequence(e, at, colours);
+  ValidateStarts(e, at, robot_radius);
+  ValidateSensorsAndPhysics(e, at);
+  ValidateBrainAndTiming(e, at);
 }
 
 // Sets every unset singular field to its default, recursively.

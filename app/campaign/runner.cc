@@ -227,7 +227,8 @@ class Runner {
                                      " (arena " + run.arena_file + ")\n" +
                                      ExperimentToText(run.experiment));
       slot.child = Child::Spawn({o_.exe, "run", "--config", input, "--out", run_dir.string(),
-                                 "--domain", std::to_string(row.domain), "--quiet"},
+                                 "--domain", std::to_string(row.domain), "--quiet",
+                                 "--no-pictures"},  // a campaign draws its own report
                                 options);
     } catch (const std::exception& e) {
       FailToStart(row, e.what());
