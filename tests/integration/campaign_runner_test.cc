@@ -63,28 +63,32 @@ class Runner : public ::testing::Test {
     log_ = dir_.path() + "/invocations.log";
     env_.exe = dir_.path() + "/fake-bioforage";
     env_.data_dir = dir_.path();
-    // Records when it ran, sleeps, then copies the prepared record (or fails).
-    WriteFile(env_.exe,
-              "#!/bin/sh\n"
-              "[ \"$1\" = run ] || exit 3\n"
-              "out=''; domain=''; config=''\n"
-              "while [ $# -gt 0 ]; do case \"$1\" in --out) out=\"$2\"; shift;;\n"
-              "  --domain) domain=\"$2\"; shift;; --config) config=\"$2\"; shift;; esac; shift; "
-              "done\n"
-              "[ -f \"$config\" ] || exit 4\n"
-              "id=$(basename \"$out\")\n"
-              "T='" +
-                  templates_ +
-                  "'\n"
-                  "start=$(date +%s.%N)\n"
-                  "if [ -f \"$T/$id.sleep\" ]; then sleep $(cat \"$T/$id.sleep\"); fi\n"
-                  "sleep 0.4\n"
-                  "[ -f \"$T/$id.fail\" ] && exit 1\n"
-                  "cp \"$T/$id.pb\" \"$out/run.pb\"\n"
-                  "echo \"$id $domain $start $(date +%s.%N)\" >> '" +
-                  log_ +
-                  "'\n"
-                  "if [ -f \"$T/$id.exit\" ]; then exit $(cat \"$T/$id.exit\"); fi\n");
+    // Records when it ran, then copies the prepared record (or fails). With T/barrier present,
+    // it first waits (up to 20 s) until two runs have started, so two jobs are sure to overlap.
+    WriteFile(
+        env_.exe,
+        "#!/bin/sh\n"
+        "[ \"$1\" = run ] || exit 3\n"
+        "out=''; domain=''; config=''\n"
+        "while [ $# -gt 0 ]; do case \"$1\" in --out) out=\"$2\"; shift;;\n"
+        "  --domain) domain=\"$2\"; shift;; --config) config=\"$2\"; shift;; esac; shift; "
+        "done\n"
+        "[ -f \"$config\" ] || exit 4\n"
+        "id=$(basename \"$out\")\n"
+        "T='" +
+            templates_ +
+            "'\n"
+            "start=$(date +%s.%N)\n"
+            "if [ -f \"$T/$id.sleep\" ]; then sleep $(cat \"$T/$id.sleep\"); fi\n"
+            "touch \"$T/started.$id\"\n"
+            "if [ -f \"$T/barrier\" ]; then i=0; while [ \"$(ls \"$T\" | grep -c '^started\\.')\" "
+            "-lt 2 ] && [ $i -lt 400 ]; do sleep 0.05; i=$((i+1)); done; fi\n"
+            "[ -f \"$T/$id.fail\" ] && exit 1\n"
+            "cp \"$T/$id.pb\" \"$out/run.pb\"\n"
+            "echo \"$id $domain $start $(date +%s.%N)\" >> '" +
+            log_ +
+            "'\n"
+            "if [ -f \"$T/$id.exit\" ]; then exit $(cat \"$T/$id.exit\"); fi\n");
     fs::permissions(env_.exe, fs::perms::owner_all);
     out_ = dir_.path() + "/out";
   }
@@ -130,6 +134,7 @@ class Runner : public ::testing::Test {
 };
 
 TEST_F(Runner, RunsEveryCombinationTwoAtATimeOnDistinctDomains) {
+  WriteFile(templates_ + "/barrier", "");  // the first two runs wait for each other
   ASSERT_EQ(Campaign(2), 0) << stderr_;
   const auto inv = Invocations();
   ASSERT_EQ(inv.size(), 4u) << stderr_;
