@@ -61,4 +61,24 @@ std::string Progress::Eta() const {
   return FormatDuration(work / std::max(1, std::min<int>(jobs_, static_cast<int>(left))));
 }
 
+std::string RemoteProgress::Line(size_t done, size_t failed, int running, int pending) {
+  const auto now = std::chrono::steady_clock::now();
+  if (!started_) {
+    started_ = true;
+    done_at_start_ = done;
+    start_ = now;
+  }
+  std::string eta = "?";
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (done >= total_) {
+    eta = "0s";
+  } else if (done > done_at_start_ && elapsed > 0) {
+    const double rate = static_cast<double>(done - done_at_start_) / elapsed;
+    eta = FormatDuration(static_cast<double>(total_ - done) / rate);
+  }
+  return std::to_string(done) + "/" + std::to_string(total_) + " runs done, " +
+         std::to_string(failed) + " failed; tasks: " + std::to_string(running) + " running, " +
+         std::to_string(pending) + " pending; ETA " + eta;
+}
+
 }  // namespace bioforage::campaign

@@ -40,6 +40,22 @@ class Progress {
   std::chrono::steady_clock::time_point last_draw_{};
 };
 
+// The progress of a campaign that runs elsewhere (a Slurm job array, followed by polling its
+// shards' folders): "12/40 runs done, 1 failed; tasks: 2 running, 3 pending; ETA 5m10s". The ETA
+// is the runs left at the rate measured since the first line (the runs done before it are not
+// counted: they may come from an earlier submission).
+class RemoteProgress {
+ public:
+  explicit RemoteProgress(size_t total) : total_(total) {}
+  std::string Line(size_t done, size_t failed, int running, int pending);
+
+ private:
+  size_t total_;
+  bool started_ = false;
+  size_t done_at_start_ = 0;
+  std::chrono::steady_clock::time_point start_{};
+};
+
 }  // namespace bioforage::campaign
 
 #endif  // BIOFORAGE_APP_CAMPAIGN_PROGRESS_H_

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "app/campaign/format.h"
+#include "app/campaign/slurm.h"
 #include "app/report/analyse.h"
 #include "app/report/html.h"
 #include "app/report/markdown.h"
@@ -38,6 +39,32 @@ int MakeRunReport(const std::string& dir, const std::string& out_dir, const std:
   return kExitOk;
 }
 
+// The campaign folders of `dirs`: a Slurm campaign's folder (app/campaign/slurm.h) stands for
+// its shards' folders, merged; `notes` says so.
+std::vector<std::string> ExpandShards(const std::vector<std::string>& dirs,
+                                      std::vector<std::string>* notes) {
+  std::vector<std::string> out;
+  for (const std::string& dir : dirs) {
+    std::error_code ec;
+    const std::vector<std::string> shards = ShardFolders(dir);
+    if (fs::is_directory(fs::path(dir) / "runs", ec) || shards.empty()) {
+      if (shards.empty() && fs::is_directory(fs::path(dir) / "slurm", ec) &&
+          !fs::is_directory(fs::path(dir) / "runs", ec)) {
+        throw ConfigError(dir, 0,
+                          "a Slurm campaign folder with no shard started yet (bioforage "
+                          "campaign --slurm --status " +
+                              dir + ")");
+      }
+      out.push_back(dir);
+      continue;
+    }
+    notes->push_back(dir + ": the " + std::to_string(shards.size()) +
+                     " shard folders of a Slurm campaign (" + dir + "/shards/*), merged");
+    out.insert(out.end(), shards.begin(), shards.end());
+  }
+  return out;
+}
+
 }  // namespace
 
 int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir, int window,
@@ -45,7 +72,9 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
   if (dirs.size() == 1 && report::IsRunFolder(dirs.front())) {
     return MakeRunReport(dirs.front(), out_dir, python);
   }
-  const report::ReportInput input = report::CollectRuns(dirs, window);
+  std::vector<std::string> notes;
+  report::ReportInput input = report::CollectRuns(ExpandShards(dirs, &notes), window);
+  input.notes.insert(input.notes.begin(), notes.begin(), notes.end());
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   const std::string data = (fs::path(out_dir) / "report_data.json").string();
