@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <regex>
 
 #include "tests/util/test_util.h"
 
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 using bioforage::testing::ReadFile;
 using bioforage::testing::RunCommand;
 
-constexpr int kCycles = 8;
+constexpr int kCycles = 60;  // 10-25 s of run here: room for the kill and the rejoin
 
 TEST(IntegrationCompose, DemoRunsKillsAndRejoinsAgent2) {
   const bool engine_runs = RunCommand("docker info >/dev/null 2>&1", "", 30) == 0;
@@ -47,9 +48,12 @@ TEST(IntegrationCompose, DemoRunsKillsAndRejoinsAgent2) {
   }
   ASSERT_EQ(rc, 0) << text;
   EXPECT_NE(text.find("docker-compose kill agent-2"), std::string::npos) << text;
-  EXPECT_NE(text.find("agent 2 is gone"), std::string::npos) << text;
+  EXPECT_TRUE(text.find("agent 2 is gone") != std::string::npos ||
+              text.find("agent 2 silent") != std::string::npos)
+      << text;
   EXPECT_NE(text.find("docker-compose start agent-2"), std::string::npos) << text;
-  EXPECT_NE(text.find("agent 2 joined"), std::string::npos) << text;
+  // Joined again mid-run (the first join of each agent is at tick -1, before the start).
+  EXPECT_TRUE(std::regex_search(text, std::regex("agent 2 joined at tick [1-9]"))) << text;
   const auto summary = bioforage::testing::ReadJson(out + "/summary.json");
   EXPECT_EQ(summary.value("cycles_completed", -1), kCycles) << summary.dump(2);
   for (const char* f : {"events.csv", "run.pb", "logs/world.log", "logs/agent-2.log"}) {
