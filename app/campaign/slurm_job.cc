@@ -246,7 +246,9 @@ std::string Sbatch(const SlurmOptions& o, const std::string& out, const std::vec
       throw UsageError("--time " + o.time + ": " + text);
     }
     throw std::runtime_error("sbatch refused the job (exit " + std::to_string(r.exit_code) +
-                             "): " + text);
+                             "): " + text +
+                             "\n(is this a Slurm login node? sbatch reads the cluster from "
+                             "SLURM_CONF or /etc/slurm/slurm.conf)");
   }
   // --parsable: "JOBID" or "JOBID;CLUSTER" on the last line (warnings may come first).
   const std::string last = text.substr(text.find_last_of('\n') + 1);
