@@ -245,10 +245,17 @@ std::string Sbatch(const SlurmOptions& o, const std::string& out, const std::vec
     if (text.find("time limit") != std::string::npos && !o.time.empty()) {
       throw UsageError("--time " + o.time + ": " + text);
     }
+    std::string hint;
+    if (text.find("configuration source") != std::string::npos ||
+        text.find("Unable to contact") != std::string::npos) {
+      hint = "\n(no cluster reached: sbatch reads it from SLURM_CONF or /etc/slurm/slurm.conf)";
+    } else if (!o.sbatch_args.empty()) {
+      std::string args;
+      for (const std::string& a : o.sbatch_args) args += " " + a;
+      hint = "\n(the job had --sbatch-arg" + args + ")";
+    }
     throw std::runtime_error("sbatch refused the job (exit " + std::to_string(r.exit_code) +
-                             "): " + text +
-                             "\n(is this a Slurm login node? sbatch reads the cluster from "
-                             "SLURM_CONF or /etc/slurm/slurm.conf)");
+                             "): " + text + hint);
   }
   // --parsable: "JOBID" or "JOBID;CLUSTER" on the last line (warnings may come first).
   const std::string last = text.substr(text.find_last_of('\n') + 1);
