@@ -19,6 +19,8 @@ AdaptationParams AdaptationParams::FromConfig(const config::Brain& b) {
   p.ltm_window = b.ltm_window();
   p.ltm_gain = b.ltm_gain();
   p.ltm_mode = b.ltm_mode();
+  p.hunger_after_s = b.hunger_after_s();
+  p.hunger_rate_per_s = b.hunger_rate_per_s();
   return p;
 }
 
@@ -55,7 +57,21 @@ double ThresholdAdaptation::LtmTerm(const std::deque<int>& window) const {
   }
 }
 
+bool ThresholdAdaptation::Tick(double dt_s) {
+  ++since_rw_ticks_;
+  if (p_.hunger_after_s <= 0 || since_rw_ticks_ * dt_s <= p_.hunger_after_s) return false;
+  bool changed = false;
+  for (double& v : vth_) {
+    if (v >= p_.i_ina) continue;
+    const double raised = std::round((v + p_.hunger_rate_per_s * dt_s) * 1e9) / 1e9;
+    v = std::min(raised, p_.i_ina);
+    changed = true;
+  }
+  return changed;
+}
+
 void ThresholdAdaptation::OnReward() {
+  since_rw_ticks_ = 0;
   for (int i = 0; i < size(); ++i) {
     const double dv_stm = stm_[i] ? p_.dv_depolarise : p_.dv_hyperpolarise;
     std::deque<int>& window = ltm_[i];

@@ -5,6 +5,7 @@
 #ifndef BIOFORAGE_AGENT_ADAPTATION_H_
 #define BIOFORAGE_AGENT_ADAPTATION_H_
 
+#include <cstdint>
 #include <deque>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct AdaptationParams {
   int ltm_window = 5;     // N of eq. 5, Rw events
   double ltm_gain = 0.2;  // m of eq. 5
   config::Brain::LtmMode ltm_mode = config::Brain::LTM_LOSS_HISTORY;
+  double hunger_after_s = 0.0;     // T_s of the hunger rule, s; 0: off
+  double hunger_rate_per_s = 0.1;  // h of the hunger rule, per s
 
   static AdaptationParams FromConfig(const config::Brain& brain);
 };
@@ -40,6 +43,16 @@ class ThresholdAdaptation {
   // V_th <- clamp(V_th + alpha dV_STM + (1 - alpha) dV_LTM, vth_min, vth_max) (eq. 3), rounded
   // to 1e-9 (no drift from repeated decimal steps), and the STM is emptied.
   void OnReward();
+
+  // Hunger (docs/model.md), a homeostatic drive that needs only the Rw every robot receives:
+  // one control period of `dt_s` simulated seconds has passed. Once the time since the last
+  // Rw (or the start), counted in ticks x dt_s, exceeds hunger_after_s > 0, every threshold below
+  // I_ina rises by hunger_rate_per_s dt_s, capped at I_ina (rounded to 1e-9); thresholds at or
+  // above I_ina are left alone. Returns whether a threshold changed. OnReward resets the starvation
+  // clock.
+  bool Tick(double dt_s);
+  // Ticks since the last Rw (or the start).
+  int64_t ticks_since_rw() const { return since_rw_ticks_; }
 
   // dV_LTM of eq. 5 for a window of signs (+1 won, -1 lost, oldest first), per ltm_mode:
   //   LTM_LOSS_HISTORY: -H(-(m / N) sum) = -1 if the window holds more losses than wins, else 0
@@ -70,6 +83,7 @@ class ThresholdAdaptation {
   std::vector<std::deque<int>> ltm_;
   std::vector<double> last_stm_;
   std::vector<double> last_ltm_;
+  int64_t since_rw_ticks_ = 0;  // Tick calls since the last Rw (or the start)
 };
 
 }  // namespace bioforage::agent

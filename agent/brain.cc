@@ -104,6 +104,7 @@ ForagingParams NetworkParamsOf(const config::Experiment& config) {
 struct Brain::Impl {
   Impl(const config::Experiment& config, int robot_id)
       : robot_id(robot_id),
+        control_period_s(config.physics().control_period_s()),
         colours(ColoursOf(config)),
         perception(colours, PerceptionParams::FromConfig(config)),
         adaptation(static_cast<int>(colours.size()), AdaptationParams::FromConfig(config.brain())),
@@ -127,6 +128,7 @@ struct Brain::Impl {
   void ApplyThresholds() { network.SetThresholds(adaptation.thresholds()); }
 
   int robot_id;
+  double control_period_s;  // simulated time per Step
   std::vector<int> colours;
   Perception perception;
   ThresholdAdaptation adaptation;
@@ -146,6 +148,8 @@ Brain::~Brain() = default;
 
 WheelSpeeds Brain::Step(const SensorData& frame) {
   Impl& m = *impl_;
+  // Hunger (off unless brain.hunger_after_s > 0): lost colours drift back towards I_ina.
+  if (m.adaptation.Tick(m.control_period_s)) m.ApplyThresholds();
   m.perception.Process(frame, &m.percept);
   m.inputs.vision = m.percept.vision;
   m.inputs.target = m.percept.target;

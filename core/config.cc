@@ -289,6 +289,14 @@ void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
     at.Fail({"brain", "forward_speed_mps"}, "brain.forward_speed_mps must be > 0");
   }
   if (!(b.input_noise() >= 0)) at.Fail({"brain", "input_noise"}, "input_noise must be >= 0");
+  if (!(b.hunger_after_s() >= 0)) {
+    at.Fail({"brain", "hunger_after_s"},
+            "brain.hunger_after_s must be >= 0 s (0: off), got " + Num(b.hunger_after_s()));
+  }
+  if (!(b.hunger_rate_per_s() > 0 && std::isfinite(b.hunger_rate_per_s()))) {
+    at.Fail({"brain", "hunger_rate_per_s"},
+            "brain.hunger_rate_per_s must be > 0 per s, got " + Num(b.hunger_rate_per_s()));
+  }
 
   // Timing.
   const config::Timing& tm = e.timing();
@@ -301,6 +309,9 @@ void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
   if (e.until_stable_cycles() < 0) {
     at.Fail({"until_stable_cycles"}, "until_stable_cycles must be >= 0 (0: off), got " +
                                          std::to_string(e.until_stable_cycles()));
+  }
+  if (!(e.stall_time_s() >= 0 && std::isfinite(e.stall_time_s()))) {
+    at.Fail({"stall_time_s"}, "stall_time_s must be >= 0 s (0: off), got " + Num(e.stall_time_s()));
   }
 }
 

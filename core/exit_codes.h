@@ -8,6 +8,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;     // anything else went wrong (a peer gone, a run failed)
 inline constexpr int kExitBadInput = 2;    // a bad flag, config, spec, record or fault schedule
 inline constexpr int kExitMaxSimTime = 3;  // stopped by max_sim_time_s before the cycles asked
+inline constexpr int kExitStalled = 3;     // stopped by the stall detector (no Rw for stall_time_s)
 inline constexpr int kExitSigint = 130;    // stopped by SIGINT (128 + 2)
 inline constexpr int kExitSigterm = 143;   // stopped by SIGTERM (128 + 15)
 

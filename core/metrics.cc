@@ -44,6 +44,7 @@ constexpr StatusNames kStatusNames[] = {
     {RunStatus::kInterrupted, "interrupted", "interrupted"},
     {RunStatus::kWorldGone, "world_gone", "world gone"},
     {RunStatus::kStable, "stable", "stable"},
+    {RunStatus::kStalled, "stalled", "stalled"},
 };
 
 const StatusNames& NamesOf(RunStatus status) {
@@ -247,7 +248,7 @@ std::optional<RunStatus> ParseRunStatus(const std::string& text) {
 
 bool IsSuccess(RunStatus status) {
   return status == RunStatus::kOk || status == RunStatus::kMaxSimTime ||
-         status == RunStatus::kStable;
+         status == RunStatus::kStable || status == RunStatus::kStalled;
 }
 
 double SocialEntropy(const Solution& solution) {

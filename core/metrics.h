@@ -140,12 +140,13 @@ enum class RunStatus {
   kInterrupted,  // interrupted / interrupted: SIGINT or SIGTERM
   kWorldGone,    // world_gone / world gone: the world process vanished
   kStable,       // stable / stable: the solution was stable for until_stable_cycles, a success
+  kStalled,      // stalled / stalled: no Rw for stall_time_s, a measured outcome
 };
 std::string RunStatusName(RunStatus status);
 std::string RunStatusReason(RunStatus status);
 // Either spelling of a status; nullopt for anything else.
 std::optional<RunStatus> ParseRunStatus(const std::string& text);
-// kOk, kMaxSimTime or kStable.
+// kOk, kMaxSimTime, kStable or kStalled: the run ended by its own rules.
 bool IsSuccess(RunStatus status);
 
 // Balch's simple social entropy H = -sum_k p_k log2 p_k over the classes of robots with the

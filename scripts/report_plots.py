@@ -17,6 +17,12 @@ Run mode (DATA.json is run_data.json, format bioforage-run-data/1, from one run'
 colour, the Rw time and the space per cycle. Writes into OUTDIR:
   thresholds.png             each robot's g_a V_th per colour against the Rw cycle, I_ina marked
   rw_time.png                Rw time per cycle and the group's space per cycle
+Faults mode (DATA.json is faults_data.json, format bioforage-faults-data/1, written by
+`bioforage report` for a campaign with variant or fault axes): per run the Rw time of each cycle
+and the cycle K of its fault. Writes into OUTDIR:
+  faults_recovery.png        per arena x group size x fault, the Rw time against the cycle
+                             relative to K (fault marked), mean and min..max over seeds per
+                             mechanism; x marks the end of a run that stalled
 Needs numpy and matplotlib (Debian's python3-numpy, python3-matplotlib).
 """
 
@@ -254,6 +260,59 @@ def run_rw_time(data, out_dir):
     return path
 
 
+def faults_recovery(data, out_dir):
+    runs = data["runs"]
+    panels = sorted({(r["arena"], r["robots"], r["fault"]) for r in runs},
+                    key=lambda p: (p[0], p[1], p[2] != "none", p[2]))
+    mechanisms = sorted({r["mechanism"] for r in runs})
+    colours = {m: plt.cm.tab10(i % 10) for i, m in enumerate(mechanisms)}
+    cols = min(4, max(1, len(panels)))
+    rows = (len(panels) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (arena, robots, fault) in zip(axes.flat, panels):
+        for m in mechanisms:
+            group = [r for r in runs if (r["arena"], r["robots"], r["fault"], r["mechanism"])
+                     == (arena, robots, fault, m)]
+            if not group:
+                continue
+            k0 = max(r["fault_cycle"] for r in group)
+            length = max(len(r["rw_time_s"]) for r in group)
+            x = np.arange(1, length + 1) - k0
+            table = np.full((len(group), length), np.nan)
+            for i, r in enumerate(group):
+                table[i, :len(r["rw_time_s"])] = r["rw_time_s"]
+            with np.errstate(all="ignore"):
+                mean = np.nanmean(table, axis=0)
+                lo = np.nanmin(table, axis=0)
+                hi = np.nanmax(table, axis=0)
+            ax.plot(x, mean, color=colours[m], lw=1.2, label="%s (n=%d)" % (m, len(group)))
+            ax.fill_between(x, lo, hi, color=colours[m], alpha=0.15, lw=0)
+            for r in group:
+                if r["stalled"]:
+                    n = len(r["rw_time_s"])
+                    ax.plot([n - k0], [r["rw_time_s"][-1] if n else 1.0], marker="x",
+                            color=colours[m], ms=7)
+        if fault != "none":
+            ax.axvline(0, color="crimson", ls="--", lw=1)
+            ax.text(0, 1.0, " fault", color="crimson", fontsize=8, va="top",
+                    transform=ax.get_xaxis_transform())
+        ax.set_yscale("log")
+        ax.set_title("%s, %d robots, %s" % (arena, robots, fault), fontsize=9)
+        ax.set_xlabel("Rw cycle - K (the fault's cycle)" if fault != "none" else "Rw cycle")
+        ax.set_ylabel("Rw time (s)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    fig.suptitle("Rw time against the cycle: mean and min..max over seeds; x: the run stalled",
+                 fontsize=10)
+    fig.tight_layout()
+    path = os.path.join(out_dir, "faults_recovery.png")
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 def main(argv):
     if len(argv) != 3:
         sys.stderr.write(__doc__)
@@ -262,6 +321,9 @@ def main(argv):
         data = json.load(f)
     out_dir = argv[2]
     os.makedirs(out_dir, exist_ok=True)
+    if data.get("format") == "bioforage-faults-data/1":
+        print(faults_recovery(data, out_dir))
+        return 0
     if data.get("format") == "bioforage-run-data/1":
         for path in (run_thresholds(data, out_dir), run_rw_time(data, out_dir)):
             print(path)

@@ -3,14 +3,24 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 
+#include "core/colours.h"
 #include "core/exit_codes.h"
+#include "core/util/atomic_file.h"
 
 namespace bioforage::supervisor {
 
 SupervisorStep::SupervisorStep(const config::Experiment& config, const std::string& out_dir,
                                int domain)
-    : cfg_(config), sequencer_(config), log_(out_dir, config, domain), alive_(config.robots()) {}
+    : cfg_(config),
+      sequencer_(config),
+      log_(out_dir, config, domain),
+      out_dir_(out_dir),
+      alive_(config.robots()),
+      thresholds_(config.robots()),
+      thresholds_cycle_(config.robots(), -1) {}
 
 TargetStateMsg SupervisorStep::Ack(int64_t tick) const {
   return TargetStateMsg{tick,
@@ -18,11 +28,11 @@ TargetStateMsg SupervisorStep::Ack(int64_t tick) const {
                         sequencer_.active_target(),
                         sequencer_.active_colour(),
                         sequencer_.sequence_pos(),
-                        sequencer_.finished()};
+                        finished()};
 }
 
 bool SupervisorStep::Accepts(const WorldStateMsg& s) const {
-  return s.tick > last_tick_ && !sequencer_.finished();
+  return s.tick > last_tick_ && !finished();
 }
 
 void SupervisorStep::OnWorldTick(const WorldStateMsg& s, Outputs& out) {
@@ -53,12 +63,65 @@ void SupervisorStep::OnWorldTick(const WorldStateMsg& s, Outputs& out) {
     out.Reward(RewardMsg{rw.cycle, rw.tick, rw.sim_time, rw.rw_time_s});
     spdlog::info("Rw {} at tick {} ({:.1f} s after the last), space {:.2f}", rw.cycle, rw.tick,
                  rw.rw_time_s, rw.space);
+    last_rw_sim_time_ = rw.sim_time;
   }
+  CheckStall(s);
   out.Ack(Ack(s.tick));
+}
+
+void SupervisorStep::CheckStall(const WorldStateMsg& s) {
+  const double limit = cfg_.stall_time_s();
+  if (limit <= 0 || sequencer_.finished() || s.sim_time - last_rw_sim_time_ < limit) return;
+  stalled_ = true;
+  spdlog::warn("{}", StallReason());
+}
+
+std::vector<int> SupervisorStep::UnattractedColours() const {
+  std::vector<int> out;
+  const double i_ina = cfg_.brain().i_ina();
+  for (int c = 0; c < cfg_.target_size(); ++c) {
+    bool attracted = false;
+    for (int r = 0; r < cfg_.robots() && !attracted; ++r) {
+      if (!alive_[r]) continue;
+      const std::vector<float>& v = thresholds_[r];
+      const double vth = c < static_cast<int>(v.size()) ? v[c] : cfg_.brain().vth_initial();
+      attracted = vth >= i_ina;
+    }
+    if (!attracted) out.push_back(cfg_.target(c).colour());
+  }
+  return out;
+}
+
+std::string SupervisorStep::StallReason() const {
+  if (!stalled_) return "";
+  std::string why = fmt::format(
+      "stalled: no Rw for {:.0f} s of simulated time (stall_time_s) "
+      "since Rw {} at {:.1f} s; ",
+      last_sim_time_ - last_rw_sim_time_, sequencer_.cycles_completed(), last_rw_sim_time_);
+  const std::vector<int> colours = UnattractedColours();
+  if (colours.empty()) return why + "every colour still attracts some live robot";
+  std::string names;
+  for (int c : colours) {
+    names += (names.empty() ? "" : ", ") + config::Colour_Name(static_cast<config::Colour>(c)) +
+             " (" + Letter(c) + ")";
+  }
+  return why + "no live robot is attracted to " + names +
+         fmt::format(" (every live robot's threshold below I_ina = {:g})", cfg_.brain().i_ina());
 }
 
 void SupervisorStep::OnTelemetry(const TelemetryMsg& t) {
   if (t.robot < 0 || t.robot >= cfg_.robots()) return;
+  if (t.cycle >= thresholds_cycle_[t.robot] && t.colours.size() == t.thresholds.size()) {
+    // Thresholds in the config's target order, whatever order the agent sent its colours in.
+    std::vector<float> v(cfg_.target_size(), static_cast<float>(cfg_.brain().vth_initial()));
+    for (size_t i = 0; i < t.colours.size(); ++i) {
+      for (int c = 0; c < cfg_.target_size(); ++c) {
+        if (cfg_.target(c).colour() == t.colours[i]) v[c] = t.thresholds[i];
+      }
+    }
+    thresholds_[t.robot] = v;
+    thresholds_cycle_[t.robot] = t.cycle;
+  }
   log_.OnTelemetry(
       TelemetryEntry{t.robot, t.cycle, t.colours, t.thresholds, t.spikes, t.retrieved});
 }
@@ -75,6 +138,7 @@ void SupervisorStep::Abort(const std::string& reason, double wall_s) {
 }
 
 int SupervisorStep::Finish(double wall_s) {
+  if (stalled_) return FinishStalled(wall_s);
   log_.Finish(sequencer_.end_reason(), ticks(), last_sim_time_, wall_s);
   spdlog::info("{}: {} Rw cycles in {} ticks, {:.1f} s simulated, {:.2f} s wall, {:.0f} ticks/s",
                sequencer_.end_reason(), sequencer_.cycles_completed(), ticks(), last_sim_time_,
@@ -87,6 +151,34 @@ int SupervisorStep::Finish(double wall_s) {
                  sequencer_.stability().window());
   }
   return stable || sequencer_.cycles_completed() >= cfg_.cycles() ? kExitOk : kExitMaxSimTime;
+}
+
+int SupervisorStep::FinishStalled(double wall_s) {
+  nlohmann::ordered_json stall;
+  stall["reason"] = metrics::RunStatusReason(metrics::RunStatus::kStalled);
+  stall["stall_time_s"] = cfg_.stall_time_s();
+  stall["last_rw_cycle"] = sequencer_.cycles_completed();
+  stall["last_rw_sim_time_s"] = last_rw_sim_time_;
+  stall["sim_time_s"] = last_sim_time_;
+  nlohmann::ordered_json colours = nlohmann::ordered_json::array();
+  for (int c : UnattractedColours()) colours.push_back(std::string(1, Letter(c)));
+  stall["unattracted"] = colours;
+  nlohmann::ordered_json live = nlohmann::ordered_json::array();
+  for (int r = 0; r < cfg_.robots(); ++r) {
+    if (alive_[r]) live.push_back(r);
+  }
+  stall["live_robots"] = live;
+  stall["message"] = StallReason();
+  try {
+    WriteFileAtomically((std::filesystem::path(out_dir_) / "stall.json").string(),
+                        stall.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+  }
+  log_.Finish(metrics::RunStatus::kStalled, ticks(), last_sim_time_, wall_s);
+  spdlog::warn("{}; {} Rw cycles of {} in {} ticks, {:.1f} s simulated", StallReason(),
+               sequencer_.cycles_completed(), cfg_.cycles(), ticks(), last_sim_time_);
+  return kExitStalled;
 }
 
 }  // namespace bioforage::supervisor

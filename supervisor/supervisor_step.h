@@ -2,6 +2,9 @@
 // the Rw and the tick's acknowledgement, in that order (the Rw goes out before the ack of its
 // tick, and the world does not step until it has the ack, so every agent sees the Rw in time);
 // liveness changes; and, at the end, whether every live agent's telemetry of the last Rw is in.
+// The stall detector: once no Rw has been given for stall_time_s of simulated time, the run ends
+// "stalled" (exit kExitStalled), naming the colours no live robot is attracted to (every live
+// robot's threshold at its last telemetry below I_ina), also written to stall.json.
 // supervisor/main.cc feeds it the world's states and the agents' telemetry.
 #ifndef BIOFORAGE_SUPERVISOR_SUPERVISOR_STEP_H_
 #define BIOFORAGE_SUPERVISOR_SUPERVISOR_STEP_H_
@@ -39,11 +42,18 @@ class SupervisorStep {
   // Every live agent's telemetry of the last Rw is in.
   bool TelemetryComplete() const;
 
-  bool finished() const { return sequencer_.finished(); }
+  bool finished() const { return sequencer_.finished() || stalled_; }
+  bool stalled() const { return stalled_; }
+  // The colours (config::Colour) no live robot is attracted to: g_a V_th < I_ina at the robot's
+  // latest telemetry (a robot without telemetry yet holds vth_initial for every colour).
+  std::vector<int> UnattractedColours() const;
+  // Why the run stalled, in words (empty unless stalled()).
+  std::string StallReason() const;
   // Ends the run log early ("interrupted", "world gone").
   void Abort(const std::string& reason, double wall_s);
-  // Ends the run log after the sequencer finished; returns the exit code (kExitOk for "cycles
-  // done" and "stable", kExitMaxSimTime if max_sim_time_s stopped the run before either).
+  // Ends the run log after the sequencer finished (or the run stalled); returns the exit code
+  // (kExitOk for "cycles done" and "stable", kExitMaxSimTime if max_sim_time_s stopped the run
+  // before either, kExitStalled for "stalled").
   int Finish(double wall_s);
 
   int64_t ticks() const { return last_tick_ + 1; }
@@ -54,9 +64,17 @@ class SupervisorStep {
   const config::Experiment& cfg_;
   Sequencer sequencer_;
   RunLog log_;
+  void CheckStall(const WorldStateMsg& state);
+  int FinishStalled(double wall_s);
+
+  std::string out_dir_;
   std::vector<bool> alive_;
   int64_t last_tick_ = -1;
   double last_sim_time_ = 0.0;
+  double last_rw_sim_time_ = 0.0;
+  bool stalled_ = false;
+  std::vector<std::vector<float>> thresholds_;  // per robot, at its latest telemetry
+  std::vector<int> thresholds_cycle_;           // the cycle of that telemetry (-1: none)
 };
 
 }  // namespace bioforage::supervisor

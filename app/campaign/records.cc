@@ -108,7 +108,8 @@ bool IsComplete(const RunRecord& record) {
   return record.has_header && record.has_end &&
          (record.cycles_completed >= record.config.cycles() ||
           record.end_status == metrics::RunStatus::kMaxSimTime ||
-          record.end_status == metrics::RunStatus::kStable);
+          record.end_status == metrics::RunStatus::kStable ||
+          record.end_status == metrics::RunStatus::kStalled);
 }
 
 RunState CheckRun(const std::string& run_dir, const Run& run) {
@@ -128,7 +129,8 @@ RunState CheckRun(const std::string& run_dir, const Run& run) {
     return RunState::kPartial;  // a record of another run: redo it
   }
   if (rec.cycles_completed >= run.cycles) return RunState::kComplete;
-  if (rec.end_status == metrics::RunStatus::kStable) return RunState::kComplete;  // --until-stable
+  if (rec.end_status == metrics::RunStatus::kStable) return RunState::kComplete;   // --until-stable
+  if (rec.end_status == metrics::RunStatus::kStalled) return RunState::kComplete;  // stall_time_s
   if (run.experiment.max_sim_time_s() > 0 && rec.end_status == metrics::RunStatus::kMaxSimTime) {
     return RunState::kComplete;
   }

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "app/campaign/format.h"
@@ -73,6 +74,16 @@ struct Slot {
   size_t row = 0;  // index into rows
   Clock::time_point started;
 };
+
+// The run's variant and fault (Spec.variant, Spec.fault) beside its record, for the report.
+void WriteRunAxes(const campaign::Run& run, const std::string& path) {
+  nlohmann::ordered_json j;
+  j["id"] = run.id;
+  j["variant"] = run.variant;
+  j["fault"] = run.fault_name;
+  j["faults"] = run.faults;
+  WriteFileAtomically(path, j.dump(2) + "\n");
+}
 
 // Fills a row's measures from the run's record, if there is one.
 void LoadRowRecord(const std::string& run_dir, RunRow* row) {
@@ -226,10 +237,18 @@ class Runner {
       WriteFileAtomically(input, "# Run " + run.id + " of campaign " + campaign_.spec_file +
                                      " (arena " + run.arena_file + ")\n" +
                                      ExperimentToText(run.experiment));
-      slot.child = Child::Spawn({o_.exe, "run", "--config", input, "--out", run_dir.string(),
-                                 "--domain", std::to_string(row.domain), "--quiet",
-                                 "--no-pictures"},  // a campaign draws its own report
-                                options);
+      std::vector<std::string> args = {
+          o_.exe,     "run",
+          "--config", input,
+          "--out",    run_dir.string(),
+          "--domain", std::to_string(row.domain),
+          "--quiet",  "--no-pictures"};  // a campaign draws its own report
+      if (!run.faults.empty()) {
+        args.push_back("--faults");
+        args.push_back(run.faults);
+      }
+      WriteRunAxes(run, (run_dir / "axes.json").string());
+      slot.child = Child::Spawn(args, options);
     } catch (const std::exception& e) {
       FailToStart(row, e.what());
       return;
@@ -250,11 +269,14 @@ class Runner {
     const RunState state = CheckRun(run_dir, *row.run);
     LoadRowRecord(run_dir, &row);
     row.wall_time_s = seconds;
-    // `bioforage run` exits 3 when max_sim_time_s stopped the run: a complete run too.
+    // `bioforage run` exits 3 when max_sim_time_s or the stall detector stopped the run: a
+    // complete run too.
     const bool by_time =
         state == RunState::kComplete && row.has_metrics && row.metrics.cycles < row.run->cycles;
-    const bool ok = state == RunState::kComplete &&
-                    (row.exit_code == kExitOk || (row.exit_code == kExitMaxSimTime && by_time));
+    const bool ok =
+        state == RunState::kComplete &&
+        (row.exit_code == kExitOk ||
+         ((row.exit_code == kExitMaxSimTime || row.exit_code == kExitStalled) && by_time));
     row.status = ok ? (by_time ? RunStatus::kMaxSimTime : RunStatus::kOk) : RunStatus::kFailed;
     if (!ok) any_failed_ = true;
     slot.child = Child();  // reaps it and whatever is left of its group

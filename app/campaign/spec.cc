@@ -4,6 +4,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -196,9 +197,37 @@ ArenaEntry LoadArena(const Spec& spec, int i, const Sequences& sequences, const 
   return arena;
 }
 
+// A name of a variant or fault: unique, and [A-Za-z0-9._]+ (it goes into run ids); an empty
+// variant name is the plain run's. Fault schedules need a name; a fault without one is "none".
+void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
+  auto good = [](const std::string& name) {
+    return std::all_of(name.begin(), name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_';
+    });
+  };
+  std::set<std::string> seen;
+  for (int i = 0; i < spec.variant_size(); ++i) {
+    const std::string& name = spec.variant(i).name();
+    if (!good(name)) at.Fail("variant", i, "variant name \"" + name + "\" not [A-Za-z0-9._]*");
+    if (!seen.insert(name).second) {
+      at.Fail("variant", i, "variant \"" + name + "\" is listed twice");
+    }
+  }
+  seen.clear();
+  for (int i = 0; i < spec.fault_size(); ++i) {
+    const Fault& f = spec.fault(i);
+    if (f.name().empty() || !good(f.name())) {
+      at.Fail("fault", i, "fault name \"" + f.name() + "\" not [A-Za-z0-9._]+ (e.g. \"killY\")");
+    }
+    if (!seen.insert(f.name()).second) at.Fail("fault", i, "fault \"" + f.name() + "\" twice");
+  }
+}
+
 // The run's experiment: the arena config with the run's values and the spec's overrides.
-config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, const Run& run) {
+config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, const Run& run,
+                                 const Variant* variant) {
   config::Experiment e = arena.config;
+  if (variant != nullptr) e.mutable_brain()->MergeFrom(variant->brain());
   e.set_robots(run.robots);
   e.set_sequence(run.sequence);
   e.mutable_brain()->set_alpha(run.alpha);
@@ -219,6 +248,25 @@ config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, cons
   return e;
 }
 
+// One value of the variant x fault axes (nullptr: the axis is not used).
+struct AxisValue {
+  const Variant* variant = nullptr;
+  const Fault* fault = nullptr;
+};
+std::vector<AxisValue> AxisValues(const Spec& spec) {
+  std::vector<const Variant*> variants;
+  for (const Variant& v : spec.variant()) variants.push_back(&v);
+  if (variants.empty()) variants.push_back(nullptr);
+  std::vector<const Fault*> faults;
+  for (const Fault& f : spec.fault()) faults.push_back(&f);
+  if (faults.empty()) faults.push_back(nullptr);
+  std::vector<AxisValue> out;
+  for (const Variant* v : variants) {
+    for (const Fault* f : faults) out.push_back({v, f});
+  }
+  return out;
+}
+
 // Every combination of one arena, seed varying fastest.
 void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLocator& at,
              Campaign* campaign, std::set<std::string>* ids) {
@@ -226,29 +274,36 @@ void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLoca
   for (int r = 0; r < spec.robots_size(); ++r) {
     for (const auto& sequence : sequences) {
       for (int a = 0; a < spec.alpha_size(); ++a) {
-        for (int sd = 0; sd < spec.seed_size(); ++sd) {
-          Run run;
-          run.index = campaign->runs.size();
-          run.arena = arena.name;
-          run.arena_class = arena.config.arena().arena_class();
-          run.arena_file = arena.file;
-          run.robots = spec.robots(r);
-          run.sequence = NormalisedSequence(sequence);
-          run.alpha = spec.alpha(a);
-          run.seed = spec.seed(sd);
-          run.cycles = spec.cycles();
-          run.id = RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed);
-          if (!ids->insert(run.id).second) {
-            throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
+        for (const AxisValue& axis : AxisValues(spec)) {
+          for (int sd = 0; sd < spec.seed_size(); ++sd) {
+            Run run;
+            run.index = campaign->runs.size();
+            run.arena = arena.name;
+            run.arena_class = arena.config.arena().arena_class();
+            run.arena_file = arena.file;
+            run.robots = spec.robots(r);
+            run.sequence = NormalisedSequence(sequence);
+            run.alpha = spec.alpha(a);
+            run.seed = spec.seed(sd);
+            run.cycles = spec.cycles();
+            run.variant = axis.variant ? axis.variant->name() : "";
+            run.fault_name = axis.fault ? axis.fault->name() : "";
+            run.faults = axis.fault ? axis.fault->faults() : "";
+            run.id = RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed);
+            if (!run.variant.empty()) run.id += "-" + run.variant;
+            if (!run.fault_name.empty()) run.id += "-" + run.fault_name;
+            if (!ids->insert(run.id).second) {
+              throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
+            }
+            run.experiment = RunExperiment(spec, arena, run, axis.variant);
+            try {
+              ValidateExperiment(run.experiment, run.id);
+            } catch (const ConfigError& err) {
+              throw ConfigError(at.file(), at.Line("robots", r),
+                                "run " + run.id + " (arena " + arena.file + "): " + err.message());
+            }
+            campaign->runs.push_back(std::move(run));
           }
-          run.experiment = RunExperiment(spec, arena, run);
-          try {
-            ValidateExperiment(run.experiment, run.id);
-          } catch (const ConfigError& err) {
-            throw ConfigError(at.file(), at.Line("robots", r),
-                              "run " + run.id + " (arena " + arena.file + "): " + err.message());
-          }
-          campaign->runs.push_back(std::move(run));
         }
       }
     }
@@ -287,6 +342,7 @@ Campaign ParseCampaign(const std::string& text, const std::string& name,
   const SpecLocator at(&tree, name, text);
   CheckSetsAndScalars(spec, at);
   CheckValues(spec, at);
+  CheckAxisNames(spec, at);
   const Sequences sequences = ParseSequences(spec, at);
   std::vector<ArenaEntry> arenas;
   std::set<std::string> arena_names;

@@ -29,13 +29,17 @@ struct Run {
   double alpha = 1.0;
   uint64_t seed = 0;
   int cycles = 0;
+  std::string variant;            // Spec.variant name ("" without variants or for the plain one)
+  std::string fault_name;         // Spec.fault name ("" without faults)
+  std::string faults;             // the schedule for `bioforage run --faults` ("" for none)
   config::Experiment experiment;  // the arena config with the run's values put in
 };
 
 struct Campaign {
   std::string spec_file;
   Spec spec;
-  std::vector<Run> runs;  // arena x robots x sequence x alpha x seed, seed varying fastest
+  // arena x robots x sequence x alpha x variant x fault x seed, seed varying fastest
+  std::vector<Run> runs;
 };
 
 // The arena config an entry of Spec.arena names: ENTRY, then ENTRY.textproto, relative to
@@ -48,7 +52,8 @@ std::string ResolveArena(const std::string& entry, const std::string& spec_dir,
 // are resolved from first. Throws ConfigError("file", line, message) for every problem: parse
 // errors, unknown arenas, an empty set (no arena, robots, sequence, alpha or seed), duplicate
 // values, robots < 1, alpha outside [0, 1], bad sequences or ones naming a colour an arena lacks,
-// cycles < 1, and combinations the arena config rejects.
+// cycles < 1, variant or fault names that are unnamed, repeated or not [A-Za-z0-9._]+, and
+// combinations the arena config rejects.
 Campaign ParseCampaign(const std::string& text, const std::string& name,
                        const std::string& spec_dir, const std::string& data_dir);
 Campaign LoadCampaign(const std::string& path, const std::string& data_dir);

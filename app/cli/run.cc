@@ -256,7 +256,7 @@ class Launcher {
           observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
       std::fflush(stdout);
     }
-    if (result == kExitOk || result == kExitMaxSimTime) {
+    if (result == kExitOk || result == kExitMaxSimTime) {  // kExitStalled is 3 too
       const RunPictures pictures =
           flags_.no_pictures ? RunPictures{{}, "--no-pictures"} : WriteRunPictures(out_);
       std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
@@ -327,6 +327,13 @@ class Launcher {
     if (name == "supervisor") {
       if (code == kExitOk) return kExitOk;
       EndProgressLine();
+      if (code == kExitStalled && std::filesystem::exists(out_ + "/stall.json")) {
+        spdlog::warn("{} after {} of {} cycles (see {}/stall.json)",
+                     nlohmann::json::parse(ReadFileOrThrow(out_ + "/stall.json"))
+                         .value("message", "stalled"),
+                     observer_->cycle(), cfg_.cycles(), out_);
+        return kExitStalled;
+      }
       if (code == kExitMaxSimTime) {
         spdlog::warn("stopped at the max simulated time ({:.0f} s) after {} of {} cycles",
                      cfg_.max_sim_time_s(), observer_->cycle(), cfg_.cycles());

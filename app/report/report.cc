@@ -6,6 +6,7 @@
 
 #include "app/campaign/format.h"
 #include "app/report/analyse.h"
+#include "app/report/faults.h"
 #include "app/report/html.h"
 #include "app/report/markdown.h"
 #include "app/report/plots.h"
@@ -70,7 +71,8 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
   }
   const std::string report = (fs::path(out_dir) / "report.md").string();
   try {
-    const std::string md = report::ReportMarkdown(input, plots, plot_error);
+    const std::string md = report::ReportMarkdown(input, plots, plot_error) +
+                           report::FaultsSection(input, python, data_dir, out_dir);
     WriteFileAtomically(report, md);
     report::WriteHtmlReport(md, "Campaign report" + (input.title.empty() ? "" : ": " + input.title),
                             out_dir);

@@ -252,5 +252,30 @@ TEST(AdaptationTest, BelowIinaTheVisionNeuronIsSilent) {
   EXPECT_GT(VisionSpikes(20.0), VisionSpikes(14.6));
 }
 
+TEST(AdaptationTest, HungerIsOffByDefault) {
+  ThresholdAdaptation a(4, Params(1.0));
+  for (int i = 0; i < 40; ++i) Reward(&a, {B});  // B 22, the others 0
+  for (int t = 0; t < 100000; ++t) EXPECT_FALSE(a.Tick(0.05));
+  ExpectThresholds(a, {22, 0, 0, 0}, "no hunger");
+}
+
+TEST(AdaptationTest, HungerRaisesLostColoursToIinaAfterTheStarvationTimeUntilTheNextRw) {
+  AdaptationParams p = Params(1.0);
+  p.hunger_after_s = 10.0;
+  p.hunger_rate_per_s = 0.5;
+  ThresholdAdaptation a(4, p);
+  for (int i = 0; i < 40; ++i) Reward(&a, {B});
+  a.SetState({22, 0, 5.2, 14}, {{}, {}, {}, {}});
+  for (int t = 0; t < 200; ++t) EXPECT_FALSE(a.Tick(0.05)) << t;  // 10 s: not yet starving
+  EXPECT_TRUE(a.Tick(0.05));
+  ExpectThresholds(a, {22, 0.025, 5.225, 14}, "first hungry tick");  // 14 = I_ina: untouched
+  for (int t = 0; t < 399; ++t) a.Tick(0.05);                        // 20 s more: +10
+  ExpectThresholds(a, {22, 10.0, 14.0, 14}, "capped at I_ina");
+  a.Retrieved(Y);
+  a.OnReward();  // the usual rule takes over, and the clock starts again
+  ExpectThresholds(a, {21.4, 11.8, 13.4, 13.4}, "Rw");
+  EXPECT_FALSE(a.Tick(0.05));
+}
+
 }  // namespace
 }  // namespace bioforage::agent

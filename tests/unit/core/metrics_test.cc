@@ -214,7 +214,7 @@ TEST(SolutionWindow, TheNominalWindowCutToTheRun) {
 TEST(RunStatus, OneNameAndOneReasonEach) {
   const RunStatus all[] = {RunStatus::kPending,    RunStatus::kRunning, RunStatus::kOk,
                            RunStatus::kMaxSimTime, RunStatus::kFailed,  RunStatus::kInterrupted,
-                           RunStatus::kWorldGone,  RunStatus::kStable};
+                           RunStatus::kWorldGone,  RunStatus::kStable,  RunStatus::kStalled};
   std::set<std::string> names;
   for (RunStatus s : all) {
     EXPECT_EQ(ParseRunStatus(RunStatusName(s)), s);
@@ -230,6 +230,7 @@ TEST(RunStatus, OneNameAndOneReasonEach) {
   EXPECT_FALSE(ParseRunStatus("max-sim-time").has_value());
   EXPECT_TRUE(IsSuccess(RunStatus::kMaxSimTime));
   EXPECT_FALSE(IsSuccess(RunStatus::kInterrupted));
+  EXPECT_TRUE(IsSuccess(RunStatus::kStalled));  // a measured outcome, e.g. of a fault run
   EXPECT_TRUE(IsSuccess(RunStatus::kStable));
   EXPECT_EQ(RunStatusName(RunStatus::kStable), "stable");
 }

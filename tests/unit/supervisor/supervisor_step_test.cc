@@ -159,6 +159,53 @@ TEST_F(SupervisorStepUntilStableTest, TheSameSolutionForWCyclesEndsTheRunStableW
   EXPECT_EQ(j["emergence"]["solution"], "R_{B,Y,R,V}");
 }
 
+config::Experiment StallAfterTenSeconds() {
+  config::Experiment cfg = TwoRobotsOneCycle();
+  cfg.set_cycles(5);
+  cfg.set_stall_time_s(10.0);
+  return cfg;
+}
+using SupervisorStepStallTest = SupervisorStepWith<StallAfterTenSeconds>;
+
+TEST_F(SupervisorStepStallTest, NoRwForStallTimeEndsTheRunStalledNamingTheUnattractedColour) {
+  OneCycle();  // Rw 1 at tick 4 (0.2 s)
+  ASSERT_FALSE(step.finished());
+  // After Rw 1 robot 0 holds B and R, robot 1 holds B only: Y and V attract no robot.
+  step.OnTelemetry(TelemetryMsg{0, 1, 4, {1, 2, 3, 4}, {22, 0, 15, 5}, {}, {}});
+  step.OnTelemetry(TelemetryMsg{1, 1, 4, {1, 2, 3, 4}, {16, 13.9f, 0, 0}, {}, {}});
+  int64_t tick = 5;
+  while (!step.finished() && tick < 1000) step.OnWorldTick(State(tick++, {}), out);
+  ASSERT_TRUE(step.stalled());
+  // 10 s after the Rw at 0.2 s: about tick 204 (10.2 s).
+  EXPECT_NEAR(static_cast<double>(step.ticks()), 205.0, 1.0);
+  EXPECT_TRUE(out.last_ack.finished);
+  EXPECT_EQ(step.UnattractedColours(), (std::vector<int>{config::YELLOW, config::VIOLET}));
+  EXPECT_NE(step.StallReason().find("no live robot is attracted to YELLOW (Y), VIOLET (V)"),
+            std::string::npos)
+      << step.StallReason();
+  EXPECT_EQ(step.Finish(1.0), kExitStalled);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir.path() + "/summary.json"));
+  EXPECT_EQ(summary["end_reason"], "stalled") << summary.dump();
+  const nlohmann::json stall = nlohmann::json::parse(ReadFile(dir.path() + "/stall.json"));
+  EXPECT_EQ(stall["unattracted"], (nlohmann::json{"Y", "V"}));
+  EXPECT_EQ(stall["last_rw_cycle"], 1);
+}
+
+TEST_F(SupervisorStepStallTest, ADeadRobotAttractsNothingAndAnRwResetsTheClock) {
+  OneCycle(/*dies=*/2);  // robot 1 dead from tick 2
+  step.OnTelemetry(TelemetryMsg{0, 1, 4, {1, 2, 3, 4}, {22, 0, 22, 22}, {}, {}});
+  step.OnTelemetry(TelemetryMsg{1, 1, 4, {1, 2, 3, 4}, {0, 22, 0, 0}, {}, {}});
+  EXPECT_EQ(step.UnattractedColours(), (std::vector<int>{config::YELLOW}));
+  // Robot 0 retrieves the whole sequence every 150 ticks (7.5 s < 10 s): no stall.
+  for (int64_t tick = 5; tick < 1200; ++tick) {
+    const bool on = tick % 150 < 4;
+    step.OnWorldTick(State(tick, on ? std::vector<int>{0} : std::vector<int>{}, false), out);
+    if (step.finished()) break;
+  }
+  EXPECT_FALSE(step.stalled());
+  EXPECT_EQ(step.sequencer().cycles_completed(), 5);
+}
+
 TEST_F(SupervisorStepTest, AnAbortedRunKeepsItsReason) {
   step.OnWorldTick(State(0, {}), out);
   step.Abort("world gone", 2.0);

@@ -1,0 +1,345 @@
+#include "app/report/faults.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <tuple>
+
+#include "app/campaign/format.h"
+#include "app/campaign/records.h"
+#include "app/campaign/runs.h"
+#include "app/report/markdown.h"
+#include "app/report/plots.h"
+#include "app/report/stats.h"
+#include "core/colours.h"
+#include "core/config.h"
+#include "core/util/atomic_file.h"
+
+namespace bioforage::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kWindow = 10;  // cycles averaged for "before" and "after"
+
+// Mean Rw time of cycles [first, last] (1-based, clipped to the run); NaN if none.
+double MeanRwTime(const std::vector<double>& rw, int first, int last) {
+  first = std::max(first, 1);
+  last = std::min(last, static_cast<int>(rw.size()));
+  if (last < first) return NAN;
+  double sum = 0.0;
+  for (int k = first; k <= last; ++k) sum += rw[k - 1];
+  return sum / (last - first + 1);
+}
+
+// The threshold of `colour` for `robot` after Rw `cycle` (NaN without telemetry).
+double Threshold(const campaign::RunRecord& rec, int cycle, int robot, int colour) {
+  if (cycle < 1 || cycle > static_cast<int>(rec.telemetry.size())) return NAN;
+  const std::vector<float>& v = rec.telemetry[cycle - 1][robot];
+  const std::vector<int>& colours = rec.telemetry_colours[robot];
+  for (size_t i = 0; i < colours.size() && i < v.size(); ++i) {
+    if (colours[i] == colour) return v[i];
+  }
+  return NAN;
+}
+
+// K and the killed robot from the schedule's first kill ("kill agent-2 @cycle 40",
+// "kill agent-specialist-Y @cycle 40"); the killed robot -1 if it cannot be told.
+std::pair<int, int> ParseKill(const std::string& faults, const campaign::RunRecord& rec) {
+  static const std::regex kill(
+      R"(kill\s+agent-(\d+|specialist-([A-Za-z])|random)\s+@cycle\s+(\d+))");
+  std::smatch m;
+  if (!std::regex_search(faults, m, kill)) return {0, -1};
+  const int cycle = std::stoi(m[3]);
+  if (m[2].matched) {
+    const int colour = ColourFromLetter(static_cast<char>(std::toupper(m[2].str()[0])));
+    int best = -1;
+    double best_v = -1;
+    for (int r = 0; r < rec.config.robots(); ++r) {
+      const double v = Threshold(rec, cycle, r, colour);
+      if (v > best_v) best_v = v, best = r;
+    }
+    return {cycle, best};
+  }
+  if (m[1].str() == "random") return {cycle, -1};
+  return {cycle, std::stoi(m[1])};
+}
+
+// Every orphaned colour attracts a live robot other than `killed` after Rw k.
+bool Adopted(const campaign::RunRecord& rec, const FaultRun& f, int k) {
+  const double i_ina = rec.config.brain().i_ina();
+  for (int c : f.orphaned) {
+    bool held = false;
+    for (int r = 0; r < rec.config.robots() && !held; ++r) {
+      if (r != f.killed) held = Threshold(rec, k, r, c) >= i_ina;
+    }
+    if (!held) return false;
+  }
+  return true;
+}
+
+void MeasureFault(const campaign::RunRecord& rec, FaultRun* f) {
+  const int K = f->fault_cycle;
+  const double i_ina = rec.config.brain().i_ina();
+  if (f->killed >= 0) {
+    for (int c : ParseSequence(rec.config.sequence())) {
+      if (!(Threshold(rec, K, f->killed, c) >= i_ina)) continue;
+      bool other = false;
+      for (int r = 0; r < rec.config.robots(); ++r) {
+        if (r != f->killed && Threshold(rec, K, r, c) >= i_ina) other = true;
+      }
+      if (!other) f->orphaned.push_back(c);
+    }
+  }
+  f->before = MeanRwTime(f->rw_time_s, K - kWindow + 1, K);
+  f->recovered = f->cycles > K;
+  if (f->recovered) f->resume_s = f->rw_time_s[K];
+  for (int k = K + 1; k <= f->cycles && f->adopted_cycle < 0; ++k) {
+    if (Adopted(rec, *f, k)) f->adopted_cycle = k;
+  }
+  double t = 0.0;
+  for (int k = K + 1; k <= f->adopted_cycle; ++k) t += f->rw_time_s[k - 1];
+  f->adopted_s = t;
+  const int during_end = f->adopted_cycle > 0 ? f->adopted_cycle : f->cycles;
+  f->during = MeanRwTime(f->rw_time_s, K + 1, during_end);
+  f->after = f->adopted_cycle > 0 && f->cycles - f->adopted_cycle >= kWindow
+                 ? MeanRwTime(f->rw_time_s, f->cycles - kWindow + 1, f->cycles)
+                 : NAN;
+  if (f->killed >= 0) {
+    f->restarted = f->cycles > K && !std::isnan(Threshold(rec, f->cycles, f->killed, 1)) &&
+                   !rec.telemetry[f->cycles - 1][f->killed].empty();
+  }
+  if (f->restarted && !f->orphaned.empty()) {
+    f->taken_back = true;
+    for (int c : f->orphaned) {
+      const double own = Threshold(rec, f->cycles, f->killed, c);
+      for (int r = 0; r < rec.config.robots(); ++r) {
+        if (r != f->killed && Threshold(rec, f->cycles, r, c) >= std::max(own, i_ina)) {
+          f->taken_back = false;
+        }
+      }
+      if (!(own >= i_ina)) f->taken_back = false;
+    }
+  }
+}
+
+std::string Letters(const std::vector<int>& colours) {
+  std::string s;
+  for (int c : colours) s += Letter(c);
+  return s.empty() ? "-" : s;
+}
+
+std::string Num(double v, int precision) {
+  return std::isfinite(v) ? campaign::Num(v, precision) : "-";
+}
+
+// mean ± sd of the finite values, "-" for none.
+std::string MeanSd(const std::vector<double>& v, int precision) {
+  const Stat s = Describe(v);
+  if (s.n == 0) return "-";
+  if (s.n == 1) return Num(s.mean, precision);
+  double ss = 0.0;
+  for (double x : v) {
+    if (std::isfinite(x)) ss += (x - s.mean) * (x - s.mean);
+  }
+  return Num(s.mean, precision) + " ± " + Num(std::sqrt(ss / (s.n - 1)), precision);
+}
+
+std::string Mechanism(const FaultRun& f) {
+  std::string m = f.alpha == 1.0 ? "STM" : "STM + LTM (α = " + campaign::FormatAlpha(f.alpha) + ")";
+  if (!f.variant.empty()) m += ", " + f.variant;
+  return m;
+}
+
+using GroupKey = std::tuple<std::string, int, std::string, std::string>;  // arena, robots, ...
+
+// f(run) for each member.
+template <typename F>
+std::vector<double> Each(const std::vector<const FaultRun*>& members, F f) {
+  std::vector<double> v;
+  for (const FaultRun* r : members) v.push_back(f(*r));
+  return v;
+}
+
+// The measure cells of one group of the recovery table (see the header for each measure).
+std::vector<std::string> GroupCells(const std::vector<const FaultRun*>& members) {
+  int recovered = 0, faulted = 0, restarted = 0, back = 0;
+  std::map<std::string, int> solutions;
+  for (const FaultRun* r : members) {
+    faulted += r->fault_cycle > 0;
+    recovered += r->fault_cycle > 0 && r->recovered;
+    restarted += r->restarted;
+    back += r->taken_back;
+    ++solutions[r->solution];
+  }
+  std::string sols;
+  for (const auto& [s, n] : solutions) {
+    sols += (sols.empty() ? "" : "; ") + s + " ×" + std::to_string(n);
+  }
+  const bool has_fault = faulted > 0;
+  auto only = [&](std::string s) { return has_fault ? s : std::string("-"); };
+  auto late = [](const FaultRun& r) {
+    return r.fault_cycle > 0 ? r.after : MeanRwTime(r.rw_time_s, r.cycles - kWindow + 1, r.cycles);
+  };
+  return {
+      std::to_string(members.size()),
+      only(std::to_string(recovered) + "/" + std::to_string(faulted)),
+      only(MeanSd(Each(members, [](const FaultRun& r) { return r.recovered ? r.resume_s : NAN; }),
+                  1)),
+      only(MeanSd(Each(members,
+                       [](const FaultRun& r) {
+                         return r.adopted_cycle > 0 ? double(r.adopted_cycle - r.fault_cycle) : NAN;
+                       }),
+                  1)),
+      only(MeanSd(
+          Each(members, [](const FaultRun& r) { return r.adopted_cycle > 0 ? r.adopted_s : NAN; }),
+          0)),
+      only(MeanSd(Each(members, [](const FaultRun& r) { return r.before; }), 1)),
+      only(MeanSd(Each(members, [](const FaultRun& r) { return r.during; }), 1)),
+      MeanSd(Each(members, late), 1),
+      only(MeanSd(Each(members, [](const FaultRun& r) { return r.before / r.after; }), 2)),
+      restarted > 0 ? std::to_string(back) + "/" + std::to_string(restarted) : "-",
+      MeanSd(Each(members, [](const FaultRun& r) { return r.rise >= 0 ? double(r.rise) : NAN; }),
+             1),
+      sols};
+}
+
+// One row per run with a fault.
+std::string PerRunTable(const std::vector<FaultRun>& runs) {
+  MarkdownTable t({"run", "K", "killed", "orphaned", "end", "cycles", "Rw resumes (s)",
+                   "adopted at", "taken back"},
+                  "-");
+  for (const FaultRun& f : runs) {
+    if (f.fault_cycle <= 0) continue;
+    t.Row({f.id, std::to_string(f.fault_cycle), f.killed >= 0 ? std::to_string(f.killed) : "-",
+           Letters(f.orphaned), f.stalled ? "stalled" : "cycles done", std::to_string(f.cycles),
+           f.recovered ? Num(f.resume_s, 1) : "never",
+           f.adopted_cycle > 0 ? "Rw " + std::to_string(f.adopted_cycle) : "never",
+           f.restarted ? (f.taken_back ? "yes" : "no") : "-"});
+  }
+  return t.str();
+}
+
+}  // namespace
+
+std::vector<FaultRun> AnalyseFaults(const ReportInput& input) {
+  std::vector<FaultRun> out;
+  for (const ReportRun& run : input.runs) {
+    const fs::path axes_path = fs::path(run.dir) / "axes.json";
+    if (!campaign::IsFile(axes_path)) continue;
+    nlohmann::json axes;
+    try {
+      axes = nlohmann::json::parse(ReadFileOrThrow(axes_path.string()));
+    } catch (const std::exception&) {
+      continue;
+    }
+    FaultRun f;
+    f.id = run.id;
+    f.variant = axes.value("variant", "");
+    f.fault = axes.value("fault", "");
+    f.faults = axes.value("faults", "");
+    if (f.variant.empty() && f.fault.empty()) continue;
+    const campaign::RunRecord rec =
+        campaign::ReadRunRecord((fs::path(run.dir) / "run.pb").string());
+    const RunMetrics& m = run.metrics;
+    f.arena = m.arena;
+    f.robots = m.robots;
+    f.alpha = m.alpha;
+    f.seed = m.seed;
+    f.hunger = rec.config.brain().hunger_after_s() > 0;
+    f.cycles = static_cast<int>(rec.cycles.size());
+    f.stalled = rec.end_status == metrics::RunStatus::kStalled;
+    f.rise = m.diversity_rise;
+    f.solution = m.solution_string;
+    for (const metrics::CycleRecord& c : rec.cycles) f.rw_time_s.push_back(c.rw_time_s);
+    std::tie(f.fault_cycle, f.killed) = ParseKill(f.faults, rec);
+    if (f.fault_cycle > 0 && f.fault_cycle <= f.cycles) MeasureFault(rec, &f);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+std::string FaultsMarkdown(const std::vector<FaultRun>& runs, const std::string& figure,
+                           const std::string& plot_error) {
+  if (runs.empty()) return "";
+  std::map<GroupKey, std::vector<const FaultRun*>> groups;
+  std::map<std::string, std::string> schedules;
+  for (const FaultRun& f : runs) {
+    groups[{f.arena, f.robots, f.fault.empty() ? "none" : f.fault, Mechanism(f)}].push_back(&f);
+    schedules[f.fault.empty() ? "none" : f.fault] = f.faults.empty() ? "(no fault)" : f.faults;
+  }
+  std::string md = "## Fault tolerance: recovery after the loss of a specialist\n\n";
+  md += "Faults of the campaign (`bioforage run --faults`):";
+  for (const auto& [name, spec] : schedules) md += " **" + name + "**: `" + spec + "`;";
+  md.back() = '.';
+  md +=
+      "\n\nPer group (mean ± sd over seeds): *recovered*, runs with an Rw after the fault; *Rw "
+      "resumes*, simulated time from the fault's Rw K to Rw K + 1; *adopted*, cycles and simulated "
+      "time from Rw K until every orphaned colour attracts a survivor; Rw time (s) *before* (10 "
+      "cycles up to K), *during* (K + 1 to the adoption, or to the end), *after* (last 10 cycles); "
+      "*efficiency* before / after; *taken back*, runs where the restarted robot holds its colour "
+      "again at the end. Runs without a fault show the rise time of D and the late Rw time.\n\n";
+  MarkdownTable t({"arena", "robots", "fault", "mechanism", "runs", "recovered", "Rw resumes (s)",
+                   "adopted (cycles)", "adopted (s)", "before", "during", "after", "efficiency",
+                   "taken back", "rise of D", "solutions"},
+                  "-");
+  for (const auto& [key, members] : groups) {
+    const auto& [arena, robots, fault, mechanism] = key;
+    std::vector<std::string> row = {arena, std::to_string(robots), fault, mechanism};
+    for (std::string& cell : GroupCells(members)) row.push_back(std::move(cell));
+    t.Row(row);
+  }
+  md += t.str();
+  md += "Per run:\n\n" + PerRunTable(runs);
+  if (!figure.empty()) {
+    md += "![Rw time against the cycle, the fault marked](" + figure + ")\n\n";
+  } else if (!plot_error.empty()) {
+    md += "(The recovery figure is missing: " + plot_error + ".)\n\n";
+  }
+  return md;
+}
+
+std::string FaultsJson(const std::vector<FaultRun>& runs) {
+  nlohmann::ordered_json j;
+  j["format"] = "bioforage-faults-data/1";
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const FaultRun& f : runs) {
+    nlohmann::ordered_json r;
+    r["id"] = f.id;
+    r["arena"] = f.arena;
+    r["robots"] = f.robots;
+    r["mechanism"] = Mechanism(f);
+    r["fault"] = f.fault.empty() ? "none" : f.fault;
+    r["seed"] = f.seed;
+    r["fault_cycle"] = f.fault_cycle;
+    r["stalled"] = f.stalled;
+    r["rw_time_s"] = f.rw_time_s;
+    list.push_back(r);
+  }
+  j["runs"] = list;
+  return j.dump(1) + "\n";
+}
+
+std::string FaultsSection(const ReportInput& input, const std::string& python,
+                          const std::string& data_dir, const std::string& out_dir) {
+  const std::vector<FaultRun> runs = AnalyseFaults(input);
+  if (runs.empty()) return "";
+  const fs::path data = fs::path(out_dir) / "faults_data.json";
+  std::error_code ec;
+  fs::remove(fs::path(out_dir) / kFaultsFigure, ec);
+  WriteFileAtomically(data.string(), FaultsJson(runs));
+  std::string error =
+      RunPlots(python, (fs::path(data_dir) / "scripts" / "report_plots.py").string(), data.string(),
+               out_dir, (fs::path(out_dir) / "faults_plots.log").string());
+  const bool drawn = campaign::IsFile(fs::path(out_dir) / kFaultsFigure);
+  if (error.empty() && !drawn)
+    error = std::string("the plotting script did not write ") + kFaultsFigure;
+  const std::string md = FaultsMarkdown(runs, drawn ? kFaultsFigure : "", error);
+  WriteFileAtomically((fs::path(out_dir) / "faults.md").string(), md);
+  return md;
+}
+
+}  // namespace bioforage::report

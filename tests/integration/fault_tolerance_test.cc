@@ -1,0 +1,61 @@
+// The loss of a specialist (issue 14), as the shipped configs run it: with the hunger mechanism
+// (configs/fault-tolerance.textproto) four robots in A1 lose robot 2 after Rw 40 and still
+// complete 80 cycles; with the default config (no mechanism) the colony cannot recover and the
+// supervisor's stall detector ends the run by itself, "stalled", exit 3, naming the colour no
+// live robot is attracted to. Each run on its own domain; deadlines below the ctest timeout.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "core/exit_codes.h"
+#include "tests/util/test_util.h"
+
+namespace bioforage {
+namespace {
+
+using testing::BinDir;
+using testing::ReadFile;
+using testing::ReadJson;
+using testing::RunCommand;
+using testing::ScratchDir;
+using testing::SourceDir;
+using testing::UniqueDomain;
+
+// `bioforage run ARGS --out OUT` on a fresh domain; its exit code.
+int Run(const std::string& args, const std::string& out, double timeout_s) {
+  return RunCommand(BinDir() + "/bioforage run " + args + " --out " + out + " --domain " +
+                        std::to_string(UniqueDomain()) + " --quiet --no-pictures",
+                    out + ".log", timeout_s);
+}
+
+TEST(FaultToleranceTest, WithHungerTheColonyCompletesItsCyclesAfterLosingAgentTwo) {
+  ScratchDir dir("faulttol");
+  const std::string out = dir.path() + "/hunger";
+  const int rc = Run("--config " + SourceDir() +
+                         "/configs/fault-tolerance.textproto --kill-agent 2@40 --cycles 80",
+                     out, 280);
+  ASSERT_EQ(rc, kExitOk) << ReadFile(out + ".log");
+  const auto summary = ReadJson(out + "/summary.json");
+  EXPECT_EQ(summary["cycles_completed"], 80) << summary.dump(1);
+  EXPECT_EQ(summary["end_reason"], "cycles done");
+  EXPECT_FALSE(std::filesystem::exists(out + "/stall.json"));
+}
+
+TEST(FaultToleranceTest, WithoutItTheStallDetectorEndsTheRunNamingTheOrphanedColour) {
+  ScratchDir dir("faultstall");
+  const std::string out = dir.path() + "/default";
+  const int rc = Run("--kill-agent 2@40 --cycles 80", out, 280);
+  const std::string log = ReadFile(out + ".log");
+  ASSERT_EQ(rc, kExitStalled) << log;
+  const auto summary = ReadJson(out + "/summary.json");
+  EXPECT_EQ(summary["end_reason"], "stalled") << summary.dump(1);
+  EXPECT_EQ(summary["cycles_completed"], 40);
+  const auto stall = ReadJson(out + "/stall.json");
+  ASSERT_FALSE(stall["unattracted"].empty()) << stall.dump(1);
+  EXPECT_EQ(stall["last_rw_cycle"], 40);
+  EXPECT_NE(log.find("no live robot is attracted to"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace bioforage
