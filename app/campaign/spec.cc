@@ -109,6 +109,7 @@ void CheckSetsAndScalars(const Spec& spec, const SpecLocator& at) {
                 std::to_string(spec.first_domain()));
   }
   if (!(spec.max_sim_time_s() >= 0)) at.Fail("max_sim_time_s", 0, "max_sim_time_s must be >= 0");
+  if (!(spec.stall_time_s() >= 0)) at.Fail("stall_time_s", 0, "stall_time_s must be >= 0");
   if (spec.record_pose_every() < 0) {
     at.Fail("record_pose_every", 0, "record_pose_every must be >= 0 (0 keeps the arena's)");
   }
@@ -220,7 +221,37 @@ void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
       at.Fail("fault", i, "fault name \"" + f.name() + "\" not [A-Za-z0-9._]+ (e.g. \"killY\")");
     }
     if (!seen.insert(f.name()).second) at.Fail("fault", i, "fault \"" + f.name() + "\" twice");
+    if (!f.faults().empty() && !f.kill_agent().empty()) {
+      at.Fail("fault", i, "fault \"" + f.name() + "\": give faults or kill_agent, not both");
+    }
   }
+}
+
+// Fault.kill_agent for one run: "ID@K" as written, "random@K" with ID = seed mod robots; throws
+// ConfigError at the fault's line for anything else or an ID the run has no robot for.
+std::string KillAgentOf(const Fault& f, int index, const Run& run, const SpecLocator& at) {
+  const std::string& v = f.kill_agent();
+  if (v.empty()) return "";
+  const size_t pos = v.find('@');
+  const std::string who = pos == std::string::npos ? "" : v.substr(0, pos);
+  const std::string when = pos == std::string::npos ? "" : v.substr(pos + 1);
+  auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() < 9 &&
+           std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (!digits(when) || (who != "random" && !digits(who))) {
+    throw ConfigError(
+        at.file(), at.Line("fault", index),
+        "fault \"" + f.name() + "\": kill_agent wants ID@K or random@K, got \"" + v + "\"");
+  }
+  const int id = who == "random" ? static_cast<int>(run.seed % static_cast<uint64_t>(run.robots))
+                                 : std::stoi(who);
+  if (id >= run.robots) {
+    throw ConfigError(at.file(), at.Line("fault", index),
+                      "fault \"" + f.name() + "\": kill_agent " + v + " but run " + run.id +
+                          " has robots 0.." + std::to_string(run.robots - 1));
+  }
+  return std::to_string(id) + "@" + when;
 }
 
 // The run's experiment: the arena config with the run's values and the spec's overrides.
@@ -234,6 +265,7 @@ config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, cons
   e.set_seed(run.seed);
   e.set_cycles(run.cycles);
   if (spec.max_sim_time_s() > 0) e.set_max_sim_time_s(spec.max_sim_time_s());
+  if (spec.stall_time_s() > 0) e.set_stall_time_s(spec.stall_time_s());
   if (spec.record_pose_every() > 0) {
     e.mutable_timing()->set_record_pose_every(spec.record_pose_every());
   }
@@ -252,17 +284,16 @@ config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, cons
 struct AxisValue {
   const Variant* variant = nullptr;
   const Fault* fault = nullptr;
+  int fault_index = -1;
 };
 std::vector<AxisValue> AxisValues(const Spec& spec) {
   std::vector<const Variant*> variants;
   for (const Variant& v : spec.variant()) variants.push_back(&v);
   if (variants.empty()) variants.push_back(nullptr);
-  std::vector<const Fault*> faults;
-  for (const Fault& f : spec.fault()) faults.push_back(&f);
-  if (faults.empty()) faults.push_back(nullptr);
   std::vector<AxisValue> out;
   for (const Variant* v : variants) {
-    for (const Fault* f : faults) out.push_back({v, f});
+    for (int f = 0; f < spec.fault_size(); ++f) out.push_back({v, &spec.fault(f), f});
+    if (spec.fault_size() == 0) out.push_back({v, nullptr, -1});
   }
   return out;
 }
@@ -292,6 +323,7 @@ void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLoca
             run.id = RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed);
             if (!run.variant.empty()) run.id += "-" + run.variant;
             if (!run.fault_name.empty()) run.id += "-" + run.fault_name;
+            if (axis.fault) run.kill_agent = KillAgentOf(*axis.fault, axis.fault_index, run, at);
             if (!ids->insert(run.id).second) {
               throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
             }

@@ -32,6 +32,7 @@ struct Run {
   std::string variant;            // Spec.variant name ("" without variants or for the plain one)
   std::string fault_name;         // Spec.fault name ("" without faults)
   std::string faults;             // the schedule for `bioforage run --faults` ("" for none)
+  std::string kill_agent;         // ID@K for `bioforage run --kill-agent` ("" for none)
   config::Experiment experiment;  // the arena config with the run's values put in
 };
 

@@ -46,9 +46,14 @@ double Threshold(const campaign::RunRecord& rec, int cycle, int robot, int colou
   return NAN;
 }
 
-// K and the killed robot from the schedule's first kill ("kill agent-2 @cycle 40",
-// "kill agent-specialist-Y @cycle 40"); the killed robot -1 if it cannot be told.
-std::pair<int, int> ParseKill(const std::string& faults, const campaign::RunRecord& rec) {
+// K and the killed robot from `--kill-agent ID@K` or else the schedule's first kill ("kill
+// agent-2 @cycle 40", "kill agent-specialist-Y @cycle 40"); the killed robot -1 if it cannot be
+// told.
+std::pair<int, int> ParseKill(const std::string& kill_agent, const std::string& faults,
+                              const campaign::RunRecord& rec) {
+  static const std::regex id_at(R"((\d+)@(\d+))");
+  std::smatch a;
+  if (std::regex_match(kill_agent, a, id_at)) return {std::stoi(a[2]), std::stoi(a[1])};
   static const std::regex kill(
       R"(kill\s+agent-(\d+|specialist-([A-Za-z])|random)\s+@cycle\s+(\d+))");
   std::smatch m;
@@ -126,6 +131,26 @@ void MeasureFault(const campaign::RunRecord& rec, FaultRun* f) {
   }
 }
 
+// Sets same_events of every variant's run without a fault that has a plain twin.
+void CompareWithPlain(std::vector<FaultRun>* runs) {
+  auto twin = [](const FaultRun& a, const FaultRun& b) {
+    return a.arena == b.arena && a.robots == b.robots && a.alpha == b.alpha && a.seed == b.seed &&
+           a.fault_cycle == 0 && b.fault_cycle == 0 && a.fault == b.fault;
+  };
+  for (FaultRun& f : *runs) {
+    if (f.variant.empty() || f.fault_cycle > 0) continue;
+    for (const FaultRun& p : *runs) {
+      if (!p.variant.empty() || !twin(f, p)) continue;
+      try {
+        f.same_events =
+            ReadFileOrThrow(f.dir + "/events.csv") == ReadFileOrThrow(p.dir + "/events.csv");
+      } catch (const std::exception&) {
+        f.same_events = -1;
+      }
+    }
+  }
+}
+
 std::string Letters(const std::vector<int>& colours) {
   std::string s;
   for (int c : colours) s += Letter(c);
@@ -166,13 +191,15 @@ std::vector<double> Each(const std::vector<const FaultRun*>& members, F f) {
 
 // The measure cells of one group of the recovery table (see the header for each measure).
 std::vector<std::string> GroupCells(const std::vector<const FaultRun*>& members) {
-  int recovered = 0, faulted = 0, restarted = 0, back = 0;
+  int recovered = 0, faulted = 0, restarted = 0, back = 0, compared = 0, same = 0;
   std::map<std::string, int> solutions;
   for (const FaultRun* r : members) {
     faulted += r->fault_cycle > 0;
     recovered += r->fault_cycle > 0 && r->recovered;
     restarted += r->restarted;
     back += r->taken_back;
+    compared += r->same_events >= 0;
+    same += r->same_events == 1;
     ++solutions[r->solution];
   }
   std::string sols;
@@ -204,6 +231,7 @@ std::vector<std::string> GroupCells(const std::vector<const FaultRun*>& members)
       restarted > 0 ? std::to_string(back) + "/" + std::to_string(restarted) : "-",
       MeanSd(Each(members, [](const FaultRun& r) { return r.rise >= 0 ? double(r.rise) : NAN; }),
              1),
+      compared > 0 ? std::to_string(same) + "/" + std::to_string(compared) : "-",
       sols};
 }
 
@@ -241,6 +269,7 @@ std::vector<FaultRun> AnalyseFaults(const ReportInput& input) {
     f.variant = axes.value("variant", "");
     f.fault = axes.value("fault", "");
     f.faults = axes.value("faults", "");
+    f.kill_agent = axes.value("kill_agent", "");
     if (f.variant.empty() && f.fault.empty()) continue;
     const campaign::RunRecord rec =
         campaign::ReadRunRecord((fs::path(run.dir) / "run.pb").string());
@@ -255,10 +284,12 @@ std::vector<FaultRun> AnalyseFaults(const ReportInput& input) {
     f.rise = m.diversity_rise;
     f.solution = m.solution_string;
     for (const metrics::CycleRecord& c : rec.cycles) f.rw_time_s.push_back(c.rw_time_s);
-    std::tie(f.fault_cycle, f.killed) = ParseKill(f.faults, rec);
+    std::tie(f.fault_cycle, f.killed) = ParseKill(f.kill_agent, f.faults, rec);
     if (f.fault_cycle > 0 && f.fault_cycle <= f.cycles) MeasureFault(rec, &f);
+    f.dir = run.dir;
     out.push_back(std::move(f));
   }
+  CompareWithPlain(&out);
   return out;
 }
 
@@ -269,10 +300,15 @@ std::string FaultsMarkdown(const std::vector<FaultRun>& runs, const std::string&
   std::map<std::string, std::string> schedules;
   for (const FaultRun& f : runs) {
     groups[{f.arena, f.robots, f.fault.empty() ? "none" : f.fault, Mechanism(f)}].push_back(&f);
-    schedules[f.fault.empty() ? "none" : f.fault] = f.faults.empty() ? "(no fault)" : f.faults;
+    schedules[f.fault.empty() ? "none" : f.fault] =
+        !f.faults.empty()       ? "--faults \"" + f.faults + "\""
+        : !f.kill_agent.empty() ? "--kill-agent " + f.kill_agent
+                                : "(no fault)";
   }
   std::string md = "## Fault tolerance: recovery after the loss of a specialist\n\n";
-  md += "Faults of the campaign (`bioforage run --faults`):";
+  md +=
+      "Faults of the campaign (flags of `bioforage run`; the per-run table names the robot "
+      "each run lost):";
   for (const auto& [name, spec] : schedules) md += " **" + name + "**: `" + spec + "`;";
   md.back() = '.';
   md +=
@@ -281,10 +317,12 @@ std::string FaultsMarkdown(const std::vector<FaultRun>& runs, const std::string&
       "time from Rw K until every orphaned colour attracts a survivor; Rw time (s) *before* (10 "
       "cycles up to K), *during* (K + 1 to the adoption, or to the end), *after* (last 10 cycles); "
       "*efficiency* before / after; *taken back*, runs where the restarted robot holds its colour "
-      "again at the end. Runs without a fault show the rise time of D and the late Rw time.\n\n";
+      "again at the end. Runs without a fault show the rise time of D and the late Rw time; "
+      "*events = plain's*, a mechanism's runs without a fault whose events.csv is byte-identical "
+      "to the plain run's of the same seed.\n\n";
   MarkdownTable t({"arena", "robots", "fault", "mechanism", "runs", "recovered", "Rw resumes (s)",
                    "adopted (cycles)", "adopted (s)", "before", "during", "after", "efficiency",
-                   "taken back", "rise of D", "solutions"},
+                   "taken back", "rise of D", "events = plain's", "solutions"},
                   "-");
   for (const auto& [key, members] : groups) {
     const auto& [arena, robots, fault, mechanism] = key;

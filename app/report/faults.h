@@ -35,11 +35,12 @@ struct FaultRun {
   int robots = 0;
   double alpha = 1.0;
   uint64_t seed = 0;
-  std::string variant;  // "" plain
-  std::string fault;    // the fault's name ("" none)
-  std::string faults;   // its schedule
-  bool hunger = false;  // brain.hunger_after_s > 0
-  int fault_cycle = 0;  // K (0: no fault)
+  std::string variant;     // "" plain
+  std::string fault;       // the fault's name ("" none)
+  std::string faults;      // its schedule
+  std::string kill_agent;  // or its --kill-agent ID@K
+  bool hunger = false;     // brain.hunger_after_s > 0
+  int fault_cycle = 0;     // K (0: no fault)
   int killed = -1;
   std::vector<int> orphaned;  // config::Colour
   int cycles = 0;
@@ -54,6 +55,10 @@ struct FaultRun {
   int rise = -1;                  // RiseTime of D(k), cycles
   std::string solution;           // the final solution in the paper's notation
   std::vector<double> rw_time_s;  // per cycle 1 ..
+  std::string dir;                // the run folder
+  // A variant's run without a fault: its events.csv is byte-identical to the plain run's of the
+  // same arena, robots, alpha and seed (-1: no such plain run to compare with).
+  int same_events = -1;
 };
 
 // The runs of `input` whose folder has an axes.json naming a variant or a fault.

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/exit_codes.h"
@@ -50,10 +51,14 @@ TEST(FaultToleranceTest, WithoutItTheStallDetectorEndsTheRunNamingTheOrphanedCol
   ASSERT_EQ(rc, kExitStalled) << log;
   const auto summary = ReadJson(out + "/summary.json");
   EXPECT_EQ(summary["end_reason"], "stalled") << summary.dump(1);
-  EXPECT_EQ(summary["cycles_completed"], 40);
+  // The launcher kills after it sees Rw 40; with four specialists a cycle takes 4 ticks, so one
+  // or two more Rw may come before the agent is gone.
+  EXPECT_GE(summary["cycles_completed"], 40);
+  EXPECT_LT(summary["cycles_completed"], 80);
   const auto stall = ReadJson(out + "/stall.json");
   ASSERT_FALSE(stall["unattracted"].empty()) << stall.dump(1);
-  EXPECT_EQ(stall["last_rw_cycle"], 40);
+  EXPECT_EQ(stall["last_rw_cycle"], summary["cycles_completed"]);
+  EXPECT_EQ(stall["live_robots"], (nlohmann::json{0, 1, 3}));
   EXPECT_NE(log.find("no live robot is attracted to"), std::string::npos) << log;
 }
 

@@ -182,6 +182,46 @@ TEST(Campaign, EnumerationOrderIdsAndOverrides) {
   EXPECT_EQ(kept.runs[0].cycles, 150);  // the spec's default
 }
 
+TEST(Campaign, VariantAndFaultAxes) {
+  ScratchDir dir("campaign-axes");
+  WriteArena(dir.path(), "T1.textproto", "T1");
+  const Campaign c = ParseCampaign(
+      "arena: \"T1\"\nrobots: [3, 4]\nsequence: \"B-Y-R-V\"\nalpha: 1\nseed: [1, 2]\n"
+      "stall_time_s: 300\n"
+      "variant { name: \"\" }\n"
+      "variant { name: \"hunger\" brain { hunger_after_s: 60 hunger_rate_per_s: 0.5 } }\n"
+      "fault { name: \"none\" }\n"
+      "fault { name: \"kill2\" kill_agent: \"2@40\" }\n"
+      "fault { name: \"killrnd\" kill_agent: \"random@30\" }\n",
+      "spec.textproto", dir.path(), dir.path());
+  // 2 group sizes x 2 variants x 3 faults x 2 seeds, seed varying fastest.
+  ASSERT_EQ(c.runs.size(), 24u);
+  EXPECT_EQ(c.runs[0].id, "T1-r3-BYRV-a1.0-s1-none");
+  EXPECT_EQ(c.runs[2].id, "T1-r3-BYRV-a1.0-s1-kill2");
+  EXPECT_EQ(c.runs[2].kill_agent, "2@40");
+  EXPECT_EQ(c.runs[4].kill_agent, "1@30");  // random: seed 1 mod 3 robots
+  EXPECT_EQ(c.runs[5].kill_agent, "2@30");  // seed 2
+  EXPECT_EQ(c.runs[6].id, "T1-r3-BYRV-a1.0-s1-hunger-none");
+  EXPECT_EQ(c.runs[6].experiment.brain().hunger_after_s(), 60);
+  EXPECT_EQ(c.runs[0].experiment.brain().hunger_after_s(), 0);
+  EXPECT_EQ(c.runs[0].experiment.stall_time_s(), 300);
+  EXPECT_TRUE(c.runs[0].kill_agent.empty());
+  for (const std::string& bad :
+       {std::string("fault { name: \"k\" kill_agent: \"3@40\" }"),
+        std::string("fault { name: \"k\" kill_agent: \"x@40\" }"),
+        std::string("fault { name: \"\" }"), std::string("variant { name: \"a-b\" }")}) {
+    try {
+      ParseCampaign(
+          "arena: \"T1\"\nrobots: 3\nsequence: \"B-Y-R-V\"\nalpha: 1\nseed: 1\n" + bad + "\n",
+          "spec.textproto", dir.path(), dir.path());
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("spec.textproto:6:"), std::string::npos)
+          << bad << ": " << e.what();
+    }
+  }
+}
+
 TEST(Campaign, TheShippedSpecsLoad) {
   // configs/ is laid out as the data folder (share/bioforage): campaigns/, arenas/.
   const std::string data = bioforage::testing::SourceDir() + "/configs";

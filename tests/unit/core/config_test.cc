@@ -129,6 +129,17 @@ TEST(ConfigTest, NegativeUntilStable) {
   ExpectError(BasePlus("until_stable_cycles: -1\n"), 4, "until_stable_cycles must be >= 0");
 }
 
+TEST(ConfigTest, HungerAndStallTime) {
+  ExpectError(BasePlus("brain {\n  hunger_after_s: -1\n}\n"), 5,
+              "brain.hunger_after_s must be >= 0 s (0: off), got -1");
+  ExpectError(BasePlus("brain {\n  hunger_rate_per_s: 0\n}\n"), 5,
+              "brain.hunger_rate_per_s must be > 0 per s, got 0");
+  ExpectError(BasePlus("stall_time_s: -5\n"), 4, "stall_time_s must be >= 0 s (0: off), got -5");
+  const config::Experiment e = ParseExperiment(kBase, "my.textproto");
+  EXPECT_EQ(e.brain().hunger_after_s(), 0);  // off
+  EXPECT_EQ(e.stall_time_s(), 600);
+}
+
 TEST(ConfigTest, UntilStableIsOffByDefault) {
   EXPECT_EQ(ParseExperiment(kBase, "my.textproto").until_stable_cycles(), 0);
   EXPECT_EQ(
