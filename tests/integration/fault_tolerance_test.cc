@@ -24,7 +24,7 @@ using testing::SourceDir;
 using testing::UniqueDomain;
 
 // `bioforage run ARGS --out OUT` on a fresh domain; its exit code.
-int Run(const std::string& args, const std::string& out, double timeout_s) {
+int RunFault(const std::string& args, const std::string& out, double timeout_s) {
   return RunCommand(BinDir() + "/bioforage run " + args + " --out " + out + " --domain " +
                         std::to_string(UniqueDomain()) + " --quiet --no-pictures",
                     out + ".log", timeout_s);
@@ -33,9 +33,9 @@ int Run(const std::string& args, const std::string& out, double timeout_s) {
 TEST(FaultToleranceTest, WithHungerTheColonyCompletesItsCyclesAfterLosingAgentTwo) {
   ScratchDir dir("faulttol");
   const std::string out = dir.path() + "/hunger";
-  const int rc = Run("--config " + SourceDir() +
-                         "/configs/fault-tolerance.textproto --kill-agent 2@40 --cycles 80",
-                     out, 280);
+  const int rc = RunFault("--config " + SourceDir() +
+                              "/configs/fault-tolerance.textproto --kill-agent 2@40 --cycles 80",
+                          out, 280);
   ASSERT_EQ(rc, kExitOk) << ReadFile(out + ".log");
   const auto summary = ReadJson(out + "/summary.json");
   EXPECT_EQ(summary["cycles_completed"], 80) << summary.dump(1);
@@ -46,7 +46,7 @@ TEST(FaultToleranceTest, WithHungerTheColonyCompletesItsCyclesAfterLosingAgentTw
 TEST(FaultToleranceTest, WithoutItTheStallDetectorEndsTheRunNamingTheOrphanedColour) {
   ScratchDir dir("faultstall");
   const std::string out = dir.path() + "/default";
-  const int rc = Run("--kill-agent 2@40 --cycles 80", out, 280);
+  const int rc = RunFault("--kill-agent 2@40 --cycles 80", out, 280);
   const std::string log = ReadFile(out + ".log");
   ASSERT_EQ(rc, kExitStalled) << log;
   const auto summary = ReadJson(out + "/summary.json");
