@@ -151,6 +151,22 @@ void CompareWithPlain(std::vector<FaultRun>* runs) {
   }
 }
 
+// Sets survivors_late of every run with a fault: the mean late Rw time of the plain runs
+// without a fault of the same arena and alpha with one robot fewer (NaN if there are none).
+void SetSurvivorsLate(std::vector<FaultRun>* runs) {
+  for (FaultRun& f : *runs) {
+    if (f.fault_cycle <= 0) continue;
+    std::vector<double> late;
+    for (const FaultRun& p : *runs) {
+      if (p.variant.empty() && p.fault_cycle == 0 && p.arena == f.arena && p.alpha == f.alpha &&
+          p.robots == f.robots - 1) {
+        late.push_back(MeanRwTime(p.rw_time_s, p.cycles - kWindow + 1, p.cycles));
+      }
+    }
+    f.survivors_late = late.empty() ? NAN : Describe(late).mean;
+  }
+}
+
 std::string Letters(const std::vector<int>& colours) {
   std::string s;
   for (int c : colours) s += Letter(c);
@@ -228,6 +244,7 @@ std::vector<std::string> GroupCells(const std::vector<const FaultRun*>& members)
       only(MeanSd(Each(members, [](const FaultRun& r) { return r.during; }), 1)),
       MeanSd(Each(members, late), 1),
       only(MeanSd(Each(members, [](const FaultRun& r) { return r.before / r.after; }), 2)),
+      only(MeanSd(Each(members, [](const FaultRun& r) { return r.survivors_late / r.after; }), 2)),
       restarted > 0 ? std::to_string(back) + "/" + std::to_string(restarted) : "-",
       MeanSd(Each(members, [](const FaultRun& r) { return r.rise >= 0 ? double(r.rise) : NAN; }),
              1),
@@ -290,6 +307,7 @@ std::vector<FaultRun> AnalyseFaults(const ReportInput& input) {
     out.push_back(std::move(f));
   }
   CompareWithPlain(&out);
+  SetSurvivorsLate(&out);
   return out;
 }
 
@@ -316,13 +334,16 @@ std::string FaultsMarkdown(const std::vector<FaultRun>& runs, const std::string&
       "resumes*, simulated time from the fault's Rw K to Rw K + 1; *adopted*, cycles and simulated "
       "time from Rw K until every orphaned colour attracts a survivor; Rw time (s) *before* (10 "
       "cycles up to K), *during* (K + 1 to the adoption, or to the end), *after* (last 10 cycles); "
-      "*efficiency* before / after; *taken back*, runs where the restarted robot holds its colour "
+      "*efficiency* before / after; *vs R - 1*, the late Rw time of the plain runs without a "
+      "fault with one robot fewer (same arena and alpha, mean over seeds) / after, i.e. 1 when the "
+      "survivors do as well as a colony that never had the lost robot; *taken back*, runs where "
+      "the restarted robot holds its colour "
       "again at the end. Runs without a fault show the rise time of D and the late Rw time; "
       "*events = plain's*, a mechanism's runs without a fault whose events.csv is byte-identical "
       "to the plain run's of the same seed.\n\n";
   MarkdownTable t({"arena", "robots", "fault", "mechanism", "runs", "recovered", "Rw resumes (s)",
                    "adopted (cycles)", "adopted (s)", "before", "during", "after", "efficiency",
-                   "taken back", "rise of D", "events = plain's", "solutions"},
+                   "vs R - 1", "taken back", "rise of D", "events = plain's", "solutions"},
                   "-");
   for (const auto& [key, members] : groups) {
     const auto& [arena, robots, fault, mechanism] = key;

@@ -15,6 +15,8 @@
 //   during         mean Rw time of cycles K + 1 .. adopted (or to the end without adoption)
 //   after          mean Rw time of the last 10 cycles after the adoption
 //   efficiency     before / after (1: the pre-fault efficiency is back)
+//   vs R - 1       the late Rw time of the plain fault-free runs with one robot fewer / after
+//                  (1: the survivors do as well as a colony that never had the lost robot)
 //   taken back     a restarted robot (the killed id with telemetry after K) holds the orphaned
 //                  colours at the end, i.e. is their only or highest-threshold holder
 // Runs without a fault give the baseline rows (same measures with K = 0 are not defined; the
@@ -22,6 +24,7 @@
 #ifndef BIOFORAGE_APP_REPORT_FAULTS_H_
 #define BIOFORAGE_APP_REPORT_FAULTS_H_
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -50,6 +53,7 @@ struct FaultRun {
   int adopted_cycle = -1;  // k, -1: never
   double adopted_s = 0.0;  // sim time from Rw K to Rw k
   double before = 0.0, during = 0.0, after = 0.0;
+  double survivors_late = NAN;  // late Rw time of the plain R - 1 robot runs without a fault
   bool restarted = false;
   bool taken_back = false;
   int rise = -1;                  // RiseTime of D(k), cycles
