@@ -59,6 +59,10 @@ void AddEntry(const record::RecordEntry& entry, RunRecord* rec, RawRecord* raw) 
       raw->colours[t.robot_id()].assign(t.colour().begin(), t.colour().end());
       break;
     }
+    case record::RecordEntry::kLiveness:
+      rec->liveness.push_back({entry.liveness().robot_id(), entry.liveness().alive(),
+                               static_cast<int>(raw->cycles.size())});
+      break;
     case record::RecordEntry::kEnd:
       rec->has_end = true;
       rec->cycles_completed = entry.end().cycles_completed();

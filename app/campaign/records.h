@@ -21,6 +21,14 @@ struct RunRecord {
   // received); telemetry_colours[robot]: the colours of those thresholds.
   std::vector<metrics::Thresholds> telemetry;
   std::vector<std::vector<int>> telemetry_colours;
+  // Liveness changes in record order; cycles_done: the Rw cycles recorded before it (an agent
+  // gone after Rw K shows as alive = false with cycles_done = K).
+  struct Liveness {
+    int robot = -1;
+    bool alive = true;
+    int cycles_done = 0;
+  };
+  std::vector<Liveness> liveness;
   bool has_end = false;
   int cycles_completed = 0;
   metrics::RunStatus end_status = metrics::RunStatus::kFailed;  // End.reason (kFailed: unknown)

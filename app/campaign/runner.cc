@@ -92,6 +92,7 @@ void LoadRowRecord(const std::string& run_dir, RunRow* row) {
     const RunRecord rec = ReadRunRecord((fs::path(run_dir) / "run.pb").string());
     row->metrics = AnalyseRun(rec);
     row->has_metrics = true;
+    row->stalled = rec.end_status == metrics::RunStatus::kStalled;
     if (row->domain < 0 && rec.domain >= 0) row->domain = rec.domain;  // from an earlier session
     if (row->wall_time_s <= 0 && rec.wall_time_s > 0) row->wall_time_s = rec.wall_time_s;
   } catch (const std::exception&) {
@@ -183,7 +184,7 @@ class Runner {
         }
         LoadRowRecord(run_dir, &row);
         if (row.has_metrics && row.metrics.cycles < row.run->cycles) {
-          row.status = RunStatus::kMaxSimTime;
+          row.status = row.stalled ? RunStatus::kStalled : RunStatus::kMaxSimTime;
         }
         ++already_;
       } else {
@@ -281,7 +282,8 @@ class Runner {
         state == RunState::kComplete &&
         (row.exit_code == kExitOk ||
          ((row.exit_code == kExitMaxSimTime || row.exit_code == kExitStalled) && by_time));
-    row.status = ok ? (by_time ? RunStatus::kMaxSimTime : RunStatus::kOk) : RunStatus::kFailed;
+    const RunStatus early = row.stalled ? RunStatus::kStalled : RunStatus::kMaxSimTime;
+    row.status = ok ? (by_time ? early : RunStatus::kOk) : RunStatus::kFailed;
     if (!ok) any_failed_ = true;
     slot.child = Child();  // reaps it and whatever is left of its group
     --running_;

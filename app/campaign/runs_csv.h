@@ -19,6 +19,7 @@ struct RunRow {
   metrics::RunStatus status = metrics::RunStatus::kPending;  // written as RunStatusName
   int exit_code = -1;
   bool has_metrics = false;
+  bool stalled = false;  // the record ends "stalled" (the stall detector)
   RunMetrics metrics;
   double wall_time_s = 0.0;
   double start_unix_s = 0.0;  // 0: unknown

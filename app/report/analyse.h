@@ -28,8 +28,8 @@ struct ReportInput {
   int incomplete = 0;                // run folders without a complete record (left out)
   int unreadable = 0;                // run folders whose run.pb could not be read
   int duplicates = 0;                // the same run id in more than one folder (first kept)
-  int stopped_by_time = 0;           // complete runs that max_sim_time_s ended early (kept)
-  std::vector<std::string> notes;    // one line each, shown in the report
+  int stopped_by_time = 0;  // complete runs that max_sim_time_s or the stall detector ended early
+  std::vector<std::string> notes;  // one line each, shown in the report
   int window = metrics::kSolutionWindow;
 };
 

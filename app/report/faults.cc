@@ -35,9 +35,13 @@ double MeanRwTime(const std::vector<double>& rw, int first, int last) {
   return sum / (last - first + 1);
 }
 
-// The threshold of `colour` for `robot` after Rw `cycle` (NaN without telemetry).
+// The threshold of `colour` for `robot` after Rw `cycle`, from its latest telemetry at or
+// before that Rw (a sample can be missing, e.g. of an agent killed just after the Rw); NaN
+// without any.
 double Threshold(const campaign::RunRecord& rec, int cycle, int robot, int colour) {
-  if (cycle < 1 || cycle > static_cast<int>(rec.telemetry.size())) return NAN;
+  cycle = std::min(cycle, static_cast<int>(rec.telemetry.size()));
+  while (cycle >= 1 && rec.telemetry[cycle - 1][robot].empty()) --cycle;
+  if (cycle < 1) return NAN;
   const std::vector<float>& v = rec.telemetry[cycle - 1][robot];
   const std::vector<int>& colours = rec.telemetry_colours[robot];
   for (size_t i = 0; i < colours.size() && i < v.size(); ++i) {
@@ -71,6 +75,24 @@ std::pair<int, int> ParseKill(const std::string& kill_agent, const std::string& 
   }
   if (m[1].str() == "random") return {cycle, -1};
   return {cycle, std::stoi(m[1])};
+}
+
+// The fault as it happened: the first robot the record shows gone after the start is the killed
+// one, and the Rw cycles recorded before that are K (the launcher kills once it has seen Rw K,
+// and a fast colony may complete one or two more first). A later return of that robot marks a
+// restart. Without a recorded death the schedule's K and robot stay.
+void KillFromLiveness(const campaign::RunRecord& rec, FaultRun* f) {
+  if (f->fault_cycle <= 0) return;
+  for (const campaign::RunRecord::Liveness& l : rec.liveness) {
+    if (f->restarted) break;
+    if (!l.alive && l.cycles_done > 0 && !f->dead_seen) {
+      f->killed = l.robot;
+      f->fault_cycle = l.cycles_done;
+      f->dead_seen = true;
+    } else if (l.alive && f->dead_seen && l.robot == f->killed) {
+      f->restarted = true;
+    }
+  }
 }
 
 // Every orphaned colour attracts a live robot other than `killed` after Rw k.
@@ -113,10 +135,6 @@ void MeasureFault(const campaign::RunRecord& rec, FaultRun* f) {
   f->after = f->adopted_cycle > 0 && f->cycles - f->adopted_cycle >= kWindow
                  ? MeanRwTime(f->rw_time_s, f->cycles - kWindow + 1, f->cycles)
                  : NAN;
-  if (f->killed >= 0) {
-    f->restarted = f->cycles > K && !std::isnan(Threshold(rec, f->cycles, f->killed, 1)) &&
-                   !rec.telemetry[f->cycles - 1][f->killed].empty();
-  }
   if (f->restarted && !f->orphaned.empty()) {
     f->taken_back = true;
     for (int c : f->orphaned) {
@@ -268,6 +286,27 @@ std::string PerRunTable(const std::vector<FaultRun>& runs) {
   return t.str();
 }
 
+// The longest Rw time of the runs without a fault, the bound a starvation time T_s must exceed
+// for hunger never to act without a fault.
+std::string LongestFaultFreeRwTime(const std::vector<FaultRun>& runs) {
+  double longest = 0.0;
+  std::string where;
+  int cycle = 0;
+  for (const FaultRun& f : runs) {
+    if (f.fault_cycle > 0) continue;
+    for (size_t k = 0; k < f.rw_time_s.size(); ++k) {
+      if (f.rw_time_s[k] > longest) {
+        longest = f.rw_time_s[k];
+        where = f.id;
+        cycle = static_cast<int>(k) + 1;
+      }
+    }
+  }
+  if (where.empty()) return "";
+  return "The longest Rw time of the runs without a fault: " + Num(longest, 1) + " s (" + where +
+         ", cycle " + std::to_string(cycle) + ").\n\n";
+}
+
 }  // namespace
 
 std::vector<FaultRun> AnalyseFaults(const ReportInput& input) {
@@ -302,6 +341,7 @@ std::vector<FaultRun> AnalyseFaults(const ReportInput& input) {
     f.solution = m.solution_string;
     for (const metrics::CycleRecord& c : rec.cycles) f.rw_time_s.push_back(c.rw_time_s);
     std::tie(f.fault_cycle, f.killed) = ParseKill(f.kill_agent, f.faults, rec);
+    KillFromLiveness(rec, &f);
     if (f.fault_cycle > 0 && f.fault_cycle <= f.cycles) MeasureFault(rec, &f);
     f.dir = run.dir;
     out.push_back(std::move(f));
@@ -352,6 +392,7 @@ std::string FaultsMarkdown(const std::vector<FaultRun>& runs, const std::string&
     t.Row(row);
   }
   md += t.str();
+  md += LongestFaultFreeRwTime(runs);
   md += "Per run:\n\n" + PerRunTable(runs);
   if (!figure.empty()) {
     md += "![Rw time against the cycle, the fault marked](" + figure + ")\n\n";

@@ -2,9 +2,11 @@
 // campaign with Spec.variant / Spec.fault axes (each run folder's axes.json), whether the colony
 // recovers from the fault, and how fast.
 //
-// Per run with a fault "kill TARGET @cycle K" (K: the Rw after which the agent dies):
-//   killed robot   agent-N: N; agent-specialist-C: the robot with the highest threshold for C
-//                  at Rw K (what the fault schedule resolves it to)
+// Per run with a fault (--kill-agent N@K, or a schedule "kill TARGET @cycle K"):
+//   killed robot   the first robot the record's liveness shows gone, and K the Rw cycles
+//                  recorded before that (the launcher kills once it has seen Rw K; a fast colony
+//                  may complete one or two more first); without a recorded death, N, or for
+//                  agent-specialist-C the robot with the highest threshold for C at Rw K
 //   orphaned       the colours the killed robot was attracted to at Rw K (g_a V_th >= I_ina) and
 //                  no other robot was
 //   recovered      an Rw after Rw K (the colony completes the sequence again)
@@ -17,7 +19,7 @@
 //   efficiency     before / after (1: the pre-fault efficiency is back)
 //   vs R - 1       the late Rw time of the plain fault-free runs with one robot fewer / after
 //                  (1: the survivors do as well as a colony that never had the lost robot)
-//   taken back     a restarted robot (the killed id with telemetry after K) holds the orphaned
+//   taken back     a restarted robot (the killed id alive again after K) holds the orphaned
 //                  colours at the end, i.e. is their only or highest-threshold holder
 // Runs without a fault give the baseline rows (same measures with K = 0 are not defined; the
 // table shows their solution's rise time and late Rw time instead).
@@ -54,7 +56,8 @@ struct FaultRun {
   double adopted_s = 0.0;  // sim time from Rw K to Rw k
   double before = 0.0, during = 0.0, after = 0.0;
   double survivors_late = NAN;  // late Rw time of the plain R - 1 robot runs without a fault
-  bool restarted = false;
+  bool dead_seen = false;       // the record shows the killed robot gone (liveness)
+  bool restarted = false;       // and back later
   bool taken_back = false;
   int rise = -1;                  // RiseTime of D(k), cycles
   std::string solution;           // the final solution in the paper's notation

@@ -122,8 +122,8 @@ class Writer {
     if (in_.duplicates > 0) md_ << "; " << in_.duplicates << " duplicates";
     if (in_.stopped_by_time > 0) {
       md_ << "; " << in_.stopped_by_time
-          << " of the complete runs were ended by max_sim_time_s before all their cycles (their "
-             "completed cycles are used)";
+          << " of the complete runs were ended by max_sim_time_s or the stall detector "
+             "(stall_time_s) before all their cycles (their completed cycles are used)";
     }
     md_ << ".\n\n";
     for (const std::string& note : in_.notes) md_ << "- " << note << "\n";

@@ -238,6 +238,10 @@ TEST(Campaign, TheShippedSpecsLoad) {
   EXPECT_EQ(classes["symmetric"], 400);
   const Campaign smoke = LoadCampaign(data + "/campaigns/smoke.textproto", data);
   EXPECT_EQ(smoke.runs.size(), 8u);
+  const Campaign faults = LoadCampaign(data + "/campaigns/faults.textproto", data);
+  EXPECT_EQ(faults.runs.size(), 96u);  // 2 group sizes x 2 alphas x 3 variants x 2 faults x 4 seeds
+  EXPECT_EQ(faults.runs[4].id, "A1-r3-BYRV-a1.0-s1-kill2");
+  EXPECT_EQ(faults.runs[4].kill_agent, "2@40");
 }
 
 TEST(Campaign, RunIdAndAlphaFormat) {

@@ -29,6 +29,8 @@ struct Synthetic {
   std::string variant;
   std::string fault;
   std::string kill_agent;
+  int killed = -1;       // the robot the record shows gone ...
+  int death_after = -1;  // ... after this Rw (its telemetry of this Rw is missing)
   std::function<double(int)> rw_time;
   std::function<Thresholds(int)> thresholds;  // after Rw k; an empty row: no telemetry
 };
@@ -48,6 +50,12 @@ ReportRun WriteRun(const std::string& dir, const Synthetic& s) {
     e.mutable_cycle()->set_cycle(k);
     e.mutable_cycle()->set_rw_time_s(s.rw_time(k));
     w.Write(e);
+    if (k == s.death_after) {
+      record::RecordEntry l;
+      l.mutable_liveness()->set_robot_id(s.killed);
+      l.mutable_liveness()->set_alive(false);
+      w.Write(l);
+    }
     const Thresholds th = s.thresholds(k);
     for (int r = 0; r < s.robots; ++r) {
       if (th[r].empty()) continue;
@@ -93,7 +101,9 @@ TEST(FaultsReport, RecoveryMeasuresOfAKilledSpecialist) {
   killed.id = "A1-r4-BYRV-a1.0-s1-hunger-kill2";
   killed.variant = "hunger";
   killed.fault = "kill2";
-  killed.kill_agent = "2@5";
+  killed.kill_agent = "2@4";  // the launcher saw Rw 4; the agent was gone after Rw 5
+  killed.killed = 2;
+  killed.death_after = 5;
   killed.rw_time = [](int k) { return k <= 5 ? 1.0 : k == 6 ? 50.0 : 10.0; };
   killed.thresholds = OneEach;
   input.runs.push_back(WriteRun(dir.path(), killed));
@@ -123,13 +133,14 @@ TEST(FaultsReport, RecoveryMeasuresOfAKilledSpecialist) {
   EXPECT_DOUBLE_EQ(f.during, 30.0);  // cycles 6 and 7
   EXPECT_DOUBLE_EQ(f.after, 10.0);   // the last 10 cycles
   EXPECT_DOUBLE_EQ(f.survivors_late, 5.0);
+  EXPECT_TRUE(f.dead_seen);
   EXPECT_FALSE(f.restarted);
   EXPECT_EQ(runs[1].fault_cycle, 0);
   EXPECT_EQ(runs[2].same_events, 1);
   EXPECT_EQ(runs[1].same_events, -1);  // the plain run is the reference
 
   const std::string md = FaultsMarkdown(runs, kFaultsFigure, "");
-  EXPECT_NE(md.find("**kill2**: `--kill-agent 2@5`"), std::string::npos) << md;
+  EXPECT_NE(md.find("**kill2**: `--kill-agent 2@4`"), std::string::npos) << md;
   // 1 run, recovered 1/1, resumes 50 s, adopted after 2 cycles (60 s), before 1, during 30,
   // after 10, efficiency 0.1, vs R - 1 0.5.
   EXPECT_NE(md.find("| A1 | 4 | kill2 | STM, hunger | 1 | 1/1 | 50.0 | 2.0 | 60 | 1.0 | 30.0 | "
