@@ -59,6 +59,10 @@ void AddEntry(const record::RecordEntry& entry, RunRecord* rec, RawRecord* raw) 
       raw->colours[t.robot_id()].assign(t.colour().begin(), t.colour().end());
       break;
     }
+    case record::RecordEntry::kLiveness:
+      rec->liveness.push_back({entry.liveness().robot_id(), entry.liveness().alive(),
+                               static_cast<int>(raw->cycles.size())});
+      break;
     case record::RecordEntry::kEnd:
       rec->has_end = true;
       rec->cycles_completed = entry.end().cycles_completed();
@@ -108,7 +112,8 @@ bool IsComplete(const RunRecord& record) {
   return record.has_header && record.has_end &&
          (record.cycles_completed >= record.config.cycles() ||
           record.end_status == metrics::RunStatus::kMaxSimTime ||
-          record.end_status == metrics::RunStatus::kStable);
+          record.end_status == metrics::RunStatus::kStable ||
+          record.end_status == metrics::RunStatus::kStalled);
 }
 
 RunState CheckRun(const std::string& run_dir, const Run& run) {
@@ -128,7 +133,8 @@ RunState CheckRun(const std::string& run_dir, const Run& run) {
     return RunState::kPartial;  // a record of another run: redo it
   }
   if (rec.cycles_completed >= run.cycles) return RunState::kComplete;
-  if (rec.end_status == metrics::RunStatus::kStable) return RunState::kComplete;  // --until-stable
+  if (rec.end_status == metrics::RunStatus::kStable) return RunState::kComplete;   // --until-stable
+  if (rec.end_status == metrics::RunStatus::kStalled) return RunState::kComplete;  // stall_time_s
   if (run.experiment.max_sim_time_s() > 0 && rec.end_status == metrics::RunStatus::kMaxSimTime) {
     return RunState::kComplete;
   }
