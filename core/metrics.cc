@@ -53,23 +53,16 @@ const StatusNames& NamesOf(RunStatus status) {
   return kStatusNames[static_cast<int>(RunStatus::kFailed)];
 }
 
-}  // namespace
-
-int SolutionWindow(size_t cycles, int window) {
-  return static_cast<int>(std::max<size_t>(1, std::min<size_t>(std::max(window, 1), cycles)));
-}
-
-Solution SolutionOverWindow(const std::vector<CycleRecord>& cycles, int robots, size_t end,
-                            int window, double min_share) {
+// The solution over the cycles [first, last) (SolutionOverWindow's rule): robot i takes colour
+// c if it retrieved c in at least min_share of them.
+template <typename It>
+Solution SolutionOfCycles(It first, It last, int robots, double min_share) {
   Solution solution(static_cast<size_t>(std::max(robots, 0)));
-  end = std::min(end, cycles.size());
-  if (window < 1 || end == 0) return solution;
-  const size_t begin = end > static_cast<size_t>(window) ? end - static_cast<size_t>(window) : 0;
-  const size_t n = end - begin;
   // counts[robot][colour]: the number of cycles of the window in which the robot retrieved it.
   std::vector<std::map<int, int>> counts(solution.size());
-  for (size_t k = begin; k < end; ++k) {
-    const CycleRecord& cycle = cycles[k];
+  size_t n = 0;
+  for (It it = first; it != last; ++it, ++n) {
+    const CycleRecord& cycle = *it;
     std::vector<std::set<int>> taken(solution.size());
     const size_t positions = std::min(cycle.colours.size(), cycle.retrievers.size());
     for (size_t p = 0; p < positions; ++p) {
@@ -81,6 +74,7 @@ Solution SolutionOverWindow(const std::vector<CycleRecord>& cycles, int robots, 
       for (int c : taken[r]) ++counts[r][c];
     }
   }
+  if (n == 0) return solution;
   const double needed = min_share * static_cast<double>(n);
   for (size_t r = 0; r < solution.size(); ++r) {
     for (const auto& [colour, count] : counts[r]) {
@@ -88,6 +82,21 @@ Solution SolutionOverWindow(const std::vector<CycleRecord>& cycles, int robots, 
     }
   }
   return solution;
+}
+
+}  // namespace
+
+int SolutionWindow(size_t cycles, int window) {
+  return static_cast<int>(std::max<size_t>(1, std::min<size_t>(std::max(window, 1), cycles)));
+}
+
+Solution SolutionOverWindow(const std::vector<CycleRecord>& cycles, int robots, size_t end,
+                            int window, double min_share) {
+  end = std::min(end, cycles.size());
+  if (window < 1 || end == 0) return Solution(static_cast<size_t>(std::max(robots, 0)));
+  const size_t begin = end > static_cast<size_t>(window) ? end - static_cast<size_t>(window) : 0;
+  return SolutionOfCycles(cycles.begin() + static_cast<std::ptrdiff_t>(begin),
+                          cycles.begin() + static_cast<std::ptrdiff_t>(end), robots, min_share);
 }
 
 std::string SolutionString(const Solution& solution, const std::vector<int>& sequence) {
@@ -127,10 +136,27 @@ Solution SolutionAt(const std::vector<CycleRecord>& cycles, int robots, size_t e
   return SolutionOverWindow(cycles, robots, end, SolutionWindow(end, window));
 }
 
-void StableSolution::Add(const CycleRecord& cycle) {
+void CycleWindow::Add(const CycleRecord& cycle) {
   cycles_.push_back(cycle);
-  Solution now = SolutionAt(cycles_, robots_, cycles_.size(), window_);
-  if (since_ == 0 || now != solution_) since_ = static_cast<int>(cycles_.size());
+  while (cycles_.size() > static_cast<size_t>(window_)) cycles_.pop_front();
+  ++added_;
+}
+
+Solution CycleWindow::solution() const {
+  return SolutionOfCycles(cycles_.begin(), cycles_.end(), robots_, kSolutionShare);
+}
+
+std::optional<double> CycleWindow::Specialisation(const Solution& solution) const {
+  if (cycles_.empty()) return std::nullopt;
+  int matches = 0;
+  for (const CycleRecord& c : cycles_) matches += CycleMatches(c, solution);
+  return static_cast<double>(matches) / static_cast<double>(cycles_.size());
+}
+
+void StableSolution::Add(const CycleRecord& cycle) {
+  cycles_.Add(cycle);
+  Solution now = cycles_.solution();
+  if (since_ == 0 || now != solution_) since_ = added();
   solution_ = std::move(now);
 }
 
@@ -199,39 +225,76 @@ Solution ActiveSets(const std::vector<std::vector<int>>& colours,
   return sets;
 }
 
-int RiseTime(const std::vector<double>& series, double fraction) {
-  if (series.empty()) return -1;
-  const auto [lo_it, hi_it] = std::minmax_element(series.begin(), series.end());
-  const double lo = *lo_it;
-  const double hi = *hi_it;
-  if (!(hi > lo)) return -1;
-  const double level = lo + fraction * (hi - lo);
-  for (size_t k = 0; k < series.size(); ++k) {
-    // A small tolerance so that a series reaching the level exactly (up to rounding) counts.
-    if (series[k] >= level - 1e-12 * std::max(1.0, std::abs(level))) return static_cast<int>(k);
+void RiseTracker::Add(double value) {
+  if (n_ == 0) {
+    lo_ = hi_ = value;
+    maxima_.emplace_back(0, value);
+  } else {
+    lo_ = std::min(lo_, value);
+    if (value > hi_) {
+      hi_ = value;
+      maxima_.emplace_back(n_, value);
+    }
+  }
+  ++n_;
+}
+
+int RiseTracker::rise() const {
+  if (n_ == 0 || !(hi_ > lo_)) return -1;
+  const double level = lo_ + fraction_ * (hi_ - lo_);
+  // A small tolerance so that a series reaching the level exactly (up to rounding) counts.
+  const double reached = level - 1e-12 * std::max(1.0, std::abs(level));
+  for (const auto& [k, v] : maxima_) {
+    if (v >= reached) return static_cast<int>(k);
   }
   return -1;
+}
+
+int RiseTime(const std::vector<double>& series, double fraction) {
+  RiseTracker tracker(fraction);
+  for (double v : series) tracker.Add(v);
+  return tracker.rise();
+}
+
+DiversityTracker::DiversityTracker(const std::vector<size_t>& neurons, double initial, double i_ina)
+    : i_ina_(i_ina) {
+  for (size_t n : neurons) current_.emplace_back(n, static_cast<float>(initial));
+  Measure();
+}
+
+void DiversityTracker::Add(const Thresholds& received) {
+  for (size_t r = 0; r < current_.size() && r < received.size(); ++r) {
+    if (received[r].empty()) continue;
+    current_[r] = received[r];
+    has_telemetry_ = true;
+  }
+  ++k_;
+  Measure();
+}
+
+void DiversityTracker::Measure() {
+  diversity_ = Diversity(current_, i_ina_);
+  caste_diversity_ = CasteDiversity(current_, i_ina_);
+  rise_.Add(diversity_);
+  caste_rise_.Add(caste_diversity_);
 }
 
 DiversitySeries DiversityOverCycles(const std::vector<Thresholds>& received,
                                     const std::vector<size_t>& neurons, double initial,
                                     double i_ina) {
   DiversitySeries out;
-  Thresholds& current = out.last;
-  for (size_t n : neurons) current.emplace_back(n, static_cast<float>(initial));
-  out.diversity.push_back(Diversity(current, i_ina));
-  out.caste_diversity.push_back(CasteDiversity(current, i_ina));
+  DiversityTracker tracker(neurons, initial, i_ina);
+  out.diversity.push_back(tracker.diversity());
+  out.caste_diversity.push_back(tracker.caste_diversity());
   for (const Thresholds& cycle : received) {
-    for (size_t r = 0; r < current.size() && r < cycle.size(); ++r) {
-      if (cycle[r].empty()) continue;
-      current[r] = cycle[r];
-      out.has_telemetry = true;
-    }
-    out.diversity.push_back(Diversity(current, i_ina));
-    out.caste_diversity.push_back(CasteDiversity(current, i_ina));
+    tracker.Add(cycle);
+    out.diversity.push_back(tracker.diversity());
+    out.caste_diversity.push_back(tracker.caste_diversity());
   }
-  out.rise = RiseTime(out.diversity);
-  out.caste_rise = RiseTime(out.caste_diversity);
+  out.rise = tracker.rise();
+  out.caste_rise = tracker.caste_rise();
+  out.last = tracker.last();
+  out.has_telemetry = tracker.has_telemetry();
   return out;
 }
 

@@ -1,16 +1,21 @@
 // The paper's measures, computed from a run's events: the emerging solution (notation
 // R_{B,V} - R_Y - R_R), the specialisation index S(w) (eq. 6), the behavioural diversity D(k)
 // (eqs. 7 and 8) with its rise time, and Balch's simple social entropy; and a run's status. Pure
-// functions. summary.json (supervisor/run_log.cc) and the report (app/report/) both compute
-// their measures here, so the two agree for the same run.
+// functions over a run's series, and running figures (CycleWindow, StableSolution, RiseTracker,
+// DiversityTracker) that take one cycle at a time with memory bounded by the window (not by the
+// run's length); each batch function is its running figure fed the whole series, so the two
+// agree by construction (tests/unit/core/metrics_test.cc shows it). summary.json and cycles.jsonl
+// (supervisor/run_log.cc) and the report (app/report/) all compute their measures here.
 #ifndef BIOFORAGE_METRICS_H_
 #define BIOFORAGE_METRICS_H_
 
 #include <algorithm>
 #include <cstddef>
+#include <deque>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bioforage::metrics {
@@ -30,6 +35,9 @@ using Solution = std::vector<std::set<int>>;
 
 // The paper's solution window w, in Rw cycles.
 inline constexpr int kSolutionWindow = 10;
+// The share of a window's cycles in which a robot must retrieve a colour for the colour to be in
+// its solution.
+inline constexpr double kSolutionShare = 0.2;
 
 // The window used for a run of `cycles` cycles: w cut to the run's length, at least 1. The
 // solution and S(w) of a run are taken over it.
@@ -38,7 +46,7 @@ int SolutionWindow(size_t cycles, int window = kSolutionWindow);
 // The solution over cycles [end - window, end): robot i takes colour c if it retrieved c in at
 // least `min_share` of those cycles. `robots` sizes the result.
 Solution SolutionOverWindow(const std::vector<CycleRecord>& cycles, int robots, size_t end,
-                            int window, double min_share = 0.2);
+                            int window, double min_share = kSolutionShare);
 
 // The paper's notation, e.g. "R_{B,V} - R_Y - R_R": robots ordered by the earliest position of
 // their colours in `sequence` (colour values), colours inside a robot in sequence order, robots
@@ -50,28 +58,50 @@ std::string SolutionString(const Solution& solution, const std::vector<int>& seq
 Solution SolutionAt(const std::vector<CycleRecord>& cycles, int robots, size_t end,
                     int window = kSolutionWindow);
 
-// The "stable for W cycles" rule of --until-stable (docs/model.md). After each Rw k, S_k is
-// SolutionAt(cycles, robots, k, W); the stretch is the run of Rw ending at k with S equal to S_k;
-// the solution is stable at k once that stretch is W Rw long (S_{k-W+1} = ... = S_k). A solution
-// with shared colours (R_{Y,R} and R_{R,V}) counts like any other: it is stable if it repeats.
-class StableSolution {
+// The last `window` cycles of a run (older ones dropped as new ones come): the running form of
+// SolutionAt and of the last value of SpecialisationIndex.
+class CycleWindow {
  public:
-  StableSolution(int robots, int window) : robots_(robots), window_(std::max(window, 1)) {}
-  // Adds Rw k = cycles().size() + 1; its retrievers and colours are all that is used.
+  CycleWindow(int robots, int window) : robots_(robots), window_(std::max(window, 1)) {}
   void Add(const CycleRecord& cycle);
-  const std::vector<CycleRecord>& cycles() const { return cycles_; }
-  const Solution& solution() const { return solution_; }  // S_k; empty sets before the first Rw
+  // SolutionAt(all cycles so far, robots, n, window): over the min(window, n) cycles kept.
+  Solution solution() const;
+  // S = N_s / N_i (eq. 6) over the min(window, n) cycles kept against `solution`: the last value
+  // of SpecialisationIndex(all cycles so far, solution, SolutionWindow(n, window)), as the report
+  // gives it for the run; nullopt before the first cycle.
+  std::optional<double> Specialisation(const Solution& solution) const;
+  const std::deque<CycleRecord>& cycles() const { return cycles_; }  // oldest first
+  int added() const { return added_; }                               // cycles added in all
   int window() const { return window_; }
-  int since() const { return since_; }  // first Rw of the current stretch; 0 before the first
-  int length() const {                  // Rw in the current stretch
-    return since_ == 0 ? 0 : static_cast<int>(cycles_.size()) - since_ + 1;
-  }
-  bool stable() const { return length() >= window_; }
 
  private:
   int robots_;
   int window_;
-  std::vector<CycleRecord> cycles_;
+  std::deque<CycleRecord> cycles_;
+  int added_ = 0;
+};
+
+// The "stable for W cycles" rule of --until-stable (docs/model.md). After each Rw k, S_k is
+// SolutionAt(cycles, robots, k, W); the stretch is the run of Rw ending at k with S equal to S_k;
+// the solution is stable at k once that stretch is W Rw long (S_{k-W+1} = ... = S_k). A solution
+// with shared colours (R_{Y,R} and R_{R,V}) counts like any other: it is stable if it repeats.
+// Keeps only the last W cycles.
+class StableSolution {
+ public:
+  StableSolution(int robots, int window) : cycles_(robots, window) {}
+  // Adds Rw k = added() + 1; its retrievers and colours are all that is used.
+  void Add(const CycleRecord& cycle);
+  int added() const { return cycles_.added(); }
+  const Solution& solution() const { return solution_; }  // S_k; empty sets before the first Rw
+  int window() const { return cycles_.window(); }
+  int since() const { return since_; }  // first Rw of the current stretch; 0 before the first
+  int length() const {                  // Rw in the current stretch
+    return since_ == 0 ? 0 : added() - since_ + 1;
+  }
+  bool stable() const { return length() >= window(); }
+
+ private:
+  CycleWindow cycles_;
   Solution solution_;
   int since_ = 0;
 };
@@ -103,7 +133,25 @@ Solution ActiveSets(const std::vector<std::vector<int>>& colours,
 
 // Cycles from the first value of a series to the first at which it reaches
 // lo + fraction * (hi - lo), hi and lo the series' max and min; -1 if never (flat series).
+// RiseTracker fed the series.
 int RiseTime(const std::vector<double>& series, double fraction = 0.9);
+
+// RiseTime of a series given one value at a time. The value that first reaches the level is
+// always a new maximum of the series so far, so only those are kept: for D(k), whose values are
+// of a finite set, a bounded number.
+class RiseTracker {
+ public:
+  explicit RiseTracker(double fraction = 0.9) : fraction_(fraction) {}
+  void Add(double value);
+  int rise() const;  // RiseTime(the series so far, fraction)
+
+ private:
+  double fraction_;
+  size_t n_ = 0;
+  double lo_ = 0.0;
+  double hi_ = 0.0;
+  std::vector<std::pair<size_t, double>> maxima_;  // (k, value): each new maximum
+};
 
 // Vision-neuron thresholds (g_a V_th) per robot: thresholds[robot][neuron].
 using Thresholds = std::vector<std::vector<float>>;
@@ -124,9 +172,36 @@ struct DiversitySeries {
 // a robot without telemetry for a cycle keeps its last known thresholds (carried forward), and
 // keeps the initial ones until its first telemetry. So the series always has K + 1 values, and a
 // cycle with no telemetry at all repeats the previous value.
+// DiversityTracker fed every cycle, its values collected.
 DiversitySeries DiversityOverCycles(const std::vector<Thresholds>& received,
                                     const std::vector<size_t>& neurons, double initial,
                                     double i_ina);
+
+// D(k) one cycle at a time, as DiversityOverCycles defines it: constructed at k = 0, Add(the
+// telemetry of Rw k) moves to k. Keeps the current thresholds and the rise trackers only.
+class DiversityTracker {
+ public:
+  DiversityTracker(const std::vector<size_t>& neurons, double initial, double i_ina);
+  void Add(const Thresholds& received);
+  int k() const { return k_; }
+  double diversity() const { return diversity_; }              // D(k)
+  double caste_diversity() const { return caste_diversity_; }  // CasteDiversity at k
+  int rise() const { return rise_.rise(); }                    // RiseTime(D(0..k))
+  int caste_rise() const { return caste_rise_.rise(); }
+  const Thresholds& last() const { return current_; }
+  bool has_telemetry() const { return has_telemetry_; }
+
+ private:
+  void Measure();
+  double i_ina_;
+  Thresholds current_;
+  int k_ = 0;
+  double diversity_ = 0.0;
+  double caste_diversity_ = 0.0;
+  RiseTracker rise_;
+  RiseTracker caste_rise_;
+  bool has_telemetry_ = false;
+};
 
 // How a run ended, or where it stands in a campaign. Each status has one name (runs.csv, the
 // report) and one reason (the record's End.reason and summary.json's end_reason, as the

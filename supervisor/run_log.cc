@@ -5,17 +5,16 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <nlohmann/json.hpp>
-#include <optional>
 #include <stdexcept>
 
 #include "core/colours.h"
 #include "core/config.h"
-#include "core/metrics.h"
 #include "core/util/atomic_file.h"
 
 namespace bioforage::supervisor {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 std::string UtcNow() {
   const std::time_t t = std::time(nullptr);
@@ -24,20 +23,67 @@ std::string UtcNow() {
   return buf;
 }
 
+double WallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 std::string Letter1(int colour) { return std::string(1, Letter(colour)); }
+
+std::FILE* OpenForWriting(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
+  return f;
+}
+
+std::vector<int> SequenceColours(const config::Experiment& config) {
+  std::vector<int> sequence;
+  for (config::Colour c : ParseSequence(config.sequence())) sequence.push_back(c);
+  return sequence;
+}
+
+metrics::CycleRecord ToCycleRecord(const RwEvent& e) {
+  metrics::CycleRecord r;
+  r.cycle = e.cycle;
+  r.rw_time_s = e.rw_time_s;
+  r.space = e.space;
+  r.distance_m = e.distance_m;
+  r.colours = e.colours;
+  r.retrievers = e.retrievers;
+  return r;
+}
+
+// Every robot has one vision neuron per target colour until its telemetry says otherwise.
+metrics::DiversityTracker StartDiversity(const config::Experiment& config) {
+  return metrics::DiversityTracker(std::vector<size_t>(static_cast<size_t>(config.robots()),
+                                                       static_cast<size_t>(config.target_size())),
+                                   config.brain().vth_initial(), config.brain().i_ina());
+}
+
+Json OrNull(const std::optional<double>& v) { return v ? Json(*v) : Json(); }
 
 }  // namespace
 
-RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int domain)
-    : out_dir_(out_dir), config_(config), domain_(domain) {
+RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int domain,
+               RunLogOptions options)
+    : out_dir_(out_dir),
+      config_(config),
+      domain_(domain),
+      options_(options),
+      sequence_(SequenceColours(config)),
+      window_(config.robots(), metrics::kSolutionWindow),
+      stability_(config.robots(), config.until_stable_cycles() > 0 ? config.until_stable_cycles()
+                                                                   : metrics::kSolutionWindow),
+      diversity_(StartDiversity(config)),
+      retrieved_(static_cast<size_t>(config.robots())),
+      latest_(static_cast<size_t>(config.robots())),
+      last_robots_(static_cast<size_t>(config.robots())) {
+  diversity_start_ = diversity_.diversity();
+  caste_diversity_start_ = diversity_.caste_diversity();
   std::filesystem::create_directories(out_dir);
-  const std::string events = out_dir + "/events.csv";
-  events_ = std::fopen(events.c_str(), "w");
-  if (events_ == nullptr) {
-    throw std::runtime_error("cannot create " + events + ": " + std::strerror(errno));
-  }
+  events_ = OpenForWriting(out_dir + "/events.csv");
   std::fputs("kind,cycle,tick,sim_time_s,robot,target,colour,sequence_pos,rw_time_s\n", events_);
   std::fflush(events_);
+  cycles_ = OpenForWriting(out_dir + "/" + kCyclesFile);
   record_ = std::make_unique<RecordWriter>(out_dir + "/run.pb");
   record::RecordEntry entry;
   record::Header* header = entry.mutable_header();
@@ -46,20 +92,17 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
   header->set_domain(domain);
   header->set_started_utc(UtcNow());
   record_->Write(entry);
-  last_robots_.resize(config.robots());
-  start_wall_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  start_wall_ = WallNow();
   WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), 0, 0.0, 0.0);
 }
 
 RunLog::~RunLog() {
   if (events_ != nullptr) std::fclose(events_);
+  if (cycles_ != nullptr) std::fclose(cycles_);
 }
 
 void RunLog::OnTick(int64_t tick, double sim_time, int active_target, int cycle,
                     const std::vector<RobotTick>& robots, bool force_pose) {
-  last_tick_ = tick;
-  last_sim_time_ = sim_time;
   last_robots_ = robots;
   if (!force_pose && tick % config_.timing().record_pose_every() != 0) return;
   record::RecordEntry entry;
@@ -81,7 +124,9 @@ void RunLog::OnTick(int64_t tick, double sim_time, int active_target, int cycle,
 }
 
 void RunLog::OnRetrieval(const RetrievalEvent& e) {
-  retrievals_.push_back(e);
+  open_retrievals_.push_back(e);
+  if (e.robot >= 0 && e.robot < static_cast<int>(retrieved_.size()))
+    ++retrieved_[e.robot][e.colour];
   std::fprintf(events_, "retrieval,%d,%lld,%.3f,%d,%d,%c,%d,\n", e.cycle,
                static_cast<long long>(e.tick), e.sim_time, e.robot, e.target, Letter(e.colour),
                e.sequence_pos);
@@ -99,7 +144,7 @@ void RunLog::OnRetrieval(const RetrievalEvent& e) {
 }
 
 void RunLog::OnRw(const RwEvent& e) {
-  cycles_.push_back(e);
+  cycles_completed_ = std::max(cycles_completed_, e.cycle);
   std::fprintf(events_, "rw,%d,%lld,%.3f,,,,,%.3f\n", e.cycle, static_cast<long long>(e.tick),
                e.sim_time, e.rw_time_s);
   std::fflush(events_);
@@ -113,12 +158,69 @@ void RunLog::OnRw(const RwEvent& e) {
   c->set_space(e.space);
   for (int r : e.retrievers) c->add_retriever(r);
   record_->Write(entry);
-  WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), e.tick, e.sim_time,
-               0.0);
+
+  const metrics::CycleRecord record = ToCycleRecord(e);
+  window_.Add(record);
+  stability_.Add(record);
+  const metrics::Solution solution = window_.solution();
+  PendingCycle p;
+  p.cycle = e.cycle;
+  p.received.assign(static_cast<size_t>(config_.robots()), {});
+  Json& row = p.row;
+  row["cycle"] = e.cycle;
+  row["tick"] = e.tick;
+  row["sim_time_s"] = e.sim_time;
+  row["rw_time_s"] = e.rw_time_s;
+  row["distance_m"] = e.distance_m;
+  row["space"] = e.space;
+  Json rs = Json::array();
+  for (const RetrievalEvent& r : open_retrievals_) {
+    if (r.cycle != e.cycle) continue;
+    rs.push_back({{"colour", Letter1(r.colour)}, {"robot", r.robot}, {"tick", r.tick}});
+  }
+  open_retrievals_.clear();
+  row["retrievals"] = std::move(rs);
+  row["solution"] = metrics::SolutionString(solution, sequence_);
+  row["specialisation"] = OrNull(window_.Specialisation(solution));
+  row["social_entropy_bits"] = metrics::SocialEntropy(solution);
+  row["stable_since_cycle"] = stability_.since();
+  pending_.push_back(std::move(p));
+  WriteReadyCycles(false);
+  if (WallNow() - last_summary_wall_ >= options_.summary_every_s) {
+    WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), e.tick, e.sim_time,
+                 0.0);
+  }
+}
+
+void RunLog::WriteReadyCycles(bool all) {
+  while (!pending_.empty()) {
+    PendingCycle& p = pending_.front();
+    bool complete = true;
+    for (const std::vector<float>& t : p.received) complete = complete && !t.empty();
+    if (!all && !complete && cycles_completed_ - p.cycle < options_.telemetry_wait_cycles) return;
+    diversity_.Add(p.received);
+    p.row["diversity"] = diversity_.diversity();
+    p.row["caste_diversity"] = diversity_.caste_diversity();
+    const std::string line = p.row.dump() + "\n";
+    std::fwrite(line.data(), 1, line.size(), cycles_);
+    std::fflush(cycles_);
+    pending_.pop_front();
+  }
 }
 
 void RunLog::OnTelemetry(const TelemetryEntry& t) {
-  telemetry_[{t.robot, t.cycle}] = t;
+  if (t.robot >= 0 && t.robot < config_.robots()) {
+    std::optional<TelemetryEntry>& latest = latest_[static_cast<size_t>(t.robot)];
+    if (!latest || t.cycle >= latest->cycle) latest = t;
+    bool used = false;
+    for (PendingCycle& p : pending_) {
+      if (p.cycle != t.cycle) continue;
+      p.received[static_cast<size_t>(t.robot)] = t.thresholds;
+      used = true;
+    }
+    if (!used) ++late_telemetry_;
+    WriteReadyCycles(false);
+  }
   record::RecordEntry entry;
   record::Telemetry* out = entry.mutable_telemetry();
   out->set_robot_id(t.robot);
@@ -140,11 +242,9 @@ void RunLog::OnLiveness(int64_t tick, int robot, bool alive) {
 }
 
 int RunLog::telemetry_cycle(int robot) const {
-  int best = -1;
-  for (const auto& [key, t] : telemetry_) {
-    if (key.first == robot) best = std::max(best, key.second);
-  }
-  return best;
+  if (robot < 0 || robot >= static_cast<int>(latest_.size())) return -1;
+  const std::optional<TelemetryEntry>& t = latest_[static_cast<size_t>(robot)];
+  return t ? t->cycle : -1;
 }
 
 void RunLog::Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s) {
@@ -155,6 +255,7 @@ void RunLog::Finish(const std::string& reason, int64_t ticks, double sim_time, d
 
 void RunLog::Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s) {
   const std::string reason = metrics::RunStatusReason(status);
+  WriteReadyCycles(true);
   record::RecordEntry entry;
   record::End* end = entry.mutable_end();
   end->set_cycles_completed(cycles_completed());
@@ -162,116 +263,45 @@ void RunLog::Finish(metrics::RunStatus status, int64_t ticks, double sim_time, d
   end->set_sim_time(sim_time);
   end->set_wall_time_s(wall_time_s);
   end->set_reason(reason);
-  const metrics::StableSolution stability = Stability();
-  end->set_stable_window(stability.window());
-  end->set_stable_since_cycle(stability.since());
+  end->set_stable_window(stability_.window());
+  end->set_stable_since_cycle(stability_.since());
   record_->Write(entry);
   WriteSummary(true, reason, ticks, sim_time, wall_time_s);
 }
 
 void RunLog::WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,
-                          double wall_time_s) const {
+                          double wall_time_s) {
   WriteFileAtomically(out_dir_ + "/summary.json",
                       SummaryJson(finished, reason, ticks, sim_time, wall_time_s) + "\n");
-}
-
-namespace {
-
-using Json = nlohmann::ordered_json;
-
-// The cycles and their retrievals, as summary.json lists them.
-Json CyclesJson(const std::vector<RwEvent>& cycles, const std::vector<RetrievalEvent>& retrievals) {
-  Json out = Json::array();
-  size_t next_retrieval = 0;
-  for (const RwEvent& e : cycles) {
-    Json c;
-    c["cycle"] = e.cycle;
-    c["tick"] = e.tick;
-    c["sim_time_s"] = e.sim_time;
-    c["rw_time_s"] = e.rw_time_s;
-    c["distance_m"] = e.distance_m;
-    c["space"] = e.space;
-    Json rs = Json::array();
-    while (next_retrieval < retrievals.size() && retrievals[next_retrieval].cycle <= e.cycle) {
-      const RetrievalEvent& r = retrievals[next_retrieval++];
-      if (r.cycle != e.cycle) continue;
-      rs.push_back({{"colour", Letter1(r.colour)}, {"robot", r.robot}, {"tick", r.tick}});
-    }
-    c["retrievals"] = rs;
-    out.push_back(std::move(c));
-  }
-  return out;
-}
-
-}  // namespace
-
-std::vector<metrics::CycleRecord> RunLog::CycleRecords() const {
-  std::vector<metrics::CycleRecord> records;
-  for (const RwEvent& e : cycles_) {
-    metrics::CycleRecord r;
-    r.cycle = e.cycle;
-    r.rw_time_s = e.rw_time_s;
-    r.space = e.space;
-    r.distance_m = e.distance_m;
-    r.colours = e.colours;
-    r.retrievers = e.retrievers;
-    records.push_back(r);
-  }
-  return records;
-}
-
-metrics::StableSolution RunLog::Stability() const {
-  const int w = config_.until_stable_cycles();
-  metrics::StableSolution stability(config_.robots(), w > 0 ? w : metrics::kSolutionWindow);
-  for (const metrics::CycleRecord& r : CycleRecords()) stability.Add(r);
-  return stability;
-}
-
-metrics::DiversitySeries RunLog::Diversity() const {
-  const int robots = config_.robots();
-  std::vector<metrics::Thresholds> received(cycles_.size(), metrics::Thresholds(robots));
-  for (size_t k = 0; k < cycles_.size(); ++k) {
-    for (int r = 0; r < robots; ++r) {
-      const auto it = telemetry_.find({r, cycles_[k].cycle});
-      if (it != telemetry_.end()) received[k][r] = it->second.thresholds;
-    }
-  }
-  // Every robot has one vision neuron per target colour (the colours its telemetry names).
-  std::vector<size_t> neurons(robots, static_cast<size_t>(config_.target_size()));
-  for (const auto& [key, t] : telemetry_) {
-    if (key.first >= 0 && key.first < robots) neurons[key.first] = t.thresholds.size();
-  }
-  return metrics::DiversityOverCycles(received, neurons, config_.brain().vth_initial(),
-                                      config_.brain().i_ina());
+  last_summary_wall_ = WallNow();
 }
 
 Json RunLog::RobotJson(int r, const metrics::Solution& solution,
                        const std::vector<int>& sequence) const {
+  const size_t ri = static_cast<size_t>(r);
   Json j;
   j["id"] = r;
-  j["alive"] = r < static_cast<int>(last_robots_.size()) && last_robots_[r].alive;
-  j["distance_m"] = r < static_cast<int>(last_robots_.size()) ? last_robots_[r].travelled_m : 0.0;
+  j["alive"] = ri < last_robots_.size() && last_robots_[ri].alive;
+  j["distance_m"] = ri < last_robots_.size() ? last_robots_[ri].travelled_m : 0.0;
   Json retrieved = Json::object();
   for (const config::Target& t : config_.target()) {
-    int n = 0;
-    for (const RetrievalEvent& e : retrievals_) n += (e.robot == r && e.colour == t.colour());
-    retrieved[Letter1(t.colour())] = n;
+    const auto it = retrieved_[ri].find(t.colour());
+    retrieved[Letter1(t.colour())] = it == retrieved_[ri].end() ? 0 : it->second;
   }
   j["retrieved"] = retrieved;
-  const int tc = telemetry_cycle(r);
   Json thresholds = Json::object();
-  if (tc >= 0) {
-    const TelemetryEntry& t = telemetry_.at({r, tc});
-    for (size_t i = 0; i < t.colours.size() && i < t.thresholds.size(); ++i) {
-      thresholds[Letter1(t.colours[i])] = static_cast<double>(t.thresholds[i]);
+  const std::optional<TelemetryEntry>& t = latest_[ri];
+  if (t) {
+    for (size_t i = 0; i < t->colours.size() && i < t->thresholds.size(); ++i) {
+      thresholds[Letter1(t->colours[i])] = static_cast<double>(t->thresholds[i]);
     }
   }
   j["thresholds"] = thresholds;
-  j["telemetry_cycle"] = tc;
+  j["telemetry_cycle"] = telemetry_cycle(r);
   std::string colours;
-  if (r < static_cast<int>(solution.size())) {
+  if (ri < solution.size()) {
     for (int c : sequence) {
-      if (solution[r].count(c)) colours += Letter(c);
+      if (solution[ri].count(c)) colours += Letter(c);
     }
   }
   j["solution_colours"] = colours;
@@ -281,15 +311,9 @@ Json RunLog::RobotJson(int r, const metrics::Solution& solution,
 std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_t ticks,
                                 double sim_time, double wall_time_s) const {
   const int robots = config_.robots();
-  std::vector<int> sequence;
-  for (config::Colour c : ParseSequence(config_.sequence())) sequence.push_back(c);
-  const std::vector<metrics::CycleRecord> records = CycleRecords();
-  const int window = metrics::SolutionWindow(records.size());
-  const metrics::Solution solution =
-      metrics::SolutionOverWindow(records, robots, records.size(), window);
-
+  const metrics::Solution solution = window_.solution();
   Json j;
-  j["format"] = "bioforage-summary/1";
+  j["format"] = "bioforage-summary/2";
   j["seed"] = static_cast<uint64_t>(config_.seed());
   j["robot_count"] = robots;  // "robots" is the per-robot array below
   j["cycles_requested"] = config_.cycles();
@@ -306,35 +330,43 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
   j["ticks_per_second"] = wall_time_s > 0 ? static_cast<double>(ticks) / wall_time_s : 0.0;
   j["domain"] = domain_;
   j["config"] = ExperimentToText(config_);
-  j["cycles"] = CyclesJson(cycles_, retrievals_);
+  // The per-cycle files (in this folder): a line per Rw in cycles.jsonl, once its D(k) is known.
+  j["files"] = {{"events", "events.csv"},
+                {"record", "run.pb"},
+                {"cycles", kCyclesFile},
+                {"cycles_written", cycles_written()}};
   j["robots"] = Json::array();
-  for (int r = 0; r < robots; ++r) j["robots"].push_back(RobotJson(r, solution, sequence));
-  j["solution"] = metrics::SolutionString(solution, sequence);
-  j["solution_window"] = window;
+  for (int r = 0; r < robots; ++r) j["robots"].push_back(RobotJson(r, solution, sequence_));
+  j["solution"] = metrics::SolutionString(solution, sequence_);
+  j["solution_window"] = metrics::SolutionWindow(static_cast<size_t>(cycles_completed()));
   // The --until-stable rule (docs/model.md): the solution of the last Rw, the first Rw of the
   // stretch over which it has held (the emergence cycle) and whether that stretch reached W.
-  const metrics::StableSolution stability = Stability();
   j["until_stable_cycles"] = config_.until_stable_cycles();
-  j["stable"] = {{"window", stability.window()},
-                 {"stable", stability.stable()},
-                 {"since_cycle", stability.since()},
-                 {"length_cycles", stability.length()},
-                 {"solution", metrics::SolutionString(stability.solution(), sequence)}};
+  j["stable"] = {{"window", stability_.window()},
+                 {"stable", stability_.stable()},
+                 {"since_cycle", stability_.since()},
+                 {"length_cycles", stability_.length()},
+                 {"solution", metrics::SolutionString(stability_.solution(), sequence_)}};
   // Only once the solution was stable: what the run report states as the emergence.
-  if (stability.stable()) {
-    j["emergence"] = {{"cycle", stability.since()},
+  if (stability_.stable()) {
+    j["emergence"] = {{"cycle", stability_.since()},
                       {"solution", j["stable"]["solution"]},
-                      {"stable_window", stability.window()}};
+                      {"stable_window", stability_.window()}};
   }
   j["i_ina"] = config_.brain().i_ina();
-  j["specialisation"] = {{"window", window},
-                         {"values", metrics::SpecialisationIndex(records, solution, window)}};
-  // D(k), k = 0 (the start) .. cycles_completed: metrics::DiversityOverCycles, as the report.
-  const metrics::DiversitySeries d = Diversity();
-  j["diversity"] = {{"values", d.diversity},
-                    {"rise_time_cycles", d.rise},
-                    {"caste_values", d.caste_diversity},
-                    {"caste_rise_time_cycles", d.caste_rise}};
+  // S(w) of the last window against the solution: the last value of the report's series.
+  j["specialisation"] = {{"window", metrics::SolutionWindow(window_.cycles().size())},
+                         {"latest", OrNull(window_.Specialisation(solution))}};
+  // D(k) at k = 0 and at the last line of cycles.jsonl (which has every D(k)); the rise times are
+  // over D(0..k) (metrics::DiversityTracker, as the report's metrics::DiversityOverCycles).
+  j["diversity"] = {{"start", diversity_start_},
+                    {"caste_start", caste_diversity_start_},
+                    {"cycle", diversity_.k()},
+                    {"latest", diversity_.diversity()},
+                    {"caste_latest", diversity_.caste_diversity()},
+                    {"rise_time_cycles", diversity_.rise()},
+                    {"caste_rise_time_cycles", diversity_.caste_rise()},
+                    {"late_telemetry", late_telemetry_}};
   // Balch's simple social entropy of the robots' target sets (robots with the same set are one
   // caste), over the solution of the last window.
   j["social_entropy_bits"] = metrics::SocialEntropy(solution);

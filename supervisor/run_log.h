@@ -1,13 +1,20 @@
-// What the supervisor writes into a run's folder: events.csv, the binary record run.pb and
-// summary.json (see docs/outputs.md). Rows and entries are flushed as they happen, and the
-// summary is rewritten after each Rw, so a run that dies keeps everything written before.
+// What the supervisor writes into a run's folder (see docs/outputs.md): events.csv (a row per
+// retrieval and Rw), the binary record run.pb (poses, retrievals, cycles, telemetry, streamed),
+// cycles.jsonl (a JSON line per Rw with the running measures after it) and summary.json (a small
+// document: totals, the latest measures, the solution, the names of the per-cycle files). Rows
+// and entries are flushed as they happen; the summary is rewritten atomically at the start, at
+// most every RunLogOptions::summary_every_s after an Rw, and at the end. The work per Rw and the
+// memory are constant over a run of any length: the measures are running figures
+// (metrics::CycleWindow, StableSolution, DiversityTracker), not recomputed over every cycle.
 #ifndef BIOFORAGE_SUPERVISOR_RUN_LOG_H_
 #define BIOFORAGE_SUPERVISOR_RUN_LOG_H_
 
 #include <cstdio>
+#include <deque>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,12 +41,26 @@ struct TelemetryEntry {
   std::vector<int> retrieved;
 };
 
+struct RunLogOptions {
+  // Wall-clock seconds between two rewrites of summary.json during the run (0: after every Rw).
+  double summary_every_s = 2.0;
+  // A cycle's line in cycles.jsonl waits for every robot's telemetry of that Rw, or for this
+  // many further Rw, whichever comes first (telemetry later than that is counted, not used).
+  int telemetry_wait_cycles = 20;
+};
+
 class RunLog {
  public:
-  // Creates out_dir's events.csv, run.pb and summary.json; throws std::runtime_error if it
-  // cannot write there.
-  RunLog(const std::string& out_dir, const config::Experiment& config, int domain);
+  // The per-cycle file beside events.csv.
+  static constexpr const char* kCyclesFile = "cycles.jsonl";
+
+  // Creates out_dir's events.csv, run.pb, cycles.jsonl and summary.json; throws
+  // std::runtime_error if it cannot write there.
+  RunLog(const std::string& out_dir, const config::Experiment& config, int domain,
+         RunLogOptions options = RunLogOptions());
   ~RunLog();
+  RunLog(const RunLog&) = delete;
+  RunLog& operator=(const RunLog&) = delete;
 
   // Ground truth at one tick (poses are recorded every timing.record_pose_every ticks, and at
   // every retrieval and Rw).
@@ -49,43 +70,59 @@ class RunLog {
   void OnRw(const RwEvent& event);
   void OnTelemetry(const TelemetryEntry& telemetry);
   void OnLiveness(int64_t tick, int robot, bool alive);
-  // Ends the record and writes the final summary. `reason` is a metrics::RunStatus spelling
-  // ("cycles done", "max sim time", "interrupted", "world gone"); throws std::invalid_argument
-  // for any other.
+  // Writes the cycles still waiting for telemetry, ends the record and writes the final summary.
+  // `reason` is a metrics::RunStatus spelling ("cycles done", "max sim time", "interrupted",
+  // "world gone"); throws std::invalid_argument for any other.
   void Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s);
   void Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s);
 
-  int cycles_completed() const { return static_cast<int>(cycles_.size()); }
+  int cycles_completed() const { return cycles_completed_; }
+  // Lines written to cycles.jsonl (the cycles whose D(k) is known).
+  int cycles_written() const { return diversity_.k(); }
   // Latest telemetry cycle seen per robot (-1 none).
   int telemetry_cycle(int robot) const;
 
-  // The summary as JSON (also written to summary.json, keys in docs/outputs.md). Its D(k) series
-  // is metrics::DiversityOverCycles, the one the report uses.
+  // The summary as JSON (also written to summary.json, keys in docs/outputs.md).
   std::string SummaryJson(bool finished, const std::string& reason, int64_t ticks, double sim_time,
                           double wall_time_s) const;
 
  private:
-  std::vector<metrics::CycleRecord> CycleRecords() const;
-  metrics::DiversitySeries Diversity() const;
-  // The cycles replayed through the --until-stable rule (window until_stable_cycles, or
-  // metrics::kSolutionWindow when off), as the sequencer applied it.
-  metrics::StableSolution Stability() const;
-  nlohmann::ordered_json RobotJson(int robot, const metrics::Solution& solution,
-                                   const std::vector<int>& sequence) const;
+  using Json = nlohmann::ordered_json;
+  // An Rw whose line waits for its telemetry: the line so far and the thresholds received.
+  struct PendingCycle {
+    int cycle = 0;
+    Json row;
+    metrics::Thresholds received;
+  };
+  // Writes the lines of the pending cycles that are ready (all of them if `all`).
+  void WriteReadyCycles(bool all);
+  Json RobotJson(int robot, const metrics::Solution& solution,
+                 const std::vector<int>& sequence) const;
   void WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,
-                    double wall_time_s) const;
+                    double wall_time_s);
+
   std::string out_dir_;
   config::Experiment config_;
   int domain_;
+  RunLogOptions options_;
+  std::vector<int> sequence_;  // colour values
   std::FILE* events_ = nullptr;
+  std::FILE* cycles_ = nullptr;
   std::unique_ptr<RecordWriter> record_;
-  std::vector<RwEvent> cycles_;
-  std::vector<RetrievalEvent> retrievals_;
-  std::map<std::pair<int, int>, TelemetryEntry> telemetry_;  // (robot, cycle)
+  int cycles_completed_ = 0;
+  metrics::CycleWindow window_;          // the last kSolutionWindow cycles: solution, S(w)
+  metrics::StableSolution stability_;    // the --until-stable rule, as the sequencer applies it
+  metrics::DiversityTracker diversity_;  // D(k) up to the last line written
+  double diversity_start_ = 0.0;         // D(0)
+  double caste_diversity_start_ = 0.0;
+  std::deque<PendingCycle> pending_;
+  std::vector<RetrievalEvent> open_retrievals_;        // of the cycle in progress
+  std::vector<std::map<int, int>> retrieved_;          // per robot: colour -> retrievals
+  std::vector<std::optional<TelemetryEntry>> latest_;  // per robot: the latest telemetry
+  int late_telemetry_ = 0;
   std::vector<RobotTick> last_robots_;
-  int64_t last_tick_ = 0;
-  double last_sim_time_ = 0.0;
   double start_wall_ = 0.0;
+  double last_summary_wall_ = 0.0;
 };
 
 }  // namespace bioforage::supervisor
