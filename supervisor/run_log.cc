@@ -173,6 +173,7 @@ void RunLog::OnRw(const RwEvent& e) {
   row["rw_time_s"] = e.rw_time_s;
   row["distance_m"] = e.distance_m;
   row["space"] = e.space;
+  row["wall_time_s"] = WallNow() - start_wall_;  // not deterministic: for timing only
   Json rs = Json::array();
   for (const RetrievalEvent& r : open_retrievals_) {
     if (r.cycle != e.cycle) continue;

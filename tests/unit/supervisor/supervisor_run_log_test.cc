@@ -160,7 +160,7 @@ void DriveCycles(RunLog& log, Drive& drive, int cycles, bool robot1_reports) {
   Sequencer& seq = drive.seq;
   std::vector<RobotTick>& robots = drive.robots;
   int64_t& tick = drive.tick;
-  while (seq.cycles_completed() < cycles) {
+  while (seq.cycles_completed() < cycles && !seq.finished()) {
     const int robot = seq.sequence_pos() % 2;
     robots[robot].travelled_m += 0.5;
     log.OnTick(tick, tick * 0.1, seq.active_target(), seq.cycles_completed(), robots);
@@ -181,6 +181,7 @@ TEST(RunLogTest, ALineWaitsForEveryRobotsTelemetryOrForTheWaitToPass) {
   testing::ScratchDir dir("runlog_wait");
   config::Experiment cfg = DefaultExperiment();
   cfg.set_robots(2);
+  cfg.set_cycles(6);
   RunLogOptions options;
   options.telemetry_wait_cycles = 3;
   RunLog log(dir.path(), cfg, 7, options);
