@@ -13,6 +13,7 @@
 #include "agent/agent_step.h"
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
+#include "core/util/stage_stats.h"
 #include "process/flags.h"
 #include "process/log.h"
 #include "process/signals.h"
@@ -23,10 +24,12 @@ namespace {
 
 class AgentNode {
  public:
-  AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path)
+  AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path,
+            std::string stats_path)
       : cfg_(cfg),
         step_(cfg, id),
         state_path_(std::move(state_path)),
+        stats_path_(std::move(stats_path)),
         participant_(domain),
         frames_(participant_, id),
         rewards_(participant_),
@@ -38,6 +41,12 @@ class AgentNode {
     if (!state_path_.empty() && step_.LoadStateFrom(state_path_)) {
       spdlog::info("resumed learned state from {}", state_path_);
     }
+    stats::Totals() = {};  // the brain's construction (calibration) is not a tick's cost
+  }
+
+  ~AgentNode() {
+    stats::WriteStageStats(stats_path_,
+                           {{"node", "agent"}, {"id", step_.id()}, {"frames", frames_seen_}});
   }
 
   int Run() {
@@ -52,14 +61,20 @@ class AgentNode {
         SaveState();
         return ExitCodeForSignal(StopSignal());
       }
-      waitset_.Wait(std::chrono::milliseconds(100));
-      DrainRewards();
+      {
+        const stats::ScopedStage timed(stats::Stage::kWaitDds);
+        waitset_.Wait(std::chrono::milliseconds(100));
+      }
       std::optional<SensorFrameMsg> frame;
-      frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
-        if (f == nullptr) return;
-        SensorFrameMsg m = convert::FromSample(*f);
-        if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
-      });
+      {
+        const stats::ScopedStage timed(stats::Stage::kTake);
+        DrainRewards();
+        frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
+          if (f == nullptr) return;
+          SensorFrameMsg m = convert::FromSample(*f);
+          if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
+        });
+      }
       if (!frame) {
         if (!world.Gone(NowSeconds())) continue;
         spdlog::error("no sensor frame for {:.0f} s; the world is gone, exiting",
@@ -68,6 +83,7 @@ class AgentNode {
         return kExitFailure;
       }
       world.Heard(NowSeconds());
+      ++frames_seen_;
       step_.OnFrame(*frame);
       if (!CatchUpRewards()) return kExitFailure;
       if (frame->finished) {
@@ -77,7 +93,9 @@ class AgentNode {
         dds_wait_for_acks(telemetry_.handle(), DDS_SECS(2));
         return kExitOk;
       }
-      convert::Write(commands_, step_.Act());
+      const MotorCommandMsg command = step_.Act();
+      const stats::ScopedStage timed(stats::Stage::kPublish);
+      convert::Write(commands_, command);
     }
   }
 
@@ -115,6 +133,8 @@ class AgentNode {
   const config::Experiment& cfg_;
   AgentStep step_;
   std::string state_path_;
+  std::string stats_path_;
+  long long frames_seen_ = 0;
   dds::Participant participant_;
   topics::Subscription<topics::SensorFrameTopic> frames_;
   topics::Subscription<topics::RewardTopic> rewards_;
@@ -132,7 +152,7 @@ int main(int argc, char** argv) {
   CommonFlags common;
   AddCommonFlags(app, "agent", &common);
   int id = 0, domain = 0;
-  std::string config, state;
+  std::string config, state, stats_path;
   app.add_option("--id", id, "The robot this agent drives, 0 .. robots - 1")
       ->required()
       ->type_name("N");
@@ -142,6 +162,9 @@ int main(int argc, char** argv) {
                  "File of the learned state: resumed from if it exists, saved after each Rw and "
                  "at exit (none if empty)")
       ->type_name("FILE");
+  app.add_option("--stats", stats_path,
+                 "Write stage timings as JSON to FILE at exit (none if empty)")
+      ->type_name("FILE");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
@@ -150,7 +173,7 @@ int main(int argc, char** argv) {
                        " for this config's " + std::to_string(cfg.robots()) + " robots");
     }
     SetupLogging("agent " + std::to_string(id), common.log_level);  // "agent 2: ..."
-    agent::AgentNode node(cfg, id, domain, state);
+    agent::AgentNode node(cfg, id, domain, state, stats_path);
     return node.Run();
   });
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/types.h"
+#include "core/util/stage_stats.h"
 
 namespace bioforage::agent {
 
@@ -479,6 +480,7 @@ void ForagingNetwork::SetThresholds(const std::vector<double>& g_a_vth) {
 }
 
 std::array<double, 2> ForagingNetwork::Step(const NetworkInputs& in) {
+  const stats::ScopedStage timed(stats::Stage::kNetwork);
   if (in.vision.size() != v_.size() || in.target.size() != v_.size()) {
     throw std::invalid_argument("network inputs for the wrong number of colours");
   }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/colours.h"
+#include "core/util/stage_stats.h"
 
 namespace bioforage::agent {
 
@@ -65,6 +66,7 @@ double Perception::Proximity(double distance_m) const {
 }
 
 void Perception::Process(const SensorData& frame, Percept* out) {
+  const stats::ScopedStage timed(stats::Stage::kPerception);
   const size_t n = colours_.size();
   out->vision.assign(n, {0.0, 0.0, 0.0});
   out->pixels.assign(n, {0, 0, 0});

@@ -9,6 +9,7 @@
 
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
+#include "core/util/stage_stats.h"
 #include "process/flags.h"
 #include "process/signals.h"
 #include "supervisor/supervisor_step.h"
@@ -22,8 +23,10 @@ constexpr double kTelemetryWaitS = 3.0;
 
 class SupervisorNode : public SupervisorStep::Outputs {
  public:
-  SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out)
+  SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out,
+                 std::string stats_path)
       : cfg_(cfg),
+        stats_path_(std::move(stats_path)),
         step_(cfg, out, domain),
         participant_(domain),
         states_(participant_),
@@ -50,7 +53,10 @@ class SupervisorNode : public SupervisorStep::Outputs {
         step_.Abort("interrupted", NowSeconds() - start);
         return ExitCodeForSignal(StopSignal());
       }
-      waitset_.Wait(std::chrono::milliseconds(100));
+      {
+        const stats::ScopedStage timed(stats::Stage::kWaitDds);
+        waitset_.Wait(std::chrono::milliseconds(100));
+      }
       DrainTelemetry();
       bool progressed = false;
       states_.TakeAll([&](const bioforage_msg_WorldState* s, const dds_sample_info_t&) {
@@ -77,6 +83,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
       waitset_.Wait(std::chrono::milliseconds(50));
       DrainTelemetry();
     }
+    stats::WriteStageStats(stats_path_, {{"node", "supervisor"}});
     return step_.Finish(NowSeconds() - start);
   }
 
@@ -88,6 +95,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
   }
 
   const config::Experiment& cfg_;
+  std::string stats_path_;
   SupervisorStep step_;
   dds::Participant participant_;
   topics::Subscription<topics::WorldStateTopic> states_;
@@ -108,17 +116,20 @@ int main(int argc, char** argv) {
       "supervisor");
   CommonFlags common;
   AddCommonFlags(app, "supervisor", &common);
-  std::string config, out;
+  std::string config, out, stats_path;
   int domain = 0;
   AddConfigFlag(app, &config);
   AddDomainFlag(app, &domain);
   app.add_option("--out", out, "Folder for the run's events.csv, run.pb and summary.json")
       ->required()
       ->type_name("DIR");
+  app.add_option("--stats", stats_path,
+                 "Write stage timings as JSON to FILE at exit (none if empty)")
+      ->type_name("FILE");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
-    supervisor::SupervisorNode node(cfg, domain, out);
+    supervisor::SupervisorNode node(cfg, domain, out, stats_path);
     return node.Run();
   });
 }

@@ -41,11 +41,8 @@ bioforage_add_tests(integration/*_test.cc integration 600 integration_
                     bioforage_cli bioforage_world bioforage_agent bioforage_supervisor)
 add_subdirectory(interop)  # Fast DDS reads and writes our topics; skipped (said so) without it
 
-# Benchmarks print figures; they assert nothing.
-add_executable(bench_world bench/bench_world.cc)
-target_link_libraries(bench_world PRIVATE bioforage_world)
-add_executable(bench_agent bench/bench_agent.cc)
-target_link_libraries(bench_agent PRIVATE bioforage_agent)
+# Benchmarks print figures; they assert nothing (tests/bench/CMakeLists.txt).
+add_subdirectory(bench)
 
 # The layering rule (see the top CMakeLists.txt): a unit test that reads the includes.
 add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/util/clock.h"
+#include "core/util/stage_stats.h"
 #include "process/flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
@@ -30,6 +31,7 @@ struct Options {
   std::string camera_dir;
   long long camera_every = 0;
   long long log_every = 2000;
+  std::string stats;  // --stats FILE: stage timings at exit (core/util/stage_stats.h)
 };
 
 class WorldNode {
@@ -63,6 +65,7 @@ class WorldNode {
       if (s == WorldStep::Start::kNoSupervisor) return kExitFailure;
     }
     const double start = NowSeconds();
+    const double first_tick_unix_s = stats::WallNow();
     for (;;) {
       Publish(/*finished=*/false);
       step_.BeginTick(NowSeconds());
@@ -74,7 +77,10 @@ class WorldNode {
         }
         w = step_.Poll(NowSeconds());
         if (w == WorldStep::Wait::kSupervisorGone) return kExitFailure;
-        if (w == WorldStep::Wait::kWaiting) waitset_.Wait(std::chrono::milliseconds(100));
+        if (w == WorldStep::Wait::kWaiting) {
+          const stats::ScopedStage timed(stats::Stage::kWaitDds);
+          waitset_.Wait(std::chrono::milliseconds(100));
+        }
       }
       const int64_t tick = step_.tick();
       if (step_.finished()) break;
@@ -87,7 +93,14 @@ class WorldNode {
       if (opt_.log_every > 0 && tick % opt_.log_every == 0) step_.LogProgress(tick);
     }
     Publish(/*finished=*/true);
-    step_.LogFinished(NowSeconds() - start);
+    const double loop_s = NowSeconds() - start;
+    step_.LogFinished(loop_s);
+    stats::WriteStageStats(opt_.stats, {{"node", "world"},
+                                        {"robots", cfg_.robots()},
+                                        {"ticks", step_.tick()},
+                                        {"sim_time_s", step_.sim().sim_time()},
+                                        {"loop_s", loop_s},
+                                        {"first_tick_unix_s", first_tick_unix_s}});
     // Give the agents a moment to read the final frame before the writers go.
     for (auto& w : frames_) dds_wait_for_acks(w->handle(), DDS_SECS(2));
     return kExitOk;
@@ -99,6 +112,7 @@ class WorldNode {
     if (opt_.camera_every > 0 && step_.tick() % opt_.camera_every == 0) {
       step_.SaveFrames(opt_.camera_dir);
     }
+    const stats::ScopedStage timed(stats::Stage::kPublish);
     for (int r = 0; r < cfg_.robots(); ++r) {
       convert::Write(*frames_[r], r, step_.cycle(), finished, step_.frames()[r]);
     }
@@ -108,6 +122,7 @@ class WorldNode {
   }
 
   void Drain() {
+    const stats::ScopedStage timed(stats::Stage::kTake);
     commands_.TakeAll([&](const bioforage_msg_MotorCommand* c, const dds_sample_info_t& info) {
       if (c != nullptr)
         step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds());
@@ -157,6 +172,9 @@ int main(int argc, char** argv) {
         ->capture_default_str();
   };
   ticks("--camera-png-every", &opt.camera_every, "Save the camera PNGs every K ticks (0: never)");
+  app.add_option("--stats", opt.stats,
+                 "Write stage timings as JSON to FILE at exit (none if empty)")
+      ->type_name("FILE");
   ticks("--log-every", &opt.log_every, "Log progress every K ticks (0: never)");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();

@@ -16,6 +16,7 @@
 #pragma GCC diagnostic pop
 
 #include "core/colours.h"
+#include "core/util/stage_stats.h"
 #include "world/camera.h"
 
 namespace bioforage::world {
@@ -501,7 +502,10 @@ WheelSpeeds WorldSim::wheel_speeds(int robot) const {
   return impl_->Valid(robot) ? impl_->robots[robot].wheels : WheelSpeeds{};
 }
 
-void WorldSim::Step() { impl_->Step(); }
+void WorldSim::Step() {
+  const stats::ScopedStage timed(stats::Stage::kPhysics);
+  impl_->Step();
+}
 
 Pose2 WorldSim::pose(int robot) const {
   return impl_->Valid(robot) ? impl_->poses[robot] : Pose2{};
@@ -542,8 +546,14 @@ void WorldSim::Sense(int robot, SensorData* out) const {
     out->ground_colour = 0;
     return;
   }
-  impl_->RenderInto(robot, out);
-  impl_->Ranges(robot, out);
+  {
+    const stats::ScopedStage timed(stats::Stage::kCamera);
+    impl_->RenderInto(robot, out);
+  }
+  {
+    const stats::ScopedStage timed(stats::Stage::kRays);
+    impl_->Ranges(robot, out);
+  }
   out->contact = impl_->robots[robot].contact;
   double d = 0;
   out->ground_colour = impl_->OnActive(robot, &d)

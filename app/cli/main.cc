@@ -6,6 +6,7 @@
 //   bioforage report    the paper's tables and figures from campaign folders
 //   bioforage topics    a running experiment's DDS topics, writers and readers
 //   bioforage echo      a topic's samples live, one line each
+//   bioforage bench     speed against the DDS round trip, per team size and stage
 // Each subcommand parses its own flags (process/flags.h): `bioforage COMMAND --help`.
 #include <cstdio>
 #include <cstring>
@@ -34,6 +35,8 @@ constexpr Command kCommands[] = {
     {"topics", "List a running experiment's DDS topics with their writers and readers",
      bioforage::cli::TopicsMain},
     {"echo", "Print a topic's samples live, one line each (read-only)", bioforage::cli::EchoMain},
+    {"bench", "Speed: the DDS round trip, then 4, 16 and 64 robots in lockstep, per stage",
+     bioforage::cli::BenchMain},
 };
 
 }  // namespace

@@ -58,6 +58,7 @@ struct RunFlags {
   bool quiet = false;
   bool agent_state = false;
   bool no_pictures = false;
+  bool stats = false;
   std::string kill_agent;
   ViewOptions view;
   // Which of the experiment's fields the command line overrides.
@@ -123,6 +124,9 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
       ->type_name("ID@CYCLE");
   app.add_flag("--no-pictures", f->no_pictures,
                "At the end, skip the run's pictures and report.html (the closing summary stays)");
+  app.add_flag("--stats", f->stats,
+               "Each process writes its stage timings to OUT/stats/NAME.json at exit (bioforage "
+               "bench reads them)");
   app.add_flag("--agent-state", f->agent_state,
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
   app.footer(
@@ -273,6 +277,10 @@ class Launcher {
       std::vector<std::string> args = {bin + "/" + exe, "--config", config_path_, "--domain",
                                        std::to_string(domain_)};
       args.insert(args.end(), extra.begin(), extra.end());
+      if (flags_.stats) {
+        std::filesystem::create_directories(out_ + "/stats");
+        args.insert(args.end(), {"--stats", out_ + "/stats/" + name + ".json"});
+      }
       ChildOptions options;
       options.log = out_ + "/logs/" + name + ".log";
       // A launcher killed outright (SIGKILL, a test's deadline) still stops its run.

@@ -1,0 +1,328 @@
+// bioforage bench: how fast a lockstep run goes on this machine against the floor under it, all
+// measured in the same invocation (it prints figures and asserts nothing; docs/performance.md):
+//   1. the bare DDS round trip of a tick between two processes (bench_pingpong: our transport,
+//      config, topics, QoS and a frame of the camera's size);
+//   2. a lockstep `bioforage run --stats` per team (configs/bench/teamN.textproto): ticks/s, us
+//      per tick, ratio to the round trip, real-time factor, launch-to-first-tick, and each
+//      process's stage timings (OUT/stats/NAME.json, docs/outputs.md);
+//   3. two 4-robot runs at once (what --jobs 2 does), projected over the paper's campaign spec.
+//
+// Reads / writes nothing on DDS itself; its children do (see their headers).
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/campaign/spec.h"
+#include "app/cli/commands.h"
+#include "core/util/atomic_file.h"
+#include "core/util/clock.h"
+#include "core/util/stage_stats.h"
+#include "process/child.h"
+#include "process/domain_lock.h"
+#include "process/flags.h"
+#include "process/paths.h"
+#include "process/signals.h"
+
+namespace bioforage::cli {
+namespace {
+
+using nlohmann::json;
+using std::chrono::seconds;
+
+struct BenchFlags {
+  std::vector<int> robots = {4, 16, 64};
+  std::string config_dir;  // default DataDir()/bench
+  std::string campaign;    // default DataDir()/campaigns/paper.textproto
+  std::string out;         // default a fresh folder under /tmp
+  std::string json_path;
+  int rtt_count = 2000;
+  int jobs = 2;
+  bool no_probe = false;
+  bool keep = false;
+};
+
+json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("bench: cannot read " + path);
+  return json::parse(in);
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// 1. The round trip: bench_pingpong pong and ping on `domain`.
+json MeasureRoundTrip(const BenchFlags& f, int domain, const std::string& dir) {
+  const std::string exe = ExecutableDir() + "/bench_pingpong";
+  const std::string d = std::to_string(domain);
+  Child pong = Child::Spawn({exe, "pong", "--domain", d}, {.log = dir + "/pong.log"});
+  Child ping = Child::Spawn({exe, "ping", "--domain", d, "--count", std::to_string(f.rtt_count)},
+                            {.log = dir + "/ping.log"});
+  if (!ping.Wait(seconds(120)) || ping.exit_code() != kExitOk) {
+    throw std::runtime_error("bench: bench_pingpong failed; see " + dir + "/ping.log");
+  }
+  pong.Wait(seconds(5));
+  const std::string text = ReadText(dir + "/ping.log");
+  const size_t at = text.find("rtt_us ");
+  double median = 0, p10 = 0, p90 = 0;
+  size_t n = 0, bytes = 0;
+  if (at == std::string::npos ||
+      std::sscanf(text.c_str() + at, "rtt_us %lf p10 %lf p90 %lf n %zu bytes %zu", &median, &p10,
+                  &p90, &n, &bytes) != 5) {
+    throw std::runtime_error("bench: no round trip in " + dir + "/ping.log");
+  }
+  return {{"median_us", median},
+          {"p10_us", p10},
+          {"p90_us", p90},
+          {"count", n},
+          {"frame_bytes", bytes}};
+}
+
+// Starts `bioforage run --stats` of `config` into `out` on `domain`.
+Child StartRun(const std::string& config, const std::string& out, int domain) {
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  return Child::Spawn(
+      {ExecutableDir() + "/bioforage", "run", "--config", config, "--quiet", "--no-pictures",
+       "--stats", "--domain", std::to_string(domain), "--out", out},
+      {.log = out + ".log", .truncate_log = true});
+}
+
+// Per-tick microseconds of each stage in a node's stats file, over `ticks`.
+json StagesPerTick(const json& stats, double ticks) {
+  json out = json::object();
+  for (const auto& [name, s] : stats.at("stages").items()) {
+    out[name] = 1e6 * s.at("s").get<double>() / std::max(1.0, ticks);
+  }
+  return out;
+}
+
+// The figures of one finished run folder (world and agent stats, summary), launched at
+// launch_unix_s.
+json TeamFigures(const std::string& out, double launch_unix_s, double rtt_us) {
+  const json world = ReadJson(out + "/stats/world.json");
+  const double ticks = world.at("ticks").get<double>();
+  const double loop_s = world.at("loop_s").get<double>();
+  const double tick_us = 1e6 * loop_s / std::max(1.0, ticks);
+  json team = {{"robots", world.at("robots")},
+               {"ticks", ticks},
+               {"loop_s", loop_s},
+               {"ticks_per_s", ticks / std::max(1e-9, loop_s)},
+               {"tick_us", tick_us},
+               {"ratio_to_rtt", tick_us / std::max(1e-9, rtt_us)},
+               {"realtime_factor", world.at("sim_time_s").get<double>() / std::max(1e-9, loop_s)},
+               {"startup_s", world.at("first_tick_unix_s").get<double>() - launch_unix_s}};
+  json agent = json::object();
+  int agents = 0;
+  for (int r = 0; r < world.at("robots").get<int>(); ++r) {
+    const std::string path = out + "/stats/agent-" + std::to_string(r) + ".json";
+    if (!std::filesystem::exists(path)) continue;
+    const json a = ReadJson(path);
+    for (const auto& [name, us] : StagesPerTick(a, a.at("frames").get<double>()).items()) {
+      agent[name] = agent.value(name, 0.0) + us.get<double>();
+    }
+    ++agents;
+  }
+  for (auto& [name, us] : agent.items()) us = us.get<double>() / std::max(1, agents);
+  team["stages"] = {{"world", StagesPerTick(world, ticks)}, {"agent_mean", agent}};
+  const std::string summary = out + "/summary.json";
+  if (std::filesystem::exists(summary)) {
+    team["cycles"] = ReadJson(summary).value("cycles_completed", 0);
+  }
+  return team;
+}
+
+// 2. One team: its run, waited for (at most 4 minutes), and its figures.
+json RunTeam(int robots, const BenchFlags& f, int domain, const std::string& dir, double rtt_us) {
+  const std::string config = f.config_dir + "/team" + std::to_string(robots) + ".textproto";
+  if (!std::filesystem::exists(config))
+    throw UsageError("--robots " + std::to_string(robots) + ": no bench config " + config);
+  const std::string out = dir + "/team" + std::to_string(robots);
+  const double launch = stats::WallNow();
+  Child run = StartRun(config, out, domain);
+  if (!run.Wait(seconds(240))) {
+    run.Stop(seconds(5));
+    throw std::runtime_error("bench: the " + std::to_string(robots) + "-robot run took over 4 " +
+                             "minutes; see " + out + ".log");
+  }
+  const int code = run.exit_code();
+  if (code != kExitOk && code != kExitMaxSimTime) {
+    throw std::runtime_error("bench: the " + std::to_string(robots) + "-robot run failed (" +
+                             DescribeStatus(run.status()) + "); see " + out + ".log");
+  }
+  json team = TeamFigures(out, launch, rtt_us);
+  team["config"] = config;
+  return team;
+}
+
+// 3. Two runs of the 4-robot config at once: wall seconds per Rw and start-up, as --jobs 2 sees
+// them; then the paper's campaign from its spec.
+json ProjectCampaign(const BenchFlags& f, int domain, const std::string& dir) {
+  const std::string config = f.config_dir + "/team4.textproto";
+  std::vector<Child> runs;
+  std::vector<double> launch;
+  for (int j = 0; j < f.jobs; ++j) {
+    launch.push_back(stats::WallNow());
+    runs.push_back(StartRun(config, dir + "/jobs-" + std::to_string(j), domain + j));
+  }
+  std::vector<Child*> pending;
+  for (Child& r : runs) pending.push_back(&r);
+  std::vector<double> wall(f.jobs, 0.0);
+  for (int left = f.jobs; left > 0;) {
+    const int j = WaitForAny(pending, seconds(240));
+    if (j < 0) throw std::runtime_error("bench: the --jobs probe runs took over 4 minutes");
+    wall[j] = stats::WallNow() - launch[j];
+    --left;
+  }
+  double s_per_rw = 0, overhead_s = 0;
+  for (int j = 0; j < f.jobs; ++j) {
+    if (runs[j].exit_code() != kExitOk) {
+      throw std::runtime_error("bench: the --jobs probe run " + std::to_string(j) + " failed");
+    }
+    const json team = TeamFigures(dir + "/jobs-" + std::to_string(j), launch[j], 1.0);
+    s_per_rw += team.at("loop_s").get<double>() / std::max(1, team.value("cycles", 1)) / f.jobs;
+    overhead_s += (wall[j] - team.at("loop_s").get<double>()) / f.jobs;  // start-up and stop
+  }
+  const campaign::Campaign c = campaign::LoadCampaign(f.campaign, DataDir());
+  long long cycles = 0;
+  for (const campaign::Run& r : c.runs) cycles += r.cycles;
+  // Each run: its start-up, its cycles at the measured wall time per Rw; `jobs` at a time.
+  const double hours =
+      (static_cast<double>(c.runs.size()) * overhead_s + static_cast<double>(cycles) * s_per_rw) /
+      f.jobs / 3600.0;
+  return {{"spec", f.campaign},      {"runs", c.runs.size()}, {"rw_cycles", cycles},
+          {"jobs", f.jobs},          {"s_per_rw", s_per_rw},  {"overhead_s", overhead_s},
+          {"projected_hours", hours}};
+}
+
+void PrintTable(const json& result) {
+  const json& rtt = result.at("rtt");
+  std::printf(
+      "DDS round trip (bench_pingpong, %d-byte frame + command, two processes): median %.1f us "
+      "(p10 %.1f, p90 %.1f; %d trips)\n\n",
+      rtt.at("frame_bytes").get<int>(), rtt.at("median_us").get<double>(),
+      rtt.at("p10_us").get<double>(), rtt.at("p90_us").get<double>(), rtt.at("count").get<int>());
+  std::printf("%6s %9s %9s %7s %9s %9s\n", "robots", "ticks/s", "us/tick", "x RTT", "x realtm",
+              "startup s");
+  for (const json& t : result.at("teams")) {
+    std::printf("%6d %9.0f %9.0f %7.1f %9.1f %9.2f\n", t.at("robots").get<int>(),
+                t.at("ticks_per_s").get<double>(), t.at("tick_us").get<double>(),
+                t.at("ratio_to_rtt").get<double>(), t.at("realtime_factor").get<double>(),
+                t.at("startup_s").get<double>());
+  }
+  std::printf("\nStages, us per tick (world: the whole team; agent: one agent, the mean)\n");
+  for (const json& t : result.at("teams")) {
+    std::printf("%3d robots  world:", t.at("robots").get<int>());
+    for (const auto& [name, us] : t.at("stages").at("world").items()) {
+      std::printf(" %s %.0f", name.c_str(), us.get<double>());
+    }
+    std::printf("\n            agent:");
+    for (const auto& [name, us] : t.at("stages").at("agent_mean").items()) {
+      std::printf(" %s %.1f", name.c_str(), us.get<double>());
+    }
+    std::printf("\n");
+  }
+  if (result.contains("campaign")) {
+    const json& c = result.at("campaign");
+    std::printf(
+        "\nPaper campaign (%s): %d runs, %lld Rw; at --jobs %d, measured %.2f s per Rw and %.1f "
+        "s start-up + stop per run (%d 4-robot runs at once): %.1f hours\n",
+        c.at("spec").get<std::string>().c_str(), c.at("runs").get<int>(),
+        c.at("rw_cycles").get<long long>(), c.at("jobs").get<int>(), c.at("s_per_rw").get<double>(),
+        c.at("overhead_s").get<double>(), c.at("jobs").get<int>(),
+        c.at("projected_hours").get<double>());
+  }
+  std::fflush(stdout);
+}
+
+void AddBenchFlags(CLI::App& app, BenchFlags* f) {
+  app.add_option("--robots", f->robots, "Team sizes to run, each from configs/bench/teamN")
+      ->type_name("N,...")
+      ->delimiter(',')
+      ->default_str("4,16,64");
+  app.add_option("--configs", f->config_dir, "Folder of the teamN.textproto configs")
+      ->type_name("DIR")
+      ->default_str("DATA/bench");
+  app.add_option("--campaign", f->campaign, "Campaign spec to project the duration of")
+      ->type_name("SPEC")
+      ->default_str("DATA/campaigns/paper.textproto");
+  app.add_option("--rtt-count", f->rtt_count, "Round trips measured")
+      ->type_name("N")
+      ->check(CLI::Range(10, 1000000))
+      ->capture_default_str();
+  app.add_option("--jobs", f->jobs, "Concurrent runs of the campaign projection")
+      ->type_name("J")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
+  app.add_flag("--no-projection", f->no_probe, "Skip the --jobs runs and the campaign projection");
+  app.add_option("--out", f->out, "Folder for the runs' outputs and logs")
+      ->type_name("DIR")
+      ->default_str("a fresh /tmp/bioforage-bench-XXXXXX, removed unless --keep");
+  app.add_flag("--keep", f->keep, "Keep the --out folder");
+  app.add_option("--json", f->json_path, "Also write the figures as JSON to FILE")
+      ->type_name("FILE");
+  // --long (the long-run soak, app/cli/bench_long.h) is wired in here by its own flag.
+}
+
+int Bench(BenchFlags f) {
+  if (f.config_dir.empty()) f.config_dir = DataDir() + "/bench";
+  if (f.campaign.empty()) f.campaign = DataDir() + "/campaigns/paper.textproto";
+  bool remove = false;
+  if (f.out.empty()) {
+    char tmpl[] = "/tmp/bioforage-bench-XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) throw std::runtime_error("bench: cannot create a /tmp folder");
+    f.out = tmpl;
+    remove = !f.keep;
+  }
+  std::filesystem::create_directories(f.out);
+  const DomainLock domains = DomainLock::TakeConsecutive(std::max(2, 1 + f.jobs), 1, 99);
+  const double t0 = NowSeconds();
+  json result;
+  result["rtt"] = MeasureRoundTrip(f, domains.first(), f.out);
+  const double rtt_us = result["rtt"]["median_us"];
+  result["rtt_us"] = rtt_us;
+  result["teams"] = json::array();
+  for (int n : f.robots) {
+    if (StopRequested()) return ExitCodeForSignal(StopSignal());
+    spdlog::info("bench: {} robots", n);
+    result["teams"].push_back(RunTeam(n, f, domains.first() + 1, f.out, rtt_us));
+  }
+  if (!f.no_probe && !StopRequested()) {
+    spdlog::info("bench: {} runs at once, for the campaign projection", f.jobs);
+    result["campaign"] = ProjectCampaign(f, domains.first() + 1, f.out);
+  }
+  result["bench_s"] = NowSeconds() - t0;
+  PrintTable(result);
+  std::printf("(bench took %.0f s; outputs in %s)\n", result["bench_s"].get<double>(),
+              remove ? "a removed temporary folder" : f.out.c_str());
+  if (!f.json_path.empty()) WriteFileAtomically(f.json_path, result.dump(1) + "\n");
+  if (remove) std::filesystem::remove_all(f.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+int BenchMain(int argc, char** argv) {
+  CLI::App app(
+      "bioforage bench: the DDS round trip, then lockstep runs of growing teams with their "
+      "stage timings, and the paper campaign's projected duration (prints; asserts nothing)",
+      "bioforage bench");
+  CommonFlags common;
+  AddCommonFlags(app, "bioforage bench", &common);
+  BenchFlags flags;
+  AddBenchFlags(app, &flags);
+  InstallStopHandlers();
+  return RunApp(app, common, argc, argv, [&] { return Bench(flags); });
+}
+
+}  // namespace bioforage::cli
