@@ -44,7 +44,7 @@ file(RELATIVE_PATH BIOFORAGE_BIN_TO_DATA /${CMAKE_INSTALL_BINDIR} /${BIOFORAGE_D
 # its data the same way, relative to its own executable, in the build tree and once installed.
 set(_share ${PROJECT_BINARY_DIR}/share/bioforage)
 file(MAKE_DIRECTORY ${_share})
-foreach(_item configs/arenas configs/campaigns configs/default.textproto configs/cyclonedds.xml
+foreach(_item configs/arenas configs/bench configs/campaigns configs/default.textproto configs/cyclonedds.xml
         idl scripts)
   get_filename_component(_name ${_item} NAME)
   if(NOT EXISTS ${_share}/${_name})
@@ -84,8 +84,8 @@ if(BUILD_TESTING)
 endif()
 
 # --- Install: executables in bin/, data in share/bioforage/ ---------------------------------
-install(TARGETS world agent supervisor bioforage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY configs/arenas configs/campaigns DESTINATION ${BIOFORAGE_DATA_RELDIR})
+install(TARGETS world agent supervisor bioforage bench_pingpong RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY configs/arenas configs/bench configs/campaigns DESTINATION ${BIOFORAGE_DATA_RELDIR})
 install(FILES configs/default.textproto configs/cyclonedds.xml DESTINATION ${BIOFORAGE_DATA_RELDIR})
 install(FILES idl/bioforage.idl DESTINATION ${BIOFORAGE_DATA_RELDIR}/idl)
 install(PROGRAMS scripts/report_plots.py DESTINATION ${BIOFORAGE_DATA_RELDIR}/scripts)

@@ -26,6 +26,7 @@ PerceptionParams PerceptionParams::FromConfig(const config::Experiment& config) 
 Perception::Perception(const std::vector<int>& colours, const PerceptionParams& params)
     : colours_(colours), p_(params) {
   if (colours_.empty()) throw std::invalid_argument("perception needs a target colour");
+  if (colours_.size() > 31) throw std::invalid_argument("perception handles at most 31 colours");
   if (!(p_.hue_tolerance_deg > 0 && p_.hue_tolerance_deg < 90)) {
     throw std::invalid_argument("vision_hue_tolerance_deg must be in (0, 90)");
   }
@@ -58,6 +59,8 @@ Perception::Perception(const std::vector<int>& colours, const PerceptionParams& 
     ranges_.push_back(r);
   }
   masks_.resize(colours_.size());
+  lut_key_.assign(kLutSize, 0);
+  lut_bits_.assign(kLutSize, 0);
 }
 
 double Perception::Proximity(double distance_m) const {
@@ -87,21 +90,36 @@ void Perception::Process(const SensorData& frame, Percept* out) {
                                 " bytes does not match " + std::to_string(w) + " x " +
                                 std::to_string(h) + " RGB");
   }
-  // The frame's bytes, wrapped without a copy (cvtColor only reads them).
-  const cv::Mat rgb(h, w, CV_8UC3, const_cast<uint8_t*>(frame.rgb.data()));
-  cv::cvtColor(rgb, hsv_, cv::COLOR_RGB2HSV);
+  // Each pixel's match bits, from the lookup table; `seen` has the bits of any pixel.
+  const size_t pixels = static_cast<size_t>(w) * h;
+  bits_.resize(pixels);
+  const uint8_t* p = frame.rgb.data();
+  uint32_t last_rgb = 0xffffffffu, last_bits = 0, seen = 0;
+  for (size_t k = 0; k < pixels; ++k, p += 3) {
+    const uint32_t rgb = (uint32_t{p[0]} << 16) | (uint32_t{p[1]} << 8) | p[2];
+    if (rgb != last_rgb) {
+      last_rgb = rgb;
+      last_bits = MatchBits(rgb);
+    }
+    bits_[k] = last_bits;
+    seen |= last_bits;
+  }
   // Left, centre and right thirds: [0, b1), [b1, w - b1), [w - b1, w), symmetric.
   const int b1 = (w + 1) / 3;
   const int bounds[4] = {0, b1, w - b1, w};
   for (size_t i = 0; i < n; ++i) {
-    const HueRange& r = ranges_[i];
     cv::Mat& mask = masks_[i];
-    cv::inRange(hsv_, r.lo1, r.hi1, mask);
-    if (r.two) {
-      cv::inRange(hsv_, r.lo2, r.hi2, second_);
-      cv::bitwise_or(mask, second_, mask);
+    mask.create(h, w, CV_8U);
+    const uint32_t bit = uint32_t{1} << i;
+    if ((seen & bit) == 0) {
+      mask.setTo(0);
+      continue;
     }
-    if (cv::countNonZero(mask) == 0) continue;
+    for (int y = 0; y < h; ++y) {
+      uint8_t* m = mask.ptr<uint8_t>(y);
+      const uint32_t* b = bits_.data() + static_cast<size_t>(y) * w;
+      for (int x = 0; x < w; ++x) m[x] = (b[x] & bit) ? 255 : 0;
+    }
     // Blobs: 8-connected components; those below min_blob_px are noise and are erased.
     const int labels =
         cv::connectedComponentsWithStats(mask, labels_, stats_, centroids_, 8, CV_32S);
@@ -114,25 +132,72 @@ void Perception::Process(const SensorData& frame, Percept* out) {
         erase = true;
       }
     }
-    if (erase) {
-      for (int y = 0; y < h; ++y) {
-        const int* lab = labels_.ptr<int>(y);
-        uint8_t* m = mask.ptr<uint8_t>(y);
-        for (int x = 0; x < w; ++x) {
-          if (m[x] && stats_.at<int>(lab[x], cv::CC_STAT_AREA) < p_.min_blob_px) m[x] = 0;
-        }
-      }
-    }
+    if (erase) EraseSmallBlobs(mask);
     out->blobs[i] = kept;
     for (int x = 0; x < 3; ++x) {
-      const int px =
-          bounds[x + 1] > bounds[x]
-              ? cv::countNonZero(mask(cv::Rect(bounds[x], 0, bounds[x + 1] - bounds[x], h)))
-              : 0;
+      int px = 0;
+      for (int y = 0; y < h; ++y) {
+        const uint8_t* m = mask.ptr<uint8_t>(y);
+        for (int u = bounds[x]; u < bounds[x + 1]; ++u) px += m[u] != 0;
+      }
       out->pixels[i][x] = px;
       out->vision[i][x] = std::min(1.0, px / p_.saturation_px);
     }
   }
+}
+
+void Perception::EraseSmallBlobs(cv::Mat& mask) {
+  for (int y = 0; y < mask.rows; ++y) {
+    const int* lab = labels_.ptr<int>(y);
+    uint8_t* m = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (m[x] && stats_.at<int>(lab[x], cv::CC_STAT_AREA) < p_.min_blob_px) m[x] = 0;
+    }
+  }
+}
+
+uint32_t Perception::MatchBits(uint32_t rgb) {
+  constexpr uint32_t kUsed = uint32_t{1} << 31;
+  const uint32_t key = rgb | kUsed;
+  // A multiplicative hash of the 24 bits (Knuth), the top bits as the slot.
+  uint32_t slot = (rgb * 2654435761u) >> (32 - 10);
+  static_assert(kLutSize == 1 << 10);
+  for (int probe = 0; probe < kLutSize; ++probe, slot = (slot + 1) & (kLutSize - 1)) {
+    if (lut_key_[slot] == key) return lut_bits_[slot];
+    if (lut_key_[slot] == 0) {
+      const uint32_t bits = Classify(rgb);
+      if (lut_used_ < kLutSize / 2) {  // keep probes short: at most half full
+        lut_key_[slot] = key;
+        lut_bits_[slot] = bits;
+        ++lut_used_;
+      }
+      return bits;
+    }
+  }
+  return Classify(rgb);
+}
+
+uint32_t Perception::Classify(uint32_t rgb) const {
+  // OpenCV's own 8-bit conversion and bounds, on one pixel: the very HSV values (and so the
+  // very matches) that cvtColor and inRange give for this pixel in a whole image.
+  const uint8_t px[3] = {static_cast<uint8_t>(rgb >> 16), static_cast<uint8_t>(rgb >> 8),
+                         static_cast<uint8_t>(rgb)};
+  const cv::Mat one(1, 1, CV_8UC3, const_cast<uint8_t*>(px));
+  uint8_t hsv_px[3];
+  cv::Mat hsv(1, 1, CV_8UC3, hsv_px);
+  cv::cvtColor(one, hsv, cv::COLOR_RGB2HSV);
+  auto in = [&](const cv::Scalar& lo, const cv::Scalar& hi) {
+    for (int c = 0; c < 3; ++c) {
+      if (hsv_px[c] < lo[c] || hsv_px[c] > hi[c]) return false;
+    }
+    return true;
+  };
+  uint32_t bits = 0;
+  for (size_t i = 0; i < ranges_.size(); ++i) {
+    const HueRange& r = ranges_[i];
+    if (in(r.lo1, r.hi1) || (r.two && in(r.lo2, r.hi2))) bits |= uint32_t{1} << i;
+  }
+  return bits;
 }
 
 }  // namespace bioforage::agent

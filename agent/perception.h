@@ -1,5 +1,5 @@
 // The agent's perception of its own sensor frame (paper Fig. 1, "Sensor Evaluation"): colour
-// segmentation of the camera image with OpenCV into, per target colour, the stimuli V_L, V_C,
+// segmentation of the camera image into, per target colour, the stimuli V_L, V_C,
 // V_R of that colour's vision neurons; distances into D_x, contacts into C_x and the target
 // sensor into T per colour. The agent knows the colours of the targets, not where they are.
 #ifndef BIOFORAGE_AGENT_PERCEPTION_H_
@@ -58,12 +58,25 @@ class Perception {
     bool two = false;     // hue range wraps around 0: a second range
     cv::Scalar lo2, hi2;
   };
+  // The colour lookup table: an RGB value's match bits (bit i: colour index i), filled on
+  // first sight of each RGB value from OpenCV's own RGB -> HSV conversion of that one pixel,
+  // so a frame costs one lookup per pixel instead of an HSV conversion and an inRange per
+  // colour. A frame of the world's renderer holds a handful of distinct values; open
+  // addressing with linear probing, kLutSize slots, a value that finds the table full is
+  // classified afresh (slower, same result).
+  static constexpr int kLutSize = 1024;  // a power of two
+  uint32_t MatchBits(uint32_t rgb);
+  uint32_t Classify(uint32_t rgb) const;
+  void EraseSmallBlobs(cv::Mat& mask);
+
   std::vector<int> colours_;
   PerceptionParams p_;
   std::vector<HueRange> ranges_;
-  cv::Mat hsv_;
+  std::vector<uint32_t> lut_key_;   // rgb | kLutUsed, 0 if the slot is free
+  std::vector<uint32_t> lut_bits_;  // match bits of that rgb
+  int lut_used_ = 0;
+  std::vector<uint32_t> bits_;  // per pixel of the last frame: its match bits
   std::vector<cv::Mat> masks_;
-  cv::Mat second_;
   cv::Mat labels_, stats_, centroids_;
 };
 

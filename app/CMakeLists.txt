@@ -16,3 +16,10 @@ target_compile_options(bioforage_cli PRIVATE ${BIOFORAGE_WARNINGS})
 add_executable(bioforage cli/main.cc)
 target_link_libraries(bioforage PRIVATE bioforage_cli)
 target_compile_options(bioforage PRIVATE ${BIOFORAGE_WARNINGS})
+
+# The bare DDS round trip of a tick (ping/pong over our topics), the floor `bioforage bench`
+# measures first; built and installed with it.
+add_executable(bench_pingpong bench_pingpong.cc)
+target_link_libraries(bench_pingpong PRIVATE bioforage_transport bioforage_process)
+target_compile_options(bench_pingpong PRIVATE ${BIOFORAGE_WARNINGS})
+add_dependencies(bioforage bench_pingpong)

@@ -83,6 +83,9 @@ Camera::Camera(const config::Experiment& config) {
   robot_width_ = config.robot().width_m();
   robot_height_ = config.robot().height_m();
   robot_half_diagonal_ = 0.5 * std::hypot(robot_length_, robot_width_);
+  // With a margin of a part in a million over the exact radius, for rounding.
+  bounding_radius_ =
+      0.5 * std::hypot(std::hypot(robot_length_, robot_width_), robot_height_) * (1.0 + 1e-6);
   walls_ = ArenaWallFaces(config.arena());
   wall_height_ = config.arena().wall_height_m();
   for (const config::Target& t : config.target()) {
@@ -101,6 +104,25 @@ Camera::Frame Camera::MakeFrame(const Pose2& robot) const {
   fr.dn = {-ch * st, -sh * st, -ct};
   fr.r = {sh, -ch, 0.0};
   return fr;
+}
+
+bool Camera::MayBeInView(const Frame& fr, const Pose2& robot) const {
+  // The robot's bounding sphere (centred half-way up its box) against the planes the painter
+  // clips to: a sphere wholly outside one of them leaves no polygon of at least three
+  // vertices, so culling it changes no pixel. Each plane a*x + b*y + c*z + d >= 0 in camera
+  // coordinates, its distance divided by |(a, b, c)|.
+  const Vec3 p = fr.ToCam({robot.x, robot.y, robot_height_ / 2.0});
+  const double r = bounding_radius_;
+  if (p.z - kNearM < -r) return false;
+  const double side = std::hypot(fx_, cx_ + kGuardPx);
+  if (fx_ * p.x + (cx_ + kGuardPx) * p.z < -r * side) return false;
+  const double side_r = std::hypot(fx_, width_ - cx_ + kGuardPx);
+  if (-fx_ * p.x + (width_ - cx_ + kGuardPx) * p.z < -r * side_r) return false;
+  const double top = std::hypot(fx_, cy_ + kGuardPx);
+  if (fx_ * p.y + (cy_ + kGuardPx) * p.z < -r * top) return false;
+  const double bottom = std::hypot(fx_, height_ - cy_ + kGuardPx);
+  if (-fx_ * p.y + (height_ - cy_ + kGuardPx) * p.z < -r * bottom) return false;
+  return true;
 }
 
 bool Camera::Project(const Pose2& robot, double x, double y, double z, double* u, double* v) const {
@@ -206,7 +228,7 @@ void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target
   }
   int count = 0;
   for (int j = 0; j < n; ++j) {
-    if (j == self) continue;
+    if (j == self || !MayBeInView(fr, poses[j])) continue;
     items[count++] = {std::hypot(poses[j].x - fr.c.x, poses[j].y - fr.c.y), j};
   }
   std::sort(items, items + count, [](const Item& a, const Item& b) {

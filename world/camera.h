@@ -39,6 +39,8 @@ class Camera {
  private:
   struct Frame;  // the camera's position and axes for one pose
   Frame MakeFrame(const Pose2& robot) const;
+  // False when no part of the robot at `robot` can be in the image seen from `fr` (culling).
+  bool MayBeInView(const Frame& fr, const Pose2& robot) const;
 
   int width_;
   int height_;
@@ -49,6 +51,7 @@ class Camera {
   double cam_forward_;  // m ahead of the robot's centre (its front edge)
   double robot_length_, robot_width_, robot_height_;
   double robot_half_diagonal_;
+  double bounding_radius_;  // of a robot's box, m
   std::vector<WallFace> walls_;
   double wall_height_;
   struct Disc {

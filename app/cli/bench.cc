@@ -37,7 +37,8 @@ using nlohmann::json;
 using std::chrono::seconds;
 
 struct BenchFlags {
-  std::vector<int> robots = {4, 16, 64};
+  std::vector<int> teams = {4, 16, 64};
+  int cycles = 0;          // 0: each config's own
   std::string config_dir;  // default DataDir()/bench
   std::string campaign;    // default DataDir()/campaigns/paper.textproto
   std::string out;         // default a fresh folder under /tmp
@@ -61,13 +62,22 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
+// A child's options: its output into `log`, stopped if the bench dies.
+ChildOptions LoggedTo(const std::string& log) {
+  ChildOptions options;
+  options.log = log;
+  options.truncate_log = true;
+  options.die_with_parent = true;
+  return options;
+}
+
 // 1. The round trip: bench_pingpong pong and ping on `domain`.
 json MeasureRoundTrip(const BenchFlags& f, int domain, const std::string& dir) {
   const std::string exe = ExecutableDir() + "/bench_pingpong";
   const std::string d = std::to_string(domain);
-  Child pong = Child::Spawn({exe, "pong", "--domain", d}, {.log = dir + "/pong.log"});
+  Child pong = Child::Spawn({exe, "pong", "--domain", d}, LoggedTo(dir + "/pong.log"));
   Child ping = Child::Spawn({exe, "ping", "--domain", d, "--count", std::to_string(f.rtt_count)},
-                            {.log = dir + "/ping.log"});
+                            LoggedTo(dir + "/ping.log"));
   if (!ping.Wait(seconds(120)) || ping.exit_code() != kExitOk) {
     throw std::runtime_error("bench: bench_pingpong failed; see " + dir + "/ping.log");
   }
@@ -88,14 +98,24 @@ json MeasureRoundTrip(const BenchFlags& f, int domain, const std::string& dir) {
           {"frame_bytes", bytes}};
 }
 
-// Starts `bioforage run --stats` of `config` into `out` on `domain`.
-Child StartRun(const std::string& config, const std::string& out, int domain) {
+// Starts `bioforage run --stats` of `config` into `out` on `domain` (`cycles` > 0 overrides the
+// config's).
+Child StartRun(const std::string& config, const std::string& out, int domain, int cycles) {
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(out);
-  return Child::Spawn(
-      {ExecutableDir() + "/bioforage", "run", "--config", config, "--quiet", "--no-pictures",
-       "--stats", "--domain", std::to_string(domain), "--out", out},
-      {.log = out + ".log", .truncate_log = true});
+  std::vector<std::string> args = {ExecutableDir() + "/bioforage",
+                                   "run",
+                                   "--config",
+                                   config,
+                                   "--quiet",
+                                   "--no-pictures",
+                                   "--stats",
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--out",
+                                   out};
+  if (cycles > 0) args.insert(args.end(), {"--cycles", std::to_string(cycles)});
+  return Child::Spawn(args, LoggedTo(out + ".log"));
 }
 
 // Per-tick microseconds of each stage in a node's stats file, over `ticks`.
@@ -128,7 +148,8 @@ json TeamFigures(const std::string& out, double launch_unix_s, double rtt_us) {
     const std::string path = out + "/stats/agent-" + std::to_string(r) + ".json";
     if (!std::filesystem::exists(path)) continue;
     const json a = ReadJson(path);
-    for (const auto& [name, us] : StagesPerTick(a, a.at("frames").get<double>()).items()) {
+    const json stages = StagesPerTick(a, a.at("frames").get<double>());
+    for (const auto& [name, us] : stages.items()) {
       agent[name] = agent.value(name, 0.0) + us.get<double>();
     }
     ++agents;
@@ -146,10 +167,10 @@ json TeamFigures(const std::string& out, double launch_unix_s, double rtt_us) {
 json RunTeam(int robots, const BenchFlags& f, int domain, const std::string& dir, double rtt_us) {
   const std::string config = f.config_dir + "/team" + std::to_string(robots) + ".textproto";
   if (!std::filesystem::exists(config))
-    throw UsageError("--robots " + std::to_string(robots) + ": no bench config " + config);
+    throw UsageError("--teams " + std::to_string(robots) + ": no bench config " + config);
   const std::string out = dir + "/team" + std::to_string(robots);
   const double launch = stats::WallNow();
-  Child run = StartRun(config, out, domain);
+  Child run = StartRun(config, out, domain, f.cycles);
   if (!run.Wait(seconds(240))) {
     run.Stop(seconds(5));
     throw std::runtime_error("bench: the " + std::to_string(robots) + "-robot run took over 4 " +
@@ -173,7 +194,7 @@ json ProjectCampaign(const BenchFlags& f, int domain, const std::string& dir) {
   std::vector<double> launch;
   for (int j = 0; j < f.jobs; ++j) {
     launch.push_back(stats::WallNow());
-    runs.push_back(StartRun(config, dir + "/jobs-" + std::to_string(j), domain + j));
+    runs.push_back(StartRun(config, dir + "/jobs-" + std::to_string(j), domain + j, 0));
   }
   std::vector<Child*> pending;
   for (Child& r : runs) pending.push_back(&r);
@@ -246,10 +267,17 @@ void PrintTable(const json& result) {
 }
 
 void AddBenchFlags(CLI::App& app, BenchFlags* f) {
-  app.add_option("--robots", f->robots, "Team sizes to run, each from configs/bench/teamN")
+  app.add_option("--teams", f->teams, "Team sizes to run, each from configs/bench/teamN.textproto")
       ->type_name("N,...")
       ->delimiter(',')
+      ->check(CLI::PositiveNumber)
       ->default_str("4,16,64");
+  app.add_option("--cycles", f->cycles,
+                 "Rw cycles of each team's run (its simulated time stays capped by the config's "
+                 "max_sim_time_s)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber)
+      ->default_str("each config's cycles");
   app.add_option("--configs", f->config_dir, "Folder of the teamN.textproto configs")
       ->type_name("DIR")
       ->default_str("DATA/bench");
@@ -292,7 +320,7 @@ int Bench(BenchFlags f) {
   const double rtt_us = result["rtt"]["median_us"];
   result["rtt_us"] = rtt_us;
   result["teams"] = json::array();
-  for (int n : f.robots) {
+  for (int n : f.teams) {
     if (StopRequested()) return ExitCodeForSignal(StopSignal());
     spdlog::info("bench: {} robots", n);
     result["teams"].push_back(RunTeam(n, f, domains.first() + 1, f.out, rtt_us));

@@ -3,10 +3,6 @@ add_executable(bench_world bench_world.cc)
 target_link_libraries(bench_world PRIVATE bioforage_world)
 add_executable(bench_agent bench_agent.cc)
 target_link_libraries(bench_agent PRIVATE bioforage_agent)
-# The bare DDS round trip of a tick (ping/pong over our topics); `bioforage bench` runs it.
-add_executable(bench_pingpong bench_pingpong.cc)
-target_link_libraries(bench_pingpong PRIVATE bioforage_transport bioforage_process)
-target_compile_options(bench_pingpong PRIVATE ${BIOFORAGE_WARNINGS})
 # Google Benchmark micro-benchmarks of the hot functions (Debian libbenchmark-dev).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

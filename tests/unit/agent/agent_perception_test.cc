@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
 #include <vector>
 
 #include "agent/perception.h"
@@ -212,6 +215,48 @@ TEST(PerceptionTest, ImageOfTheWrongSizeIsAnError) {
   empty.range_m = {0.6f, 0.6f, 0.6f};
   p.Process(empty, &out);
   EXPECT_EQ(out.vision[0], (std::array<double, 3>{0, 0, 0}));
+}
+
+// The colour lookup table gives the masks of OpenCV's whole-image RGB -> HSV conversion and
+// inRange, pixel for pixel, on frames of random colours (far more distinct values than a
+// rendered frame holds, so the table also fills up and falls back to classifying afresh).
+TEST(PerceptionTest, LookupTableMatchesWholeImageHsv) {
+  Perception p(kAll, PerceptionParams{});
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    SensorData f = Scene();
+    const int palette = trial < 10 ? 8 : 4000;  // few distinct values, then many
+    std::vector<std::array<uint8_t, 3>> colours(palette);
+    for (auto& c : colours) {
+      for (auto& v : c) v = static_cast<uint8_t>(rng() & 0xff);
+    }
+    for (size_t k = 0; k < f.rgb.size(); k += 3) {
+      const auto& c = colours[rng() % palette];
+      for (int i = 0; i < 3; ++i) f.rgb[k + i] = c[i];
+    }
+    Percept out;
+    p.Process(f, &out);
+    const cv::Mat rgb(kH, kW, CV_8UC3, f.rgb.data());
+    cv::Mat hsv;
+    cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
+    for (size_t i = 0; i < kAll.size(); ++i) {
+      const double h = Info(kAll[i]).hue_deg / 2.0, tol = 10.0 / 2.0;
+      const double lo = std::ceil(h - tol), hi = std::floor(h + tol);
+      const cv::Scalar s_v(0, std::ceil(0.35 * 255), std::ceil(0.2 * 255));
+      cv::Mat want, second;
+      cv::inRange(hsv, cv::Scalar(std::max(lo, 0.0), s_v[1], s_v[2]),
+                  cv::Scalar(std::min(hi, 179.0), 255, 255), want);
+      if (lo < 0) {
+        cv::inRange(hsv, cv::Scalar(180 + lo, s_v[1], s_v[2]), cv::Scalar(179, 255, 255), second);
+        cv::bitwise_or(want, second, want);
+      } else if (hi > 179) {
+        cv::inRange(hsv, cv::Scalar(0, s_v[1], s_v[2]), cv::Scalar(hi - 180, 255, 255), second);
+        cv::bitwise_or(want, second, want);
+      }
+      EXPECT_EQ(cv::countNonZero(want != p.mask(static_cast<int>(i))), 0)
+          << "trial " << trial << ", colour " << i;
+    }
+  }
 }
 
 }  // namespace
