@@ -5,12 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <map>
-#include <mutex>
 #include <stdexcept>
-#include <tuple>
 
 #include "agent/adaptation.h"
+#include "agent/calibration_file.h"
 #include "agent/network.h"
 #include "agent/perception.h"
 #include "core/colours.h"
@@ -60,43 +58,6 @@ std::vector<int> ColoursOf(const config::Experiment& config) {
   for (const config::Target& t : config.target()) colours.push_back(t.colour());
   if (colours.empty()) throw std::invalid_argument("the config has no target colour");
   return colours;
-}
-
-ForagingParams NetworkParamsOf(const config::Experiment& config) {
-  const config::Brain& b = config.brain();
-  ForagingParams p;
-  p.dt_ms = b.neuron_dt_ms();
-  if (!(p.dt_ms > 0)) throw std::invalid_argument("brain.neuron_dt_ms must be > 0");
-  const double period_ms = config.physics().control_period_s() * 1000.0;
-  p.steps_per_tick = static_cast<int>(std::lround(period_ms / p.dt_ms));
-  if (p.steps_per_tick < 1) {
-    throw std::invalid_argument("physics.control_period_s is shorter than brain.neuron_dt_ms");
-  }
-  p.i_ina = b.i_ina();
-  p.vth_reference = b.vth_initial();
-  // Calibration is deterministic and takes a fraction of a second; brains of one process with
-  // the same settings share it.
-  using Key = std::tuple<double, int, double, double, double, double, double, double>;
-  const Key key{p.dt_ms,
-                p.steps_per_tick,
-                p.i_ina,
-                p.vth_reference,
-                b.forward_speed_mps(),
-                b.turn_speed_mps(),
-                b.search_turn_deg(),
-                config.robot().wheel_base_m()};
-  static std::mutex mutex;
-  static std::map<Key, ForagingParams> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(key);
-  if (it == cache.end()) {
-    it = cache
-             .emplace(key, ForagingNetwork::Calibrate(p, b.forward_speed_mps(), b.turn_speed_mps(),
-                                                      b.search_turn_deg(),
-                                                      config.robot().wheel_base_m()))
-             .first;
-  }
-  return it->second;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "agent/agent_step.h"
+#include "agent/calibration_file.h"
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
 #include "core/util/stage_stats.h"
@@ -152,7 +153,7 @@ int main(int argc, char** argv) {
   CommonFlags common;
   AddCommonFlags(app, "agent", &common);
   int id = 0, domain = 0;
-  std::string config, state, stats_path;
+  std::string config, state, stats_path, calibration;
   app.add_option("--id", id, "The robot this agent drives, 0 .. robots - 1")
       ->required()
       ->type_name("N");
@@ -161,6 +162,10 @@ int main(int argc, char** argv) {
   app.add_option("--state", state,
                  "File of the learned state: resumed from if it exists, saved after each Rw and "
                  "at exit (none if empty)")
+      ->type_name("FILE");
+  app.add_option("--calibration", calibration,
+                 "The network's calibration: read from FILE if it holds one for this config, "
+                 "else computed and written there (bioforage run writes it once for all agents)")
       ->type_name("FILE");
   app.add_option("--stats", stats_path,
                  "Write stage timings as JSON to FILE at exit (none if empty)")
@@ -173,6 +178,7 @@ int main(int argc, char** argv) {
                        " for this config's " + std::to_string(cfg.robots()) + " robots");
     }
     SetupLogging("agent " + std::to_string(id), common.log_level);  // "agent 2: ..."
+    agent::SetCalibrationFile(calibration);
     agent::AgentNode node(cfg, id, domain, state, stats_path);
     return node.Run();
   });

@@ -19,6 +19,7 @@
 #include <optional>
 #include <sstream>
 
+#include "agent/calibration_file.h"
 #include "app/cli/closing_summary.h"
 #include "app/cli/commands.h"
 #include "app/cli/live_view.h"
@@ -291,8 +292,11 @@ class Launcher {
     if (flags_.realtime) world_args.push_back("--realtime");
     start("world", "world", world_args);
     start("supervisor", "supervisor", {"--out", out_});
+    // Calibrated once here, while the world and the supervisor start, instead of in each agent.
+    const std::string calibration = out_ + "/calibration.txt";
+    agent::WriteCalibrationFile(cfg_, calibration);
     for (int r = 0; r < cfg_.robots(); ++r) {
-      std::vector<std::string> extra = {"--id", std::to_string(r)};
+      std::vector<std::string> extra = {"--id", std::to_string(r), "--calibration", calibration};
       if (flags_.agent_state) {
         extra.push_back("--state");
         extra.push_back(out_ + "/agent-" + std::to_string(r) + ".state");

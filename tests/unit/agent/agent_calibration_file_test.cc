@@ -1,0 +1,62 @@
+// The calibration file: a brain built from the file `bioforage run` writes has the network
+// parameters of a brain that calibrated itself, bit for bit; a malformed file is ignored.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "agent/calibration_file.h"
+#include "core/config.h"
+#include "tests/util/test_util.h"
+
+namespace bioforage::agent {
+namespace {
+
+using testing::ReadFile;
+using testing::ScratchDir;
+using testing::WriteFile;
+
+// Every byte of the derived fields equal (memcmp: -0.0 and NaN compare as bits).
+void ExpectSameCalibration(const ForagingParams& a, const ForagingParams& b) {
+  auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  EXPECT_TRUE(same(a.o_bias, b.o_bias));
+  EXPECT_TRUE(same(a.measured_baseline_hz, b.measured_baseline_hz));
+  EXPECT_TRUE(same(a.tau_k_s, b.tau_k_s));
+  EXPECT_TRUE(same(a.k_bias, b.k_bias));
+  for (auto f : {&ForagingParams::w_iv_c, &ForagingParams::w_iv_l, &ForagingParams::w_iv_r,
+                 &ForagingParams::w_s, &ForagingParams::w_io_l, &ForagingParams::w_io_r,
+                 &ForagingParams::w_io_c, &ForagingParams::speed_io_c}) {
+    EXPECT_TRUE(same(a.*f, b.*f));
+  }
+}
+
+TEST(CalibrationFileTest, ReadBackExactlyAndMalformedIgnored) {
+  const ScratchDir dir("calibration");
+  const config::Experiment cfg = DefaultExperiment();
+  const std::string path = dir.path() + "/calibration.txt";
+  WriteCalibrationFile(cfg, path);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  SetCalibrationFile(path);
+  const ForagingParams from_file = NetworkParamsOf(cfg);  // read, not computed
+  // The same settings calibrated in-process, with no file.
+  const std::string bad = dir.path() + "/bad.txt";
+  WriteFile(bad, "not a calibration\n");
+  SetCalibrationFile(bad);
+  const ForagingParams base = from_file;  // the uncalibrated fields are the same
+  CalibrationKey key;
+  key.dt_ms = base.dt_ms;
+  key.steps_per_tick = base.steps_per_tick;
+  key.i_ina = base.i_ina;
+  key.vth_reference = base.vth_reference;
+  key.forward_mps = cfg.brain().forward_speed_mps();
+  key.turn_mps = cfg.brain().turn_speed_mps();
+  key.search_turn_deg = cfg.brain().search_turn_deg();
+  key.wheel_base_m = cfg.robot().wheel_base_m();
+  const ForagingParams computed = CalibrateShared(base, key);  // malformed: computed afresh
+  ExpectSameCalibration(from_file, computed);
+  EXPECT_EQ(ReadFile(bad), "not a calibration\n");  // left alone
+  SetCalibrationFile("");
+}
+
+}  // namespace
+}  // namespace bioforage::agent
