@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "agent/brain.h"
 #include "agent/network.h"
 #include "agent/perception.h"
 #include "core/config.h"
@@ -111,6 +112,17 @@ void BM_Perception(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Perception)->Unit(benchmark::kMicrosecond);
+
+// A whole control period of the brain (perception, network, read-out) on that frame.
+void BM_BrainStep(benchmark::State& state) {
+  const Experiment cfg = Team(4);
+  bioforage::world::WorldSim sim(cfg);
+  sim.SetActiveTarget(0);
+  const SensorData frame = sim.Sense(0);
+  bioforage::agent::Brain brain(cfg, 0);
+  for (auto _ : state) benchmark::DoNotOptimize(brain.Step(frame));
+}
+BENCHMARK(BM_BrainStep)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

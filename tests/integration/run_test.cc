@@ -182,7 +182,8 @@ TEST(IntegrationRunTest, RestartedAgentRejoins) {
                     WaitForText(world_log, "agent 0 silent", 10, &launcher);
   ASSERT_TRUE(gone) << ReadFile(world_log) << ReadFile(dir.path() + "/launcher.log");
   Child again = testing::Start(
-      {BinDir() + "/agent", "--id", "0", "--config", out + "/config.textproto", "--domain", d},
+      {BinDir() + "/agent", "--id", "0", "--config", out + "/config.textproto", "--domain", d,
+       "--calibration", out + "/calibration.txt"},  // as the launcher starts it: no calibrating
       dir.path() + "/agent0-again.log");
   // The rejoin is the second "agent 0 joined" line, after the one at the start.
   const double start = NowSeconds();
