@@ -1,5 +1,6 @@
 #include "viz/record_frames.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -32,7 +33,7 @@ std::string Caption(const DrawnRecord& rec, const Cycles& cycles, int k, const r
 
 }  // namespace
 
-DrawnRecord LoadDrawnRecord(const std::string& path) {
+DrawnRecord LoadDrawnRecord(const std::string& path, CycleRange keep) {
   DrawnRecord rec;
   bool have_header = false;
   ReadRecord(path, [&](const record::RecordEntry& e) {
@@ -41,9 +42,16 @@ DrawnRecord LoadDrawnRecord(const std::string& path) {
         if (!have_header) rec.config = e.header().config();
         have_header = true;
         break;
-      case record::RecordEntry::kPoses:
-        rec.poses.push_back(e.poses());
+      case record::RecordEntry::kPoses: {
+        // A pose of cycle k has k - 1 Rw completed, or k when taken at its Rw tick; the trail
+        // of cycle k starts at the last pose of cycle k - 1 (k - 2 or k - 1 completed).
+        const int64_t done = e.poses().cycle();
+        rec.last_pose_tick = std::max(rec.last_pose_tick, e.poses().tick());
+        if (keep.first <= keep.last && done + 2 >= keep.first && done <= keep.last) {
+          rec.poses.push_back(e.poses());
+        }
         break;
+      }
       case record::RecordEntry::kCycle:
         rec.cycles.push_back(e.cycle());
         break;
@@ -65,13 +73,12 @@ Cycles CountCycles(const DrawnRecord& rec) {
   c.complete = static_cast<int>(c.rw_tick.size());
   c.available = c.complete;
   const int64_t last = c.complete > 0 ? c.rw_tick.back() : std::numeric_limits<int64_t>::min();
-  for (const record::Poses& p : rec.poses) {
-    if (p.tick() > last) {
-      c.available = c.complete + 1;
-      break;
-    }
-  }
+  if (rec.last_pose_tick > last) c.available = c.complete + 1;
   return c;
+}
+
+Cycles CountRecordCycles(const std::string& path) {
+  return CountCycles(LoadDrawnRecord(path, CycleRange{1, 0}));
 }
 
 void DrawFrames(const DrawnRecord& rec, const Cycles& cycles, int k1, int k2, bool all_frames,

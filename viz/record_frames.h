@@ -20,14 +20,23 @@ namespace bioforage::viz {
 // What the drawing reads from a record.
 struct DrawnRecord {
   config::Experiment config;
-  std::vector<record::Poses> poses;
+  std::vector<record::Poses> poses;   // those of the cycles asked for (CycleRange)
   std::vector<record::Cycle> cycles;  // in cycle order
   std::vector<record::Retrieval> retrievals;
+  int64_t last_pose_tick = std::numeric_limits<int64_t>::min();  // over all the record's poses
 };
 
-// Reads the record's config, poses, cycles and retrievals; throws std::runtime_error (unreadable,
-// not a record, no header, a bad header config).
-DrawnRecord LoadDrawnRecord(const std::string& path);
+// The cycles [first, last] (1-based) whose poses LoadDrawnRecord keeps (with a few of the cycles
+// beside them); the default keeps all, {1, 0} none. A record's poses are most of it: keeping
+// only the cycles drawn bounds the memory of a long run's drawing by those cycles.
+struct CycleRange {
+  int first = 1;
+  int last = std::numeric_limits<int>::max();
+};
+
+// Reads the record's config, cycles, retrievals and the poses of `keep`, streaming; throws
+// std::runtime_error (unreadable, not a record, no header, a bad header config).
+DrawnRecord LoadDrawnRecord(const std::string& path, CycleRange keep = CycleRange());
 
 // Cycle k (1-based) covers the poses with tick in (T[k-1], T[k]], T being the Rw ticks; the
 // cycle after the last Rw, if poses follow it, is the incomplete cycle N + 1.
@@ -43,6 +52,8 @@ struct Cycles {
   }
 };
 Cycles CountCycles(const DrawnRecord& rec);
+// The cycles of the record at `path`, read without keeping its poses (LoadDrawnRecord's errors).
+Cycles CountRecordCycles(const std::string& path);
 
 // Draws cycles [k1, k2] with each cycle's trails and a caption; calls emit for each frame (every
 // pose, or every `every`-th and the cycle's last, when `all_frames`; otherwise only the cycle's

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "app/campaign/spec.h"
+#include "app/cli/bench_long.h"
 #include "app/cli/commands.h"
 #include "core/util/atomic_file.h"
 #include "core/util/clock.h"
@@ -47,6 +48,7 @@ struct BenchFlags {
   int jobs = 2;
   bool no_probe = false;
   bool keep = false;
+  bool long_run = false;  // --long: app/cli/bench_long.h instead
 };
 
 json ReadJson(const std::string& path) {
@@ -297,6 +299,10 @@ void AddBenchFlags(CLI::App& app, BenchFlags* f) {
       ->type_name("DIR")
       ->default_str("a fresh /tmp/bioforage-bench-XXXXXX, removed unless --keep");
   app.add_flag("--keep", f->keep, "Keep the --out folder");
+  app.add_flag("--long", f->long_run,
+               "Instead: one long run of the default experiment (--cycles, default 10,000): the "
+               "cost per tick of cycles N/10+1..2N/10 and 9N/10+1..N and their ratio, each "
+               "process's peak RSS, the output sizes (--out: the run's folder, kept)");
   app.add_option("--json", f->json_path, "Also write the figures as JSON to FILE")
       ->type_name("FILE");
   // --long (the long-run soak, app/cli/bench_long.h) is wired in here by its own flag.
@@ -350,7 +356,13 @@ int BenchMain(int argc, char** argv) {
   BenchFlags flags;
   AddBenchFlags(app, &flags);
   InstallStopHandlers();
-  return RunApp(app, common, argc, argv, [&] { return Bench(flags); });
+  return RunApp(app, common, argc, argv, [&] {
+    if (!flags.long_run) return Bench(flags);
+    LongBenchOptions o;
+    if (flags.cycles > 0) o.cycles = flags.cycles;
+    o.out = flags.out;
+    return RunLongBenchCommand(o);
+  });
 }
 
 }  // namespace bioforage::cli

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace bioforage::cli {
@@ -22,20 +23,22 @@ std::string EarlyLate(double early, double late) {
   return buf;
 }
 
-// Mean of `key` (or of key[index] when index >= 0) over cycles [begin, end).
-double Mean(const Json& cycles, size_t begin, size_t end, const char* key, int index = -1) {
+// Mean of `key` (or of key[index] when index >= 0) over the first `n` cycles, or the last `n`
+// when `late`.
+double Mean(const CycleEnds& cycles, bool late, size_t n, const char* key, int index = -1) {
   double sum = 0.0;
-  size_t n = 0;
-  for (size_t k = begin; k < end && k < cycles.size(); ++k) {
-    const Json& v = cycles[k].contains(key) ? cycles[k][key] : Json();
+  size_t used = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Json& c = late ? cycles.from_end(i) : cycles.first(i);
+    const Json& v = c.contains(key) ? c[key] : Json();
     const Json& x =
         index < 0 ? v : (v.is_array() && index < static_cast<int>(v.size()) ? v[index] : Json());
     if (x.is_number()) {
       sum += x.get<double>();
-      ++n;
+      ++used;
     }
   }
-  return n > 0 ? sum / static_cast<double>(n) : 0.0;
+  return used > 0 ? sum / static_cast<double>(used) : 0.0;
 }
 
 // One column of the threshold table: the value right-aligned, then its mark.
@@ -123,19 +126,18 @@ std::string ThresholdTable(const Json& s) {
   return out;
 }
 
-std::string EarlyLateLines(const Json& s) {
-  const Json cycles = s.value("cycles", Json::array());
-  const int k = static_cast<int>(cycles.size());
+std::string EarlyLateLines(const Json& s, const CycleEnds& cycles) {
+  const int k = cycles.count();
   if (k < 2) return "  too few cycles to compare early with late\n";
   const size_t w = static_cast<size_t>(EarlyLateWindow(k));
-  const size_t late = cycles.size() - w;
+  const size_t late = static_cast<size_t>(k) - w;
   std::string out = "  early (cycles 1-" + std::to_string(w) + ") -> late (cycles " +
                     std::to_string(late + 1) + "-" + std::to_string(k) + "), means:\n";
   auto row = [&](const std::string& label, const char* key, int index) {
     char head[40];
     std::snprintf(head, sizeof head, "    %-18s ", (label + ":").c_str());
-    out +=
-        head + EarlyLate(Mean(cycles, 0, w, key, index), Mean(cycles, late, k, key, index)) + "\n";
+    out += head + EarlyLate(Mean(cycles, false, w, key, index), Mean(cycles, true, w, key, index)) +
+           "\n";
   };
   row("Rw time, s", "rw_time_s", -1);
   row("space (group)", "space", -1);
@@ -146,7 +148,8 @@ std::string EarlyLateLines(const Json& s) {
 }
 
 std::string FilesLines(const std::string& run_dir, const RunPictures& pictures) {
-  std::string out = "  files in " + run_dir + ": summary.json, events.csv, run.pb, logs/\n";
+  std::string out =
+      "  files in " + run_dir + ": summary.json, cycles.jsonl, events.csv, run.pb, logs/\n";
   if (!pictures.files.empty()) {
     out += "  pictures and report:";
     for (const std::string& f : pictures.files) {
@@ -163,15 +166,35 @@ std::string FilesLines(const std::string& run_dir, const RunPictures& pictures) 
 
 }  // namespace
 
-int EarlyLateWindow(int cycles) { return std::max(1, std::min(10, cycles / 2)); }
+int EarlyLateWindow(int cycles) {
+  return std::max(1, std::min(static_cast<int>(CycleEnds::kKept), cycles / 2));
+}
 
-std::string ClosingSummary(const Json& s, const std::string& run_dir, const RunPictures& pictures) {
+void CycleEnds::Add(const Json& line) {
+  ++count_;
+  if (first_.size() < kKept) first_.push_back(line);
+  last_.push_back(line);
+  if (last_.size() > kKept) last_.pop_front();
+}
+
+CycleEnds ReadCycleEnds(const std::string& path) {
+  CycleEnds ends;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    Json j = Json::parse(line, nullptr, false);
+    if (j.is_object()) ends.Add(j);
+  }
+  return ends;
+}
+
+std::string ClosingSummary(const Json& s, const CycleEnds& cycles, const std::string& run_dir,
+                           const RunPictures& pictures) {
   std::string out = "run ended: " + s.value("end_reason", std::string("?")) + ", after " +
                     std::to_string(s.value("cycles_completed", 0)) + " of " +
                     std::to_string(s.value("cycles_requested", 0)) + " Rw cycles\n";
   out += SolutionLines(s);
   out += ThresholdTable(s);
-  out += EarlyLateLines(s);
+  out += EarlyLateLines(s, cycles);
   out += FilesLines(run_dir, pictures);
   return out;
 }

@@ -1,10 +1,11 @@
 // The closing summary of `bioforage run`: a few lines a person reads at the end, made from the
-// run's summary.json only (never from the launcher's observer): the solution in the paper's
-// notation and the cycle it emerged at, each robot's final thresholds against I_ina, Rw time,
-// space and distance early against late, and where the files are.
+// run's summary.json and the ends of its cycles.jsonl (never from the launcher's observer): the
+// solution in the paper's notation and the cycle it emerged at, each robot's final thresholds
+// against I_ina, Rw time, space and distance early against late, and where the files are.
 #ifndef BIOFORAGE_CLI_CLOSING_SUMMARY_H_
 #define BIOFORAGE_CLI_CLOSING_SUMMARY_H_
 
+#include <deque>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -20,10 +21,33 @@ struct RunPictures {
 // The cycles compared as "early" and "late": the first and the last min(10, K / 2) of K.
 int EarlyLateWindow(int cycles);
 
+// The first and the last kKept lines of a run's cycles.jsonl (docs/outputs.md) and how many
+// there are: all the early/late comparison needs, in memory bounded for a run of any length.
+class CycleEnds {
+ public:
+  static constexpr size_t kKept = 10;  // >= EarlyLateWindow of any K
+  void Add(const nlohmann::json& line);
+  int count() const { return count_; }
+  // Line i (0-based from the first) of the first min(count, kKept), or of the last ones
+  // (i = count - 1 is the last line).
+  const nlohmann::json& first(size_t i) const { return first_[i]; }
+  const nlohmann::json& from_end(size_t i) const { return last_[last_.size() - 1 - i]; }
+
+ private:
+  int count_ = 0;
+  std::vector<nlohmann::json> first_;
+  std::deque<nlohmann::json> last_;
+};
+
+// The ends of the cycles.jsonl at `path`, read line by line; lines that are not JSON objects
+// (a line cut by a crash) are skipped. An unreadable file gives no cycles.
+CycleEnds ReadCycleEnds(const std::string& path);
+
 // The closing summary of the run in `run_dir` whose summary.json is `summary` (keys in
-// docs/outputs.md); ends with a newline. A pure function: same summary, same text.
-std::string ClosingSummary(const nlohmann::json& summary, const std::string& run_dir,
-                           const RunPictures& pictures);
+// docs/outputs.md) and whose cycles.jsonl has `cycles`; ends with a newline. A pure function:
+// same inputs, same text.
+std::string ClosingSummary(const nlohmann::json& summary, const CycleEnds& cycles,
+                           const std::string& run_dir, const RunPictures& pictures);
 
 }  // namespace bioforage::cli
 

@@ -85,9 +85,22 @@ std::string OutOfRange(const viz::Cycles& cycles, long long k, const char* what,
          (cycles.available > cycles.complete ? " (the last incomplete)" : "");
 }
 
-int WritePng(const RenderFlags& f, const viz::DrawnRecord& rec, const viz::Cycles& cycles,
+// The cycles drawn, [k1, k2]: --cycle K (default the last complete one) for a picture,
+// --from/--to (default all) or --cycle for a video.
+viz::CycleRange Drawn(const RenderFlags& f, const viz::Cycles& cycles, bool png) {
+  if (png) {
+    const int k = f.cycle > 0 ? f.cycle : std::max(cycles.complete, 1);
+    return {k, k};
+  }
+  viz::CycleRange r{1, cycles.available};
+  if (f.cycle > 0) r.first = r.last = f.cycle;
+  if (f.from > 0) r.first = f.from;
+  if (f.to > 0) r.last = f.to;
+  return r;
+}
+
+int WritePng(const RenderFlags& f, const viz::DrawnRecord& rec, const viz::Cycles& cycles, int k,
              const viz::TopDownStyle& style) {
-  const int k = f.cycle > 0 ? f.cycle : std::max(cycles.complete, 1);
   if (const std::string why = OutOfRange(cycles, k, "cycle", f.record_path); !why.empty()) {
     return BadInput(why);
   }
@@ -107,11 +120,8 @@ int WritePng(const RenderFlags& f, const viz::DrawnRecord& rec, const viz::Cycle
 }
 
 int WriteVideo(const RenderFlags& f, const viz::DrawnRecord& rec, const viz::Cycles& cycles,
-               const viz::TopDownStyle& style, bool mp4) {
-  int k1 = 1, k2 = cycles.available;
-  if (f.cycle > 0) k1 = k2 = f.cycle;
-  if (f.from > 0) k1 = f.from;
-  if (f.to > 0) k2 = f.to;
+               viz::CycleRange span, const viz::TopDownStyle& style, bool mp4) {
+  const int k1 = span.first, k2 = span.last;
   for (const std::string& why : {OutOfRange(cycles, k1, "--from", f.record_path),
                                  OutOfRange(cycles, k2, "--to", f.record_path)}) {
     if (!why.empty()) return BadInput(why);
@@ -161,17 +171,22 @@ int Render(const RenderFlags& f) {
   const bool video = ext == ".mp4" || ext == ".avi";
   if (!png && !video) return BadInput("--out must end in .png, .mp4 or .avi: " + f.out);
   if (png && (f.from > 0 || f.to > 0)) return BadInput("--from/--to make a video; use --cycle K");
+  // Two passes over the record: its cycles, then the poses of the cycles drawn only.
+  viz::Cycles cycles;
   viz::DrawnRecord rec;
+  viz::CycleRange span;
   try {
-    rec = viz::LoadDrawnRecord(f.record_path);
+    cycles = viz::CountRecordCycles(f.record_path);
+    if (cycles.available == 0) return BadInput(f.record_path + " has no poses to draw");
+    span = Drawn(f, cycles, png);
+    rec = viz::LoadDrawnRecord(f.record_path, span);
   } catch (const std::exception& e) {  // unreadable, not a record, a bad header config
     return BadInput(e.what());
   }
-  const viz::Cycles cycles = viz::CountCycles(rec);
-  if (cycles.available == 0) return BadInput(f.record_path + " has no poses to draw");
   viz::TopDownStyle style;
   style.px_per_m = f.px_per_m;
-  return png ? WritePng(f, rec, cycles, style) : WriteVideo(f, rec, cycles, style, ext == ".mp4");
+  return png ? WritePng(f, rec, cycles, span.first, style)
+             : WriteVideo(f, rec, cycles, span, style, ext == ".mp4");
 }
 
 }  // namespace

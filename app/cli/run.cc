@@ -199,13 +199,16 @@ RunPictures WriteRunPictures(const std::string& out_dir) {
   return pictures;
 }
 
-// The closing summary from OUT/summary.json (the supervisor's, not the observer's view).
+// The closing summary from OUT/summary.json and the ends of the per-cycle file it names (the
+// supervisor's, not the observer's view).
 std::string ClosingSummaryOf(const std::string& out_dir, const RunPictures& pictures) {
   const std::string path = out_dir + "/summary.json";
   std::ifstream in(path);
   if (!in) return "bioforage: no summary: cannot read " + path + "\n";
   try {
-    return ClosingSummary(nlohmann::json::parse(in), out_dir, pictures);
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    const std::string cycles = summary.value("/files/cycles"_json_pointer, "cycles.jsonl");
+    return ClosingSummary(summary, ReadCycleEnds(out_dir + "/" + cycles), out_dir, pictures);
   } catch (const std::exception& e) {
     return "bioforage: no summary: " + path + ": " + e.what() + "\n";
   }
@@ -257,7 +260,7 @@ class Launcher {
     if (result == kExitOk) {
       std::printf(
           "bioforage: %d Rw cycles in %.1f s wall, start-up included (%.0f ticks/s); results in "
-          "%s (summary.json, events.csv, run.pb, logs/)\n",
+          "%s (summary.json, cycles.jsonl, events.csv, run.pb, logs/)\n",
           observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
       std::fflush(stdout);
     }

@@ -251,9 +251,11 @@ std::string RunMarkdown(const RunInput& in, const std::vector<std::string>& pict
 
 // topdown.png: the last cycle with its trails, as `bioforage render --cycle LAST` draws it.
 std::string WriteTopDown(const std::string& run_dir, const std::string& path) {
-  const viz::DrawnRecord rec = viz::LoadDrawnRecord((fs::path(run_dir) / "run.pb").string());
-  const viz::Cycles cycles = viz::CountCycles(rec);
-  const cv::Mat img = viz::DrawCycleEnd(rec, cycles, std::max(cycles.complete, 1));
+  const std::string record = (fs::path(run_dir) / "run.pb").string();
+  const viz::Cycles cycles = viz::CountRecordCycles(record);
+  const int k = std::max(cycles.complete, 1);
+  const viz::DrawnRecord rec = viz::LoadDrawnRecord(record, viz::CycleRange{k, k});
+  const cv::Mat img = viz::DrawCycleEnd(rec, cycles, k);
   if (img.empty()) return "the record has no poses to draw";
   if (!cv::imwrite(path, img)) return "cannot write " + path;
   return "";

@@ -1,12 +1,13 @@
 // One real `bioforage run`, then `bioforage report` on it (the built binary, which finds the
 // plotting script in the build tree's share/bioforage and runs the configured Python): the
-// run's summary.json (supervisor/run_log.cc) and the report's per-run measures
+// run's summary.json and cycles.jsonl (supervisor/run_log.cc) and the report's per-run measures
 // (app/campaign/measures.cc) give the same D(k) series and the same rise times, because both
 // are metrics::DiversityOverCycles; report.md, report_data.json and the plots agree with them.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,14 @@ int Bioforage(const std::vector<std::string>& args, const std::string& log, doub
 
 std::vector<double> Doubles(const Json& array) { return array.get<std::vector<double>>(); }
 
+// D(k) (or CasteDiversity, `key`), k = 0 .. K: summary.json's start, then each cycles.jsonl line.
+std::vector<double> Series(const Json& summary, const std::vector<Json>& lines, const char* start,
+                           const char* key) {
+  std::vector<double> out = {summary.at("diversity").at(start).get<double>()};
+  for (const Json& line : lines) out.push_back(line.at(key).get<double>());
+  return out;
+}
+
 TEST(IntegrationReport, SummaryAndReportGiveTheSameDiversityAndRiseTime) {
   ScratchDir dir("int-report");
   const std::string run_dir = dir.path() + "/runs/one";  // a campaign folder of one run
@@ -52,14 +61,21 @@ TEST(IntegrationReport, SummaryAndReportGiveTheSameDiversityAndRiseTime) {
   const RunMetrics m = AnalyseRun(ReadRunRecord(run_dir + "/run.pb"));
   ASSERT_EQ(summary.at("cycles_completed"), kCycles);
   ASSERT_TRUE(m.has_telemetry) << "the agents' thresholds were recorded";
-  const std::vector<double> d = Doubles(summary.at("diversity").at("values"));
-  ASSERT_EQ(d.size(), static_cast<size_t>(kCycles + 1)) << "k = 0 (the start) .. cycles";
-  EXPECT_EQ(d, m.diversity);  // exactly: summary.json's doubles round-trip
-  EXPECT_EQ(Doubles(summary.at("diversity").at("caste_values")), m.caste_diversity);
+  ASSERT_EQ(summary.at("files").at("cycles"), "cycles.jsonl");
+  std::vector<Json> lines;
+  std::istringstream jsonl(ReadFile(run_dir + "/cycles.jsonl"));
+  for (std::string l; std::getline(jsonl, l);) lines.push_back(Json::parse(l));
+  ASSERT_EQ(lines.size(), static_cast<size_t>(kCycles)) << "a line per Rw";
+  const std::vector<double> d = Series(summary, lines, "start", "diversity");
+  EXPECT_EQ(d, m.diversity);  // exactly: the JSON doubles round-trip
+  EXPECT_EQ(Series(summary, lines, "caste_start", "caste_diversity"), m.caste_diversity);
   EXPECT_EQ(summary.at("diversity").at("rise_time_cycles"), m.diversity_rise);
   EXPECT_EQ(summary.at("diversity").at("caste_rise_time_cycles"), m.caste_diversity_rise);
   EXPECT_EQ(summary.at("solution"), m.solution_string);
-  EXPECT_EQ(Doubles(summary.at("specialisation").at("values")), m.specialisation);
+  ASSERT_FALSE(m.specialisation.empty());
+  EXPECT_EQ(summary.at("specialisation").at("latest").get<double>(), m.specialisation.back());
+  EXPECT_EQ(lines.back().at("specialisation").get<double>(), m.specialisation.back());
+  EXPECT_EQ(lines.back().at("solution"), m.solution_string);
   EXPECT_EQ(summary.at("social_entropy_bits").get<double>(), m.solution_entropy);
 
   // The report, from another working directory: the same numbers in report.md and the data.

@@ -30,16 +30,21 @@ Json Fixture(bool stable) {
               {"solution", "R_B - R_Y"}}}};
   s["robots"] = Json::array({{{"id", 0}, {"thresholds", {{"B", 22.0}, {"Y", 2.6}}}},
                              {{"id", 1}, {"thresholds", {{"Y", 20.0}, {"B", 0.2}}}}});
-  const double rw[] = {40, 20, 10, 10};
-  s["cycles"] = Json::array();
-  for (double t : rw) {
-    s["cycles"].push_back({{"rw_time_s", t}, {"space", t / 10}, {"distance_m", {t / 20, t / 5}}});
-  }
   return s;
 }
 
+// Its cycles.jsonl lines: Rw time 40, 20, 10, 10 s.
+CycleEnds Cycles() {
+  CycleEnds ends;
+  for (double t : {40.0, 20.0, 10.0, 10.0}) {
+    ends.Add({{"rw_time_s", t}, {"space", t / 10}, {"distance_m", {t / 20, t / 5}}});
+  }
+  return ends;
+}
+
 TEST(ClosingSummary, NamesTheStableSolutionAndItsEmergenceCycle) {
-  const std::string text = ClosingSummary(Fixture(true), "runs/x", {{"/r/thresholds.png"}, ""});
+  const std::string text =
+      ClosingSummary(Fixture(true), Cycles(), "runs/x", {{"/r/thresholds.png"}, ""});
   EXPECT_NE(text.find("run ended: stable, after 4 of 50 Rw cycles"), std::string::npos) << text;
   EXPECT_NE(text.find("solution: R_B - R_Y, emerged at cycle 3"), std::string::npos) << text;
   EXPECT_NE(text.find("I_ina = 14.00"), std::string::npos) << text;
@@ -52,26 +57,38 @@ TEST(ClosingSummary, NamesTheStableSolutionAndItsEmergenceCycle) {
   EXPECT_NE(text.find("R1 distance, m:    6.0 -> 2.0 (-67 %)"), std::string::npos) << text;
   EXPECT_NE(text.find("files in runs/x"), std::string::npos) << text;
   EXPECT_NE(text.find("thresholds.png"), std::string::npos) << text;
-  EXPECT_EQ(text, ClosingSummary(Fixture(true), "runs/x", {{"/r/thresholds.png"}, ""}));
+  EXPECT_EQ(text, ClosingSummary(Fixture(true), Cycles(), "runs/x", {{"/r/thresholds.png"}, ""}));
 }
 
 TEST(ClosingSummary, SaysWhenNoSolutionWasStableAndWhyThereAreNoPictures) {
-  const std::string text = ClosingSummary(Fixture(false), "runs/x", {{}, "no python3"});
+  const std::string text = ClosingSummary(Fixture(false), Cycles(), "runs/x", {{}, "no python3"});
   EXPECT_NE(text.find("no stable solution within 4 cycles"), std::string::npos) << text;
   EXPECT_NE(text.find("no pictures: no python3"), std::string::npos) << text;
-  const std::string some =
-      ClosingSummary(Fixture(false), "runs/x", {{"/r/topdown.png", "/r/report.html"}, "no numpy"});
+  const std::string some = ClosingSummary(Fixture(false), Cycles(), "runs/x",
+                                          {{"/r/topdown.png", "/r/report.html"}, "no numpy"});
   EXPECT_NE(some.find("pictures and report: topdown.png report.html\n"), std::string::npos) << some;
   EXPECT_NE(some.find("some pictures missing: no numpy"), std::string::npos) << some;
 }
 
 TEST(ClosingSummary, ACycleOrNoneIsTooFewToCompare) {
-  Json s = Fixture(false);
-  s["cycles"] = Json::array();
-  EXPECT_NE(ClosingSummary(s, "d", {}).find("too few cycles"), std::string::npos);
+  CycleEnds one;
+  one.Add({{"rw_time_s", 5.0}});
+  EXPECT_NE(ClosingSummary(Fixture(false), one, "d", {}).find("too few cycles"), std::string::npos);
+  EXPECT_NE(ClosingSummary(Fixture(false), {}, "d", {}).find("too few cycles"), std::string::npos);
   EXPECT_EQ(EarlyLateWindow(33), 10);
   EXPECT_EQ(EarlyLateWindow(7), 3);
   EXPECT_EQ(EarlyLateWindow(1), 1);
+}
+
+TEST(ClosingSummary, KeepsOnlyTheEndsOfALongRun) {
+  CycleEnds ends;
+  for (int k = 1; k <= 5000; ++k) ends.Add({{"cycle", k}, {"rw_time_s", k <= 10 ? 30.0 : 3.0}});
+  EXPECT_EQ(ends.count(), 5000);
+  EXPECT_EQ(ends.first(0).at("cycle"), 1);
+  EXPECT_EQ(ends.from_end(0).at("cycle"), 5000);
+  const std::string text = ClosingSummary(Fixture(false), ends, "d", {});
+  EXPECT_NE(text.find("early (cycles 1-10) -> late (cycles 4991-5000)"), std::string::npos) << text;
+  EXPECT_NE(text.find("Rw time, s:        30.0 -> 3.0 (-90 %)"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -284,5 +284,44 @@ TEST(StableSolution, SharedColoursAreStableIfTheyRepeat) {
   EXPECT_EQ(SolutionString(s.solution(), kBYRV), "R_B - R_{Y,R} - R_{Y,V}");
 }
 
+// The running figures give, one cycle at a time and keeping only the window, what the batch
+// functions give over the whole series (a pseudo-random run that re-shuffles now and then).
+TEST(CycleWindow, MatchesSolutionAtAndTheLastSpecialisationAfterEveryCycle) {
+  std::vector<CycleRecord> cycles;
+  CycleWindow window(3, kSolutionWindow);
+  unsigned state = 7;
+  for (int k = 1; k <= 60; ++k) {
+    std::vector<int> who;
+    for (int p = 0; p < 4; ++p) {
+      state = state * 1103515245u + 12345u;
+      who.push_back(static_cast<int>((state >> 16) % 7 == 0 ? (state >> 8) % 3 : p % 3));
+    }
+    cycles.push_back(Cycle(k, who));
+    window.Add(cycles.back());
+    const Solution expected = SolutionAt(cycles, 3, cycles.size());
+    ASSERT_EQ(window.solution(), expected) << "after cycle " << k;
+    const std::vector<double> s =
+        SpecialisationIndex(cycles, expected, SolutionWindow(cycles.size()));
+    ASSERT_FALSE(s.empty());
+    ASSERT_EQ(window.Specialisation(expected), s.back()) << "after cycle " << k;
+    EXPECT_LE(window.cycles().size(), static_cast<size_t>(kSolutionWindow));
+  }
+}
+
+TEST(RiseTracker, MatchesRiseTimeOfTheSeriesSoFar) {
+  const std::vector<double> series = {0.2, 0.1, 0.5, 0.4, 0.9, 0.3, 1.0, 0.95, 0.2};
+  RiseTracker tracker;
+  std::vector<double> so_far;
+  for (double v : series) {
+    so_far.push_back(v);
+    tracker.Add(v);
+    EXPECT_EQ(tracker.rise(), RiseTime(so_far)) << "after " << so_far.size() << " values";
+  }
+  RiseTracker flat;
+  flat.Add(0.5);
+  flat.Add(0.5);
+  EXPECT_EQ(flat.rise(), -1);
+}
+
 }  // namespace
 }  // namespace bioforage::metrics

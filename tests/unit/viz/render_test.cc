@@ -15,6 +15,7 @@
 #include "core/config.h"
 #include "core/record_io.h"
 #include "tests/util/test_util.h"
+#include "viz/record_frames.h"
 #include "viz/topdown.h"
 #include "world/world_sim.h"
 
@@ -137,6 +138,25 @@ std::string* WorldRenderTest::record_ = nullptr;
 int WorldRenderTest::cycles_ = 0;
 
 TEST_F(WorldRenderTest, TheSyntheticRunCompletesCycles) { ASSERT_EQ(cycles_, 2); }
+
+// Loading only the poses of the cycle drawn (what render and the report do, so that a long run's
+// drawing needs the memory of one cycle) draws the same picture as loading them all.
+TEST_F(WorldRenderTest, ACycleDrawnFromItsOwnPosesIsTheSamePicture) {
+  const viz::DrawnRecord all = viz::LoadDrawnRecord(*record_);
+  const viz::Cycles cycles = viz::CountCycles(all);
+  const viz::Cycles counted = viz::CountRecordCycles(*record_);
+  EXPECT_EQ(counted.rw_tick, cycles.rw_tick);
+  EXPECT_EQ(counted.available, cycles.available);
+  EXPECT_TRUE(viz::LoadDrawnRecord(*record_, viz::CycleRange{1, 0}).poses.empty());
+  for (int k = 1; k <= cycles.available; ++k) {
+    const viz::DrawnRecord one = viz::LoadDrawnRecord(*record_, viz::CycleRange{k, k});
+    if (k == 1) EXPECT_LT(one.poses.size(), all.poses.size()) << "cycle 2's are left out";
+    const cv::Mat a = viz::DrawCycleEnd(all, cycles, k), b = viz::DrawCycleEnd(one, cycles, k);
+    ASSERT_FALSE(a.empty());
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "cycle " << k;
+  }
+}
 
 TEST_F(WorldRenderTest, RendersACycleAsPng) {
   const std::string png = Path("cycle1.png");
