@@ -122,8 +122,14 @@ void MeasureFault(const campaign::RunRecord& rec, FaultRun* f) {
     }
   }
   f->before = MeanRwTime(f->rw_time_s, K - kWindow + 1, K);
-  f->recovered = f->cycles > K;
-  if (f->recovered) f->resume_s = f->rw_time_s[K];
+  // The first Rw completed by the survivors alone: a cycle in progress when the agent died may
+  // still hold the dead robot's retrieval.
+  for (int k = K + 1; k <= f->cycles && !f->recovered; ++k) {
+    const std::vector<int>& who = rec.cycles[k - 1].retrievers;
+    f->resume_s += f->rw_time_s[k - 1];
+    f->recovered = std::find(who.begin(), who.end(), f->killed) == who.end() || f->restarted;
+  }
+  if (!f->recovered) f->resume_s = 0.0;
   for (int k = K + 1; k <= f->cycles && f->adopted_cycle < 0; ++k) {
     if (Adopted(rec, *f, k)) f->adopted_cycle = k;
   }
@@ -370,8 +376,9 @@ std::string FaultsMarkdown(const std::vector<FaultRun>& runs, const std::string&
   for (const auto& [name, spec] : schedules) md += " **" + name + "**: `" + spec + "`;";
   md.back() = '.';
   md +=
-      "\n\nPer group (mean ± sd over seeds): *recovered*, runs with an Rw after the fault; *Rw "
-      "resumes*, simulated time from the fault's Rw K to Rw K + 1; *adopted*, cycles and simulated "
+      "\n\nPer group (mean ± sd over seeds): K, the Rw cycles done when the record shows the "
+      "agent gone; *recovered*, runs with an Rw after K completed by the survivors alone; *Rw "
+      "resumes*, simulated time from Rw K to that Rw; *adopted*, cycles and simulated "
       "time from Rw K until every orphaned colour attracts a survivor; Rw time (s) *before* (10 "
       "cycles up to K), *during* (K + 1 to the adoption, or to the end), *after* (last 10 cycles); "
       "*efficiency* before / after; *vs R - 1*, the late Rw time of the plain runs without a "

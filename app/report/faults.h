@@ -9,8 +9,9 @@
 //                  agent-specialist-C the robot with the highest threshold for C at Rw K
 //   orphaned       the colours the killed robot was attracted to at Rw K (g_a V_th >= I_ina) and
 //                  no other robot was
-//   recovered      an Rw after Rw K (the colony completes the sequence again)
-//   resume_s       simulated time from Rw K to Rw K + 1
+//   recovered      an Rw after Rw K with no retrieval by the killed robot (the survivors
+//                  complete the sequence again; a cycle in progress at the kill may hold one)
+//   resume_s       simulated time from Rw K to that Rw
 //   adopted        the first Rw k > K after which every orphaned colour attracts a live robot
 //                  other than the killed one (cycles k - K and the simulated time from Rw K)
 //   before         mean Rw time of the 10 cycles up to Rw K
