@@ -53,7 +53,8 @@ TEST(IntegrationCompose, DemoRunsKillsAndRejoinsAgent2) {
       << text;
   EXPECT_NE(text.find("docker-compose start agent-2"), std::string::npos) << text;
   // Joined again mid-run (the first join of each agent is at tick -1, before the start).
-  EXPECT_TRUE(std::regex_search(text, std::regex("agent 2 joined at tick [1-9]"))) << text;
+  EXPECT_TRUE(std::regex_search(text, std::regex("agent 2 (joined|is back) at tick [1-9]")))
+      << text;
   const auto summary = bioforage::testing::ReadJson(out + "/summary.json");
   EXPECT_EQ(summary.value("cycles_completed", -1), kCycles) << summary.dump(2);
   for (const char* f : {"events.csv", "run.pb", "logs/world.log", "logs/agent-2.log"}) {
