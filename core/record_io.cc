@@ -16,15 +16,19 @@ namespace bioforage {
 using google::protobuf::util::ParseDelimitedFromZeroCopyStream;
 using google::protobuf::util::SerializeDelimitedToZeroCopyStream;
 
-RecordWriter::RecordWriter(const std::string& path) : path_(path) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) {
-    throw std::runtime_error("cannot create record " + path + ": " + std::strerror(errno));
+RecordWriter::RecordWriter(const std::string& path, Mode mode) : path_(path) {
+  const int flags =
+      O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (mode == Mode::kCreate ? O_TRUNC : 0);
+  fd_ = ::open(path.c_str(), flags, 0644);
+  if (fd_ < 0) {
+    throw std::runtime_error(
+        std::string(mode == Mode::kCreate ? "cannot create record " : "cannot append to record ") +
+        path + ": " + std::strerror(errno));
   }
 }
 
 RecordWriter::~RecordWriter() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void RecordWriter::Write(const record::RecordEntry& entry) {
@@ -35,10 +39,15 @@ void RecordWriter::Write(const record::RecordEntry& entry) {
       throw std::runtime_error("cannot encode a record entry for " + path_);
     }
   }
-  // One write and a flush per entry: a reader (or a crash) sees whole entries but the last.
-  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() ||
-      std::fflush(file_) != 0) {
-    throw std::runtime_error("cannot write record " + path_ + ": " + std::strerror(errno));
+  // One write(2) per entry: a reader (or a crash) sees whole entries but the last.
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      throw std::runtime_error("cannot write record " + path_ + ": " + std::strerror(errno));
+    }
+    done += static_cast<size_t>(n);
   }
 }
 

@@ -6,7 +6,6 @@
 #define BIOFORAGE_RECORD_IO_H_
 
 #include <cstdint>
-#include <cstdio>
 #include <functional>
 #include <string>
 
@@ -16,17 +15,21 @@ namespace bioforage {
 
 class RecordWriter {
  public:
-  // Creates (truncates) the file; throws std::runtime_error if it cannot.
-  explicit RecordWriter(const std::string& path);
+  enum class Mode { kCreate, kAppend };
+  // kCreate creates (truncates) the file, kAppend appends to it (creating it if missing); throws
+  // std::runtime_error if it cannot. The file is opened O_APPEND and each entry goes out in one
+  // write(2), so several writers (the supervisor, the launcher's fault entries, a restarted
+  // supervisor) interleave whole entries.
+  explicit RecordWriter(const std::string& path, Mode mode = Mode::kCreate);
   ~RecordWriter();
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
-  // Appends one entry and flushes it to the OS, so it survives this process dying.
+  // Appends one entry and hands it to the OS, so it survives this process dying.
   void Write(const record::RecordEntry& entry);
 
  private:
   std::string path_;
-  std::FILE* file_;
+  int fd_ = -1;
 };
 
 // What ReadRecord read.

@@ -42,7 +42,7 @@ int RecordMain(int argc, char** argv) {
   app.add_option("RECORD", path, "The run record, DIR/run.pb")->required()->type_name("FILE");
   app.add_option("--only", only, "Print only the entries of this kind; default: every entry")
       ->check(
-          CLI::IsMember({"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end"}))
+          CLI::IsMember({"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
       ->type_name("KIND");
   app.footer("Exit codes: 0 read (a truncated last entry is reported on stderr), 2 not a record.");
   return RunApp(app, common, argc, argv, [&] {

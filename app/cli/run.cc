@@ -21,6 +21,7 @@
 
 #include "app/cli/closing_summary.h"
 #include "app/cli/commands.h"
+#include "app/cli/faults.h"
 #include "app/cli/live_view.h"
 #include "app/report/run_report.h"
 #include "core/config.h"
@@ -58,7 +59,7 @@ struct RunFlags {
   bool quiet = false;
   bool agent_state = false;
   bool no_pictures = false;
-  std::string kill_agent;
+  FaultFlags faults;
   ViewOptions view;
   // Which of the experiment's fields the command line overrides.
   CLI::Option* robots_opt = nullptr;
@@ -118,9 +119,7 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
       ->type_name("K")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--kill-agent", f->kill_agent,
-                 "Fault injection: SIGKILL agent ID once CYCLE Rw cycles are done")
-      ->type_name("ID@CYCLE");
+  AddFaultFlags(app, &f->faults);
   app.add_flag("--no-pictures", f->no_pictures,
                "At the end, skip the run's pictures and report.html (the closing summary stays)");
   app.add_flag("--agent-state", f->agent_state,
@@ -152,32 +151,6 @@ config::Experiment ExperimentFromFlags(const RunFlags& f) {
   if (f.until_stable_opt->count() > 0) cfg.set_until_stable_cycles(f.until_stable);
   ValidateExperiment(cfg, "command line");
   return cfg;
-}
-
-struct KillAgent {
-  int id = -1;
-  int cycle = 0;
-  bool done = false;
-};
-
-KillAgent ParseKillAgent(const std::string& v, int robots) {
-  KillAgent k;
-  if (v.empty()) return k;
-  const size_t at = v.find('@');
-  try {
-    if (at == std::string::npos) throw std::invalid_argument("no @");
-    size_t used = 0;
-    k.id = std::stoi(v.substr(0, at), &used);
-    if (used != at) throw std::invalid_argument("id");
-    k.cycle = std::stoi(v.substr(at + 1), &used);
-    if (used != v.size() - at - 1) throw std::invalid_argument("cycle");
-  } catch (const std::exception&) {
-    throw UsageError("--kill-agent wants ID@CYCLE, e.g. 1@2, got '" + v + "'");
-  }
-  if (k.id < 0 || k.id >= robots || k.cycle < 0) {
-    throw UsageError("--kill-agent " + v + ": no such robot or cycle");
-  }
-  return k;
 }
 
 // The place where `bioforage run` draws the run's pictures and report.html at its end:
@@ -215,10 +188,7 @@ std::string DefaultOutDir(uint64_t seed) {
 
 class Launcher {
  public:
-  Launcher(config::Experiment cfg, const RunFlags& flags)
-      : cfg_(std::move(cfg)),
-        flags_(flags),
-        kill_(ParseKillAgent(flags.kill_agent, cfg_.robots())) {}
+  Launcher(config::Experiment cfg, const RunFlags& flags) : cfg_(std::move(cfg)), flags_(flags) {}
 
   int Run() {
     if (flags_.domain_opt->count() > 0) {
@@ -236,6 +206,7 @@ class Launcher {
                         "run).\n" +
                             ExperimentToText(cfg_));
     tty_ = isatty(1) && !flags_.quiet;
+    faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_);
     // The observer joins first so it sees every event of the run.
     observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_);
     StartProcesses();
@@ -246,6 +217,7 @@ class Launcher {
     if (interrupted_) return result;
     ShowProgress(start, true);
     // The supervisor is done: the world and the agents exit on their own; then make sure.
+    if (faults_) faults_->ContinuePaused(children_);
     children_.WaitAll(seconds(10));
     children_.StopAll(seconds(5));
     const double wall = NowSeconds() - start;
@@ -266,30 +238,42 @@ class Launcher {
   }
 
  private:
-  void StartProcesses() {
-    const std::string bin = ExecutableDir();
-    auto start = [&](const std::string& name, const std::string& exe,
-                     std::vector<std::string> extra) {
-      std::vector<std::string> args = {bin + "/" + exe, "--config", config_path_, "--domain",
-                                       std::to_string(domain_)};
-      args.insert(args.end(), extra.begin(), extra.end());
-      ChildOptions options;
-      options.log = out_ + "/logs/" + name + ".log";
-      // A launcher killed outright (SIGKILL, a test's deadline) still stops its run.
-      options.die_with_parent = true;
-      children_.Add(name, Child::Spawn(args, options));
-    };
-    std::vector<std::string> world_args;
-    if (flags_.realtime) world_args.push_back("--realtime");
-    start("world", "world", world_args);
-    start("supervisor", "supervisor", {"--out", out_});
-    for (int r = 0; r < cfg_.robots(); ++r) {
-      std::vector<std::string> extra = {"--id", std::to_string(r)};
-      if (flags_.agent_state) {
-        extra.push_back("--state");
-        extra.push_back(out_ + "/agent-" + std::to_string(r) + ".state");
+  // Starts the process `name` ("world", "supervisor", "agent-N"); `restart`: it resumes what
+  // the one before it saved (faults only).
+  Child Spawn(const std::string& name, bool restart) {
+    std::vector<std::string> args = {"", "--config", config_path_, "--domain",
+                                     std::to_string(domain_)};
+    if (name == "world") {
+      args[0] = "world";
+      if (flags_.realtime) args.push_back("--realtime");
+      if (faults_) args.insert(args.end(), {"--checkpoint", WorldCheckpointPath(out_)});
+    } else if (name == "supervisor") {
+      args[0] = "supervisor";
+      args.insert(args.end(), {"--out", out_});
+    } else {
+      args[0] = "agent";
+      const std::string id = name.substr(name.find('-') + 1);
+      args.insert(args.end(), {"--id", id});
+      // With faults, an agent saves its state at each Rw, so a restart resumes it.
+      if (flags_.agent_state || faults_) {
+        args.insert(args.end(), {"--state", AgentStatePath(out_, std::stoi(id))});
       }
-      start("agent-" + std::to_string(r), "agent", extra);
+    }
+    if (restart && args[0] != "agent") args.push_back("--resume");
+    args[0] = ExecutableDir() + "/" + args[0];
+    ChildOptions options;
+    options.log = out_ + "/logs/" + name + ".log";
+    // A launcher killed outright (SIGKILL, a test's deadline) still stops its run.
+    options.die_with_parent = true;
+    return Child::Spawn(args, options);
+  }
+
+  void StartProcesses() {
+    children_.Add("world", Spawn("world", false));
+    children_.Add("supervisor", Spawn("supervisor", false));
+    for (int r = 0; r < cfg_.robots(); ++r) {
+      const std::string name = "agent-" + std::to_string(r);
+      children_.Add(name, Spawn(name, false));
     }
     std::ostringstream list;
     for (size_t i = 0; i < children_.size(); ++i) {
@@ -310,7 +294,10 @@ class Launcher {
         return ExitCodeForSignal(StopSignal());
       }
       observer_->Poll(milliseconds(100));
-      MaybeKillAgent();
+      if (faults_) {
+        faults_->Poll(children_, observer_->cycle(), observer_->tick(), NowSeconds(),
+                      [&](const std::string& name) { return Spawn(name, true); });
+      }
       ShowProgress(start, false);
       for (int i; (i = children_.WaitAny(milliseconds(0))) >= 0;) {
         const int result = OnChildEnded(static_cast<size_t>(i));
@@ -324,6 +311,7 @@ class Launcher {
     const std::string& name = children_.name(i);
     const int code = children_.at(i).exit_code();
     const std::string status = DescribeStatus(children_.at(i).status());
+    if (faults_ && faults_->Expected(name)) return -1;  // a fault of the schedule
     if (name == "supervisor") {
       if (code == kExitOk) return kExitOk;
       EndProgressLine();
@@ -346,21 +334,6 @@ class Launcher {
       spdlog::warn("{} exited ({}); the run goes on without it", name, status);
     }
     return -1;
-  }
-
-  // Fault injection: SIGKILL one agent once the given number of Rw cycles is done.
-  void MaybeKillAgent() {
-    if (kill_.id < 0 || kill_.done || observer_->cycle() < kill_.cycle) return;
-    kill_.done = true;
-    const std::string name = "agent-" + std::to_string(kill_.id);
-    for (size_t i = 0; i < children_.size(); ++i) {
-      Child& c = children_.at(i);
-      if (children_.name(i) != name || !c.Running()) continue;
-      c.Signal(SIGKILL);
-      EndProgressLine();
-      spdlog::info("killed agent {} (pid {}) after Rw {} (--kill-agent)", kill_.id, c.pid(),
-                   observer_->cycle());
-    }
   }
 
   // A log line after a progress line drawn in place starts on a line of its own.
@@ -401,7 +374,6 @@ class Launcher {
 
   config::Experiment cfg_;
   const RunFlags& flags_;
-  KillAgent kill_;
   std::optional<DomainLock> lock_;
   int domain_ = 0;
   std::string out_;
@@ -410,6 +382,7 @@ class Launcher {
   bool interrupted_ = false;
   ChildGroup children_;  // each reaped (its group killed) when the launcher goes
   std::unique_ptr<Observer> observer_;
+  std::unique_ptr<FaultExecutor> faults_;
   int shown_cycle_ = -1;
   double last_shown_ = 0.0;
 };
