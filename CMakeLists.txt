@@ -63,6 +63,7 @@ protobuf_generate(OUT_VAR BIOFORAGE_PROTO_SRCS LANGUAGE cpp
                          ${PROJECT_SOURCE_DIR}/core/proto/record.proto
                          ${PROJECT_SOURCE_DIR}/core/proto/campaign.proto
                          ${PROJECT_SOURCE_DIR}/core/proto/agent_state.proto
+                         ${PROJECT_SOURCE_DIR}/core/proto/world_checkpoint.proto
                   IMPORT_DIRS ${PROJECT_SOURCE_DIR}
                   PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/gen)
 add_library(bioforage_proto STATIC ${BIOFORAGE_PROTO_SRCS})

@@ -1,7 +1,13 @@
-// Writing and reading the binary run record (core/proto/record.proto): RecordEntry messages,
-// each preceded by its size as a varint (protobuf's delimited-message format, the one
-// google::protobuf::util::SerializeDelimitedToZeroCopyStream writes), each flushed to the file as
-// it is written.
+// Writing and reading the binary run record (core/proto/record.proto): a stream of RecordEntry
+// messages, each in a frame
+//
+//   "BFR2" (4 bytes) | size of the entry (uint32, little-endian) | CRC-32 of the entry (uint32,
+//   little-endian, IEEE 802.3, zlib's crc32) | the entry (protobuf)
+//
+// appended in one write(2) per entry, so a record is append-only and several writers (the
+// supervisor, the launcher's fault entries, a restarted supervisor) interleave whole entries.
+// Records of the first release (each entry preceded by its size as a varint, no checksum) still
+// read. docs/outputs.md describes the format.
 #ifndef BIOFORAGE_RECORD_IO_H_
 #define BIOFORAGE_RECORD_IO_H_
 
@@ -13,18 +19,26 @@
 
 namespace bioforage {
 
+// The frame's magic: "BFR" and the format version.
+inline constexpr char kRecordMagic[4] = {'B', 'F', 'R', '2'};
+inline constexpr size_t kRecordFrameHeader = 12;  // magic, size, CRC
+inline constexpr uint32_t kRecordMaxEntry = 64u << 20;
+
+// CRC-32 (IEEE, as zlib's crc32) of `size` bytes.
+uint32_t Crc32(const void* data, size_t size);
+// One entry as it goes into the file: its frame header and its bytes.
+std::string FrameEntry(const record::RecordEntry& entry);
+
 class RecordWriter {
  public:
   enum class Mode { kCreate, kAppend };
   // kCreate creates (truncates) the file, kAppend appends to it (creating it if missing); throws
-  // std::runtime_error if it cannot. The file is opened O_APPEND and each entry goes out in one
-  // write(2), so several writers (the supervisor, the launcher's fault entries, a restarted
-  // supervisor) interleave whole entries.
+  // std::runtime_error if it cannot.
   explicit RecordWriter(const std::string& path, Mode mode = Mode::kCreate);
   ~RecordWriter();
   RecordWriter(const RecordWriter&) = delete;
   RecordWriter& operator=(const RecordWriter&) = delete;
-  // Appends one entry and hands it to the OS, so it survives this process dying.
+  // Appends one entry in one write(2), so it survives this process dying.
   void Write(const record::RecordEntry& entry);
 
  private:
@@ -34,14 +48,18 @@ class RecordWriter {
 
 // What ReadRecord read.
 struct RecordReadStats {
-  int64_t entries = 0;        // entries read whole (and passed to f)
-  int64_t bytes_read = 0;     // the bytes of those entries, size prefixes included
-  int64_t bytes_skipped = 0;  // the bytes after them: a truncated last entry (0 if complete)
+  int64_t entries = 0;         // entries read whole (and passed to f)
+  int64_t bytes_read = 0;      // the bytes of those entries, frames included
+  int64_t bytes_skipped = 0;   // the bytes not read: a truncated tail, corrupt frames
+  int64_t corrupt_frames = 0;  // stretches of bytes skipped before a good frame (bad CRC, magic)
+  std::string why;             // why bytes were skipped ("" if none)
 };
 
-// Calls f for each entry of a record file in order. A truncated last entry (a run that died
-// while writing it) ends the read quietly and returns false; a file that is not a record throws
-// std::runtime_error. Returns true if the whole file was read. `stats`, if given, says how much.
+// Calls f for each whole, intact entry of a record file in order. A truncated last entry (a run
+// that died while writing it) or a corrupt stretch (a bad checksum, bytes that are no frame) is
+// skipped: the read goes on at the next intact frame, counts the bytes in `stats` and returns
+// false. A file that is not a record (no header first, another format version) throws
+// std::runtime_error. Returns true if the whole file was read.
 bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f,
                 RecordReadStats* stats = nullptr);
 

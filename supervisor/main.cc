@@ -22,9 +22,9 @@ constexpr double kTelemetryWaitS = 3.0;
 
 class SupervisorNode : public SupervisorStep::Outputs {
  public:
-  SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out)
+  SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out, bool resume)
       : cfg_(cfg),
-        step_(cfg, out, domain),
+        step_(cfg, out, domain, resume),
         participant_(domain),
         states_(participant_),
         telemetry_(participant_),
@@ -110,15 +110,19 @@ int main(int argc, char** argv) {
   AddCommonFlags(app, "supervisor", &common);
   std::string config, out;
   int domain = 0;
+  bool resume = false;
   AddConfigFlag(app, &config);
   AddDomainFlag(app, &domain);
   app.add_option("--out", out, "Folder for the run's events.csv, run.pb and summary.json")
       ->required()
       ->type_name("DIR");
+  app.add_flag("--resume", resume,
+               "Take up the run whose events.csv and run.pb are in --out (a restarted "
+               "supervisor): its Rw count, sequence position and record");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
-    supervisor::SupervisorNode node(cfg, domain, out);
+    supervisor::SupervisorNode node(cfg, domain, out, resume);
     return node.Run();
   });
 }

@@ -28,17 +28,29 @@ std::string Letter1(int colour) { return std::string(1, Letter(colour)); }
 
 }  // namespace
 
-RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int domain)
+RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int domain, Open open)
     : out_dir_(out_dir), config_(config), domain_(domain) {
   std::filesystem::create_directories(out_dir);
+  last_robots_.resize(config.robots());
   const std::string events = out_dir + "/events.csv";
-  events_ = std::fopen(events.c_str(), "w");
+  const std::string record = out_dir + "/run.pb";
+  if (open == Open::kResume) LoadRecord(record);
+  // Appended to (O_APPEND): the launcher appends its fault rows to the same file.
+  events_ = std::fopen(events.c_str(), open == Open::kCreate ? "w" : "a");
+  if (events_ != nullptr && open == Open::kCreate) {
+    std::fputs("kind,cycle,tick,sim_time_s,robot,target,colour,sequence_pos,rw_time_s\n", events_);
+    events_ = std::freopen(events.c_str(), "a", events_);
+  }
   if (events_ == nullptr) {
     throw std::runtime_error("cannot create " + events + ": " + std::strerror(errno));
   }
-  std::fputs("kind,cycle,tick,sim_time_s,robot,target,colour,sequence_pos,rw_time_s\n", events_);
-  std::fflush(events_);
-  record_ = std::make_unique<RecordWriter>(out_dir + "/run.pb");
+  start_wall_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (open == Open::kResume) {
+    record_ = std::make_unique<RecordWriter>(record, RecordWriter::Mode::kAppend);
+    return;
+  }
+  record_ = std::make_unique<RecordWriter>(record);
   record::RecordEntry entry;
   record::Header* header = entry.mutable_header();
   header->set_format("bioforage-record/1");
@@ -46,10 +58,23 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
   header->set_domain(domain);
   header->set_started_utc(UtcNow());
   record_->Write(entry);
-  last_robots_.resize(config.robots());
-  start_wall_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), 0, 0.0, 0.0);
+}
+
+void RunLog::OnResumed(int cycle, int64_t tick, const std::string& detail) {
+  std::fprintf(events_, "resumed:supervisor,%d,%lld,%.3f,,,,,\n", cycle,
+               static_cast<long long>(tick),
+               static_cast<double>(tick) * config_.physics().control_period_s());
+  std::fflush(events_);
+  record::RecordEntry entry;
+  record::Fault* f = entry.mutable_fault();
+  f->set_action("resumed");
+  f->set_process("supervisor");
+  f->set_robot_id(-1);
+  f->set_cycle(cycle);
+  f->set_tick(tick);
+  f->set_detail(detail);
+  record_->Write(entry);
 }
 
 RunLog::~RunLog() {
@@ -118,6 +143,8 @@ void RunLog::OnRw(const RwEvent& e) {
 }
 
 void RunLog::OnTelemetry(const TelemetryEntry& t) {
+  // A restarted supervisor is sent the telemetry it recorded before again (transient-local).
+  if (telemetry_.count({t.robot, t.cycle}) > 0) return;
   telemetry_[{t.robot, t.cycle}] = t;
   record::RecordEntry entry;
   record::Telemetry* out = entry.mutable_telemetry();

@@ -36,9 +36,13 @@ struct TelemetryEntry {
 
 class RunLog {
  public:
-  // Creates out_dir's events.csv, run.pb and summary.json; throws std::runtime_error if it
-  // cannot write there.
-  RunLog(const std::string& out_dir, const config::Experiment& config, int domain);
+  // kCreate creates out_dir's events.csv, run.pb and summary.json; kResume (a restarted
+  // supervisor, docs/faults.md) appends to the events.csv and run.pb there and takes up the
+  // cycles, retrievals, telemetry and last poses the record holds. Throws std::runtime_error if
+  // it cannot write there (or, resuming, read the record).
+  enum class Open { kCreate, kResume };
+  RunLog(const std::string& out_dir, const config::Experiment& config, int domain,
+         Open open = Open::kCreate);
   ~RunLog();
 
   // Ground truth at one tick (poses are recorded every timing.record_pose_every ticks, and at
@@ -55,7 +59,15 @@ class RunLog {
   void Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s);
   void Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s);
 
+  // A row of events.csv ("ACTION:supervisor") and a Fault entry: where a restarted supervisor
+  // resumed.
+  void OnResumed(int cycle, int64_t tick, const std::string& detail);
+
   int cycles_completed() const { return static_cast<int>(cycles_.size()); }
+  const std::vector<RwEvent>& cycles() const { return cycles_; }
+  const std::vector<RetrievalEvent>& retrievals() const { return retrievals_; }
+  int64_t last_tick() const { return last_tick_; }
+  const std::vector<RobotTick>& last_robots() const { return last_robots_; }
   // Latest telemetry cycle seen per robot (-1 none).
   int telemetry_cycle(int robot) const;
 
@@ -65,6 +77,8 @@ class RunLog {
                           double wall_time_s) const;
 
  private:
+  // Resuming: the record's cycles, retrievals, telemetry and last poses (run_log_resume.cc).
+  void LoadRecord(const std::string& path);
   std::vector<metrics::CycleRecord> CycleRecords() const;
   metrics::DiversitySeries Diversity() const;
   // The cycles replayed through the --until-stable rule (window until_stable_cycles, or

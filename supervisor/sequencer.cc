@@ -35,6 +35,43 @@ Sequencer::Sequencer(const config::Experiment& config)
   retrievers_.assign(n, -1);
 }
 
+void Sequencer::Resume(const std::vector<RwEvent>& cycles,
+                       const std::vector<RetrievalEvent>& retrievals) {
+  for (const RwEvent& rw : cycles) {
+    cycles_ = rw.cycle;
+    last_rw_time_ = rw.sim_time;
+    for (int r = 0; r < robots_ && r < static_cast<int>(rw.distance_m.size()); ++r) {
+      travelled_at_last_rw_[r] += rw.distance_m[r];
+    }
+    metrics::CycleRecord record;
+    record.cycle = rw.cycle;
+    record.colours = sequence_colours_;
+    record.retrievers = rw.retrievers;
+    stability_.Add(record);
+  }
+  retrievers_.assign(sequence_targets_.size(), -1);
+  pos_ = 0;
+  for (const RetrievalEvent& e : retrievals) {
+    if (e.cycle != cycles_ + 1 || e.sequence_pos < 0 ||
+        e.sequence_pos >= static_cast<int>(sequence_targets_.size())) {
+      continue;  // of a cycle already counted
+    }
+    retrievers_[e.sequence_pos] = e.robot;
+    pos_ = e.sequence_pos + 1;
+  }
+  FinishIfDone();
+}
+
+void Sequencer::FinishIfDone() {
+  if (until_stable_ > 0 && stability_.stable()) {
+    finished_ = true;
+    end_reason_ = metrics::RunStatusReason(metrics::RunStatus::kStable);
+  } else if (cycles_ >= cycles_wanted_) {
+    finished_ = true;
+    end_reason_ = "cycles done";
+  }
+}
+
 int Sequencer::active_target() const { return finished_ ? -1 : sequence_targets_[pos_]; }
 
 int Sequencer::active_colour() const { return finished_ ? 0 : sequence_colours_[pos_]; }
@@ -81,13 +118,7 @@ Sequencer::Result Sequencer::Step(int64_t tick, double sim_time, const std::vect
       record.colours = rw.colours;
       record.retrievers = rw.retrievers;
       stability_.Add(record);
-      if (until_stable_ > 0 && stability_.stable()) {
-        finished_ = true;
-        end_reason_ = metrics::RunStatusReason(metrics::RunStatus::kStable);
-      } else if (cycles_ >= cycles_wanted_) {
-        finished_ = true;
-        end_reason_ = "cycles done";
-      }
+      FinishIfDone();
     }
   }
   if (!finished_ && max_sim_time_s_ > 0 && sim_time >= max_sim_time_s_) {

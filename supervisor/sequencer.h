@@ -50,6 +50,11 @@ class Sequencer {
   Result Step(int64_t tick, double sim_time, const std::vector<int>& on_target,
               const std::vector<double>& travelled_m);
 
+  // Takes up a run that a supervisor before this one started (docs/faults.md): the Rw cycles it
+  // counted and the retrievals it recorded, in order. Afterwards the sequencer is where it was
+  // after the last of them.
+  void Resume(const std::vector<RwEvent>& cycles, const std::vector<RetrievalEvent>& retrievals);
+
   int active_target() const;  // index into the config's targets; -1 once finished
   int active_colour() const;  // config::Colour; 0 once finished
   int sequence_pos() const { return pos_; }
@@ -65,6 +70,8 @@ class Sequencer {
   const std::vector<int>& sequence_targets() const { return sequence_targets_; }
 
  private:
+  // Ends the run after a Rw if it is stable (until_stable_cycles) or has its cycles.
+  void FinishIfDone();
   std::vector<int> sequence_targets_;  // target index per sequence position
   std::vector<int> sequence_colours_;
   int robots_;

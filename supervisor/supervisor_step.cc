@@ -9,8 +9,23 @@
 namespace bioforage::supervisor {
 
 SupervisorStep::SupervisorStep(const config::Experiment& config, const std::string& out_dir,
-                               int domain)
-    : cfg_(config), sequencer_(config), log_(out_dir, config, domain), alive_(config.robots()) {}
+                               int domain, bool resume)
+    : cfg_(config),
+      sequencer_(config),
+      log_(out_dir, config, domain, resume ? RunLog::Open::kResume : RunLog::Open::kCreate),
+      alive_(config.robots()),
+      resumed_(resume) {
+  if (!resume) return;
+  sequencer_.Resume(log_.cycles(), log_.retrievals());
+  last_tick_ = log_.last_tick() > 0 ? log_.last_tick() : -1;
+  for (int r = 0; r < cfg_.robots(); ++r) alive_[r] = log_.last_robots()[r].alive;
+  const std::string detail = "resumed from the record at tick " + std::to_string(last_tick_) +
+                             ", " + std::to_string(sequencer_.cycles_completed()) +
+                             " Rw counted, sequence position " +
+                             std::to_string(sequencer_.sequence_pos());
+  log_.OnResumed(sequencer_.cycles_completed(), last_tick_, detail);
+  spdlog::info("{}", detail);
+}
 
 TargetStateMsg SupervisorStep::Ack(int64_t tick) const {
   return TargetStateMsg{tick,
@@ -22,10 +37,15 @@ TargetStateMsg SupervisorStep::Ack(int64_t tick) const {
 }
 
 bool SupervisorStep::Accepts(const WorldStateMsg& s) const {
+  if (resumed_ && s.tick == last_tick_) return true;
   return s.tick > last_tick_ && !sequencer_.finished();
 }
 
 void SupervisorStep::OnWorldTick(const WorldStateMsg& s, Outputs& out) {
+  if (s.tick == last_tick_) {  // resumed: recorded before, perhaps never acknowledged
+    out.Ack(Ack(s.tick));
+    return;
+  }
   if (last_tick_ >= 0 && s.tick != last_tick_ + 1) {
     spdlog::info("world tick jumped from {} to {}", last_tick_, s.tick);
   }

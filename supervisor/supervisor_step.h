@@ -27,12 +27,15 @@ class SupervisorStep {
     virtual void Ack(const TargetStateMsg& target) = 0;
   };
 
-  // Creates the run's files in out_dir (RunLog); `config` must outlive the step.
-  SupervisorStep(const config::Experiment& config, const std::string& out_dir, int domain);
+  // Creates the run's files in out_dir (RunLog); `config` must outlive the step. `resume`: a
+  // restarted supervisor takes up the run from the record in out_dir (docs/faults.md).
+  SupervisorStep(const config::Experiment& config, const std::string& out_dir, int domain,
+                 bool resume = false);
 
   // The target state that acknowledges `tick` (-1: the supervisor is up).
   TargetStateMsg Ack(int64_t tick) const;
-  // A world state worth handling: a tick not seen yet, while the run goes on.
+  // A world state worth handling: a tick not seen yet, while the run goes on (resumed: also the
+  // last tick the record holds, which the supervisor before may not have acknowledged).
   bool Accepts(const WorldStateMsg& state) const;
   void OnWorldTick(const WorldStateMsg& state, Outputs& out);
   void OnTelemetry(const TelemetryMsg& telemetry);
@@ -55,6 +58,7 @@ class SupervisorStep {
   Sequencer sequencer_;
   RunLog log_;
   std::vector<bool> alive_;
+  bool resumed_ = false;
   int64_t last_tick_ = -1;
   double last_sim_time_ = 0.0;
 };

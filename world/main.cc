@@ -12,12 +12,14 @@
 #include <spdlog/spdlog.h>
 
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "core/util/clock.h"
 #include "process/flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
+#include "world/checkpoint.h"
 #include "world/world_step.h"
 
 namespace bioforage::world {
@@ -30,6 +32,8 @@ struct Options {
   std::string camera_dir;
   long long camera_every = 0;
   long long log_every = 2000;
+  std::string checkpoint;
+  bool resume = false;
 };
 
 class WorldNode {
@@ -50,6 +54,14 @@ class WorldNode {
     }
     waitset_.Attach(commands_);
     waitset_.Attach(targets_);
+    if (opt.resume) {
+      if (std::optional<WorldCheckpoint> cp = LoadCheckpoint(opt.checkpoint)) {
+        step_.Resume(*cp);
+        spdlog::info("resuming from {} (tick {}, {} Rw)", opt.checkpoint, cp->tick(), cp->cycle());
+      } else {
+        spdlog::warn("no checkpoint {}; starting afresh", opt.checkpoint);
+      }
+    }
   }
 
   int Run() {
@@ -78,6 +90,11 @@ class WorldNode {
       }
       const int64_t tick = step_.tick();
       if (step_.finished()) break;
+      if (!opt_.checkpoint.empty()) {
+        if (std::optional<WorldCheckpoint> cp = step_.CheckpointDue()) {
+          SaveCheckpoint(opt_.checkpoint, *cp);
+        }
+      }
       step_.ApplyAndStep();
       if (opt_.realtime) {
         const double due = start + step_.sim().sim_time();
@@ -158,8 +175,15 @@ int main(int argc, char** argv) {
   };
   ticks("--camera-png-every", &opt.camera_every, "Save the camera PNGs every K ticks (0: never)");
   ticks("--log-every", &opt.log_every, "Log progress every K ticks (0: never)");
+  app.add_option("--checkpoint", opt.checkpoint,
+                 "Write the world's checkpoint here at the first tick and at each Rw (none if "
+                 "empty)")
+      ->type_name("FILE");
+  app.add_flag("--resume", opt.resume,
+               "Go on from the --checkpoint file (a restarted world) at the run's current tick");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
+    if (opt.resume && opt.checkpoint.empty()) throw UsageError("--resume needs --checkpoint FILE");
     const config::Experiment cfg = LoadConfigOrDefault(opt.config);
     world::WorldNode node(cfg, opt);
     return node.Run();

@@ -501,6 +501,22 @@ WheelSpeeds WorldSim::wheel_speeds(int robot) const {
   return impl_->Valid(robot) ? impl_->robots[robot].wheels : WheelSpeeds{};
 }
 
+void WorldSim::Place(int robot, Pose2 pose, WheelSpeeds wheels, double travelled_m) {
+  if (!impl_->Valid(robot)) return;
+  Impl::Robot& r = impl_->robots[robot];
+  btTransform tr;
+  tr.setIdentity();
+  tr.setOrigin(btVector3(pose.x, pose.y, impl_->config.robot().height_m() / 2.0));
+  tr.setRotation(btQuaternion(btVector3(0, 0, 1), pose.theta));
+  r.body->setWorldTransform(tr);
+  r.wheels = wheels;
+  r.command = WheelSpeeds{};
+  r.travelled = travelled_m;
+  impl_->poses[robot] = impl_->BodyPose(*r.body);
+}
+
+void WorldSim::SetTick(int64_t tick) { impl_->tick = std::max<int64_t>(0, tick); }
+
 void WorldSim::Step() { impl_->Step(); }
 
 Pose2 WorldSim::pose(int robot) const {

@@ -52,6 +52,12 @@ class WorldSim {
   // The wheel speeds actually driving the robot now (the command after the acceleration limit).
   WheelSpeeds wheel_speeds(int robot) const;
 
+  // Puts a robot at `pose` with its wheels turning at `wheels` and `travelled_m` travelled (a
+  // world restarted from its checkpoint, world/checkpoint.h); its command becomes zero.
+  void Place(int robot, Pose2 pose, WheelSpeeds wheels, double travelled_m);
+  // Sets the control periods stepped so far (a restarted world goes on from the run's tick).
+  void SetTick(int64_t tick);
+
   // Advances one control period (config.physics.substeps Bullet steps).
   void Step();
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "world/camera.h"
+#include "world/checkpoint.h"
 
 namespace bioforage::world {
 
@@ -61,10 +62,31 @@ void WorldStep::OnTarget(const TargetStateMsg& t) {
   lockstep_.OnSupervisorAck(t.tick);
 }
 
+void WorldStep::Resume(const WorldCheckpoint& checkpoint) {
+  ApplyCheckpoint(checkpoint, &sim_);
+  resumed_from_ = checkpoint.tick();
+  checkpoint_cycle_ = checkpoint.cycle();
+}
+
+std::optional<WorldCheckpoint> WorldStep::CheckpointDue() {
+  const int cycle = std::max(0, ack_.cycle);
+  if (cycle <= checkpoint_cycle_) return std::nullopt;
+  checkpoint_cycle_ = cycle;
+  return MakeCheckpoint(sim_, cycle);
+}
+
 WorldStep::Start WorldStep::TryStart(double now_s) {
   const double waited = now_s - start_s_;
   const bool agents = lockstep_.live_count() == cfg_.robots();
-  if (supervisor_up_ && (agents || waited >= cfg_.timing().join_wait_s())) {
+  const double join_wait =
+      resumed_from_ ? cfg_.timing().agent_timeout_s() : cfg_.timing().join_wait_s();
+  if (supervisor_up_ && (agents || waited >= join_wait)) {
+    if (resumed_from_) {
+      // The run's tick goes on: the supervisor has acknowledged ack_.tick already.
+      sim_.SetTick(std::max<int64_t>(*resumed_from_, ack_.tick + 1));
+      spdlog::info("resumed at tick {} (cycle {}) from the checkpoint of tick {}", sim_.tick(),
+                   ack_.cycle, *resumed_from_);
+    }
     spdlog::info("starting with {} of {} agents after {:.2f} s", lockstep_.live_count(),
                  cfg_.robots(), waited);
     sim_.SetActiveTarget(ack_.active_target);

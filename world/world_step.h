@@ -16,11 +16,13 @@
 #define BIOFORAGE_WORLD_WORLD_STEP_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/messages.h"
 #include "core/proto/config.pb.h"
+#include "core/proto/world_checkpoint.pb.h"
 #include "core/util/peer_watch.h"
 #include "world/lockstep.h"
 #include "world/world_sim.h"
@@ -37,6 +39,13 @@ class WorldStep {
   void OnCommand(const MotorCommandMsg& command, uint64_t writer, double now_s);
   void OnAgentGone(int robot, uint64_t writer, bool disposed);
   void OnTarget(const TargetStateMsg& target);
+
+  // A restarted world (docs/faults.md): the checkpoint's robots now; TryStart goes on at the
+  // tick after the supervisor's latest ack, waiting at most agent_timeout_s for the agents.
+  void Resume(const WorldCheckpoint& checkpoint);
+  // The checkpoint to write now: at the first tick and at each Rw the latest ack announces;
+  // nullopt between them.
+  std::optional<WorldCheckpoint> CheckpointDue();
 
   // Before tick 0: the start rule.
   enum class Start { kWaiting, kStarted, kNoSupervisor };
@@ -81,6 +90,8 @@ class WorldStep {
   std::vector<SensorData> frames_;
   std::vector<int> on_target_;  // live robots on the active target, nearest first
   int warnings_ = 0;
+  std::optional<int64_t> resumed_from_;  // the checkpoint's tick, resuming
+  int checkpoint_cycle_ = -1;
   long long clamped_ = 0;
 };
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "core/config.h"
+#include "core/proto/world_checkpoint.pb.h"
 #include "core/record_io.h"
 #include "process/flags.h"
 #include "transport/convert.h"
@@ -51,7 +52,7 @@ std::string WorldCheckpointPath(const std::string& out_dir) {
 namespace {
 
 // "ID@CYCLE" as a schedule event.
-std::string KillAgentEvent(const std::string& v) {
+std::string KillAgentEvent(const std::string& v, int robots) {
   const size_t at = v.find('@');
   auto digits = [](const std::string& s) {
     return !s.empty() && s.size() < 10 &&
@@ -60,7 +61,17 @@ std::string KillAgentEvent(const std::string& v) {
   if (at == std::string::npos || !digits(v.substr(0, at)) || !digits(v.substr(at + 1))) {
     throw UsageError("--kill-agent wants ID@CYCLE, e.g. 1@2, got '" + v + "'");
   }
+  if (std::stoi(v.substr(0, at)) >= robots) {
+    throw UsageError("--kill-agent " + v + ": no such robot (robots 0.." +
+                     std::to_string(robots - 1) + ")");
+  }
   return "kill agent-" + v.substr(0, at) + " @cycle " + v.substr(at + 1);
+}
+
+// "agent 2" for "agent-2", as the processes' logs name an agent.
+std::string Display(std::string process) {
+  if (process.rfind("agent-", 0) == 0) process[5] = ' ';
+  return process;
 }
 
 int RobotOf(const std::string& process) {
@@ -172,9 +183,27 @@ struct FaultExecutor::Impl {
     });
   }
 
+  // What the restarted process will resume from, for the record.
+  std::string ResumeDetail(const std::string& name, bool fresh) const {
+    if (name == "world") {
+      const std::string path = WorldCheckpointPath(out);
+      if (!std::filesystem::exists(path)) return "no world checkpoint: afresh";
+      world::WorldCheckpoint cp;
+      if (!cp.ParseFromString(ReadFileOrThrow(path))) return path + ": not a world checkpoint";
+      return "from the world checkpoint of tick " + std::to_string(cp.tick()) + " (" +
+             std::to_string(cp.cycle()) + " Rw)";
+    }
+    if (name == "supervisor") return "from its record " + out + "/run.pb";
+    if (fresh) return "without its saved state";
+    return std::filesystem::exists(AgentStatePath(out, RobotOf(name)))
+               ? "from its state saved at the last Rw"
+               : "no saved state yet: afresh";
+  }
+
   // A row of events.csv and a Fault entry of run.pb.
   void Note(const std::string& action, const std::string& process, int cycle, long long tick,
-            double now_s, const std::string& spec, bool fresh = false) {
+            double now_s, const std::string& spec, bool fresh = false,
+            const std::string& detail = "") {
     const int robot = RobotOf(process);
     char row[256];
     std::snprintf(row, sizeof row, "%s:%s,%d,%lld,%.3f,%s,,,,\n", action.c_str(), process.c_str(),
@@ -192,12 +221,14 @@ struct FaultExecutor::Impl {
     f->set_wall_time_s(now_s - start);
     f->set_spec(spec);
     f->set_fresh(fresh);
+    if (!detail.empty()) f->set_detail(detail);
     try {
       RecordWriter(out + "/run.pb", RecordWriter::Mode::kAppend).Write(entry);
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
     }
-    spdlog::info("fault: {} {} at cycle {}, tick {} ({})", action, process, cycle, tick, spec);
+    spdlog::info("fault: {} {} at cycle {}, tick {} ({}){}", action, process, cycle, tick, spec,
+                 detail.empty() ? "" : "; " + detail);
   }
 };
 
@@ -221,7 +252,7 @@ std::unique_ptr<FaultExecutor> FaultExecutor::FromFlags(const FaultFlags& flags,
       throw UsageError(e.what());
     }
   };
-  if (!flags.kill_agent.empty()) add(KillAgentEvent(flags.kill_agent), "--kill-agent");
+  if (!flags.kill_agent.empty()) add(KillAgentEvent(flags.kill_agent, cfg.robots()), "--kill-agent");
   if (!flags.spec.empty()) add(flags.spec, "--faults");
   if (!flags.file.empty()) {
     std::string text;
@@ -266,6 +297,8 @@ void FaultExecutor::Poll(ChildGroup& children, int cycle, long long tick, double
                          const Spawn& spawn) {
   Impl& m = *impl_;
   if (m.start < 0) m.start = now_s;
+  // Nothing before the supervisor has created the run's files (its events.csv, run.pb).
+  if (!std::filesystem::exists(m.out + "/run.pb")) return;
   m.DrainTelemetry();
   auto index_of = [&](const std::string& name) -> int {
     for (size_t i = 0; i < children.size(); ++i) {
@@ -277,6 +310,7 @@ void FaultExecutor::Poll(ChildGroup& children, int cycle, long long tick, double
     const int i = index_of(name);
     if (i < 0) return;
     m.paused.erase(name);
+    spdlog::info("killed {} (pid {}) after Rw {}", Display(name), children.at(i).pid(), cycle);
     children.at(i).Signal(SIGKILL);
     m.down[name] = true;
     ++injected_;
@@ -294,7 +328,7 @@ void FaultExecutor::Poll(ChildGroup& children, int cycle, long long tick, double
     m.paused.erase(name);
     const int robot = RobotOf(name);
     if (fresh && robot >= 0) std::filesystem::remove(AgentStatePath(m.out, robot));
-    m.Note("restart", name, cycle, tick, now_s, spec, fresh);
+    m.Note("restart", name, cycle, tick, now_s, spec, fresh, m.ResumeDetail(name, fresh));
     c = spawn(name);
     m.down.erase(name);
   };

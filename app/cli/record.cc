@@ -41,10 +41,12 @@ int RecordMain(int argc, char** argv) {
   std::string only;
   app.add_option("RECORD", path, "The run record, DIR/run.pb")->required()->type_name("FILE");
   app.add_option("--only", only, "Print only the entries of this kind; default: every entry")
-      ->check(
-          CLI::IsMember({"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
+      ->check(CLI::IsMember(
+          {"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
       ->type_name("KIND");
-  app.footer("Exit codes: 0 read (a truncated last entry is reported on stderr), 2 not a record.");
+  app.footer(
+      "Exit codes: 0 read (a truncated or corrupt stretch is skipped and reported on stderr), 2 "
+      "not a record.");
   return RunApp(app, common, argc, argv, [&] {
     RecordReadStats stats;
     bool complete = false;
@@ -57,12 +59,11 @@ int RecordMain(int argc, char** argv) {
     }
     if (!complete) {
       std::fprintf(stderr,
-                   "bioforage record: %s ends in a truncated entry after %lld entries "
-                   "(%lld bytes); skipped the last %lld bytes (the run died while writing "
-                   "them)\n",
+                   "bioforage record: warning: %s: read %lld whole entries (%lld bytes), skipped "
+                   "%lld bytes: %s\n",
                    path.c_str(), static_cast<long long>(stats.entries),
                    static_cast<long long>(stats.bytes_read),
-                   static_cast<long long>(stats.bytes_skipped));
+                   static_cast<long long>(stats.bytes_skipped), stats.why.c_str());
     }
     return kExitOk;
   });

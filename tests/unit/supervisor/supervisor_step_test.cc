@@ -11,6 +11,7 @@
 
 #include "core/config.h"
 #include "core/exit_codes.h"
+#include "core/record_io.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage::supervisor {
@@ -163,6 +164,74 @@ TEST_F(SupervisorStepTest, AnAbortedRunKeepsItsReason) {
   step.OnWorldTick(State(0, {}), out);
   step.Abort("world gone", 2.0);
   EXPECT_NE(ReadFile(dir.path() + "/summary.json").find("world gone"), std::string::npos);
+}
+
+// A restarted supervisor (resume) takes up the run from the record its predecessor wrote: the Rw
+// count, the sequence position, the summary's cycles; a tick the record holds is acknowledged
+// again, not counted twice; events.csv and run.pb are appended to.
+TEST(SupervisorResumeTest, ARestartedSupervisorCountsNoCycleTwiceAndLosesNone) {
+  testing::ScratchDir dir("resume");
+  config::Experiment cfg = DefaultExperiment();
+  cfg.set_robots(2);
+  cfg.set_cycles(3);
+  int64_t tick = 0;
+  Recorder out;
+  {
+    // The first supervisor: one whole cycle (4 retrievals), then two retrievals of the second.
+    SupervisorStep step(cfg, dir.path(), 7);
+    for (int k = 0; k < 6; ++k) {
+      step.OnWorldTick(State(tick++, {}), out);
+      step.OnWorldTick(State(tick++, {0}), out);
+    }
+    EXPECT_EQ(step.sequencer().cycles_completed(), 1);
+    EXPECT_EQ(step.sequencer().sequence_pos(), 2);
+  }  // killed: no End entry
+  SupervisorStep step(cfg, dir.path(), 7, /*resume=*/true);
+  EXPECT_EQ(step.sequencer().cycles_completed(), 1);
+  EXPECT_EQ(step.sequencer().sequence_pos(), 2);
+  EXPECT_EQ(step.Ack(-1).active_target, step.sequencer().active_target());
+  // The world republishes the last tick the record holds: acknowledged, not counted again.
+  out.sent.clear();
+  const WorldStateMsg last = State(tick - 1, {0});
+  ASSERT_TRUE(step.Accepts(last));
+  step.OnWorldTick(last, out);
+  EXPECT_EQ(out.sent, std::vector<std::string>{"ack " + std::to_string(tick - 1)});
+  EXPECT_EQ(step.sequencer().sequence_pos(), 2);
+  // The run goes on to its third Rw.
+  while (!step.finished()) {
+    step.OnWorldTick(State(tick++, {}), out);
+    step.OnWorldTick(State(tick++, {0}), out);
+  }
+  EXPECT_EQ(step.Finish(1.0), kExitOk);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir.path() + "/summary.json"));
+  EXPECT_EQ(summary.at("cycles_completed"), 3);
+  ASSERT_EQ(summary.at("cycles").size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(summary.at("cycles")[k].at("cycle"), k + 1);
+  // Each Rw once in events.csv, the resume between them; each cycle once in the record.
+  const std::string events = ReadFile(dir.path() + "/events.csv");
+  EXPECT_EQ(events.find("kind,"), 0u);
+  EXPECT_NE(events.find("resumed:supervisor,1,"), std::string::npos) << events;
+  for (const char* rw : {"\nrw,1,", "\nrw,2,", "\nrw,3,"}) {
+    const size_t at = events.find(rw);
+    EXPECT_NE(at, std::string::npos) << rw;
+    EXPECT_EQ(events.find(rw, at + 1), std::string::npos) << rw;
+  }
+  std::vector<int> cycles;
+  int headers = 0, faults = 0;
+  EXPECT_TRUE(ReadRecord(dir.path() + "/run.pb", [&](const record::RecordEntry& e) {
+    if (e.has_cycle()) cycles.push_back(e.cycle().cycle());
+    headers += e.has_header();
+    faults += e.has_fault() && e.fault().action() == "resumed";
+  }));
+  EXPECT_EQ(cycles, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(headers, 1);
+  EXPECT_EQ(faults, 1);
+}
+
+TEST(SupervisorResumeTest, ResumingWithoutARecordThrows) {
+  testing::ScratchDir dir("resume");
+  config::Experiment cfg = DefaultExperiment();
+  EXPECT_THROW(SupervisorStep(cfg, dir.path(), 7, true), std::runtime_error);
 }
 
 }  // namespace
