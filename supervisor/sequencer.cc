@@ -13,6 +13,7 @@ Sequencer::Sequencer(const config::Experiment& config)
       until_stable_(config.until_stable_cycles()),
       max_sim_time_s_(config.max_sim_time_s()),
       travelled_at_last_rw_(config.robots(), 0.0),
+      last_travelled_(config.robots(), 0.0),
       stability_(config.robots(), config.until_stable_cycles() > 0 ? config.until_stable_cycles()
                                                                    : metrics::kSolutionWindow) {
   for (config::Colour c : ParseSequence(config.sequence())) {
@@ -42,6 +43,7 @@ void Sequencer::Resume(const std::vector<RwEvent>& cycles,
     last_rw_time_ = rw.sim_time;
     for (int r = 0; r < robots_ && r < static_cast<int>(rw.distance_m.size()); ++r) {
       travelled_at_last_rw_[r] += rw.distance_m[r];
+      last_travelled_[r] = travelled_at_last_rw_[r];
     }
     metrics::CycleRecord record;
     record.cycle = rw.cycle;
@@ -80,6 +82,14 @@ Sequencer::Result Sequencer::Step(int64_t tick, double sim_time, const std::vect
                                   const std::vector<double>& travelled_m) {
   Result result;
   if (finished_) return result;
+  // A world restarted from its checkpoint puts robots back where they were, their travelled
+  // distance too: what they travelled since the last Rw and lost is still counted.
+  for (int r = 0; r < robots_ && r < static_cast<int>(travelled_m.size()); ++r) {
+    if (travelled_m[r] < last_travelled_[r]) {
+      travelled_at_last_rw_[r] -= last_travelled_[r] - travelled_m[r];
+    }
+    last_travelled_[r] = travelled_m[r];
+  }
   if (!on_target.empty()) {
     RetrievalEvent ev;
     ev.tick = tick;

@@ -46,7 +46,8 @@ class Sequencer {
     std::optional<RwEvent> rw;
   };
   // One world tick: `on_target` lists the robots whose centre is on the active target, nearest
-  // first (the first retrieves it); travelled_m is each robot's distance since the start.
+  // first (the first retrieves it); travelled_m is each robot's distance since the start (if it
+  // goes down, a world restarted from a checkpoint, what was lost still counts for the cycle).
   Result Step(int64_t tick, double sim_time, const std::vector<int>& on_target,
               const std::vector<double>& travelled_m);
 
@@ -85,6 +86,7 @@ class Sequencer {
   std::string end_reason_;
   double last_rw_time_ = 0.0;
   std::vector<double> travelled_at_last_rw_;
+  std::vector<double> last_travelled_;  // per robot, at the previous step
   std::vector<int> retrievers_;
   metrics::StableSolution stability_;
 };

@@ -66,12 +66,16 @@ void WorldStep::Resume(const WorldCheckpoint& checkpoint) {
   ApplyCheckpoint(checkpoint, &sim_);
   resumed_from_ = checkpoint.tick();
   checkpoint_cycle_ = checkpoint.cycle();
+  checkpoint_tick_ = checkpoint.tick();
 }
 
 std::optional<WorldCheckpoint> WorldStep::CheckpointDue() {
   const int cycle = std::max(0, ack_.cycle);
-  if (cycle <= checkpoint_cycle_) return std::nullopt;
+  if (cycle <= checkpoint_cycle_ && sim_.tick() - checkpoint_tick_ < kCheckpointEveryTicks) {
+    return std::nullopt;
+  }
   checkpoint_cycle_ = cycle;
+  checkpoint_tick_ = sim_.tick();
   return MakeCheckpoint(sim_, cycle);
 }
 

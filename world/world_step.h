@@ -43,8 +43,9 @@ class WorldStep {
   // A restarted world (docs/faults.md): the checkpoint's robots now; TryStart goes on at the
   // tick after the supervisor's latest ack, waiting at most agent_timeout_s for the agents.
   void Resume(const WorldCheckpoint& checkpoint);
-  // The checkpoint to write now: at the first tick and at each Rw the latest ack announces;
-  // nullopt between them.
+  // The checkpoint to write now: at the first tick, at each Rw the latest ack announces and
+  // every kCheckpointEveryTicks; nullopt between them.
+  static constexpr int64_t kCheckpointEveryTicks = 200;
   std::optional<WorldCheckpoint> CheckpointDue();
 
   // Before tick 0: the start rule.
@@ -92,6 +93,7 @@ class WorldStep {
   int warnings_ = 0;
   std::optional<int64_t> resumed_from_;  // the checkpoint's tick, resuming
   int checkpoint_cycle_ = -1;
+  int64_t checkpoint_tick_ = 0;
   long long clamped_ = 0;
 };
 

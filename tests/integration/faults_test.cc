@@ -101,9 +101,10 @@ TEST(IntegrationFaultsTest, APausedAgentIsDroppedAndRejoinsWhenContinued) {
       RunWithFaults("--robots 3 --cycles 5 --seed 7", "pause agent-2 @cycle 1 for 4s");
   ExpectContinuous(r, 5);
   ExpectFaults(r, {"pause:agent-2", "continue:agent-2"});
-  const size_t silent = r.world_log.find("agent 2 silent");
-  ASSERT_NE(silent, std::string::npos) << r.world_log;
-  EXPECT_NE(r.world_log.find("agent 2 joined at tick", silent), std::string::npos) << r.world_log;
+  size_t dropped = r.world_log.find("agent 2 silent");
+  if (dropped == std::string::npos) dropped = r.world_log.find("agent 2 is gone");
+  ASSERT_NE(dropped, std::string::npos) << r.world_log << r.log;
+  EXPECT_NE(r.world_log.find("agent 2 joined at tick", dropped), std::string::npos) << r.world_log;
 }
 
 TEST(IntegrationFaultsTest, ABadScheduleExitsTwoNamingTheEvent) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "core/config.h"
 #include "supervisor/sequencer.h"
@@ -138,6 +139,45 @@ TEST(SequencerTest, TheCapStillHoldsWithUntilStable) {
   for (int k = 0; k < 3; ++k) Cycle(s, tick, k % 2);
   EXPECT_TRUE(s.finished());
   EXPECT_EQ(s.end_reason(), "cycles done");
+}
+
+// A world restarted from an older checkpoint reports smaller travelled distances: the cycle's
+// distance still counts what was travelled before the restart, and never goes negative.
+TEST(SequencerTest, TravelledGoingBackAfterAWorldRestartStillCounts) {
+  Sequencer s(ThreeTargets(2));
+  s.Step(0, 0.0, {}, {0.0, 0.0});
+  s.Step(1, 0.05, {}, {2.0, 1.0});  // 2 m and 1 m, then the world dies
+  s.Step(2, 0.10, {}, {0.5, 0.5});  // restarted from the checkpoint at 0.5 m each
+  s.Step(3, 0.15, {0}, {1.0, 0.5});
+  s.Step(4, 0.20, {0}, {1.5, 0.5});
+  const auto r = s.Step(5, 0.25, {0}, {2.0, 0.5});
+  ASSERT_TRUE(r.rw);
+  EXPECT_DOUBLE_EQ(r.rw->distance_m[0], 3.5);  // 2 before, 1.5 after
+  EXPECT_DOUBLE_EQ(r.rw->distance_m[1], 1.0);
+}
+
+// Resume: the sequencer of a restarted supervisor is where the recorded Rw and retrievals left it.
+TEST(SequencerTest, ResumeTakesUpTheRecordedCyclesAndRetrievals) {
+  Sequencer first(ThreeTargets(3));
+  std::vector<RwEvent> cycles;
+  std::vector<RetrievalEvent> retrievals;
+  for (int64_t t = 0; t < 5; ++t) {
+    const auto r = first.Step(t, t * 0.05, {static_cast<int>(t % 2)}, {t * 1.0, t * 0.5});
+    if (r.retrieval) retrievals.push_back(*r.retrieval);
+    if (r.rw) cycles.push_back(*r.rw);
+  }
+  Sequencer again(ThreeTargets(3));
+  again.Resume(cycles, retrievals);
+  EXPECT_EQ(again.cycles_completed(), first.cycles_completed());
+  EXPECT_EQ(again.sequence_pos(), first.sequence_pos());
+  EXPECT_EQ(again.active_target(), first.active_target());
+  const auto a = first.Step(5, 0.25, {1}, {6.0, 3.0});
+  const auto b = again.Step(5, 0.25, {1}, {6.0, 3.0});
+  ASSERT_TRUE(a.rw && b.rw);
+  EXPECT_EQ(a.rw->cycle, b.rw->cycle);
+  EXPECT_EQ(a.rw->distance_m, b.rw->distance_m);
+  EXPECT_EQ(a.rw->retrievers, b.rw->retrievers);
+  EXPECT_DOUBLE_EQ(a.rw->rw_time_s, b.rw->rw_time_s);
 }
 
 }  // namespace

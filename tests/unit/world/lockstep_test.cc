@@ -5,6 +5,11 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "world/world_sim.h"
 
 namespace bioforage {
 namespace {
@@ -130,6 +135,46 @@ TEST(LockstepTest, SupervisorAckMustReachTheCurrentTick) {
   l.OnSupervisorAck(2);
   EXPECT_TRUE(l.Complete());
   EXPECT_EQ(l.DescribeWaiting(), "nothing");
+}
+
+// The bad-sample rows of the bad-input catalogue (tests/unit/app/bad_input_catalogue_test.cc has
+// the others): each a command sample for tick 5, after `answered` (robot 0's first answer from
+// writer 100, when set), and what the world makes of it.
+TEST(LockstepTest, BadSampleCatalogue) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Row {
+    std::string name;
+    bool answered;
+    int robot;
+    int64_t tick;
+    uint64_t writer;
+    WheelSpeeds speeds;
+    R want;
+  };
+  const std::vector<Row> rows = {
+      {"NaN", false, 0, 5, 100, {nan, 0.1}, R::kBadValue},
+      {"inf", false, 0, 5, 100, {0.1, -inf}, R::kBadValue},
+      {"huge (clamped by WorldSim)", false, 0, 5, 100, {1e30, 1e30}, R::kAccepted},
+      {"stale tick", false, 0, 4, 100, {0.1, 0.1}, R::kStale},
+      {"future tick", false, 0, 6, 100, {0.1, 0.1}, R::kFuture},
+      {"unknown robot", false, 7, 5, 107, {0.1, 0.1}, R::kUnknownRobot},
+      {"negative robot", false, -1, 5, 99, {0.1, 0.1}, R::kUnknownRobot},
+      {"a second answer", true, 0, 5, 100, {0.2, 0.2}, R::kDuplicate},
+      {"a second agent with a live id", true, 0, 5, 555, {0.3, 0.3}, R::kDuplicate},
+  };
+  for (const Row& row : rows) {
+    Lockstep l = Joined(2);
+    l.BeginTick(5, 0.0);
+    if (row.answered) ASSERT_EQ(l.OnCommand(0, 5, 100, {0.1, 0.1}, 0.0), R::kAccepted);
+    const int64_t dropped = l.dropped();
+    EXPECT_EQ(l.OnCommand(row.robot, row.tick, row.writer, row.speeds, 0.0), row.want) << row.name;
+    EXPECT_EQ(l.dropped(), dropped + (row.want == R::kAccepted ? 0 : 1)) << row.name;
+    if (row.answered) EXPECT_DOUBLE_EQ(l.command(0).left, 0.1) << row.name;  // the first holds
+  }
+  // A huge command is accepted by the lockstep, then clamped to the top speed by the world.
+  world::WorldSim sim(DefaultExperiment());
+  EXPECT_FALSE(sim.SetCommand(0, WheelSpeeds{1e30, -1e30}));
 }
 
 }  // namespace

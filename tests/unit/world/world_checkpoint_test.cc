@@ -8,6 +8,7 @@
 #include "core/config.h"
 #include "tests/util/test_util.h"
 #include "world/checkpoint.h"
+#include "world/world_step.h"
 
 namespace bioforage::world {
 namespace {
@@ -66,6 +67,22 @@ TEST(WorldCheckpointTest, ACheckpointOfAnotherRunOrNoneIsSaidSo) {
   EXPECT_FALSE(LoadCheckpoint(dir.path() + "/missing").has_value());
   testing::WriteFile(dir.path() + "/bad", "\xff\xff\xff not a checkpoint");
   EXPECT_THROW(LoadCheckpoint(dir.path() + "/bad"), std::runtime_error);
+}
+
+// The world writes a checkpoint at its first tick, at each Rw the supervisor announces, and
+// every WorldStep::kCheckpointEveryTicks in between.
+TEST(WorldCheckpointTest, ACheckpointIsDueAtTheStartEachRwAndEveryKTicks) {
+  const config::Experiment cfg = DefaultExperiment();
+  WorldStep step(cfg, 0.0);
+  ASSERT_TRUE(step.CheckpointDue().has_value());
+  EXPECT_FALSE(step.CheckpointDue().has_value());
+  step.OnTarget(TargetStateMsg{0, 1, 0, 1, 0, false});  // Rw 1
+  const std::optional<WorldCheckpoint> at_rw = step.CheckpointDue();
+  ASSERT_TRUE(at_rw.has_value());
+  EXPECT_EQ(at_rw->cycle(), 1);
+  EXPECT_FALSE(step.CheckpointDue().has_value());
+  for (int64_t k = 0; k < WorldStep::kCheckpointEveryTicks; ++k) step.ApplyAndStep();
+  ASSERT_TRUE(step.CheckpointDue().has_value());
 }
 
 }  // namespace
