@@ -12,6 +12,7 @@
 #include "core/config.h"
 #include "core/proto/world_checkpoint.pb.h"
 #include "core/record_io.h"
+#include "core/util/atomic_file.h"
 #include "process/flags.h"
 #include "transport/convert.h"
 
@@ -40,6 +41,14 @@ void AddFaultFlags(CLI::App& app, FaultFlags* f) {
                  "Fault injection: SIGKILL agent ID once CYCLE Rw cycles are done (shorthand for "
                  "--faults \"kill agent-ID @cycle CYCLE\")")
       ->type_name("ID@CYCLE");
+}
+
+void WriteProcessList(const std::string& out_dir, ChildGroup& children) {
+  std::string list;
+  for (size_t i = 0; i < children.size(); ++i) {
+    list += children.name(i) + " " + std::to_string(children.at(i).pid()) + "\n";
+  }
+  WriteFileAtomically(out_dir + "/processes.txt", list);
 }
 
 std::string AgentStatePath(const std::string& out_dir, int robot) {
@@ -252,7 +261,8 @@ std::unique_ptr<FaultExecutor> FaultExecutor::FromFlags(const FaultFlags& flags,
       throw UsageError(e.what());
     }
   };
-  if (!flags.kill_agent.empty()) add(KillAgentEvent(flags.kill_agent, cfg.robots()), "--kill-agent");
+  if (!flags.kill_agent.empty())
+    add(KillAgentEvent(flags.kill_agent, cfg.robots()), "--kill-agent");
   if (!flags.spec.empty()) add(flags.spec, "--faults");
   if (!flags.file.empty()) {
     std::string text;
@@ -331,6 +341,7 @@ void FaultExecutor::Poll(ChildGroup& children, int cycle, long long tick, double
     m.Note("restart", name, cycle, tick, now_s, spec, fresh, m.ResumeDetail(name, fresh));
     c = spawn(name);
     m.down.erase(name);
+    WriteProcessList(m.out, children);
   };
   auto pause = [&](const std::string& name, double for_s, const std::string& spec) {
     const int i = index_of(name);

@@ -34,6 +34,9 @@ struct FaultFlags {
 };
 void AddFaultFlags(CLI::App& app, FaultFlags* flags);
 
+// OUT/processes.txt: each child's name and pid, one a line (rewritten after each restart).
+void WriteProcessList(const std::string& out_dir, ChildGroup& children);
+
 // Where a restarted process takes up its state (the launcher passes these paths).
 std::string AgentStatePath(const std::string& out_dir, int robot);
 std::string WorldCheckpointPath(const std::string& out_dir);

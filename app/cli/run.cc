@@ -17,7 +17,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "app/cli/closing_summary.h"
 #include "app/cli/commands.h"
@@ -275,11 +274,7 @@ class Launcher {
       const std::string name = "agent-" + std::to_string(r);
       children_.Add(name, Spawn(name, false));
     }
-    std::ostringstream list;
-    for (size_t i = 0; i < children_.size(); ++i) {
-      list << children_.name(i) << " " << children_.at(i).pid() << "\n";
-    }
-    WriteFileAtomically(out_ + "/processes.txt", list.str());
+    WriteProcessList(out_, children_);
   }
 
   // Follows the run until the supervisor ends it, a process fails or a stop signal arrives;
