@@ -5,12 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <map>
-#include <mutex>
 #include <stdexcept>
-#include <tuple>
 
 #include "agent/adaptation.h"
+#include "agent/calibration_file.h"
 #include "agent/network.h"
 #include "agent/perception.h"
 #include "core/colours.h"
@@ -62,48 +60,12 @@ std::vector<int> ColoursOf(const config::Experiment& config) {
   return colours;
 }
 
-ForagingParams NetworkParamsOf(const config::Experiment& config) {
-  const config::Brain& b = config.brain();
-  ForagingParams p;
-  p.dt_ms = b.neuron_dt_ms();
-  if (!(p.dt_ms > 0)) throw std::invalid_argument("brain.neuron_dt_ms must be > 0");
-  const double period_ms = config.physics().control_period_s() * 1000.0;
-  p.steps_per_tick = static_cast<int>(std::lround(period_ms / p.dt_ms));
-  if (p.steps_per_tick < 1) {
-    throw std::invalid_argument("physics.control_period_s is shorter than brain.neuron_dt_ms");
-  }
-  p.i_ina = b.i_ina();
-  p.vth_reference = b.vth_initial();
-  // Calibration is deterministic and takes a fraction of a second; brains of one process with
-  // the same settings share it.
-  using Key = std::tuple<double, int, double, double, double, double, double, double>;
-  const Key key{p.dt_ms,
-                p.steps_per_tick,
-                p.i_ina,
-                p.vth_reference,
-                b.forward_speed_mps(),
-                b.turn_speed_mps(),
-                b.search_turn_deg(),
-                config.robot().wheel_base_m()};
-  static std::mutex mutex;
-  static std::map<Key, ForagingParams> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(key);
-  if (it == cache.end()) {
-    it = cache
-             .emplace(key, ForagingNetwork::Calibrate(p, b.forward_speed_mps(), b.turn_speed_mps(),
-                                                      b.search_turn_deg(),
-                                                      config.robot().wheel_base_m()))
-             .first;
-  }
-  return it->second;
-}
-
 }  // namespace
 
 struct Brain::Impl {
   Impl(const config::Experiment& config, int robot_id)
       : robot_id(robot_id),
+        control_period_s(config.physics().control_period_s()),
         colours(ColoursOf(config)),
         perception(colours, PerceptionParams::FromConfig(config)),
         adaptation(static_cast<int>(colours.size()), AdaptationParams::FromConfig(config.brain())),
@@ -127,6 +89,7 @@ struct Brain::Impl {
   void ApplyThresholds() { network.SetThresholds(adaptation.thresholds()); }
 
   int robot_id;
+  double control_period_s;  // simulated time per Step
   std::vector<int> colours;
   Perception perception;
   ThresholdAdaptation adaptation;
@@ -146,6 +109,8 @@ Brain::~Brain() = default;
 
 WheelSpeeds Brain::Step(const SensorData& frame) {
   Impl& m = *impl_;
+  // Hunger (off unless brain.hunger_after_s > 0): lost colours drift back towards I_ina.
+  if (m.adaptation.Tick(m.control_period_s)) m.ApplyThresholds();
   m.perception.Process(frame, &m.percept);
   m.inputs.vision = m.percept.vision;
   m.inputs.target = m.percept.target;

@@ -1,62 +1,93 @@
-// RunLog::LoadRecord: what a restarted supervisor takes up from the record its predecessor
-// wrote (docs/faults.md). Every entry is flushed as it happens (Rw, retrieval, telemetry, poses),
-// so the record holds every cycle counted before the crash.
+// RunLog::LoadRecord: a restarted supervisor replays the record its predecessor wrote through
+// the log's own handlers (writing nothing), so the running measures (the solution window, the
+// --until-stable rule, D(k), the retrieval counts, the latest telemetry) are where they were.
+// Every entry was flushed as it happened, so the record holds every cycle counted before the
+// crash (docs/faults.md).
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <stdexcept>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
-#include "core/colours.h"
 #include "supervisor/run_log.h"
 
 namespace bioforage::supervisor {
+namespace {
+
+RwEvent RwOf(const record::Cycle& c, const std::vector<int>& colours) {
+  RwEvent rw;
+  rw.cycle = c.cycle();
+  rw.tick = c.tick();
+  rw.sim_time = c.sim_time();
+  rw.rw_time_s = c.rw_time_s();
+  rw.distance_m.assign(c.distance_m().begin(), c.distance_m().end());
+  rw.space = c.space();
+  rw.retrievers.assign(c.retriever().begin(), c.retriever().end());
+  rw.colours = colours;
+  return rw;
+}
+
+TelemetryEntry TelemetryOf(const record::Telemetry& t) {
+  TelemetryEntry e{t.robot_id(), t.cycle(), {}, {}, {}, {}};
+  for (int c : t.colour()) e.colours.push_back(c);
+  e.thresholds.assign(t.threshold().begin(), t.threshold().end());
+  e.spikes.assign(t.spikes().begin(), t.spikes().end());
+  for (int c : t.retrieved()) e.retrieved.push_back(c);
+  return e;
+}
+
+// The cycle of the last whole line of cycles.jsonl (0 if none).
+int LastLineCycle(const std::string& path) {
+  std::ifstream in(path);
+  int last = 0;
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.contains("cycle")) last = std::max(last, j["cycle"].get<int>());
+  }
+  return last;
+}
+
+}  // namespace
 
 void RunLog::LoadRecord(const std::string& path) {
-  std::vector<int> colours;
-  for (config::Colour c : ParseSequence(config_.sequence())) colours.push_back(c);
+  replaying_ = true;
+  resume_.last_robots.assign(static_cast<size_t>(config_.robots()), RobotTick{});
   RecordReadStats stats;
   const bool whole = ReadRecord(
       path,
       [&](const record::RecordEntry& e) {
         if (e.has_poses()) {
           const record::Poses& p = e.poses();
-          last_tick_ = std::max<int64_t>(last_tick_, p.tick());
-          last_sim_time_ = p.sim_time();
           for (const record::RobotPose& r : p.robot()) {
             if (r.robot_id() < 0 || r.robot_id() >= config_.robots()) continue;
-            last_robots_[r.robot_id()] =
+            resume_.last_robots[r.robot_id()] =
                 RobotTick{Pose2{r.x(), r.y(), r.theta()}, r.travelled_m(), r.alive()};
           }
+          resume_.last_tick = std::max<int64_t>(resume_.last_tick, p.tick());
+          OnTick(p.tick(), p.sim_time(), p.active_target(), p.cycle(), resume_.last_robots, true);
         } else if (e.has_retrieval()) {
           const record::Retrieval& r = e.retrieval();
-          retrievals_.push_back(RetrievalEvent{r.tick(), r.sim_time(), r.cycle() + 1, r.robot_id(),
-                                               r.target(), r.colour(), r.sequence_pos()});
-          last_tick_ = std::max<int64_t>(last_tick_, r.tick());
+          const RetrievalEvent ev{r.tick(),   r.sim_time(), r.cycle() + 1,   r.robot_id(),
+                                  r.target(), r.colour(),   r.sequence_pos()};
+          resume_.open_retrievals.push_back(ev);
+          resume_.last_tick = std::max<int64_t>(resume_.last_tick, r.tick());
+          OnRetrieval(ev);
         } else if (e.has_cycle()) {
-          const record::Cycle& c = e.cycle();
-          RwEvent rw;
-          rw.cycle = c.cycle();
-          rw.tick = c.tick();
-          rw.sim_time = c.sim_time();
-          rw.rw_time_s = c.rw_time_s();
-          rw.distance_m.assign(c.distance_m().begin(), c.distance_m().end());
-          rw.space = c.space();
-          rw.retrievers.assign(c.retriever().begin(), c.retriever().end());
-          rw.colours = colours;
+          const RwEvent rw = RwOf(e.cycle(), sequence_);
           // A cycle is counted once, whatever a writer appended twice.
-          if (cycles_.empty() || rw.cycle > cycles_.back().cycle) cycles_.push_back(rw);
-          last_tick_ = std::max<int64_t>(last_tick_, c.tick());
+          if (!resume_.cycles.empty() && rw.cycle <= resume_.cycles.back().cycle) return;
+          resume_.cycles.push_back(rw);
+          resume_.open_retrievals.clear();
+          resume_.last_tick = std::max<int64_t>(resume_.last_tick, rw.tick);
+          OnRw(rw);
         } else if (e.has_telemetry()) {
-          const record::Telemetry& t = e.telemetry();
-          TelemetryEntry entry{t.robot_id(), t.cycle(), {}, {}, {}, {}};
-          for (int c : t.colour()) entry.colours.push_back(c);
-          entry.thresholds.assign(t.threshold().begin(), t.threshold().end());
-          entry.spikes.assign(t.spikes().begin(), t.spikes().end());
-          for (int c : t.retrieved()) entry.retrieved.push_back(c);
-          telemetry_[{entry.robot, entry.cycle}] = entry;
+          OnTelemetry(TelemetryOf(e.telemetry()));
         }
       },
       &stats);
+  replaying_ = false;
+  resumed_ = true;
+  last_line_cycle_ = LastLineCycle(out_dir_ + "/" + kCyclesFile);
   if (!whole) {
     spdlog::warn("resuming from {}: skipped {} bytes ({})", path, stats.bytes_skipped, stats.why);
   }

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "agent/calibration_file.h"
 #include "app/cli/closing_summary.h"
 #include "app/cli/commands.h"
 #include "app/cli/faults.h"
@@ -58,6 +59,7 @@ struct RunFlags {
   bool quiet = false;
   bool agent_state = false;
   bool no_pictures = false;
+  bool stats = false;
   FaultFlags faults;
   ViewOptions view;
   // Which of the experiment's fields the command line overrides.
@@ -121,6 +123,9 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
   AddFaultFlags(app, &f->faults);
   app.add_flag("--no-pictures", f->no_pictures,
                "At the end, skip the run's pictures and report.html (the closing summary stays)");
+  app.add_flag("--stats", f->stats,
+               "Each process writes its stage timings to OUT/stats/NAME.json at exit (bioforage "
+               "bench reads them)");
   app.add_flag("--agent-state", f->agent_state,
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
   app.footer(
@@ -227,7 +232,7 @@ class Launcher {
           observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
       std::fflush(stdout);
     }
-    if (result == kExitOk || result == kExitMaxSimTime) {
+    if (result == kExitOk || result == kExitMaxSimTime) {  // kExitStalled is 3 too
       const RunPictures pictures =
           flags_.no_pictures ? RunPictures{{}, "--no-pictures"} : WriteRunPictures(out_);
       std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
@@ -252,13 +257,17 @@ class Launcher {
     } else {
       args[0] = "agent";
       const std::string id = name.substr(name.find('-') + 1);
-      args.insert(args.end(), {"--id", id});
+      args.insert(args.end(), {"--id", id, "--calibration", calibration_path_});
       // With faults, an agent saves its state at each Rw, so a restart resumes it.
       if (flags_.agent_state || faults_) {
         args.insert(args.end(), {"--state", AgentStatePath(out_, std::stoi(id))});
       }
     }
     if (restart && args[0] != "agent") args.push_back("--resume");
+    if (flags_.stats) {
+      std::filesystem::create_directories(out_ + "/stats");
+      args.insert(args.end(), {"--stats", out_ + "/stats/" + name + ".json"});
+    }
     args[0] = ExecutableDir() + "/" + args[0];
     ChildOptions options;
     options.log = out_ + "/logs/" + name + ".log";
@@ -270,6 +279,9 @@ class Launcher {
   void StartProcesses() {
     children_.Add("world", Spawn("world", false));
     children_.Add("supervisor", Spawn("supervisor", false));
+    // Calibrated once here, while the world and the supervisor start, instead of in each agent.
+    calibration_path_ = out_ + "/calibration.txt";
+    agent::WriteCalibrationFile(cfg_, calibration_path_);
     for (int r = 0; r < cfg_.robots(); ++r) {
       const std::string name = "agent-" + std::to_string(r);
       children_.Add(name, Spawn(name, false));
@@ -310,6 +322,13 @@ class Launcher {
     if (name == "supervisor") {
       if (code == kExitOk) return kExitOk;
       EndProgressLine();
+      if (code == kExitStalled && std::filesystem::exists(out_ + "/stall.json")) {
+        spdlog::warn("{} after {} of {} cycles (see {}/stall.json)",
+                     nlohmann::json::parse(ReadFileOrThrow(out_ + "/stall.json"))
+                         .value("message", "stalled"),
+                     observer_->cycle(), cfg_.cycles(), out_);
+        return kExitStalled;
+      }
       if (code == kExitMaxSimTime) {
         spdlog::warn("stopped at the max simulated time ({:.0f} s) after {} of {} cycles",
                      cfg_.max_sim_time_s(), observer_->cycle(), cfg_.cycles());
@@ -373,6 +392,7 @@ class Launcher {
   int domain_ = 0;
   std::string out_;
   std::string config_path_;
+  std::string calibration_path_;
   bool tty_ = false;
   bool interrupted_ = false;
   ChildGroup children_;  // each reaped (its group killed) when the launcher goes

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -160,6 +161,53 @@ TEST_F(SupervisorStepUntilStableTest, TheSameSolutionForWCyclesEndsTheRunStableW
   EXPECT_EQ(j["emergence"]["solution"], "R_{B,Y,R,V}");
 }
 
+config::Experiment StallAfterTenSeconds() {
+  config::Experiment cfg = TwoRobotsOneCycle();
+  cfg.set_cycles(5);
+  cfg.set_stall_time_s(10.0);
+  return cfg;
+}
+using SupervisorStepStallTest = SupervisorStepWith<StallAfterTenSeconds>;
+
+TEST_F(SupervisorStepStallTest, NoRwForStallTimeEndsTheRunStalledNamingTheUnattractedColour) {
+  OneCycle();  // Rw 1 at tick 4 (0.2 s)
+  ASSERT_FALSE(step.finished());
+  // After Rw 1 robot 0 holds B and R, robot 1 holds B only: Y and V attract no robot.
+  step.OnTelemetry(TelemetryMsg{0, 1, 4, {1, 2, 3, 4}, {22, 0, 15, 5}, {}, {}});
+  step.OnTelemetry(TelemetryMsg{1, 1, 4, {1, 2, 3, 4}, {16, 13.9f, 0, 0}, {}, {}});
+  int64_t tick = 5;
+  while (!step.finished() && tick < 1000) step.OnWorldTick(State(tick++, {}), out);
+  ASSERT_TRUE(step.stalled());
+  // 10 s after the Rw at 0.2 s: about tick 204 (10.2 s).
+  EXPECT_NEAR(static_cast<double>(step.ticks()), 205.0, 1.0);
+  EXPECT_TRUE(out.last_ack.finished);
+  EXPECT_EQ(step.UnattractedColours(), (std::vector<int>{config::YELLOW, config::VIOLET}));
+  EXPECT_NE(step.StallReason().find("no live robot is attracted to YELLOW (Y), VIOLET (V)"),
+            std::string::npos)
+      << step.StallReason();
+  EXPECT_EQ(step.Finish(1.0), kExitStalled);
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir.path() + "/summary.json"));
+  EXPECT_EQ(summary["end_reason"], "stalled") << summary.dump();
+  const nlohmann::json stall = nlohmann::json::parse(ReadFile(dir.path() + "/stall.json"));
+  EXPECT_EQ(stall["unattracted"], (nlohmann::json{"Y", "V"}));
+  EXPECT_EQ(stall["last_rw_cycle"], 1);
+}
+
+TEST_F(SupervisorStepStallTest, ADeadRobotAttractsNothingAndAnRwResetsTheClock) {
+  OneCycle(/*dies=*/2);  // robot 1 dead from tick 2
+  step.OnTelemetry(TelemetryMsg{0, 1, 4, {1, 2, 3, 4}, {22, 0, 22, 22}, {}, {}});
+  step.OnTelemetry(TelemetryMsg{1, 1, 4, {1, 2, 3, 4}, {0, 22, 0, 0}, {}, {}});
+  EXPECT_EQ(step.UnattractedColours(), (std::vector<int>{config::YELLOW}));
+  // Robot 0 retrieves the whole sequence every 150 ticks (7.5 s < 10 s): no stall.
+  for (int64_t tick = 5; tick < 1200; ++tick) {
+    const bool on = tick % 150 < 4;
+    step.OnWorldTick(State(tick, on ? std::vector<int>{0} : std::vector<int>{}, false), out);
+    if (step.finished()) break;
+  }
+  EXPECT_FALSE(step.stalled());
+  EXPECT_EQ(step.sequencer().cycles_completed(), 5);
+}
+
 TEST_F(SupervisorStepTest, AnAbortedRunKeepsItsReason) {
   step.OnWorldTick(State(0, {}), out);
   step.Abort("world gone", 2.0);
@@ -205,8 +253,13 @@ TEST(SupervisorResumeTest, ARestartedSupervisorCountsNoCycleTwiceAndLosesNone) {
   EXPECT_EQ(step.Finish(1.0), kExitOk);
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir.path() + "/summary.json"));
   EXPECT_EQ(summary.at("cycles_completed"), 3);
-  ASSERT_EQ(summary.at("cycles").size(), 3u);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(summary.at("cycles")[k].at("cycle"), k + 1);
+  // cycles.jsonl: a line per Rw, once each, in order, across the restart.
+  std::vector<int> lines;
+  std::istringstream jsonl(ReadFile(dir.path() + "/cycles.jsonl"));
+  for (std::string line; std::getline(jsonl, line);) {
+    lines.push_back(nlohmann::json::parse(line).at("cycle").get<int>());
+  }
+  EXPECT_EQ(lines, (std::vector<int>{1, 2, 3}));
   // Each Rw once in events.csv, the resume between them; each cycle once in the record.
   const std::string events = ReadFile(dir.path() + "/events.csv");
   EXPECT_EQ(events.find("kind,"), 0u);
