@@ -24,10 +24,10 @@ constexpr double kTelemetryWaitS = 3.0;
 class SupervisorNode : public SupervisorStep::Outputs {
  public:
   SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out,
-                 std::string stats_path)
+                 std::string stats_path, bool resume)
       : cfg_(cfg),
         stats_path_(std::move(stats_path)),
-        step_(cfg, out, domain),
+        step_(cfg, out, domain, resume),
         participant_(domain),
         states_(participant_),
         telemetry_(participant_),
@@ -118,18 +118,22 @@ int main(int argc, char** argv) {
   AddCommonFlags(app, "supervisor", &common);
   std::string config, out, stats_path;
   int domain = 0;
+  bool resume = false;
   AddConfigFlag(app, &config);
   AddDomainFlag(app, &domain);
   app.add_option("--out", out, "Folder for the run's events.csv, run.pb and summary.json")
       ->required()
       ->type_name("DIR");
+  app.add_flag("--resume", resume,
+               "Take up the run whose events.csv and run.pb are in --out (a restarted "
+               "supervisor): its Rw count, sequence position and record");
   app.add_option("--stats", stats_path,
                  "Write stage timings as JSON to FILE at exit (none if empty)")
       ->type_name("FILE");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
-    supervisor::SupervisorNode node(cfg, domain, out, stats_path);
+    supervisor::SupervisorNode node(cfg, domain, out, stats_path, resume);
     return node.Run();
   });
 }

@@ -35,6 +35,14 @@ std::FILE* OpenForWriting(const std::string& path) {
   return f;
 }
 
+std::FILE* OpenForAppending(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "a");
+  if (f == nullptr) {
+    throw std::runtime_error("cannot append to " + path + ": " + std::strerror(errno));
+  }
+  return f;
+}
+
 std::vector<int> SequenceColours(const config::Experiment& config) {
   std::vector<int> sequence;
   for (config::Colour c : ParseSequence(config.sequence())) sequence.push_back(c);
@@ -64,7 +72,7 @@ Json OrNull(const std::optional<double>& v) { return v ? Json(*v) : Json(); }
 }  // namespace
 
 RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int domain,
-               RunLogOptions options)
+               RunLogOptions options, Open open)
     : out_dir_(out_dir),
       config_(config),
       domain_(domain),
@@ -80,9 +88,19 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
   diversity_start_ = diversity_.diversity();
   caste_diversity_start_ = diversity_.caste_diversity();
   std::filesystem::create_directories(out_dir);
+  start_wall_ = WallNow();
+  if (open == Open::kResume) {
+    LoadRecord(out_dir + "/run.pb");
+    events_ = OpenForAppending(out_dir + "/events.csv");
+    cycles_ = OpenForAppending(out_dir + "/" + kCyclesFile);
+    record_ = std::make_unique<RecordWriter>(out_dir + "/run.pb", RecordWriter::Mode::kAppend);
+    return;
+  }
   events_ = OpenForWriting(out_dir + "/events.csv");
   std::fputs("kind,cycle,tick,sim_time_s,robot,target,colour,sequence_pos,rw_time_s\n", events_);
-  std::fflush(events_);
+  // Appended to from here (O_APPEND): the launcher appends its fault rows to the same file.
+  events_ = std::freopen((out_dir + "/events.csv").c_str(), "a", events_);
+  if (events_ == nullptr) throw std::runtime_error("cannot append to " + out_dir + "/events.csv");
   cycles_ = OpenForWriting(out_dir + "/" + kCyclesFile);
   record_ = std::make_unique<RecordWriter>(out_dir + "/run.pb");
   record::RecordEntry entry;
@@ -92,8 +110,23 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
   header->set_domain(domain);
   header->set_started_utc(UtcNow());
   record_->Write(entry);
-  start_wall_ = WallNow();
   WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), 0, 0.0, 0.0);
+}
+
+void RunLog::OnResumed(int cycle, int64_t tick, const std::string& detail) {
+  std::fprintf(events_, "resumed:supervisor,%d,%lld,%.3f,,,,,\n", cycle,
+               static_cast<long long>(tick),
+               static_cast<double>(tick) * config_.physics().control_period_s());
+  std::fflush(events_);
+  record::RecordEntry entry;
+  record::Fault* f = entry.mutable_fault();
+  f->set_action("resumed");
+  f->set_process("supervisor");
+  f->set_robot_id(-1);
+  f->set_cycle(cycle);
+  f->set_tick(tick);
+  f->set_detail(detail);
+  record_->Write(entry);
 }
 
 RunLog::~RunLog() {
@@ -104,7 +137,7 @@ RunLog::~RunLog() {
 void RunLog::OnTick(int64_t tick, double sim_time, int active_target, int cycle,
                     const std::vector<RobotTick>& robots, bool force_pose) {
   last_robots_ = robots;
-  if (!force_pose && tick % config_.timing().record_pose_every() != 0) return;
+  if (replaying_ || (!force_pose && tick % config_.timing().record_pose_every() != 0)) return;
   record::RecordEntry entry;
   record::Poses* poses = entry.mutable_poses();
   poses->set_tick(tick);
@@ -127,6 +160,7 @@ void RunLog::OnRetrieval(const RetrievalEvent& e) {
   open_retrievals_.push_back(e);
   if (e.robot >= 0 && e.robot < static_cast<int>(retrieved_.size()))
     ++retrieved_[e.robot][e.colour];
+  if (replaying_) return;
   std::fprintf(events_, "retrieval,%d,%lld,%.3f,%d,%d,%c,%d,\n", e.cycle,
                static_cast<long long>(e.tick), e.sim_time, e.robot, e.target, Letter(e.colour),
                e.sequence_pos);
@@ -145,19 +179,21 @@ void RunLog::OnRetrieval(const RetrievalEvent& e) {
 
 void RunLog::OnRw(const RwEvent& e) {
   cycles_completed_ = std::max(cycles_completed_, e.cycle);
-  std::fprintf(events_, "rw,%d,%lld,%.3f,,,,,%.3f\n", e.cycle, static_cast<long long>(e.tick),
-               e.sim_time, e.rw_time_s);
-  std::fflush(events_);
-  record::RecordEntry entry;
-  record::Cycle* c = entry.mutable_cycle();
-  c->set_cycle(e.cycle);
-  c->set_tick(e.tick);
-  c->set_sim_time(e.sim_time);
-  c->set_rw_time_s(e.rw_time_s);
-  for (double d : e.distance_m) c->add_distance_m(d);
-  c->set_space(e.space);
-  for (int r : e.retrievers) c->add_retriever(r);
-  record_->Write(entry);
+  if (!replaying_) {
+    std::fprintf(events_, "rw,%d,%lld,%.3f,,,,,%.3f\n", e.cycle, static_cast<long long>(e.tick),
+                 e.sim_time, e.rw_time_s);
+    std::fflush(events_);
+    record::RecordEntry entry;
+    record::Cycle* c = entry.mutable_cycle();
+    c->set_cycle(e.cycle);
+    c->set_tick(e.tick);
+    c->set_sim_time(e.sim_time);
+    c->set_rw_time_s(e.rw_time_s);
+    for (double d : e.distance_m) c->add_distance_m(d);
+    c->set_space(e.space);
+    for (int r : e.retrievers) c->add_retriever(r);
+    record_->Write(entry);
+  }
 
   const metrics::CycleRecord record = ToCycleRecord(e);
   window_.Add(record);
@@ -187,7 +223,7 @@ void RunLog::OnRw(const RwEvent& e) {
   row["stable_since_cycle"] = stability_.since();
   pending_.push_back(std::move(p));
   WriteReadyCycles(false);
-  if (WallNow() - last_summary_wall_ >= options_.summary_every_s) {
+  if (!replaying_ && WallNow() - last_summary_wall_ >= options_.summary_every_s) {
     WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), e.tick, e.sim_time,
                  0.0);
   }
@@ -202,9 +238,12 @@ void RunLog::WriteReadyCycles(bool all) {
     diversity_.Add(p.received);
     p.row["diversity"] = diversity_.diversity();
     p.row["caste_diversity"] = diversity_.caste_diversity();
-    const std::string line = p.row.dump() + "\n";
-    std::fwrite(line.data(), 1, line.size(), cycles_);
-    std::fflush(cycles_);
+    // Resuming: the lines the supervisor before wrote are there already.
+    if (!replaying_ && p.cycle > last_line_cycle_) {
+      const std::string line = p.row.dump() + "\n";
+      std::fwrite(line.data(), 1, line.size(), cycles_);
+      std::fflush(cycles_);
+    }
     pending_.pop_front();
   }
 }
@@ -212,6 +251,8 @@ void RunLog::WriteReadyCycles(bool all) {
 void RunLog::OnTelemetry(const TelemetryEntry& t) {
   if (t.robot >= 0 && t.robot < config_.robots()) {
     std::optional<TelemetryEntry>& latest = latest_[static_cast<size_t>(t.robot)];
+    // A restarted supervisor is sent the telemetry it recorded before again (transient-local).
+    if (resumed_ && !replaying_ && latest && t.cycle <= latest->cycle) return;
     if (!latest || t.cycle >= latest->cycle) latest = t;
     bool used = false;
     for (PendingCycle& p : pending_) {
@@ -222,6 +263,7 @@ void RunLog::OnTelemetry(const TelemetryEntry& t) {
     if (!used) ++late_telemetry_;
     WriteReadyCycles(false);
   }
+  if (replaying_) return;
   record::RecordEntry entry;
   record::Telemetry* out = entry.mutable_telemetry();
   out->set_robot_id(t.robot);
@@ -234,6 +276,7 @@ void RunLog::OnTelemetry(const TelemetryEntry& t) {
 }
 
 void RunLog::OnLiveness(int64_t tick, int robot, bool alive) {
+  if (replaying_) return;
   record::RecordEntry entry;
   record::Liveness* l = entry.mutable_liveness();
   l->set_tick(tick);

@@ -41,6 +41,14 @@ struct TelemetryEntry {
   std::vector<int> retrieved;
 };
 
+// What a restarted supervisor took up from the record its predecessor wrote (docs/faults.md).
+struct RunLogResume {
+  std::vector<RwEvent> cycles;                  // every Rw counted, in order
+  std::vector<RetrievalEvent> open_retrievals;  // of the cycle in progress
+  int64_t last_tick = -1;                       // the last tick the record holds
+  std::vector<RobotTick> last_robots;           // at that tick
+};
+
 struct RunLogOptions {
   // Wall-clock seconds between two rewrites of summary.json during the run (0: after every Rw).
   double summary_every_s = 2.0;
@@ -54,10 +62,13 @@ class RunLog {
   // The per-cycle file beside events.csv.
   static constexpr const char* kCyclesFile = "cycles.jsonl";
 
-  // Creates out_dir's events.csv, run.pb, cycles.jsonl and summary.json; throws
-  // std::runtime_error if it cannot write there.
+  // kCreate creates out_dir's events.csv, run.pb, cycles.jsonl and summary.json. kResume (a
+  // restarted supervisor) replays the record there through this log, so every running measure
+  // is where the one before left it, then appends to those files (a cycle's line is not written
+  // twice). Throws std::runtime_error if it cannot write there (or, resuming, read the record).
+  enum class Open { kCreate, kResume };
   RunLog(const std::string& out_dir, const config::Experiment& config, int domain,
-         RunLogOptions options = RunLogOptions());
+         RunLogOptions options = RunLogOptions(), Open open = Open::kCreate);
   ~RunLog();
   RunLog(const RunLog&) = delete;
   RunLog& operator=(const RunLog&) = delete;
@@ -75,6 +86,12 @@ class RunLog {
   // "world gone"); throws std::invalid_argument for any other.
   void Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s);
   void Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s);
+
+  // A row of events.csv ("resumed:supervisor") and a Fault entry: where a restarted supervisor
+  // resumed.
+  void OnResumed(int cycle, int64_t tick, const std::string& detail);
+  // Resuming: what the record held.
+  const RunLogResume& resume() const { return resume_; }
 
   int cycles_completed() const { return cycles_completed_; }
   // Lines written to cycles.jsonl (the cycles whose D(k) is known).
@@ -94,6 +111,9 @@ class RunLog {
     Json row;
     metrics::Thresholds received;
   };
+  // Resuming: replays the record's entries through the handlers, writing nothing
+  // (run_log_resume.cc).
+  void LoadRecord(const std::string& path);
   // Writes the lines of the pending cycles that are ready (all of them if `all`).
   void WriteReadyCycles(bool all);
   Json RobotJson(int robot, const metrics::Solution& solution,
@@ -123,6 +143,10 @@ class RunLog {
   std::vector<RobotTick> last_robots_;
   double start_wall_ = 0.0;
   double last_summary_wall_ = 0.0;
+  bool replaying_ = false;   // LoadRecord: the handlers write nothing
+  bool resumed_ = false;     // a restarted supervisor's log
+  int last_line_cycle_ = 0;  // resuming: the last cycle cycles.jsonl already has
+  RunLogResume resume_;
 };
 
 }  // namespace bioforage::supervisor

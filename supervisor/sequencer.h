@@ -46,9 +46,15 @@ class Sequencer {
     std::optional<RwEvent> rw;
   };
   // One world tick: `on_target` lists the robots whose centre is on the active target, nearest
-  // first (the first retrieves it); travelled_m is each robot's distance since the start.
+  // first (the first retrieves it); travelled_m is each robot's distance since the start (if it
+  // goes down, a world restarted from a checkpoint, what was lost still counts for the cycle).
   Result Step(int64_t tick, double sim_time, const std::vector<int>& on_target,
               const std::vector<double>& travelled_m);
+
+  // Takes up a run that a supervisor before this one started (docs/faults.md): the Rw cycles it
+  // counted and the retrievals it recorded, in order. Afterwards the sequencer is where it was
+  // after the last of them.
+  void Resume(const std::vector<RwEvent>& cycles, const std::vector<RetrievalEvent>& retrievals);
 
   int active_target() const;  // index into the config's targets; -1 once finished
   int active_colour() const;  // config::Colour; 0 once finished
@@ -65,6 +71,8 @@ class Sequencer {
   const std::vector<int>& sequence_targets() const { return sequence_targets_; }
 
  private:
+  // Ends the run after a Rw if it is stable (until_stable_cycles) or has its cycles.
+  void FinishIfDone();
   std::vector<int> sequence_targets_;  // target index per sequence position
   std::vector<int> sequence_colours_;
   int robots_;
@@ -78,6 +86,7 @@ class Sequencer {
   std::string end_reason_;
   double last_rw_time_ = 0.0;
   std::vector<double> travelled_at_last_rw_;
+  std::vector<double> last_travelled_;  // per robot, at the previous step
   std::vector<int> retrievers_;
   metrics::StableSolution stability_;
 };

@@ -13,14 +13,29 @@
 namespace bioforage::supervisor {
 
 SupervisorStep::SupervisorStep(const config::Experiment& config, const std::string& out_dir,
-                               int domain)
+                               int domain, bool resume)
     : cfg_(config),
       sequencer_(config),
-      log_(out_dir, config, domain),
+      log_(out_dir, config, domain, RunLogOptions(),
+           resume ? RunLog::Open::kResume : RunLog::Open::kCreate),
       out_dir_(out_dir),
       alive_(config.robots()),
       thresholds_(config.robots()),
-      thresholds_cycle_(config.robots(), -1) {}
+      thresholds_cycle_(config.robots(), -1),
+      resumed_(resume) {
+  if (!resume) return;
+  const RunLogResume& from = log_.resume();
+  sequencer_.Resume(from.cycles, from.open_retrievals);
+  last_tick_ = from.last_tick > 0 ? from.last_tick : -1;
+  if (!from.cycles.empty()) last_rw_sim_time_ = from.cycles.back().sim_time;
+  for (int r = 0; r < cfg_.robots(); ++r) alive_[r] = from.last_robots[r].alive;
+  const std::string detail = "resumed from the record at tick " + std::to_string(last_tick_) +
+                             ", " + std::to_string(sequencer_.cycles_completed()) +
+                             " Rw counted, sequence position " +
+                             std::to_string(sequencer_.sequence_pos());
+  log_.OnResumed(sequencer_.cycles_completed(), last_tick_, detail);
+  spdlog::info("{}", detail);
+}
 
 TargetStateMsg SupervisorStep::Ack(int64_t tick) const {
   return TargetStateMsg{tick,
@@ -32,10 +47,15 @@ TargetStateMsg SupervisorStep::Ack(int64_t tick) const {
 }
 
 bool SupervisorStep::Accepts(const WorldStateMsg& s) const {
+  if (resumed_ && s.tick == last_tick_) return true;
   return s.tick > last_tick_ && !finished();
 }
 
 void SupervisorStep::OnWorldTick(const WorldStateMsg& s, Outputs& out) {
+  if (s.tick == last_tick_) {  // resumed: recorded before, perhaps never acknowledged
+    out.Ack(Ack(s.tick));
+    return;
+  }
   if (last_tick_ >= 0 && s.tick != last_tick_ + 1) {
     spdlog::info("world tick jumped from {} to {}", last_tick_, s.tick);
   }
