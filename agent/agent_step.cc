@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <exception>
+#include <algorithm>
 #include <filesystem>
 
 #include "core/config.h"
@@ -23,6 +24,7 @@ bool AgentStep::Accepts(const SensorFrameMsg& f) const {
 }
 
 void AgentStep::OnFrame(const SensorFrameMsg& frame) {
+  rejoined_ = seen_frame_ && last_tick_ >= 0 && frame.data.tick > last_tick_ + 1;
   frame_ = frame;
   if (seen_frame_) return;
   // A naive or restarted agent does not learn from rewards it did not live through.
@@ -44,6 +46,13 @@ std::optional<TelemetryMsg> AgentStep::LearnNext() {
   const Telemetry after = brain_.telemetry();
   return TelemetryMsg{id_,           learned_cycle_,  tick, after.colours, after.thresholds,
                       before.spikes, before.retrieved};
+}
+
+int AgentStep::Resync() {
+  const int skipped = std::max(0, frame_.cycle - learned_cycle_);
+  if (skipped > 0) learned_cycle_ = frame_.cycle;
+  pending_rewards_.erase(pending_rewards_.begin(), pending_rewards_.upper_bound(learned_cycle_));
+  return skipped;
 }
 
 MotorCommandMsg AgentStep::Act() {

@@ -7,6 +7,11 @@
 // restarted agent does not learn from Rw it did not live through: its first frame's count is
 // where it starts. The telemetry of Rw n holds the cycle's STM and spike counts from before
 // learning and the thresholds from after.
+//
+// Rejoin: a frame more than one tick after the last one answered means the world went on without
+// this agent (cut off past the world's agent_timeout_s, e.g. a network outage). Rw given while it
+// was away are not waited for: Resync() takes the frame's Rw count as learned, keeps the learned
+// thresholds, and the agent learns again from the next Rw.
 #ifndef BIOFORAGE_AGENT_AGENT_STEP_H_
 #define BIOFORAGE_AGENT_AGENT_STEP_H_
 
@@ -35,6 +40,11 @@ class AgentStep {
   void OnFrame(const SensorFrameMsg& frame);
   // Learns the next Rw the current frame announces, if it has arrived; returns its telemetry.
   std::optional<TelemetryMsg> LearnNext();
+  // The current frame comes after a gap (ticks this agent never answered): see Rejoin above.
+  bool rejoined() const { return rejoined_; }
+  // Takes every Rw the current frame announces as learned without learning from the ones not yet
+  // learned (they were given while this agent was away); returns how many were skipped.
+  int Resync();
   // Every Rw the current frame announces is learned: Act() may go.
   bool CaughtUp() const { return learned_cycle_ >= frame_.cycle; }
   // Steps the brain on the current frame (CaughtUp() must hold) and returns its answer.
@@ -55,6 +65,7 @@ class AgentStep {
   Brain brain_;
   SensorFrameMsg frame_;
   bool seen_frame_ = false;
+  bool rejoined_ = false;
   int64_t last_tick_ = -1;
   int learned_cycle_ = 0;
   std::map<int, int64_t> pending_rewards_;  // Rw cycle -> tick

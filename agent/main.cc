@@ -1,6 +1,7 @@
 // agent --id N: one robot's brain, an independent process. It knows only its own sensor frames
 // and the global reward; it keeps no shared state and never reads another agent's topics. The
-// rules (learn every announced Rw before stepping) are in agent/agent_step.h.
+// rules (learn every announced Rw before stepping; after a gap, resynchronise) are in
+// agent/agent_step.h.
 //
 // Reads:  bioforage_SensorFrame    (its own robot's frames only: partition "robot<N>")
 //         bioforage_Reward         (the global Rw)
@@ -15,6 +16,7 @@
 #include "core/util/peer_watch.h"
 #include "process/flags.h"
 #include "process/log.h"
+#include "process/network_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
 
@@ -23,11 +25,13 @@ namespace {
 
 class AgentNode {
  public:
-  AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path)
+  AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path,
+            const NetworkFlags& net)
       : cfg_(cfg),
+        net_(net),
         step_(cfg, id),
         state_path_(std::move(state_path)),
-        participant_(domain),
+        participant_(domain, dds::OnNetwork({net.peers, net.interface, net.own_address})),
         frames_(participant_, id),
         rewards_(participant_),
         commands_(participant_),
@@ -46,6 +50,7 @@ class AgentNode {
     spdlog::info("up on domain {}, waiting for the world", participant_.domain());
     const auto& t = cfg_.timing();
     PeerWatch world(t.startup_timeout_s(), t.peer_timeout_s(), NowSeconds());
+    WaitingNotice waiting("world", participant_.domain(), net_);
     for (;;) {
       if (StopRequested()) {
         spdlog::info("stopped by signal {}", StopSignal());
@@ -61,14 +66,19 @@ class AgentNode {
         if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
       });
       if (!frame) {
+        if (!world.heard()) waiting.Poll(NowSeconds());
         if (!world.Gone(NowSeconds())) continue;
+        SaveState();
+        if (!world.heard()) {
+          return NeverHeard("world", participant_.domain(), net_, world.silent_s(NowSeconds()));
+        }
         spdlog::error("no sensor frame for {:.0f} s; the world is gone, exiting",
                       world.silent_s(NowSeconds()));
-        SaveState();
         return kExitFailure;
       }
       world.Heard(NowSeconds());
       step_.OnFrame(*frame);
+      if (step_.rejoined()) Resync();
       if (!CatchUpRewards()) return kExitFailure;
       if (frame->finished) {
         spdlog::info("the run is finished (tick {}, {} Rw)", frame->data.tick,
@@ -108,11 +118,24 @@ class AgentNode {
     return true;
   }
 
+  // Back after a gap: the world went on without this agent. Rw given meanwhile are not waited for.
+  void Resync() {
+    const int from = step_.learned_cycle() + 1;
+    const int skipped = step_.Resync();
+    spdlog::info("back at tick {} (cycle {}) after a gap; {}thresholds kept, learning from Rw {} on",
+                 step_.frame().data.tick, step_.frame().cycle,
+                 skipped > 0 ? fmt::format("Rw {}..{} given while away skipped, ", from,
+                                           from + skipped - 1)
+                             : std::string(),
+                 step_.learned_cycle() + 1);
+  }
+
   void SaveState() {
     if (!state_path_.empty()) step_.SaveStateTo(state_path_);
   }
 
   const config::Experiment& cfg_;
+  const NetworkFlags& net_;
   AgentStep step_;
   std::string state_path_;
   dds::Participant participant_;
@@ -138,6 +161,8 @@ int main(int argc, char** argv) {
       ->type_name("N");
   AddConfigFlag(app, &config);
   AddDomainFlag(app, &domain);
+  NetworkFlags net;
+  AddNetworkFlags(app, &net);
   app.add_option("--state", state,
                  "File of the learned state: resumed from if it exists, saved after each Rw and "
                  "at exit (none if empty)")
@@ -150,7 +175,7 @@ int main(int argc, char** argv) {
                        " for this config's " + std::to_string(cfg.robots()) + " robots");
     }
     SetupLogging("agent " + std::to_string(id), common.log_level);  // "agent 2: ..."
-    agent::AgentNode node(cfg, id, domain, state);
+    agent::AgentNode node(cfg, id, domain, state, net);
     return node.Run();
   });
 }

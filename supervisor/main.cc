@@ -10,6 +10,7 @@
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
 #include "process/flags.h"
+#include "process/network_flags.h"
 #include "process/signals.h"
 #include "supervisor/supervisor_step.h"
 #include "transport/convert.h"
@@ -22,10 +23,12 @@ constexpr double kTelemetryWaitS = 3.0;
 
 class SupervisorNode : public SupervisorStep::Outputs {
  public:
-  SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out)
+  SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out,
+                 const NetworkFlags& net)
       : cfg_(cfg),
+        net_(net),
         step_(cfg, out, domain),
-        participant_(domain),
+        participant_(domain, dds::OnNetwork({net.peers, net.interface, net.own_address})),
         states_(participant_),
         telemetry_(participant_),
         targets_(participant_),
@@ -44,6 +47,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
     spdlog::info("domain {}, sequence {}, {} cycles; waiting for the world", participant_.domain(),
                  cfg_.sequence(), cfg_.cycles());
     PeerWatch world(cfg_.timing().startup_timeout_s(), cfg_.timing().peer_timeout_s(), start);
+    WaitingNotice waiting("world", participant_.domain(), net_);
     while (!step_.finished()) {
       if (StopRequested()) {
         spdlog::info("stopped by signal {}", StopSignal());
@@ -64,6 +68,11 @@ class SupervisorNode : public SupervisorStep::Outputs {
       if (progressed) {
         if (!world.heard()) start = now;
         world.Heard(now);
+      } else if (!world.heard() && world.Gone(now)) {
+        step_.Abort("world gone", now - start);
+        return NeverHeard("world", participant_.domain(), net_, world.silent_s(now));
+      } else if (!world.heard()) {
+        waiting.Poll(now);
       } else if (world.Gone(now)) {
         spdlog::error("no world state for {:.0f} s; the world is gone, exiting",
                       world.silent_s(now));
@@ -88,6 +97,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
   }
 
   const config::Experiment& cfg_;
+  const NetworkFlags& net_;
   SupervisorStep step_;
   dds::Participant participant_;
   topics::Subscription<topics::WorldStateTopic> states_;
@@ -112,13 +122,15 @@ int main(int argc, char** argv) {
   int domain = 0;
   AddConfigFlag(app, &config);
   AddDomainFlag(app, &domain);
+  NetworkFlags net;
+  AddNetworkFlags(app, &net);
   app.add_option("--out", out, "Folder for the run's events.csv, run.pb and summary.json")
       ->required()
       ->type_name("DIR");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
-    supervisor::SupervisorNode node(cfg, domain, out);
+    supervisor::SupervisorNode node(cfg, domain, out, net);
     return node.Run();
   });
 }

@@ -37,6 +37,7 @@ bioforage_add_tests(unit/supervisor/*_test.cc unit 120 "" bioforage_supervisor)
 bioforage_add_tests(unit/viz/*_test.cc unit 120 viz_ bioforage_viz bioforage_world bioforage_cli)
 bioforage_add_tests(unit/app/*_test.cc unit 120 app_ bioforage_cli)
 bioforage_add_tests(unit/process/*_test.cc unit 120 "" bioforage_process)
+bioforage_add_tests(unit/transport/*_test.cc unit 120 transport_ bioforage_transport)
 bioforage_add_tests(integration/*_test.cc integration 600 integration_
                     bioforage_cli bioforage_world bioforage_agent bioforage_supervisor)
 add_subdirectory(interop)  # Fast DDS reads and writes our topics; skipped (said so) without it

@@ -4,6 +4,8 @@
 #include <map>
 #include <mutex>
 
+#include <spdlog/spdlog.h>
+
 #include "transport/cyclone_log.h"
 
 namespace bioforage::dds {
@@ -66,18 +68,27 @@ Qos::Qos(const QosSpec& spec) : qos_(dds_create_qos()) {
   }
 }
 
-Participant::DomainUse::DomainUse(dds_domainid_t domain) : domain_(domain) {
+Participant::DomainUse::DomainUse(dds_domainid_t domain, const NetworkOptions& network)
+    : domain_(domain) {
   InstallCycloneLogSummary();
   const char* uri = std::getenv("CYCLONEDDS_URI");
-  if (uri != nullptr && *uri != '\0') return;
+  if (uri != nullptr && *uri != '\0') {
+    spdlog::log(network.empty() ? spdlog::level::debug : spdlog::level::info,
+                "DDS domain {}: CYCLONEDDS_URI={} configures the network{}", domain, uri,
+                network.empty() ? "" : " (--peers and --interface are ignored)");
+    return;
+  }
   DomainRegistry& reg = Registry();
   std::lock_guard<std::mutex> lock(reg.mu);
   auto it = reg.domains.find(domain);
   if (it == reg.domains.end()) {
-    const dds_entity_t d = dds_create_domain(domain, LoopbackConfigXml().c_str());
+    const std::string xml = NetworkConfigXml(LoopbackConfigXml(), network);
+    spdlog::log(network.empty() ? spdlog::level::debug : spdlog::level::info, "DDS domain {}: {}",
+                domain, DescribeNetwork(network));
+    const dds_entity_t d = dds_create_domain(domain, xml.c_str());
     // PRECONDITION_NOT_MET: the domain exists already (made by code outside this class); use it.
     if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) {
-      Check(d, "create domain " + std::to_string(domain) + " with the loopback config");
+      Check(d, "create domain " + std::to_string(domain) + " (" + DescribeNetwork(network) + ")");
     }
     reg.domains[domain] = {d > 0 ? d : 0, 1};
   } else {
@@ -96,9 +107,9 @@ Participant::DomainUse::~DomainUse() {
   reg.domains.erase(it);
 }
 
-Participant::Participant(dds_domainid_t domain)
+Participant::Participant(dds_domainid_t domain, const ParticipantOptions& options)
     : domain_(domain),
-      domain_use_(domain),
+      domain_use_(domain, options.network),
       participant_(Check(dds_create_participant(domain, nullptr, nullptr),
                          "create participant on domain " + std::to_string(domain))) {}
 

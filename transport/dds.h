@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "transport/network_config.h"
+
 namespace bioforage::dds {
 
 class DdsError : public std::runtime_error {
@@ -79,12 +81,28 @@ class Qos {
   dds_qos_t* qos_;
 };
 
+// How a participant joins its domain.
+struct ParticipantOptions {
+  // Network (issue 9): interface and unicast peers; empty: loopback only (the shipped config).
+  NetworkOptions network;
+};
+
+// Options with only the network part set (the mains' one-liner).
+inline ParticipantOptions OnNetwork(NetworkOptions network) {
+  ParticipantOptions options;
+  options.network = std::move(network);
+  return options;
+}
+
 // A domain participant on `domain`. Unless CYCLONEDDS_URI is set, the domain is first created
-// with LoopbackConfigXml(), so nothing leaves loopback by default. Cyclone's own log goes through
-// a sink that summarises repeated warnings (transport/cyclone_log.h).
+// with LoopbackConfigXml(), or with NetworkConfigXml(LoopbackConfigXml(), options.network) when
+// the options name peers or an interface, so nothing leaves loopback by default. The first
+// participant of a process on a domain logs which interface and peers it uses (at info when
+// options name peers or an interface, at debug otherwise). Cyclone's own log goes
+// through a sink that summarises repeated warnings (transport/cyclone_log.h).
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain);
+  explicit Participant(dds_domainid_t domain, const ParticipantOptions& options = {});
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
   dds_entity_t handle() const { return participant_.handle(); }
@@ -95,7 +113,7 @@ class Participant {
   // is shared by the participants of this process and deleted when the last one goes.
   class DomainUse {
    public:
-    explicit DomainUse(dds_domainid_t domain);
+    DomainUse(dds_domainid_t domain, const NetworkOptions& network);
     ~DomainUse();
     DomainUse(const DomainUse&) = delete;
     DomainUse& operator=(const DomainUse&) = delete;

@@ -16,6 +16,7 @@
 
 #include "core/util/clock.h"
 #include "process/flags.h"
+#include "process/network_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
 #include "world/world_step.h"
@@ -30,6 +31,7 @@ struct Options {
   std::string camera_dir;
   long long camera_every = 0;
   long long log_every = 2000;
+  NetworkFlags net;
 };
 
 class WorldNode {
@@ -38,7 +40,8 @@ class WorldNode {
       : cfg_(cfg),
         opt_(opt),
         step_(cfg, NowSeconds()),
-        participant_(opt.domain),
+        participant_(opt.domain,
+                     dds::OnNetwork({opt.net.peers, opt.net.interface, opt.net.own_address})),
         commands_(participant_),
         targets_(participant_),
         contacts_(participant_),
@@ -147,6 +150,7 @@ int main(int argc, char** argv) {
   world::Options opt;
   AddConfigFlag(app, &opt.config);
   AddDomainFlag(app, &opt.domain);
+  AddNetworkFlags(app, &opt.net);
   app.add_flag("--realtime", opt.realtime, "Pace the ticks at the simulated rate (wall s = sim s)");
   app.add_option("--camera-png-dir", opt.camera_dir, "Folder for camera PNGs (none if empty)")
       ->type_name("DIR");

@@ -20,9 +20,10 @@
 namespace bioforage::cli {
 
 struct Observer::Impl {
-  Impl(int domain, const config::Experiment& c, const ViewOptions& view, const std::string& out_dir)
+  Impl(int domain, const config::Experiment& c, const ViewOptions& view, const std::string& out_dir,
+       const NetworkFlags& net)
       : cfg(c),
-        participant(domain),
+        participant(domain, dds::OnNetwork({net.peers, net.interface, net.own_address})),
         target_topic(participant, &bioforage_msg_TargetState_desc, topics::kTargetState),
         reward_topic(participant, &bioforage_msg_Reward_desc, topics::kReward),
         contact_topic(participant, &bioforage_msg_TargetContact_desc, topics::kTargetContact),
@@ -201,8 +202,8 @@ struct Observer::Impl {
 };
 
 Observer::Observer(int domain, const config::Experiment& cfg, const ViewOptions& view,
-                   const std::string& out)
-    : impl_(std::make_unique<Impl>(domain, cfg, view, out)) {}
+                   const std::string& out, const NetworkFlags& net)
+    : impl_(std::make_unique<Impl>(domain, cfg, view, out, net)) {}
 Observer::~Observer() = default;
 void Observer::Poll(std::chrono::milliseconds timeout) { impl_->Poll(timeout); }
 int Observer::cycle() const { return impl_->cycle; }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/proto/config.pb.h"
+#include "process/network_flags.h"
 
 namespace bioforage::cli {
 
@@ -19,8 +20,9 @@ struct ViewOptions {
 
 class Observer {
  public:
+  // `net`: --peers / --interface of the launcher (default: loopback).
   Observer(int domain, const config::Experiment& cfg, const ViewOptions& view,
-           const std::string& out);
+           const std::string& out, const NetworkFlags& net = {});
   ~Observer();
   // Takes what arrived, waiting up to `timeout` for something.
   void Poll(std::chrono::milliseconds timeout);

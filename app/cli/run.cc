@@ -22,6 +22,7 @@
 #include "app/cli/closing_summary.h"
 #include "app/cli/commands.h"
 #include "app/cli/live_view.h"
+#include "app/cli/run_parts.h"
 #include "app/report/run_report.h"
 #include "core/config.h"
 #include "core/util/atomic_file.h"
@@ -29,6 +30,7 @@
 #include "process/child.h"
 #include "process/domain_lock.h"
 #include "process/flags.h"
+#include "process/network_flags.h"
 #include "process/paths.h"
 #include "process/signals.h"
 
@@ -60,6 +62,8 @@ struct RunFlags {
   bool no_pictures = false;
   std::string kill_agent;
   ViewOptions view;
+  NetworkFlags net;     // --peers, --interface: passed on to every process
+  RunPartFlags parts;   // --only, --ids (app/cli/run_parts.h)
   // Which of the experiment's fields the command line overrides.
   CLI::Option* robots_opt = nullptr;
   CLI::Option* cycles_opt = nullptr;
@@ -125,6 +129,8 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
                "At the end, skip the run's pictures and report.html (the closing summary stays)");
   app.add_flag("--agent-state", f->agent_state,
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
+  AddNetworkFlags(app, &f->net);
+  AddRunPartFlags(app, &f->parts);
   app.footer(
       "Starts the world, the supervisor and N agents over DDS (loopback); at the end writes the "
       "run's pictures and report.html into OUT and prints a closing summary. Exit codes: 0 when "
@@ -218,7 +224,8 @@ class Launcher {
   Launcher(config::Experiment cfg, const RunFlags& flags)
       : cfg_(std::move(cfg)),
         flags_(flags),
-        kill_(ParseKillAgent(flags.kill_agent, cfg_.robots())) {}
+        kill_(ParseKillAgent(flags.kill_agent, cfg_.robots())),
+        parts_(ResolveRunParts(flags.parts, cfg_.robots(), flags.domain_opt->count() > 0)) {}
 
   int Run() {
     if (flags_.domain_opt->count() > 0) {
@@ -237,10 +244,11 @@ class Launcher {
                             ExperimentToText(cfg_));
     tty_ = isatty(1) && !flags_.quiet;
     // The observer joins first so it sees every event of the run.
-    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_);
+    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_, flags_.net);
     StartProcesses();
     spdlog::info("{} robots, {} cycles, seed {}, domain {}, output in {}", cfg_.robots(),
                  cfg_.cycles(), cfg_.seed(), domain_, out_);
+    LogParts();
     const double start = NowSeconds();
     const int result = FollowRun(start);
     if (interrupted_) return result;
@@ -256,7 +264,7 @@ class Launcher {
           observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
       std::fflush(stdout);
     }
-    if (result == kExitOk || result == kExitMaxSimTime) {
+    if (parts_.supervisor && (result == kExitOk || result == kExitMaxSimTime)) {
       const RunPictures pictures =
           flags_.no_pictures ? RunPictures{{}, "--no-pictures"} : WriteRunPictures(out_);
       std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
@@ -273,6 +281,8 @@ class Launcher {
       std::vector<std::string> args = {bin + "/" + exe, "--config", config_path_, "--domain",
                                        std::to_string(domain_)};
       args.insert(args.end(), extra.begin(), extra.end());
+      const std::vector<std::string> net = flags_.net.AsArgs();
+      args.insert(args.end(), net.begin(), net.end());
       ChildOptions options;
       options.log = out_ + "/logs/" + name + ".log";
       // A launcher killed outright (SIGKILL, a test's deadline) still stops its run.
@@ -281,9 +291,9 @@ class Launcher {
     };
     std::vector<std::string> world_args;
     if (flags_.realtime) world_args.push_back("--realtime");
-    start("world", "world", world_args);
-    start("supervisor", "supervisor", {"--out", out_});
-    for (int r = 0; r < cfg_.robots(); ++r) {
+    if (parts_.world) start("world", "world", world_args);
+    if (parts_.supervisor) start("supervisor", "supervisor", {"--out", out_});
+    for (int r : parts_.agents) {
       std::vector<std::string> extra = {"--id", std::to_string(r)};
       if (flags_.agent_state) {
         extra.push_back("--state");
@@ -336,7 +346,7 @@ class Launcher {
       return kExitFailure;
     }
     if (name == "world") {
-      if (code == kExitOk) return -1;  // finished: the supervisor follows
+      if (code == kExitOk) return parts_.supervisor ? -1 : PartEnded(code);  // finished
       EndProgressLine();
       spdlog::error("the world failed ({}); see {}/logs/world.log", status, out_);
       return kExitFailure;
@@ -345,7 +355,25 @@ class Launcher {
       EndProgressLine();
       spdlog::warn("{} exited ({}); the run goes on without it", name, status);
     }
+    if (!parts_.supervisor) return PartEnded(code);
     return -1;
+  }
+
+  // A part without the supervisor (--only) is over once every process it started has ended.
+  int PartEnded(int code) {
+    if (code != kExitOk) part_result_ = kExitFailure;
+    if (++ended_ < children_.size()) return -1;
+    EndProgressLine();
+    spdlog::info("{}: every process of this part has ended", parts_.Describe());
+    return part_result_;
+  }
+
+  void LogParts() {
+    if (flags_.net.given()) spdlog::info("network: peers {}", flags_.net.Describe());
+    if (parts_.whole) return;
+    spdlog::info("this host runs {} of the run on domain {}", parts_.Describe(), domain_);
+    const std::string hint = OtherHostsHint(parts_, cfg_.robots(), domain_, flags_.net);
+    if (parts_.world && !hint.empty()) spdlog::info("on the other hosts: {}", hint);
   }
 
   // Fault injection: SIGKILL one agent once the given number of Rw cycles is done.
@@ -402,6 +430,9 @@ class Launcher {
   config::Experiment cfg_;
   const RunFlags& flags_;
   KillAgent kill_;
+  RunParts parts_;
+  size_t ended_ = 0;             // processes ended, for a part without the supervisor
+  int part_result_ = kExitOk;
   std::optional<DomainLock> lock_;
   int domain_ = 0;
   std::string out_;

@@ -25,6 +25,7 @@
 #include "core/colours.h"
 #include "core/util/clock.h"
 #include "process/flags.h"
+#include "process/network_flags.h"
 #include "process/signals.h"
 #include "transport/dds.h"
 
@@ -315,8 +316,9 @@ struct Rate {
   }
 };
 
-int ListTopics(int domain, double wait_s, bool rates) {
-  dds::Participant participant(domain);
+int ListTopics(int domain, double wait_s, bool rates, const NetworkFlags& net) {
+  dds::Participant participant(domain,
+                               dds::OnNetwork({net.peers, net.interface, net.own_address}));
   const dds_entity_t p = participant.handle();
   dds::Entity pubs(
       dds::Check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
@@ -384,12 +386,14 @@ struct EchoOptions {
   long long count = 0;   // 0: until stopped
   double timeout_s = 0;  // 0: none
   bool rate = false;
+  NetworkFlags net;
 };
 
 int Echo(const EchoOptions& opt) {
   const TopicEntry* e = FindTopic(opt.topic);
   if (e == nullptr) throw UsageError("TOPIC: no topic '" + opt.topic + "'");
-  dds::Participant participant(opt.domain);
+  dds::Participant participant(
+      opt.domain, dds::OnNetwork({opt.net.peers, opt.net.interface, opt.net.own_address}));
   dds::WaitSet waitset(participant);
   std::unique_ptr<EchoReader> sub = e->subscribe(participant, waitset, opt.robot);
   std::fprintf(stderr, "bioforage echo: %s (%s) on domain %d%s; Ctrl-C stops\n", e->name.c_str(),
@@ -460,6 +464,8 @@ int TopicsMain(int argc, char** argv) {
   double wait_s = 2.0;
   bool rates = false, markdown = false;
   AddDomainFlag(app, &domain);
+  NetworkFlags net;
+  AddNetworkFlags(app, &net);
   app.add_option("--wait", wait_s, "How long to listen for discovery (and rates), s")
       ->check(CLI::PositiveNumber)
       ->type_name("S")
@@ -473,7 +479,7 @@ int TopicsMain(int argc, char** argv) {
       std::fputs(TopicTableMarkdown().c_str(), stdout);
       return kExitOk;
     }
-    return ListTopics(domain, wait_s, rates);
+    return ListTopics(domain, wait_s, rates, net);
   });
 }
 
@@ -489,6 +495,7 @@ int EchoMain(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember(TopicNames()));
   AddDomainFlag(app, &opt.domain);
+  AddNetworkFlags(app, &opt.net);
   app.add_option("--robot", opt.robot,
                  "Only robot N's samples (sensor frames: its partition); default every robot")
       ->check(CLI::NonNegativeNumber)

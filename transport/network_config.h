@@ -1,0 +1,37 @@
+// The Cyclone DDS XML for a participant that talks to other hosts: the shipped config
+// (configs/cyclonedds.xml: message size, lease, participant index range, multicast off) with its
+// interface and unicast peers replaced. Pure string building: names are resolved by the caller
+// (process/network_flags.h), so this is unit-tested without a network.
+#ifndef BIOFORAGE_TRANSPORT_NETWORK_CONFIG_H_
+#define BIOFORAGE_TRANSPORT_NETWORK_CONFIG_H_
+
+#include <string>
+#include <vector>
+
+namespace bioforage::dds {
+
+// Where a participant's traffic goes. Empty (the default): the shipped loopback config as is.
+struct NetworkOptions {
+  std::vector<std::string> peers;  // unicast peers (addresses or names Cyclone resolves)
+  std::string interface;           // interface name ("eth0") or address ("10.1.0.2"); empty: lo
+  std::string own_address;         // this host's address on that interface, added to the peers
+  bool empty() const { return peers.empty() && interface.empty() && own_address.empty(); }
+};
+
+// The peers Cyclone is given: `own_address` first (without it, two participants on the same host
+// never find each other once multicast is off), then `peers` in order, each once.
+std::vector<std::string> EffectivePeers(const NetworkOptions& net);
+
+// `shipped` with its <Interfaces> block replaced by `net.interface` (an address when it parses as
+// an IPv4 or IPv6 address, a name otherwise) and its <Peers> block by EffectivePeers(net).
+// Returns `shipped` unchanged when `net` is empty. Throws std::invalid_argument when `shipped`
+// lacks either block or a value holds a character that cannot stand in an XML attribute.
+std::string NetworkConfigXml(const std::string& shipped, const NetworkOptions& net);
+
+// One line for the log: "interface eth0, peers 10.1.0.2, 10.1.0.1" ("interface lo, peers
+// 127.0.0.1" for the shipped config).
+std::string DescribeNetwork(const NetworkOptions& net);
+
+}  // namespace bioforage::dds
+
+#endif  // BIOFORAGE_TRANSPORT_NETWORK_CONFIG_H_
