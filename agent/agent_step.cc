@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <exception>
-#include <algorithm>
 #include <filesystem>
 
 #include "core/config.h"
@@ -24,9 +23,12 @@ bool AgentStep::Accepts(const SensorFrameMsg& f) const {
 }
 
 void AgentStep::OnFrame(const SensorFrameMsg& frame) {
-  rejoined_ = seen_frame_ && last_tick_ >= 0 && frame.data.tick > last_tick_ + 1;
+  rejoin_ = Rejoin{};
   frame_ = frame;
-  if (seen_frame_) return;
+  if (seen_frame_) {
+    if (last_tick_ >= 0 && frame.data.tick > last_tick_ + 1) Resync();
+    return;
+  }
   // A naive or restarted agent does not learn from rewards it did not live through.
   learned_cycle_ = frame.cycle;
   seen_frame_ = true;
@@ -48,11 +50,13 @@ std::optional<TelemetryMsg> AgentStep::LearnNext() {
                       before.spikes, before.retrieved};
 }
 
-int AgentStep::Resync() {
-  const int skipped = std::max(0, frame_.cycle - learned_cycle_);
-  if (skipped > 0) learned_cycle_ = frame_.cycle;
+void AgentStep::Resync() {
+  rejoin_.gap_ticks = frame_.data.tick - last_tick_ - 1;
+  rejoin_.last_answered = last_tick_;
+  rejoin_.skipped_from = learned_cycle_ + 1;
+  rejoin_.skipped_to = frame_.cycle;
+  if (frame_.cycle > learned_cycle_) learned_cycle_ = frame_.cycle;
   pending_rewards_.erase(pending_rewards_.begin(), pending_rewards_.upper_bound(learned_cycle_));
-  return skipped;
 }
 
 MotorCommandMsg AgentStep::Act() {

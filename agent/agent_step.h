@@ -9,9 +9,11 @@
 // learning and the thresholds from after.
 //
 // Rejoin: a frame more than one tick after the last one answered means the world went on without
-// this agent (cut off past the world's agent_timeout_s, e.g. a network outage). Rw given while it
-// was away are not waited for: Resync() takes the frame's Rw count as learned, keeps the learned
-// thresholds, and the agent learns again from the next Rw.
+// this agent (it was cut off past the world's agent_timeout_s, e.g. a network outage, and the
+// world dropped it). OnFrame then resynchronises: the Rw the frame announces are taken as learned
+// without learning from them (those given while it was away, and one it may still be waiting
+// for, are not waited for), the learned thresholds are kept, and the agent learns again from the
+// next Rw. A run without a gap is unchanged (lockstep never skips a live agent's tick).
 #ifndef BIOFORAGE_AGENT_AGENT_STEP_H_
 #define BIOFORAGE_AGENT_AGENT_STEP_H_
 
@@ -36,15 +38,20 @@ class AgentStep {
   // Whether a frame is one to act on: this robot's, newer than the last answered (the final
   // frame repeats the last tick with `finished` set).
   bool Accepts(const SensorFrameMsg& frame) const;
-  // The frame to act on next (one Accepts); the first one sets where learning starts.
+  // The frame to act on next (one Accepts); the first one sets where learning starts; one after
+  // a gap resynchronises (see Rejoin above).
   void OnFrame(const SensorFrameMsg& frame);
   // Learns the next Rw the current frame announces, if it has arrived; returns its telemetry.
   std::optional<TelemetryMsg> LearnNext();
-  // The current frame comes after a gap (ticks this agent never answered): see Rejoin above.
-  bool rejoined() const { return rejoined_; }
-  // Takes every Rw the current frame announces as learned without learning from the ones not yet
-  // learned (they were given while this agent was away); returns how many were skipped.
-  int Resync();
+  // What the current frame's resynchronisation did (see Rejoin above); `gap_ticks` 0: none.
+  struct Rejoin {
+    int64_t gap_ticks = 0;       // ticks the world went on without this agent
+    int64_t last_answered = -1;  // the last tick it answered before the gap
+    int skipped_from = 0;        // Rw skipped_from .. skipped_to not learned (none if from > to)
+    int skipped_to = -1;
+  };
+  bool rejoined() const { return rejoin_.gap_ticks > 0; }
+  const Rejoin& rejoin() const { return rejoin_; }
   // Every Rw the current frame announces is learned: Act() may go.
   bool CaughtUp() const { return learned_cycle_ >= frame_.cycle; }
   // Steps the brain on the current frame (CaughtUp() must hold) and returns its answer.
@@ -61,11 +68,14 @@ class AgentStep {
   const Brain& brain() const { return brain_; }
 
  private:
+  // After a gap: see Rejoin above.
+  void Resync();
+
   int id_;
   Brain brain_;
   SensorFrameMsg frame_;
   bool seen_frame_ = false;
-  bool rejoined_ = false;
+  Rejoin rejoin_;
   int64_t last_tick_ = -1;
   int learned_cycle_ = 0;
   std::map<int, int64_t> pending_rewards_;  // Rw cycle -> tick

@@ -8,9 +8,12 @@
 // Writes: bioforage_MotorCommand   (its wheel speeds for each tick; a hello at start)
 //         bioforage_AgentTelemetry (thresholds and spike counts after each Rw, for observers)
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <optional>
 
+#include "agent/agent_claim.h"
 #include "agent/agent_step.h"
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
@@ -19,6 +22,7 @@
 #include "process/network_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
+#include "transport/participant_directory.h"
 
 namespace bioforage::agent {
 namespace {
@@ -31,7 +35,10 @@ class AgentNode {
         net_(net),
         step_(cfg, id),
         state_path_(std::move(state_path)),
-        participant_(domain, dds::OnNetwork({net.peers, net.interface, net.own_address})),
+        // Past the DDS lease (3 s), so a killed agent's restart is not refused.
+        claim_(MyClaim(id), cfg.timing().agent_timeout_s() + 3.0),
+        participant_(domain, Options(net, claim_.mine())),
+        directory_(participant_),
         frames_(participant_, id),
         rewards_(participant_),
         commands_(participant_),
@@ -51,83 +58,136 @@ class AgentNode {
     const auto& t = cfg_.timing();
     PeerWatch world(t.startup_timeout_s(), t.peer_timeout_s(), NowSeconds());
     WaitingNotice waiting("world", participant_.domain(), net_);
+    bool unanswered = false;  // a frame has come that is not answered yet
+    double rw_wait_since = 0;
     for (;;) {
       if (StopRequested()) {
         spdlog::info("stopped by signal {}", StopSignal());
         SaveState();
         return ExitCodeForSignal(StopSignal());
       }
-      waitset_.Wait(std::chrono::milliseconds(100));
+      waitset_.Wait(std::chrono::milliseconds(unanswered ? 50 : 100));
       DrainRewards();
-      std::optional<SensorFrameMsg> frame;
-      frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
-        if (f == nullptr) return;
-        SensorFrameMsg m = convert::FromSample(*f);
-        if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
-      });
-      if (!frame) {
-        if (!world.heard()) waiting.Poll(NowSeconds());
-        if (!world.Gone(NowSeconds())) continue;
+      const double now = NowSeconds();
+      if (const int refused = CheckClaim(now, false); refused >= 0) return refused;
+      if (std::optional<SensorFrameMsg> frame = TakeNewestFrame()) {
+        world.Heard(now);
+        step_.OnFrame(*frame);
+        if (step_.rejoined()) LogRejoin();
+        unanswered = true;
+        rw_wait_since = now;
+      } else if (!unanswered) {
+        if (!world.heard()) waiting.Poll(now);
+        if (!world.Gone(now)) continue;
         SaveState();
-        if (!world.heard()) {
-          return NeverHeard("world", participant_.domain(), net_, world.silent_s(NowSeconds()));
-        }
+        if (!world.heard())
+          return NeverHeard("world", participant_.domain(), net_, world.silent_s(now));
         spdlog::error("no sensor frame for {:.0f} s; the world is gone, exiting",
-                      world.silent_s(NowSeconds()));
+                      world.silent_s(now));
         return kExitFailure;
       }
-      world.Heard(NowSeconds());
-      step_.OnFrame(*frame);
-      if (step_.rejoined()) Resync();
-      if (!CatchUpRewards()) return kExitFailure;
-      if (frame->finished) {
-        spdlog::info("the run is finished (tick {}, {} Rw)", frame->data.tick,
+      LearnArrived();
+      if (!step_.CaughtUp()) {
+        // Waiting for a late Rw; a newer frame (the world went on without this agent) ends it.
+        if (now - rw_wait_since <= t.peer_timeout_s()) continue;
+        spdlog::error("Rw {} announced but never received; exiting", step_.learned_cycle() + 1);
+        return kExitFailure;
+      }
+      if (step_.frame().finished) {
+        spdlog::info("the run is finished (tick {}, {} Rw)", step_.frame().data.tick,
                      step_.learned_cycle());
         SaveState();
         dds_wait_for_acks(telemetry_.handle(), DDS_SECS(2));
         return kExitOk;
       }
+      // Before the first answer, look again: another agent with this id is known by now.
+      if (const int refused = CheckClaim(now, !answered_once_); refused >= 0) return refused;
+      if (claim_verdict_ != ClaimWatch::Verdict::kFree) continue;  // another agent drives it
+      answered_once_ = true;
       convert::Write(commands_, step_.Act());
+      unanswered = false;
     }
   }
 
  private:
+  static AgentClaim MyClaim(int id) {
+    AgentClaim c;
+    c.id = id;
+    char host[256] = {0};
+    gethostname(host, sizeof host - 1);
+    c.host = host;
+    c.pid = getpid();
+    c.since_s =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    return c;
+  }
+
+  static dds::ParticipantOptions Options(const NetworkFlags& net, const AgentClaim& claim) {
+    dds::ParticipantOptions o = dds::OnNetwork(net.resolved);
+    o.user_data = claim.ToText();
+    return o;
+  }
+
+  // Another agent with this id (agent_claim.h): returns the exit code when this one is refused,
+  // else -1. Looks at the directory at most every 0.25 s, or now if `force`.
+  int CheckClaim(double now, bool force) {
+    if (!force && now - claim_checked_ < 0.25) return -1;
+    claim_checked_ = now;
+    const ClaimWatch::Verdict before = claim_verdict_;
+    claim_verdict_ = claim_.Check(directory_.OthersUserData(), now);
+    for (const AgentClaim& r : claim_.TakeNewlyRefused()) {
+      spdlog::warn(
+          "a second agent {} ({}) was started; it is refused, this one ({}) keeps robot {}",
+          claim_.mine().id, r.Describe(), claim_.mine().Describe(), claim_.mine().id);
+    }
+    if (claim_verdict_ == ClaimWatch::Verdict::kRefused) {
+      spdlog::error("refused: agent {} already runs on {}; this one ({}) exits", claim_.mine().id,
+                    claim_.holder().Describe(), claim_.mine().Describe());
+      return kExitBadInput;
+    }
+    if (claim_verdict_ == ClaimWatch::Verdict::kWait && before != claim_verdict_) {
+      spdlog::warn("agent {} already runs on {}; this one ({}) waits for it to go",
+                   claim_.mine().id, claim_.holder().Describe(), claim_.mine().Describe());
+    }
+    return -1;
+  }
+
   void DrainRewards() {
     rewards_.TakeAll([&](const bioforage_msg_Reward* r, const dds_sample_info_t&) {
       if (r != nullptr) step_.OnReward(convert::FromSample(*r));
     });
   }
 
-  // Learns every Rw the frame announces, waiting for late ones. False if they never come.
-  bool CatchUpRewards() {
-    const double timeout = cfg_.timing().peer_timeout_s();
-    const PeerWatch supervisor(timeout, timeout, NowSeconds());
-    while (!step_.CaughtUp()) {
-      DrainRewards();
-      if (std::optional<TelemetryMsg> t = step_.LearnNext()) {
-        convert::Write(telemetry_, *t);
-        SaveState();
-        continue;
-      }
-      if (supervisor.Gone(NowSeconds())) {
-        spdlog::error("Rw {} announced but never received; exiting", step_.learned_cycle() + 1);
-        return false;
-      }
-      rewards_.Wait(std::chrono::milliseconds(50));
-    }
-    return true;
+  // The newest of this robot's frames that arrived and are to be acted on, if any.
+  std::optional<SensorFrameMsg> TakeNewestFrame() {
+    std::optional<SensorFrameMsg> frame;
+    frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
+      if (f == nullptr) return;
+      SensorFrameMsg m = convert::FromSample(*f);
+      if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
+    });
+    return frame;
   }
 
-  // Back after a gap: the world went on without this agent. Rw given meanwhile are not waited for.
-  void Resync() {
-    const int from = step_.learned_cycle() + 1;
-    const int skipped = step_.Resync();
-    spdlog::info("back at tick {} (cycle {}) after a gap; {}thresholds kept, learning from Rw {} on",
-                 step_.frame().data.tick, step_.frame().cycle,
-                 skipped > 0 ? fmt::format("Rw {}..{} given while away skipped, ", from,
-                                           from + skipped - 1)
-                             : std::string(),
-                 step_.learned_cycle() + 1);
+  // Learns every announced Rw that has arrived, in order.
+  void LearnArrived() {
+    while (std::optional<TelemetryMsg> t = step_.LearnNext()) {
+      convert::Write(telemetry_, *t);
+      SaveState();
+    }
+  }
+
+  // Back after the world went on without this agent (agent_step.h, Rejoin).
+  void LogRejoin() {
+    const AgentStep::Rejoin& r = step_.rejoin();
+    spdlog::info(
+        "back at tick {} (cycle {}) after {} ticks without this agent (last answered: tick {}); "
+        "{}thresholds kept, learning from Rw {} on",
+        step_.frame().data.tick, step_.frame().cycle, r.gap_ticks, r.last_answered,
+        r.skipped_from <= r.skipped_to
+            ? fmt::format("Rw {}..{} given meanwhile skipped, ", r.skipped_from, r.skipped_to)
+            : std::string(),
+        step_.learned_cycle() + 1);
   }
 
   void SaveState() {
@@ -138,7 +198,12 @@ class AgentNode {
   const NetworkFlags& net_;
   AgentStep step_;
   std::string state_path_;
+  ClaimWatch claim_;
+  ClaimWatch::Verdict claim_verdict_ = ClaimWatch::Verdict::kFree;
+  double claim_checked_ = -1e9;
+  bool answered_once_ = false;
   dds::Participant participant_;
+  dds::ParticipantDirectory directory_;
   topics::Subscription<topics::SensorFrameTopic> frames_;
   topics::Subscription<topics::RewardTopic> rewards_;
   topics::Publication<topics::MotorCommandTopic> commands_;

@@ -4,14 +4,13 @@
 #include <ifaddrs.h>
 #include <netdb.h>
 #include <netinet/in.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <optional>
-
-#include <spdlog/spdlog.h>
 
 #include "core/exit_codes.h"
 
@@ -115,22 +114,20 @@ std::vector<std::string> NetworkFlags::AsArgs() const {
 
 std::string NetworkFlags::Describe() const {
   if (!given()) return "loopback";
-  return (peers.empty() ? std::string("no peers") : Join(peers, ", ")) + " via " +
-         interface_name + " (" + own_address + ")";
+  return (resolved.peers.empty() ? std::string("no peers") : Join(resolved.peers, ", ")) + " via " +
+         interface_name + " (" + resolved.own_address + ")";
 }
 
 void ResolveNetworkFlags(NetworkFlags* f) {
-  f->peers.clear();
-  f->interface.clear();
+  f->resolved = NetworkOptions{};
   f->interface_name.clear();
-  f->own_address.clear();
   if (!f->given()) return;
   const std::vector<Interface> all = Interfaces();
   std::string why;
   for (const std::string& p : f->peers_given) {
     std::optional<std::string> addr = Resolve(p, &why);
     if (!addr) throw CLI::ValidationError("--peers", "cannot resolve '" + p + "': " + why);
-    f->peers.push_back(*addr);
+    f->resolved.peers.push_back(*addr);
   }
   std::optional<Interface> iface;
   if (!f->interface_given.empty()) {
@@ -141,33 +138,32 @@ void ResolveNetworkFlags(NetworkFlags* f) {
                                                     ")");
     }
   }
-  for (size_t i = 0; i < f->peers.size(); ++i) {
-    const std::string& p = f->peers[i];
+  for (size_t i = 0; i < f->resolved.peers.size(); ++i) {
+    const std::string& p = f->resolved.peers[i];
     std::optional<std::string> src = RouteSource(p, &why);
     if (!src) {
-      throw CLI::ValidationError("--peers", "no route from this host to '" + f->peers_given[i] +
-                                                "' (" + p + "): " + why);
+      throw CLI::ValidationError(
+          "--peers", "no route from this host to '" + f->peers_given[i] + "' (" + p + "): " + why);
     }
     if (!iface) iface = FindInterface(all, *src);
     const bool local = FindInterface(all, p).has_value();
     if (iface && *src != iface->address && !local) {
-      throw CLI::ValidationError(
-          "--peers", "'" + f->peers_given[i] + "' (" + p + ") is reached from " + *src +
-                         ", not through --interface " + iface->name + " (" + iface->address +
-                         "): DDS would never reach it");
+      throw CLI::ValidationError("--peers", "'" + f->peers_given[i] + "' (" + p +
+                                                ") is reached from " + *src +
+                                                ", not through --interface " + iface->name + " (" +
+                                                iface->address + "): DDS would never reach it");
     }
   }
   if (!iface) {
-    throw CLI::ValidationError("--peers", "found no interface of this host toward " +
-                                              Join(f->peers_given, ","));
+    throw CLI::ValidationError(
+        "--peers", "found no interface of this host toward " + Join(f->peers_given, ","));
   }
-  f->interface = iface->address;
+  f->resolved.interface = iface->address;
+  f->resolved.own_address = iface->address;
   f->interface_name = iface->name;
-  f->own_address = iface->address;
 }
 
-WaitingNotice::WaitingNotice(std::string peer, int domain, const NetworkFlags& net,
-                             double every_s)
+WaitingNotice::WaitingNotice(std::string peer, int domain, const NetworkFlags& net, double every_s)
     : peer_(std::move(peer)), domain_(domain), where_(net.Describe()), every_s_(every_s) {}
 
 void WaitingNotice::Poll(double now_s) {
@@ -182,9 +178,10 @@ int NeverHeard(const std::string& peer, int domain, const NetworkFlags& net, dou
                   peer, domain, waited_s, peer);
     return kExitFailure;
   }
-  spdlog::error("--peers {}: no {} reached on domain {} in {:.0f} s ({}); check the peer list, "
-                "the domain and the firewall (docs/deploy.md)",
-                Join(net.peers_given, ","), peer, domain, waited_s, net.Describe());
+  spdlog::error(
+      "--peers {}: no {} reached on domain {} in {:.0f} s ({}); check the peer list, "
+      "the domain and the firewall (docs/deploy.md)",
+      Join(net.peers_given, ","), peer, domain, waited_s, net.Describe());
   return kExitBadInput;
 }
 

@@ -2,14 +2,14 @@
 //
 //   NetworkFlags net;
 //   AddNetworkFlags(app, &net);
-//   ... dds::Participant participant(domain, {{net.peers, net.interface, net.own_address}});
+//   ... dds::Participant participant(domain, dds::OnNetwork(net.resolved));
 //
-// After parsing, `peers` holds the peers' addresses (names resolved once, at start), `interface`
-// the interface's address and `own_address` this host's address on it (Cyclone needs it among the
-// peers, or two processes on the same host never find each other with multicast off). Without
-// either flag all three stay empty: loopback only. Bad input exits kExitBadInput (2) at start,
-// naming the flag and value: an unresolvable peer, an unknown interface, a peer this host has no
-// route to.
+// After parsing, `resolved.peers` holds the peers' addresses (names resolved once, at start),
+// `resolved.interface` the interface's address and `resolved.own_address` this host's address on
+// it (Cyclone needs it among the peers, or two processes on the same host never find each other
+// with multicast off). Without either flag `resolved` stays empty: loopback only. Bad input exits
+// kExitBadInput (2) at start, naming the flag and value: an unresolvable peer, an unknown
+// interface, a peer this host has no route to.
 #ifndef BIOFORAGE_PROCESS_NETWORK_FLAGS_H_
 #define BIOFORAGE_PROCESS_NETWORK_FLAGS_H_
 
@@ -17,16 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "core/network_options.h"
+
 namespace bioforage {
 
 struct NetworkFlags {
   std::vector<std::string> peers_given;  // --peers as typed (names or addresses)
   std::string interface_given;           // --interface as typed (a name or an address)
-  // Resolved after parsing:
-  std::vector<std::string> peers;  // the peers' addresses
-  std::string interface;           // the interface's address
-  std::string interface_name;      // its name ("eth0"), for messages
-  std::string own_address;         // this host's address there
+  // Resolved after parsing: the peers' addresses, the interface's address, this host's address.
+  NetworkOptions resolved;
+  std::string interface_name;  // the interface's name ("eth0"), for messages
   bool given() const { return !peers_given.empty() || !interface_given.empty(); }
   // "--peers a,b --interface eth0" (what was typed, for a child's command line), or "".
   std::vector<std::string> AsArgs() const;

@@ -28,7 +28,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
       : cfg_(cfg),
         net_(net),
         step_(cfg, out, domain),
-        participant_(domain, dds::OnNetwork({net.peers, net.interface, net.own_address})),
+        participant_(domain, dds::OnNetwork(net.resolved)),
         states_(participant_),
         telemetry_(participant_),
         targets_(participant_),

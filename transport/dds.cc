@@ -1,10 +1,10 @@
 #include "transport/dds.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cstdlib>
 #include <map>
 #include <mutex>
-
-#include <spdlog/spdlog.h>
 
 #include "transport/cyclone_log.h"
 
@@ -107,11 +107,25 @@ Participant::DomainUse::~DomainUse() {
   reg.domains.erase(it);
 }
 
+namespace {
+
+dds_entity_t CreateParticipant(dds_domainid_t domain, const ParticipantOptions& options) {
+  dds_qos_t* qos = nullptr;
+  if (!options.user_data.empty()) {
+    qos = dds_create_qos();
+    dds_qset_userdata(qos, options.user_data.data(), options.user_data.size());
+  }
+  const dds_entity_t p = dds_create_participant(domain, qos, nullptr);
+  if (qos != nullptr) dds_delete_qos(qos);
+  return Check(p, "create participant on domain " + std::to_string(domain));
+}
+
+}  // namespace
+
 Participant::Participant(dds_domainid_t domain, const ParticipantOptions& options)
     : domain_(domain),
       domain_use_(domain, options.network),
-      participant_(Check(dds_create_participant(domain, nullptr, nullptr),
-                         "create participant on domain " + std::to_string(domain))) {}
+      participant_(CreateParticipant(domain, options)) {}
 
 Entity MakePublisher(const Participant& participant, const std::string& partition) {
   if (partition.empty()) return Entity();

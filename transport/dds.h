@@ -85,6 +85,9 @@ class Qos {
 struct ParticipantOptions {
   // Network (issue 9): interface and unicast peers; empty: loopback only (the shipped config).
   NetworkOptions network;
+  // The participant's USER_DATA QoS, seen by every other participant (ParticipantDirectory);
+  // empty: none.
+  std::string user_data;
 };
 
 // Options with only the network part set (the mains' one-liner).

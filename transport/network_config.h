@@ -8,15 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "core/network_options.h"
+
 namespace bioforage::dds {
 
-// Where a participant's traffic goes. Empty (the default): the shipped loopback config as is.
-struct NetworkOptions {
-  std::vector<std::string> peers;  // unicast peers (addresses or names Cyclone resolves)
-  std::string interface;           // interface name ("eth0") or address ("10.1.0.2"); empty: lo
-  std::string own_address;         // this host's address on that interface, added to the peers
-  bool empty() const { return peers.empty() && interface.empty() && own_address.empty(); }
-};
+using ::bioforage::NetworkOptions;
 
 // The peers Cyclone is given: `own_address` first (without it, two participants on the same host
 // never find each other once multicast is off), then `peers` in order, each once.

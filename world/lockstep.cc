@@ -32,8 +32,10 @@ Lockstep::CommandResult Lockstep::OnCommand(int robot, int64_t tick, uint64_t wr
     s.answered = false;
     s.waiting_since_s = now_s;
     joined = true;
-  } else if (s.writer != writer) {
-    s.writer = writer;  // restarted faster than it was noticed gone
+  } else if (s.writer != writer && tick >= 0) {
+    // Restarted faster than it was noticed gone. (A hello alone does not take the robot: it may
+    // come from a second agent with this id, which refuses itself, agent/agent_claim.h.)
+    s.writer = writer;
   }
   if (tick < 0) return joined ? CommandResult::kJoined : CommandResult::kHello;
   if (tick < tick_) {

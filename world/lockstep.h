@@ -4,7 +4,8 @@
 // Tick k: the world publishes the frames of tick k, then waits until every live agent has
 // answered tick k and the supervisor has acknowledged it, then steps. An agent that is silent for
 // `agent_timeout_s` within a tick, or whose writer DDS reports gone, is dropped (its robot stops);
-// a command from a dropped robot id makes it live again (an agent restarted with the same id).
+// a command from a dropped robot id makes it live again (an agent restarted with the same id). A
+// live robot's writer changes with an answer from a new writer, not with a mere hello.
 #ifndef BIOFORAGE_LOCKSTEP_H_
 #define BIOFORAGE_LOCKSTEP_H_
 

@@ -15,7 +15,8 @@ WorldStep::WorldStep(const config::Experiment& config, double now_s)
       lockstep_(config.robots(), config.timing().agent_timeout_s()),
       supervisor_(config.timing().startup_timeout_s(), config.timing().peer_timeout_s(), now_s),
       start_s_(now_s),
-      frames_(config.robots()) {
+      frames_(config.robots()),
+      left_at_(config.robots(), -1) {
   ack_.tick = -2;  // nothing from the supervisor yet
 }
 
@@ -28,7 +29,13 @@ void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_
   const auto result = lockstep_.OnCommand(c.robot, c.tick, writer, c.speeds, now_s);
   switch (result) {
     case Lockstep::CommandResult::kJoined:
-      spdlog::info("agent {} joined at tick {}", c.robot, lockstep_.tick());
+      if (left_at_[c.robot] >= 0) {
+        spdlog::info("agent {} is back at tick {} (away since tick {}, {} ticks); its robot moves",
+                     c.robot, lockstep_.tick(), left_at_[c.robot],
+                     lockstep_.tick() - left_at_[c.robot]);
+      } else {
+        spdlog::info("agent {} joined at tick {}", c.robot, lockstep_.tick());
+      }
       SetAlive(c.robot, true);
       break;
     case Lockstep::CommandResult::kAccepted:
@@ -46,6 +53,7 @@ void WorldStep::OnAgentGone(int robot, uint64_t writer, bool disposed) {
   if (!lockstep_.OnAgentGone(robot, writer)) return;
   spdlog::info("agent {} is gone (DDS: {}) at tick {}; its robot stops", robot,
                disposed ? "disposed" : "no writers", lockstep_.tick());
+  left_at_[robot] = lockstep_.tick();
   SetAlive(robot, false);
 }
 
@@ -124,6 +132,7 @@ WorldStep::Wait WorldStep::Poll(double now_s) {
   for (int r : lockstep_.ExpireSilent(now_s)) {
     spdlog::info("agent {} silent for {:.1f} s at tick {}; its robot stops", r,
                  cfg_.timing().agent_timeout_s(), sim_.tick());
+    left_at_[r] = sim_.tick();
     SetAlive(r, false);
   }
   if (lockstep_.supervisor_acked()) {

@@ -81,6 +81,7 @@ class WorldStep {
   std::vector<SensorData> frames_;
   std::vector<int> on_target_;  // live robots on the active target, nearest first
   int warnings_ = 0;
+  std::vector<int64_t> left_at_;  // per robot: the tick its agent was last dropped, -1: never
   long long clamped_ = 0;
 };
 

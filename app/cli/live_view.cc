@@ -23,7 +23,7 @@ struct Observer::Impl {
   Impl(int domain, const config::Experiment& c, const ViewOptions& view, const std::string& out_dir,
        const NetworkFlags& net)
       : cfg(c),
-        participant(domain, dds::OnNetwork({net.peers, net.interface, net.own_address})),
+        participant(domain, dds::OnNetwork(net.resolved)),
         target_topic(participant, &bioforage_msg_TargetState_desc, topics::kTargetState),
         reward_topic(participant, &bioforage_msg_Reward_desc, topics::kReward),
         contact_topic(participant, &bioforage_msg_TargetContact_desc, topics::kTargetContact),

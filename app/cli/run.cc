@@ -62,8 +62,8 @@ struct RunFlags {
   bool no_pictures = false;
   std::string kill_agent;
   ViewOptions view;
-  NetworkFlags net;     // --peers, --interface: passed on to every process
-  RunPartFlags parts;   // --only, --ids (app/cli/run_parts.h)
+  NetworkFlags net;    // --peers, --interface: passed on to every process
+  RunPartFlags parts;  // --only, --ids (app/cli/run_parts.h)
   // Which of the experiment's fields the command line overrides.
   CLI::Option* robots_opt = nullptr;
   CLI::Option* cycles_opt = nullptr;
@@ -132,8 +132,9 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
   AddNetworkFlags(app, &f->net);
   AddRunPartFlags(app, &f->parts);
   app.footer(
-      "Starts the world, the supervisor and N agents over DDS (loopback); at the end writes the "
-      "run's pictures and report.html into OUT and prints a closing summary. Exit codes: 0 when "
+      "Starts the world, the supervisor and N agents over DDS (loopback; across hosts with --peers "
+      "and --only, docs/deploy.md); at the end writes the run's pictures and report.html into OUT "
+      "and prints a closing summary. Exit codes: 0 when "
       "K Rw cycles are done or the solution was stable for W, 1 a process failed, 2 bad input, 3 "
       "stopped at --max-sim-time first, "
       "130 interrupted (SIGINT), 143 terminated (SIGTERM).");
@@ -245,10 +246,11 @@ class Launcher {
     tty_ = isatty(1) && !flags_.quiet;
     // The observer joins first so it sees every event of the run.
     observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_, flags_.net);
+    follower_.emplace(parts_, flags_.net, domain_, cfg_.robots());
     StartProcesses();
     spdlog::info("{} robots, {} cycles, seed {}, domain {}, output in {}", cfg_.robots(),
                  cfg_.cycles(), cfg_.seed(), domain_, out_);
-    LogParts();
+    follower_->LogStart();
     const double start = NowSeconds();
     const int result = FollowRun(start);
     if (interrupted_) return result;
@@ -320,6 +322,7 @@ class Launcher {
         return ExitCodeForSignal(StopSignal());
       }
       observer_->Poll(milliseconds(100));
+      follower_->PollWaiting(observer_->tick() > 0, NowSeconds());
       MaybeKillAgent();
       ShowProgress(start, false);
       for (int i; (i = children_.WaitAny(milliseconds(0))) >= 0;) {
@@ -346,7 +349,7 @@ class Launcher {
       return kExitFailure;
     }
     if (name == "world") {
-      if (code == kExitOk) return parts_.supervisor ? -1 : PartEnded(code);  // finished
+      if (code == kExitOk) return parts_.supervisor ? -1 : PartEnded(code);  // finished here
       EndProgressLine();
       spdlog::error("the world failed ({}); see {}/logs/world.log", status, out_);
       return kExitFailure;
@@ -359,21 +362,11 @@ class Launcher {
     return -1;
   }
 
-  // A part without the supervisor (--only) is over once every process it started has ended.
+  // A part without the supervisor (--only): over once every process it started has ended.
   int PartEnded(int code) {
-    if (code != kExitOk) part_result_ = kExitFailure;
-    if (++ended_ < children_.size()) return -1;
-    EndProgressLine();
-    spdlog::info("{}: every process of this part has ended", parts_.Describe());
-    return part_result_;
-  }
-
-  void LogParts() {
-    if (flags_.net.given()) spdlog::info("network: peers {}", flags_.net.Describe());
-    if (parts_.whole) return;
-    spdlog::info("this host runs {} of the run on domain {}", parts_.Describe(), domain_);
-    const std::string hint = OtherHostsHint(parts_, cfg_.robots(), domain_, flags_.net);
-    if (parts_.world && !hint.empty()) spdlog::info("on the other hosts: {}", hint);
+    const int result = follower_->OnEnded(code, children_.size());
+    if (result >= 0) EndProgressLine();
+    return result;
   }
 
   // Fault injection: SIGKILL one agent once the given number of Rw cycles is done.
@@ -430,9 +423,8 @@ class Launcher {
   config::Experiment cfg_;
   const RunFlags& flags_;
   KillAgent kill_;
-  RunParts parts_;
-  size_t ended_ = 0;             // processes ended, for a part without the supervisor
-  int part_result_ = kExitOk;
+  RunParts parts_;                        // --only, --ids (app/cli/run_parts.h)
+  std::optional<PartFollower> follower_;  // set once the domain is known
   std::optional<DomainLock> lock_;
   int domain_ = 0;
   std::string out_;

@@ -1,8 +1,11 @@
 #include "app/cli/run_parts.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <sstream>
 
+#include "core/exit_codes.h"
 #include "process/flags.h"
 
 namespace bioforage::cli {
@@ -68,7 +71,8 @@ RunParts ResolveRunParts(const RunPartFlags& f, int robots, bool domain_given) {
     parts = RunParts{false, false, {}, false};
     agents = false;
     const std::vector<std::string> names = Split(f.only);
-    if (names.empty()) throw UsageError("--only '" + f.only + "': name world, supervisor or agents");
+    if (names.empty())
+      throw UsageError("--only '" + f.only + "': name world, supervisor or agents");
     for (const std::string& n : names) {
       if (n == "world") {
         parts.world = true;
@@ -122,10 +126,41 @@ std::string OtherHostsHint(const RunParts& parts, int robots, int domain, const 
   if (missing.empty() && ids.empty()) return "";
   std::string only;
   for (const std::string& m : missing) only += (only.empty() ? "" : ",") + m;
-  if (!ids.empty()) only += std::string(only.empty() ? "" : ",") + "agents --ids " + JoinIds(ids, ",");
-  const std::string peers = net.own_address.empty() ? "THIS_HOST" : net.own_address;
-  return "bioforage run --only " + only + " --domain " + std::to_string(domain) +
-         " --peers " + peers + (net.peers.empty() ? "" : ",...");
+  if (!ids.empty())
+    only += std::string(only.empty() ? "" : ",") + "agents --ids " + JoinIds(ids, ",");
+  const std::string peers =
+      net.resolved.own_address.empty() ? "THIS_HOST" : net.resolved.own_address;
+  return "bioforage run --only " + only + " --domain " + std::to_string(domain) + " --peers " +
+         peers + (net.resolved.peers.empty() ? "" : ",...");
+}
+
+PartFollower::PartFollower(RunParts parts, const NetworkFlags& net, int domain, int robots)
+    : parts_(std::move(parts)),
+      net_(net),
+      domain_(domain),
+      robots_(robots),
+      waiting_("world", domain, net) {}
+
+void PartFollower::LogStart() const {
+  if (net_.given()) spdlog::info("network: peers {}", net_.Describe());
+  if (parts_.whole) return;
+  spdlog::info("this host runs {} of the run on domain {}", parts_.Describe(), domain_);
+  const std::string hint = OtherHostsHint(parts_, robots_, domain_, net_);
+  if (parts_.world && !hint.empty()) spdlog::info("on the other hosts: {}", hint);
+}
+
+void PartFollower::PollWaiting(bool run_seen, double now_s) {
+  if (!parts_.world && !run_seen) waiting_.Poll(now_s);
+}
+
+int PartFollower::OnEnded(int code, size_t processes) {
+  // Bad input (a --peers list that reached no world, a refused agent id) wins over a failure.
+  if (code == kExitBadInput || (code != kExitOk && result_ == kExitOk)) {
+    result_ = code == kExitBadInput ? kExitBadInput : kExitFailure;
+  }
+  if (++ended_ < processes) return -1;
+  spdlog::info("{}: every process of this part has ended", parts_.Describe());
+  return result_;
 }
 
 }  // namespace bioforage::cli

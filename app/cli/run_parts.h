@@ -38,9 +38,6 @@ struct RunParts {
   bool whole = true;        // no --only: the whole run on this host
   // "world, supervisor" / "agents 2, 3" / "the whole run".
   std::string Describe() const;
-  // The run is over for this host when the supervisor ends (if here), else when every local
-  // process has ended.
-  bool ends_with_supervisor() const { return supervisor; }
 };
 
 // The parts of `flags` for an experiment of `robots` robots. Throws UsageError naming the flag and
@@ -52,6 +49,33 @@ RunParts ResolveRunParts(const RunPartFlags& flags, int robots, bool domain_give
 // part), e.g. "bioforage run --only agents --ids 0,1,2,3 --domain 7 --peers 10.1.0.1"; "" for a
 // whole run.
 std::string OtherHostsHint(const RunParts& parts, int robots, int domain, const NetworkFlags& net);
+
+// What the launcher of a part does besides starting its processes: says what this host runs,
+// shows that it waits for a world elsewhere, and tells when a part without the supervisor is
+// over (the run is over for a host when its supervisor ends, else when all its processes have).
+class PartFollower {
+ public:
+  PartFollower(RunParts parts, const NetworkFlags& net, int domain, int robots);
+  const RunParts& parts() const { return parts_; }
+  // Logs the network and, for a part, what this host runs and what the other hosts run.
+  void LogStart() const;
+  // Without the world here and before the run is seen: "waiting for the world on domain D
+  // (peers: ...)" at once and every 5 s.
+  void PollWaiting(bool run_seen, double now_s);
+  // A process of a part without the supervisor ended with `code`; -1 while others of the
+  // `processes` run, else the part's exit code: 0 if every one exited 0, 2 if one exited 2 (bad
+  // input: --peers reached no world, a refused agent id), else 1.
+  int OnEnded(int code, size_t processes);
+
+ private:
+  RunParts parts_;
+  const NetworkFlags& net_;
+  int domain_;
+  int robots_;
+  WaitingNotice waiting_;
+  size_t ended_ = 0;
+  int result_ = 0;
+};
 
 }  // namespace bioforage::cli
 

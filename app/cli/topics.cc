@@ -317,8 +317,7 @@ struct Rate {
 };
 
 int ListTopics(int domain, double wait_s, bool rates, const NetworkFlags& net) {
-  dds::Participant participant(domain,
-                               dds::OnNetwork({net.peers, net.interface, net.own_address}));
+  dds::Participant participant(domain, dds::OnNetwork(net.resolved));
   const dds_entity_t p = participant.handle();
   dds::Entity pubs(
       dds::Check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
@@ -392,8 +391,7 @@ struct EchoOptions {
 int Echo(const EchoOptions& opt) {
   const TopicEntry* e = FindTopic(opt.topic);
   if (e == nullptr) throw UsageError("TOPIC: no topic '" + opt.topic + "'");
-  dds::Participant participant(
-      opt.domain, dds::OnNetwork({opt.net.peers, opt.net.interface, opt.net.own_address}));
+  dds::Participant participant(opt.domain, dds::OnNetwork(opt.net.resolved));
   dds::WaitSet waitset(participant);
   std::unique_ptr<EchoReader> sub = e->subscribe(participant, waitset, opt.robot);
   std::fprintf(stderr, "bioforage echo: %s (%s) on domain %d%s; Ctrl-C stops\n", e->name.c_str(),

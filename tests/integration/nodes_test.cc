@@ -25,9 +25,10 @@ const std::vector<Node>& Nodes() {
   static const std::vector<Node> nodes = {
       {"world",
        {"--config", "--domain", "--realtime", "--camera-png-dir", "--camera-png-every",
-        "--log-every", "--log-level"}},
-      {"agent", {"--id", "--config", "--domain", "--state", "--log-level"}},
-      {"supervisor", {"--config", "--domain", "--out", "--log-level"}},
+        "--log-every", "--log-level", "--peers", "--interface"}},
+      {"agent",
+       {"--id", "--config", "--domain", "--state", "--log-level", "--peers", "--interface"}},
+      {"supervisor", {"--config", "--domain", "--out", "--log-level", "--peers", "--interface"}},
   };
   return nodes;
 }
@@ -88,6 +89,10 @@ TEST(IntegrationNodesTest, BadFlagValuesExitTwoNamingTheFlag) {
       {"agent", "--id"},
       {"supervisor --domain 5", "--out"},
       {"supervisor --out /tmp --domain 233", "--domain"},
+      {"world --interface nosuchif0", "nosuchif0"},
+      {"agent --id 0 --interface nosuchif0", "--interface"},
+      {"supervisor --out /tmp --peers no-such-host.invalid", "no-such-host.invalid"},
+      {"agent --id 0 --peers 127.0.0.1 --interface 192.0.2.1", "--interface"},
   };
   for (const Case& c : cases) {
     std::string out;

@@ -49,16 +49,16 @@ TEST(AgentStepTest, EveryAnnouncedRwIsLearnedInOrderBeforeTheStep) {
   a.Act();
   a.OnFrame(Frame(1, 0, config::BLUE));
   a.Act();
-  // The frame of tick 9 announces two Rw; only Rw 2 has arrived so far.
-  a.OnReward(Rw(2, 8));
-  a.OnFrame(Frame(9, 2));
+  // The frame of tick 2 announces two Rw (both given in tick 1); only Rw 2 has arrived so far.
+  a.OnReward(Rw(2, 1));
+  a.OnFrame(Frame(2, 2));
   EXPECT_FALSE(a.CaughtUp());
   EXPECT_FALSE(a.LearnNext().has_value());  // Rw 1 must come first
-  a.OnReward(Rw(1, 5));
+  a.OnReward(Rw(1, 1));
   const std::optional<TelemetryMsg> t1 = a.LearnNext();
   ASSERT_TRUE(t1.has_value());
   EXPECT_EQ(t1->cycle, 1);
-  EXPECT_EQ(t1->tick, 5);
+  EXPECT_EQ(t1->tick, 1);
   EXPECT_EQ(t1->retrieved, (std::vector<int>{config::BLUE}));
   EXPECT_FALSE(a.CaughtUp());
   const std::optional<TelemetryMsg> t2 = a.LearnNext();
@@ -67,9 +67,9 @@ TEST(AgentStepTest, EveryAnnouncedRwIsLearnedInOrderBeforeTheStep) {
   EXPECT_TRUE(t2->retrieved.empty());  // the STM was emptied by Rw 1
   EXPECT_TRUE(a.CaughtUp());
   EXPECT_FALSE(a.LearnNext().has_value());
-  a.OnReward(Rw(2, 8));  // a repeat of a learned Rw is ignored
+  a.OnReward(Rw(2, 1));  // a repeat of a learned Rw is ignored
   EXPECT_EQ(a.learned_cycle(), 2);
-  EXPECT_EQ(a.Act().tick, 9);
+  EXPECT_EQ(a.Act().tick, 2);
 }
 
 TEST(AgentStepTest, TelemetryHoldsTheCycleBeforeLearningAndTheThresholdsAfter) {
@@ -106,8 +106,8 @@ TEST(AgentStepTest, ANaiveAgentDoesNotLearnFromRwItDidNotLiveThrough) {
   EXPECT_EQ(a.learned_cycle(), 2);
   EXPECT_EQ(a.brain().thresholds(), (std::vector<float>{20, 20, 20, 20}));
   a.Act();
-  a.OnReward(Rw(3, 30));
-  a.OnFrame(Frame(31, 3));
+  a.OnReward(Rw(3, 25));
+  a.OnFrame(Frame(26, 3));
   const std::optional<TelemetryMsg> t = a.LearnNext();
   ASSERT_TRUE(t.has_value());
   EXPECT_EQ(t->cycle, 3);
@@ -129,6 +129,58 @@ TEST(AgentStepTest, TheStateFileRoundTrips) {
   EXPECT_FALSE(b.LoadStateFrom(dir.path() + "/none.state"));
   ASSERT_TRUE(b.LoadStateFrom(path));
   EXPECT_EQ(b.brain().thresholds(), a.brain().thresholds());
+}
+
+TEST(AgentStepTest, AfterAGapItResynchronisesKeepsItsThresholdsAndLearnsFromTheNextRw) {
+  AgentStep a(DefaultExperiment(), 0);
+  a.OnFrame(Frame(0, 0));
+  a.Act();
+  a.OnReward(Rw(1, 0));
+  a.OnFrame(Frame(1, 1, config::RED));
+  ASSERT_TRUE(a.LearnNext().has_value());
+  a.Act();
+  const std::vector<float> learned = a.brain().thresholds();
+  // Cut off: the frame of tick 2 announces Rw 2, which never arrives; the world drops the agent.
+  a.OnFrame(Frame(2, 2));
+  EXPECT_FALSE(a.rejoined());
+  EXPECT_FALSE(a.CaughtUp());
+  // Back: the world is at tick 500 after Rw 2..4; the agent does not wait for them.
+  ASSERT_TRUE(a.Accepts(Frame(500, 4)));
+  a.OnFrame(Frame(500, 4));
+  ASSERT_TRUE(a.rejoined());
+  EXPECT_EQ(a.rejoin().gap_ticks, 498);  // ticks 2 .. 499 went on without it
+  EXPECT_EQ(a.rejoin().last_answered, 1);
+  EXPECT_EQ(a.rejoin().skipped_from, 2);
+  EXPECT_EQ(a.rejoin().skipped_to, 4);
+  EXPECT_TRUE(a.CaughtUp());
+  EXPECT_EQ(a.learned_cycle(), 4);
+  EXPECT_EQ(a.brain().thresholds(), learned);  // kept
+  EXPECT_EQ(a.Act().tick, 500);
+  // A late sample of a skipped Rw is ignored; the next one is learned.
+  a.OnReward(Rw(3, 300));
+  a.OnFrame(Frame(501, 4));
+  EXPECT_FALSE(a.rejoined());
+  EXPECT_TRUE(a.CaughtUp());
+  a.Act();
+  a.OnReward(Rw(5, 510));
+  a.OnFrame(Frame(511, 5));
+  EXPECT_TRUE(a.rejoined());  // ticks 502 .. 510 unanswered: Rw 5 came while it was away
+  EXPECT_EQ(a.rejoin().skipped_from, 5);
+  EXPECT_EQ(a.rejoin().skipped_to, 5);
+}
+
+TEST(AgentStepTest, WithoutAGapNothingIsSkipped) {
+  AgentStep a(DefaultExperiment(), 0);
+  a.OnFrame(Frame(0, 0));
+  a.Act();
+  a.OnReward(Rw(1, 0));
+  a.OnFrame(Frame(1, 1));
+  EXPECT_FALSE(a.rejoined());
+  EXPECT_FALSE(a.CaughtUp());  // Rw 1 is learned, not skipped
+  ASSERT_TRUE(a.LearnNext().has_value());
+  a.Act();
+  a.OnFrame(Frame(1, 1, 0, /*finished=*/true));  // the final repeat is no gap either
+  EXPECT_FALSE(a.rejoined());
 }
 
 }  // namespace

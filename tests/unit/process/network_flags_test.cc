@@ -28,8 +28,8 @@ TEST(NetworkFlagsTest, WithoutFlagsEverythingStaysEmpty) {
   std::string error;
   ASSERT_EQ(Parse({}, &net, &error), kExitOk) << error;
   EXPECT_FALSE(net.given());
-  EXPECT_TRUE(net.peers.empty());
-  EXPECT_TRUE(net.own_address.empty());
+  EXPECT_TRUE(net.resolved.peers.empty());
+  EXPECT_TRUE(net.resolved.own_address.empty());
   EXPECT_EQ(net.Describe(), "loopback");
   EXPECT_TRUE(net.AsArgs().empty());
 }
@@ -38,9 +38,9 @@ TEST(NetworkFlagsTest, PeersAreResolvedAndTheInterfaceTowardThemFound) {
   NetworkFlags net;
   std::string error;
   ASSERT_EQ(Parse({"--peers", "localhost,127.0.0.1"}, &net, &error), kExitOk) << error;
-  EXPECT_EQ(net.peers, (std::vector<std::string>{"127.0.0.1", "127.0.0.1"}));
-  EXPECT_EQ(net.own_address, "127.0.0.1");
-  EXPECT_EQ(net.interface, "127.0.0.1");
+  EXPECT_EQ(net.resolved.peers, (std::vector<std::string>{"127.0.0.1", "127.0.0.1"}));
+  EXPECT_EQ(net.resolved.own_address, "127.0.0.1");
+  EXPECT_EQ(net.resolved.interface, "127.0.0.1");
   EXPECT_FALSE(net.interface_name.empty());
   EXPECT_EQ(net.AsArgs(), (std::vector<std::string>{"--peers", "localhost,127.0.0.1"}));
 }
@@ -49,8 +49,8 @@ TEST(NetworkFlagsTest, AnInterfaceByNameGivesItsAddress) {
   NetworkFlags net;
   std::string error;
   ASSERT_EQ(Parse({"--interface", "lo"}, &net, &error), kExitOk) << error;
-  EXPECT_EQ(net.interface, "127.0.0.1");
-  EXPECT_EQ(net.own_address, "127.0.0.1");
+  EXPECT_EQ(net.resolved.interface, "127.0.0.1");
+  EXPECT_EQ(net.resolved.own_address, "127.0.0.1");
   EXPECT_EQ(net.interface_name, "lo");
 }
 

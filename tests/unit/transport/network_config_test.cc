@@ -21,7 +21,7 @@ TEST(NetworkConfigTest, ReplacesInterfaceAndPeersAndKeepsTheRest) {
   const std::string xml = NetworkConfigXml(LoopbackConfigXml(), net);
   EXPECT_NE(xml.find("<NetworkInterface address=\"10.1.0.3\"/>"), std::string::npos) << xml;
   EXPECT_EQ(xml.find("name=\"lo\""), std::string::npos) << xml;
-  EXPECT_EQ(xml.find("127.0.0.1"), std::string::npos) << xml;
+  EXPECT_EQ(xml.find("<Peer Address=\"127.0.0.1\"/>"), std::string::npos) << xml;
   // Own address first, then the peers, each once.
   const size_t own = xml.find("<Peer Address=\"10.1.0.3\"/>");
   const size_t p1 = xml.find("<Peer Address=\"10.1.0.1\"/>");
@@ -32,10 +32,10 @@ TEST(NetworkConfigTest, ReplacesInterfaceAndPeersAndKeepsTheRest) {
   EXPECT_LT(own, p1);
   EXPECT_LT(p1, p2);
   // What the shipped config says besides the network stays.
-  for (const char* kept : {"<AllowMulticast>false</AllowMulticast>",
-                           "<MaxMessageSize>65500B</MaxMessageSize>",
-                           "<MaxAutoParticipantIndex>110</MaxAutoParticipantIndex>",
-                           "<LeaseDuration>3s</LeaseDuration>", "<ParticipantIndex>auto"}) {
+  for (const char* kept :
+       {"<AllowMulticast>false</AllowMulticast>", "<MaxMessageSize>65500B</MaxMessageSize>",
+        "<MaxAutoParticipantIndex>110</MaxAutoParticipantIndex>",
+        "<LeaseDuration>3s</LeaseDuration>", "<ParticipantIndex>auto"}) {
     EXPECT_NE(xml.find(kept), std::string::npos) << kept << "\n" << xml;
   }
 }

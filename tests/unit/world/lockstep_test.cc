@@ -106,6 +106,10 @@ TEST(LockstepTest, GoneAgentIsDroppedAtOnceAndRejoins) {
   // A late report about the old writer does not drop the new one.
   EXPECT_FALSE(l.OnAgentGone(1, 101));
   EXPECT_TRUE(l.live(1));
+  // A hello from yet another writer (a second agent with this id) does not take the robot.
+  EXPECT_EQ(l.OnCommand(1, -1, 777, {}, 0.3), R::kHello);
+  EXPECT_FALSE(l.OnAgentGone(1, 777));
+  EXPECT_TRUE(l.live(1));
   EXPECT_TRUE(l.OnAgentGone(1, 555));
 }
 
