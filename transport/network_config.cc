@@ -6,6 +6,8 @@
 namespace bioforage::dds {
 namespace {
 
+constexpr char kSpdpInterval[] = "1s";
+
 // True for a dotted IPv4 address or anything with a colon (IPv6); interface names have neither.
 bool LooksLikeAddress(const std::string& s) {
   if (s.find(':') != std::string::npos) return true;
@@ -64,6 +66,10 @@ std::string NetworkConfigXml(const std::string& shipped, const NetworkOptions& n
     peers += "\n        <Peer Address=\"" + Attribute("peer", p) + "\"/>";
   }
   peers += "\n      </Peers>";
+  // Participants announce themselves every second (Cyclone's default is 30 s), so that after an
+  // outage longer than the lease, when each side has dropped the other, they find each other
+  // again within a second of the link's return.
+  peers += "\n      <SPDPInterval>" + std::string(kSpdpInterval) + "</SPDPInterval>";
   return ReplaceBlock(ReplaceBlock(shipped, "Interfaces", interfaces), "Peers", peers);
 }
 

@@ -19,7 +19,8 @@ using ::bioforage::NetworkOptions;
 std::vector<std::string> EffectivePeers(const NetworkOptions& net);
 
 // `shipped` with its <Interfaces> block replaced by `net.interface` (an address when it parses as
-// an IPv4 or IPv6 address, a name otherwise) and its <Peers> block by EffectivePeers(net).
+// an IPv4 or IPv6 address, a name otherwise) and its <Peers> block by EffectivePeers(net), with
+// an SPDPInterval of 1 s after it (rediscovery within a second after an outage).
 // Returns `shipped` unchanged when `net` is empty. Throws std::invalid_argument when `shipped`
 // lacks either block or a value holds a character that cannot stand in an XML attribute.
 std::string NetworkConfigXml(const std::string& shipped, const NetworkOptions& net);

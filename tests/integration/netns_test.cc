@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <string>
@@ -88,6 +90,7 @@ struct SplitRun {
 SplitRun StartSplit(const Namespaces& ns, const std::string& dir,
                     const std::vector<std::string>& args, int domain) {
   SplitRun r{dir, {}};
+  std::filesystem::create_directories(dir);
   const std::vector<std::vector<std::string>> only = {
       {"world,supervisor"}, {"agents", "--ids", "0,1"}, {"agents", "--ids", "2,3"}};
   for (int i = 0; i < 3; ++i) {
@@ -218,6 +221,13 @@ TEST(IntegrationNetnsTest, ASplitRunGivesTheLoopbackEventsAndAgentsRejoinAfterAn
     EXPECT_NE(ReadFile(r.host(2) + "/logs/agent-" + std::to_string(robot) + ".log")
                   .find("thresholds kept"),
               std::string::npos);
+  }
+  // What happened, for the test's output: the world's lines about agents 2 and 3.
+  std::istringstream lines(world);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("agent 2 ") != std::string::npos || line.find("agent 3 ") != std::string::npos) {
+      std::printf("world: %s\n", line.c_str());
+    }
   }
   const long long back = std::max(BackTick(world, 2), BackTick(world, 3));
   ASSERT_GE(back, 0) << world;

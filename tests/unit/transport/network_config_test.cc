@@ -35,7 +35,8 @@ TEST(NetworkConfigTest, ReplacesInterfaceAndPeersAndKeepsTheRest) {
   for (const char* kept :
        {"<AllowMulticast>false</AllowMulticast>", "<MaxMessageSize>65500B</MaxMessageSize>",
         "<MaxAutoParticipantIndex>110</MaxAutoParticipantIndex>",
-        "<LeaseDuration>3s</LeaseDuration>", "<ParticipantIndex>auto"}) {
+        "<LeaseDuration>3s</LeaseDuration>", "<ParticipantIndex>auto",
+        "<SPDPInterval>1s</SPDPInterval>"}) {
     EXPECT_NE(xml.find(kept), std::string::npos) << kept << "\n" << xml;
   }
 }
