@@ -76,7 +76,13 @@ std::vector<AgentClaim> Refused(const AgentClaim& mine, const std::vector<std::s
   return out;
 }
 
-ClaimWatch::Verdict ClaimWatch::Check(const std::vector<std::string>& others, double now_s) {
+ClaimWatch::Verdict ClaimWatch::Check(const std::vector<std::string>& all, double now_s,
+                                      const std::function<bool(const AgentClaim&)>& gone) {
+  std::vector<std::string> others;
+  for (const std::string& text : all) {
+    const std::optional<AgentClaim> c = AgentClaim::Parse(text);
+    if (c && !(gone && gone(*c))) others.push_back(text);
+  }
   for (const AgentClaim& c : Refused(mine_, others)) {
     bool known = false;
     for (const AgentClaim& r : refused_seen_) known = known || (r.host == c.host && r.pid == c.pid);

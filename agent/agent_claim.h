@@ -9,6 +9,7 @@
 #ifndef BIOFORAGE_AGENT_AGENT_CLAIM_H_
 #define BIOFORAGE_AGENT_AGENT_CLAIM_H_
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -47,8 +48,11 @@ class ClaimWatch {
  public:
   enum class Verdict { kFree, kWait, kRefused };
   ClaimWatch(AgentClaim mine, double grace_s) : mine_(std::move(mine)), grace_s_(grace_s) {}
-  // `others`: the other participants' USER_DATA seen at now_s.
-  Verdict Check(const std::vector<std::string>& others, double now_s);
+  // `others`: the other participants' USER_DATA seen at now_s. Claims for which `gone` (if given)
+  // is true are left out: a process known to have ended (on this host: no such pid), whose
+  // participant DDS still lists until its lease ends.
+  Verdict Check(const std::vector<std::string>& others, double now_s,
+                const std::function<bool(const AgentClaim&)>& gone = nullptr);
   const AgentClaim& mine() const { return mine_; }
   // With kWait or kRefused: the agent that holds the robot.
   const AgentClaim& holder() const { return holder_; }

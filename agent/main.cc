@@ -7,10 +7,14 @@
 //         bioforage_Reward         (the global Rw)
 // Writes: bioforage_MotorCommand   (its wheel speeds for each tick; a hello at start)
 //         bioforage_AgentTelemetry (thresholds and spike counts after each Rw, for observers)
+#include <signal.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <optional>
 
 #include "agent/agent_claim.h"
@@ -122,6 +126,15 @@ class AgentNode {
     return c;
   }
 
+  // Whether process `pid` of this host runs (a zombie, ended but not reaped, does not).
+  static bool ProcessRuns(long pid) {
+    if (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return false;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const size_t paren = text.rfind(')');
+    return paren == std::string::npos || paren + 2 >= text.size() || text[paren + 2] != 'Z';
+  }
+
   static dds::ParticipantOptions Options(const NetworkFlags& net, const AgentClaim& claim) {
     dds::ParticipantOptions o = dds::OnNetwork(net.resolved);
     o.user_data = claim.ToText();
@@ -134,7 +147,10 @@ class AgentNode {
     if (!force && now - claim_checked_ < 0.25) return -1;
     claim_checked_ = now;
     const ClaimWatch::Verdict before = claim_verdict_;
-    claim_verdict_ = claim_.Check(directory_.OthersUserData(), now);
+    claim_verdict_ = claim_.Check(directory_.OthersUserData(), now, [&](const AgentClaim& c) {
+      // An agent of this host that has ended (killed, restarted): its participant lingers.
+      return c.host == claim_.mine().host && !ProcessRuns(c.pid);
+    });
     for (const AgentClaim& r : claim_.TakeNewlyRefused()) {
       spdlog::warn(
           "a second agent {} ({}) was started; it is refused, this one ({}) keeps robot {}",

@@ -30,9 +30,10 @@ void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_
   switch (result) {
     case Lockstep::CommandResult::kJoined:
       if (left_at_[c.robot] >= 0) {
-        spdlog::info("agent {} is back at tick {} (away since tick {}, {} ticks); its robot moves",
-                     c.robot, lockstep_.tick(), left_at_[c.robot],
-                     lockstep_.tick() - left_at_[c.robot]);
+        spdlog::info(
+            "agent {} joined at tick {}: back after {} ticks away (since tick {}); its robot "
+            "moves",
+            c.robot, lockstep_.tick(), lockstep_.tick() - left_at_[c.robot], left_at_[c.robot]);
       } else {
         spdlog::info("agent {} joined at tick {}", c.robot, lockstep_.tick());
       }

@@ -262,8 +262,10 @@ class Launcher {
     if (result == kExitOk) {
       std::printf(
           "bioforage: %d Rw cycles in %.1f s wall, start-up included (%.0f ticks/s); results in "
-          "%s (summary.json, events.csv, run.pb, logs/)\n",
-          observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
+          "%s (%s)\n",
+          observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str(),
+          parts_.supervisor ? "summary.json, events.csv, run.pb, logs/"
+                            : "logs/, this host's part");
       std::fflush(stdout);
     }
     if (parts_.supervisor && (result == kExitOk || result == kExitMaxSimTime)) {

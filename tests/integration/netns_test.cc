@@ -129,15 +129,6 @@ SplitRun StartSplit(const Namespaces& ns, const std::string& dir,
   return ::testing::AssertionSuccess();
 }
 
-// Waits up to `timeout_s` until `path` holds every one of `texts`.
-bool WaitForAll(const std::string& path, const std::vector<std::string>& texts, double timeout_s) {
-  const double deadline = NowSeconds() + timeout_s;
-  for (const std::string& t : texts) {
-    if (!WaitForText(path, t, std::max(0.0, deadline - NowSeconds()))) return false;
-  }
-  return true;
-}
-
 // Polls `done` every 20 ms for up to `timeout_s`; true once it holds.
 template <typename F>
 bool WaitUntil(F done, double timeout_s) {
@@ -163,11 +154,17 @@ std::set<int> RetrieversAfter(const std::string& events, long long tick) {
   return out;
 }
 
-// The tick in the world log's "agent N is back at tick T" line, or -1.
+// The tick in the world log's "agent N joined at tick T: back after ..." line, or -1.
 long long BackTick(const std::string& world_log, int robot) {
-  const std::string key = "agent " + std::to_string(robot) + " is back at tick ";
-  const size_t at = world_log.find(key);
-  return at == std::string::npos ? -1 : std::stoll(world_log.substr(at + key.size()));
+  const std::string key = "agent " + std::to_string(robot) + " joined at tick ";
+  std::istringstream in(world_log);
+  for (std::string line; std::getline(in, line);) {
+    const size_t at = line.find(key);
+    if (at != std::string::npos && line.find(": back after") != std::string::npos) {
+      return std::stoll(line.substr(at + key.size()));
+    }
+  }
+  return -1;
 }
 
 TEST(IntegrationNetnsTest, ASplitRunGivesTheLoopbackEventsAndAgentsRejoinAfterAnOutage) {
@@ -213,7 +210,12 @@ TEST(IntegrationNetnsTest, ASplitRunGivesTheLoopbackEventsAndAgentsRejoinAfterAn
   EXPECT_FALSE(stopped(0) || stopped(1)) << ReadFile(world_log);
   ASSERT_TRUE(ns.SetLink(2, true));
   // Both come back by themselves and the run completes.
-  EXPECT_TRUE(WaitForAll(world_log, {"agent 2 is back", "agent 3 is back"}, 20))
+  EXPECT_TRUE(WaitUntil(
+      [&] {
+        const std::string log = ReadFile(world_log);
+        return BackTick(log, 2) >= 0 && BackTick(log, 3) >= 0;
+      },
+      20))
       << ReadFile(world_log);
   ASSERT_TRUE(AllEnded(r, 60));
   const std::string world = ReadFile(world_log);

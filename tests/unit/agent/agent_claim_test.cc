@@ -67,6 +67,10 @@ TEST(AgentClaimTest, TheLaterAgentWaitsThenIsRefusedUnlessTheHolderGoesFirst) {
   ClaimWatch restarted(Claim(2, "hostB", 11, 101.0), 4.0);
   EXPECT_EQ(restarted.Check({first.ToText()}, 0.0), ClaimWatch::Verdict::kWait);
   EXPECT_EQ(restarted.Check({}, 3.0), ClaimWatch::Verdict::kFree);
+  // A holder known to have ended (no such process on this host) does not count.
+  ClaimWatch quick(Claim(2, "hostB", 12, 101.0), 4.0);
+  EXPECT_EQ(quick.Check({first.ToText()}, 0.0, [](const AgentClaim& c) { return c.pid == 10; }),
+            ClaimWatch::Verdict::kFree);
   // The holder hears of the refused one once.
   ClaimWatch holder(first, 4.0);
   EXPECT_EQ(holder.Check({Claim(2, "hostC", 5, 101.5).ToText()}, 1.0), ClaimWatch::Verdict::kFree);
