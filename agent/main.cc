@@ -19,8 +19,10 @@
 
 #include "agent/agent_claim.h"
 #include "agent/agent_step.h"
+#include "agent/calibration_file.h"
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
+#include "core/util/stage_stats.h"
 #include "process/flags.h"
 #include "process/log.h"
 #include "process/network_flags.h"
@@ -34,11 +36,12 @@ namespace {
 class AgentNode {
  public:
   AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path,
-            const NetworkFlags& net)
+            const NetworkFlags& net, std::string stats_path)
       : cfg_(cfg),
         net_(net),
         step_(cfg, id),
         state_path_(std::move(state_path)),
+        stats_path_(std::move(stats_path)),
         // Past the DDS lease (3 s), so a killed agent's restart is not refused.
         claim_(MyClaim(id), cfg.timing().agent_timeout_s() + 3.0),
         participant_(domain, Options(net, claim_.mine())),
@@ -53,6 +56,12 @@ class AgentNode {
     if (!state_path_.empty() && step_.LoadStateFrom(state_path_)) {
       spdlog::info("resumed learned state from {}", state_path_);
     }
+    stats::Totals() = {};  // the brain's construction (calibration) is not a tick's cost
+  }
+
+  ~AgentNode() {
+    stats::WriteStageStats(stats_path_,
+                           {{"node", "agent"}, {"id", step_.id()}, {"frames", frames_seen_}});
   }
 
   int Run() {
@@ -70,12 +79,21 @@ class AgentNode {
         SaveState();
         return ExitCodeForSignal(StopSignal());
       }
-      waitset_.Wait(std::chrono::milliseconds(unanswered ? 50 : 100));
-      DrainRewards();
+      {
+        const stats::ScopedStage timed(stats::Stage::kWaitDds);
+        waitset_.Wait(std::chrono::milliseconds(unanswered ? 50 : 100));
+      }
+      std::optional<SensorFrameMsg> frame;
+      {
+        const stats::ScopedStage timed(stats::Stage::kTake);
+        DrainRewards();
+        frame = TakeNewestFrame();
+      }
       const double now = NowSeconds();
       if (const int refused = CheckClaim(now, false); refused >= 0) return refused;
-      if (std::optional<SensorFrameMsg> frame = TakeNewestFrame()) {
+      if (frame) {
         world.Heard(now);
+        ++frames_seen_;
         step_.OnFrame(*frame);
         if (step_.rejoined()) LogRejoin();
         unanswered = true;
@@ -84,8 +102,9 @@ class AgentNode {
         if (!world.heard()) waiting.Poll(now);
         if (!world.Gone(now)) continue;
         SaveState();
-        if (!world.heard())
+        if (!world.heard()) {
           return NeverHeard("world", participant_.domain(), net_, world.silent_s(now));
+        }
         spdlog::error("no sensor frame for {:.0f} s; the world is gone, exiting",
                       world.silent_s(now));
         return kExitFailure;
@@ -108,8 +127,10 @@ class AgentNode {
       if (const int refused = CheckClaim(now, !answered_once_); refused >= 0) return refused;
       if (claim_verdict_ != ClaimWatch::Verdict::kFree) continue;  // another agent drives it
       answered_once_ = true;
-      convert::Write(commands_, step_.Act());
+      const MotorCommandMsg command = step_.Act();
       unanswered = false;
+      const stats::ScopedStage timed(stats::Stage::kPublish);
+      convert::Write(commands_, command);
     }
   }
 
@@ -214,6 +235,8 @@ class AgentNode {
   const NetworkFlags& net_;
   AgentStep step_;
   std::string state_path_;
+  std::string stats_path_;
+  long long frames_seen_ = 0;
   ClaimWatch claim_;
   ClaimWatch::Verdict claim_verdict_ = ClaimWatch::Verdict::kFree;
   double claim_checked_ = -1e9;
@@ -236,7 +259,7 @@ int main(int argc, char** argv) {
   CommonFlags common;
   AddCommonFlags(app, "agent", &common);
   int id = 0, domain = 0;
-  std::string config, state;
+  std::string config, state, stats_path, calibration;
   app.add_option("--id", id, "The robot this agent drives, 0 .. robots - 1")
       ->required()
       ->type_name("N");
@@ -248,6 +271,13 @@ int main(int argc, char** argv) {
                  "File of the learned state: resumed from if it exists, saved after each Rw and "
                  "at exit (none if empty)")
       ->type_name("FILE");
+  app.add_option("--calibration", calibration,
+                 "The network's calibration: read from FILE if it holds one for this config, "
+                 "else computed and written there (bioforage run writes it once for all agents)")
+      ->type_name("FILE");
+  app.add_option("--stats", stats_path,
+                 "Write stage timings as JSON to FILE at exit (none if empty)")
+      ->type_name("FILE");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
@@ -256,7 +286,8 @@ int main(int argc, char** argv) {
                        " for this config's " + std::to_string(cfg.robots()) + " robots");
     }
     SetupLogging("agent " + std::to_string(id), common.log_level);  // "agent 2: ..."
-    agent::AgentNode node(cfg, id, domain, state, net);
+    agent::SetCalibrationFile(calibration);
+    agent::AgentNode node(cfg, id, domain, state, net, stats_path);
     return node.Run();
   });
 }

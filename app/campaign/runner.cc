@@ -8,6 +8,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "app/campaign/format.h"
@@ -74,12 +75,24 @@ struct Slot {
   Clock::time_point started;
 };
 
+// The run's variant and fault (Spec.variant, Spec.fault) beside its record, for the report.
+void WriteRunAxes(const campaign::Run& run, const std::string& path) {
+  nlohmann::ordered_json j;
+  j["id"] = run.id;
+  j["variant"] = run.variant;
+  j["fault"] = run.fault_name;
+  j["faults"] = run.faults;
+  j["kill_agent"] = run.kill_agent;
+  WriteFileAtomically(path, j.dump(2) + "\n");
+}
+
 // Fills a row's measures from the run's record, if there is one.
 void LoadRowRecord(const std::string& run_dir, RunRow* row) {
   try {
     const RunRecord rec = ReadRunRecord((fs::path(run_dir) / "run.pb").string());
     row->metrics = AnalyseRun(rec);
     row->has_metrics = true;
+    row->stalled = rec.end_status == metrics::RunStatus::kStalled;
     if (row->domain < 0 && rec.domain >= 0) row->domain = rec.domain;  // from an earlier session
     if (row->wall_time_s <= 0 && rec.wall_time_s > 0) row->wall_time_s = rec.wall_time_s;
   } catch (const std::exception&) {
@@ -171,7 +184,7 @@ class Runner {
         }
         LoadRowRecord(run_dir, &row);
         if (row.has_metrics && row.metrics.cycles < row.run->cycles) {
-          row.status = RunStatus::kMaxSimTime;
+          row.status = row.stalled ? RunStatus::kStalled : RunStatus::kMaxSimTime;
         }
         ++already_;
       } else {
@@ -226,10 +239,21 @@ class Runner {
       WriteFileAtomically(input, "# Run " + run.id + " of campaign " + campaign_.spec_file +
                                      " (arena " + run.arena_file + ")\n" +
                                      ExperimentToText(run.experiment));
-      slot.child = Child::Spawn({o_.exe, "run", "--config", input, "--out", run_dir.string(),
-                                 "--domain", std::to_string(row.domain), "--quiet",
-                                 "--no-pictures"},  // a campaign draws its own report
-                                options);
+      std::vector<std::string> args = {
+          o_.exe,     "run",
+          "--config", input,
+          "--out",    run_dir.string(),
+          "--domain", std::to_string(row.domain),
+          "--quiet",  "--no-pictures"};  // a campaign draws its own report
+      if (!run.faults.empty()) {
+        args.push_back("--faults");
+        args.push_back(run.faults);
+      } else if (!run.kill_agent.empty()) {
+        args.push_back("--kill-agent");
+        args.push_back(run.kill_agent);
+      }
+      WriteRunAxes(run, (run_dir / "axes.json").string());
+      slot.child = Child::Spawn(args, options);
     } catch (const std::exception& e) {
       FailToStart(row, e.what());
       return;
@@ -250,12 +274,16 @@ class Runner {
     const RunState state = CheckRun(run_dir, *row.run);
     LoadRowRecord(run_dir, &row);
     row.wall_time_s = seconds;
-    // `bioforage run` exits 3 when max_sim_time_s stopped the run: a complete run too.
+    // `bioforage run` exits 3 when max_sim_time_s or the stall detector stopped the run: a
+    // complete run too.
     const bool by_time =
         state == RunState::kComplete && row.has_metrics && row.metrics.cycles < row.run->cycles;
-    const bool ok = state == RunState::kComplete &&
-                    (row.exit_code == kExitOk || (row.exit_code == kExitMaxSimTime && by_time));
-    row.status = ok ? (by_time ? RunStatus::kMaxSimTime : RunStatus::kOk) : RunStatus::kFailed;
+    const bool ok =
+        state == RunState::kComplete &&
+        (row.exit_code == kExitOk ||
+         ((row.exit_code == kExitMaxSimTime || row.exit_code == kExitStalled) && by_time));
+    const RunStatus early = row.stalled ? RunStatus::kStalled : RunStatus::kMaxSimTime;
+    row.status = ok ? (by_time ? early : RunStatus::kOk) : RunStatus::kFailed;
     if (!ok) any_failed_ = true;
     slot.child = Child();  // reaps it and whatever is left of its group
     --running_;
