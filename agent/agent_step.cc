@@ -23,8 +23,12 @@ bool AgentStep::Accepts(const SensorFrameMsg& f) const {
 }
 
 void AgentStep::OnFrame(const SensorFrameMsg& frame) {
+  rejoin_ = Rejoin{};
   frame_ = frame;
-  if (seen_frame_) return;
+  if (seen_frame_) {
+    if (last_tick_ >= 0 && frame.data.tick > last_tick_ + 1) Resync();
+    return;
+  }
   // A naive or restarted agent does not learn from rewards it did not live through.
   learned_cycle_ = frame.cycle;
   seen_frame_ = true;
@@ -44,6 +48,15 @@ std::optional<TelemetryMsg> AgentStep::LearnNext() {
   const Telemetry after = brain_.telemetry();
   return TelemetryMsg{id_,           learned_cycle_,  tick, after.colours, after.thresholds,
                       before.spikes, before.retrieved};
+}
+
+void AgentStep::Resync() {
+  rejoin_.gap_ticks = frame_.data.tick - last_tick_ - 1;
+  rejoin_.last_answered = last_tick_;
+  rejoin_.skipped_from = learned_cycle_ + 1;
+  rejoin_.skipped_to = frame_.cycle;
+  if (frame_.cycle > learned_cycle_) learned_cycle_ = frame_.cycle;
+  pending_rewards_.erase(pending_rewards_.begin(), pending_rewards_.upper_bound(learned_cycle_));
 }
 
 MotorCommandMsg AgentStep::Act() {

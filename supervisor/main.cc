@@ -11,6 +11,7 @@
 #include "core/util/peer_watch.h"
 #include "core/util/stage_stats.h"
 #include "process/flags.h"
+#include "process/network_flags.h"
 #include "process/signals.h"
 #include "supervisor/supervisor_step.h"
 #include "transport/convert.h"
@@ -24,11 +25,12 @@ constexpr double kTelemetryWaitS = 3.0;
 class SupervisorNode : public SupervisorStep::Outputs {
  public:
   SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out,
-                 std::string stats_path, bool resume)
+                 const NetworkFlags& net, std::string stats_path, bool resume)
       : cfg_(cfg),
+        net_(net),
         stats_path_(std::move(stats_path)),
         step_(cfg, out, domain, resume),
-        participant_(domain),
+        participant_(domain, dds::OnNetwork(net.resolved)),
         states_(participant_),
         telemetry_(participant_),
         targets_(participant_),
@@ -47,6 +49,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
     spdlog::info("domain {}, sequence {}, {} cycles; waiting for the world", participant_.domain(),
                  cfg_.sequence(), cfg_.cycles());
     PeerWatch world(cfg_.timing().startup_timeout_s(), cfg_.timing().peer_timeout_s(), start);
+    WaitingNotice waiting("world", participant_.domain(), net_);
     while (!step_.finished()) {
       if (StopRequested()) {
         spdlog::info("stopped by signal {}", StopSignal());
@@ -70,6 +73,11 @@ class SupervisorNode : public SupervisorStep::Outputs {
       if (progressed) {
         if (!world.heard()) start = now;
         world.Heard(now);
+      } else if (!world.heard() && world.Gone(now)) {
+        step_.Abort("world gone", now - start);
+        return NeverHeard("world", participant_.domain(), net_, world.silent_s(now));
+      } else if (!world.heard()) {
+        waiting.Poll(now);
       } else if (world.Gone(now)) {
         spdlog::error("no world state for {:.0f} s; the world is gone, exiting",
                       world.silent_s(now));
@@ -95,6 +103,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
   }
 
   const config::Experiment& cfg_;
+  const NetworkFlags& net_;
   std::string stats_path_;
   SupervisorStep step_;
   dds::Participant participant_;
@@ -121,6 +130,8 @@ int main(int argc, char** argv) {
   bool resume = false;
   AddConfigFlag(app, &config);
   AddDomainFlag(app, &domain);
+  NetworkFlags net;
+  AddNetworkFlags(app, &net);
   app.add_option("--out", out, "Folder for the run's events.csv, run.pb and summary.json")
       ->required()
       ->type_name("DIR");
@@ -133,7 +144,7 @@ int main(int argc, char** argv) {
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
-    supervisor::SupervisorNode node(cfg, domain, out, stats_path, resume);
+    supervisor::SupervisorNode node(cfg, domain, out, net, stats_path, resume);
     return node.Run();
   });
 }

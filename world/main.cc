@@ -18,6 +18,7 @@
 #include "core/util/clock.h"
 #include "core/util/stage_stats.h"
 #include "process/flags.h"
+#include "process/network_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
 #include "world/checkpoint.h"
@@ -33,6 +34,7 @@ struct Options {
   std::string camera_dir;
   long long camera_every = 0;
   long long log_every = 2000;
+  NetworkFlags net;
   std::string stats;  // --stats FILE: stage timings at exit (core/util/stage_stats.h)
   std::string checkpoint;
   bool resume = false;
@@ -44,7 +46,7 @@ class WorldNode {
       : cfg_(cfg),
         opt_(opt),
         step_(cfg, NowSeconds()),
-        participant_(opt.domain),
+        participant_(opt.domain, dds::OnNetwork(opt.net.resolved)),
         commands_(participant_),
         targets_(participant_),
         contacts_(participant_),
@@ -179,6 +181,7 @@ int main(int argc, char** argv) {
   world::Options opt;
   AddConfigFlag(app, &opt.config);
   AddDomainFlag(app, &opt.domain);
+  AddNetworkFlags(app, &opt.net);
   app.add_flag("--realtime", opt.realtime, "Pace the ticks at the simulated rate (wall s = sim s)");
   app.add_option("--camera-png-dir", opt.camera_dir, "Folder for camera PNGs (none if empty)")
       ->type_name("DIR");

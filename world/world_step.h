@@ -94,6 +94,7 @@ class WorldStep {
   std::optional<int64_t> resumed_from_;  // the checkpoint's tick, resuming
   int checkpoint_cycle_ = -1;
   int64_t checkpoint_tick_ = 0;
+  std::vector<int64_t> left_at_;  // per robot: the tick its agent was last dropped, -1: never
   long long clamped_ = 0;
 };
 

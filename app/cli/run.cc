@@ -23,6 +23,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/faults.h"
 #include "app/cli/live_view.h"
+#include "app/cli/run_parts.h"
 #include "app/report/run_report.h"
 #include "core/config.h"
 #include "core/util/atomic_file.h"
@@ -30,6 +31,7 @@
 #include "process/child.h"
 #include "process/domain_lock.h"
 #include "process/flags.h"
+#include "process/network_flags.h"
 #include "process/paths.h"
 #include "process/signals.h"
 
@@ -62,6 +64,8 @@ struct RunFlags {
   bool stats = false;
   FaultFlags faults;
   ViewOptions view;
+  NetworkFlags net;    // --peers, --interface: passed on to every process
+  RunPartFlags parts;  // --only, --ids (app/cli/run_parts.h)
   // Which of the experiment's fields the command line overrides.
   CLI::Option* robots_opt = nullptr;
   CLI::Option* cycles_opt = nullptr;
@@ -128,9 +132,12 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
                "bench reads them)");
   app.add_flag("--agent-state", f->agent_state,
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
+  AddNetworkFlags(app, &f->net);
+  AddRunPartFlags(app, &f->parts);
   app.footer(
-      "Starts the world, the supervisor and N agents over DDS (loopback); at the end writes the "
-      "run's pictures and report.html into OUT and prints a closing summary. Exit codes: 0 when "
+      "Starts the world, the supervisor and N agents over DDS (loopback; across hosts with --peers "
+      "and --only, docs/deploy.md); at the end writes the run's pictures and report.html into OUT "
+      "and prints a closing summary. Exit codes: 0 when "
       "K Rw cycles are done or the solution was stable for W, 1 a process failed, 2 bad input, 3 "
       "stopped at --max-sim-time first, "
       "130 interrupted (SIGINT), 143 terminated (SIGTERM).");
@@ -195,7 +202,10 @@ std::string DefaultOutDir(uint64_t seed) {
 
 class Launcher {
  public:
-  Launcher(config::Experiment cfg, const RunFlags& flags) : cfg_(std::move(cfg)), flags_(flags) {}
+  Launcher(config::Experiment cfg, const RunFlags& flags)
+      : cfg_(std::move(cfg)),
+        flags_(flags),
+        parts_(ResolveRunParts(flags.parts, cfg_.robots(), flags.domain_opt->count() > 0)) {}
 
   int Run() {
     if (flags_.domain_opt->count() > 0) {
@@ -215,10 +225,12 @@ class Launcher {
     tty_ = isatty(1) && !flags_.quiet;
     faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_);
     // The observer joins first so it sees every event of the run.
-    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_);
+    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_, flags_.net);
+    follower_.emplace(parts_, flags_.net, domain_, cfg_.robots());
     StartProcesses();
     spdlog::info("{} robots, {} cycles, seed {}, domain {}, output in {}", cfg_.robots(),
                  cfg_.cycles(), cfg_.seed(), domain_, out_);
+    follower_->LogStart();
     const double start = NowSeconds();
     const int result = FollowRun(start);
     if (interrupted_) return result;
@@ -231,11 +243,14 @@ class Launcher {
     if (result == kExitOk) {
       std::printf(
           "bioforage: %d Rw cycles in %.1f s wall, start-up included (%.0f ticks/s); results in "
-          "%s (summary.json, cycles.jsonl, events.csv, run.pb, logs/)\n",
-          observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
+          "%s (%s)\n",
+          observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str(),
+          parts_.supervisor ? "summary.json, cycles.jsonl, events.csv, run.pb, logs/"
+                            : "logs/, this host's part");
       std::fflush(stdout);
     }
-    if (result == kExitOk || result == kExitMaxSimTime) {  // kExitStalled is 3 too
+    if (parts_.supervisor &&
+        (result == kExitOk || result == kExitMaxSimTime)) {  // kExitStalled is 3 too
       const RunPictures pictures =
           flags_.no_pictures ? RunPictures{{}, "--no-pictures"} : WriteRunPictures(out_);
       std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
@@ -267,6 +282,8 @@ class Launcher {
       }
     }
     if (restart && args[0] != "agent") args.push_back("--resume");
+    const std::vector<std::string> net = flags_.net.AsArgs();
+    args.insert(args.end(), net.begin(), net.end());
     if (flags_.stats) {
       std::filesystem::create_directories(out_ + "/stats");
       args.insert(args.end(), {"--stats", out_ + "/stats/" + name + ".json"});
@@ -280,12 +297,12 @@ class Launcher {
   }
 
   void StartProcesses() {
-    children_.Add("world", Spawn("world", false));
-    children_.Add("supervisor", Spawn("supervisor", false));
+    if (parts_.world) children_.Add("world", Spawn("world", false));
+    if (parts_.supervisor) children_.Add("supervisor", Spawn("supervisor", false));
     // Calibrated once here, while the world and the supervisor start, instead of in each agent.
     calibration_path_ = out_ + "/calibration.txt";
-    agent::WriteCalibrationFile(cfg_, calibration_path_);
-    for (int r = 0; r < cfg_.robots(); ++r) {
+    if (!parts_.agents.empty()) agent::WriteCalibrationFile(cfg_, calibration_path_);
+    for (int r : parts_.agents) {
       const std::string name = "agent-" + std::to_string(r);
       children_.Add(name, Spawn(name, false));
     }
@@ -308,6 +325,7 @@ class Launcher {
         faults_->Poll(children_, observer_->cycle(), observer_->tick(), NowSeconds(),
                       [&](const std::string& name) { return Spawn(name, true); });
       }
+      follower_->PollWaiting(observer_->tick() > 0, NowSeconds());
       ShowProgress(start, false);
       for (int i; (i = children_.WaitAny(milliseconds(0))) >= 0;) {
         const int result = OnChildEnded(static_cast<size_t>(i));
@@ -341,7 +359,7 @@ class Launcher {
       return kExitFailure;
     }
     if (name == "world") {
-      if (code == kExitOk) return -1;  // finished: the supervisor follows
+      if (code == kExitOk) return parts_.supervisor ? -1 : PartEnded(code);  // finished here
       EndProgressLine();
       spdlog::error("the world failed ({}); see {}/logs/world.log", status, out_);
       return kExitFailure;
@@ -350,7 +368,15 @@ class Launcher {
       EndProgressLine();
       spdlog::warn("{} exited ({}); the run goes on without it", name, status);
     }
+    if (!parts_.supervisor) return PartEnded(code);
     return -1;
+  }
+
+  // A part without the supervisor (--only): over once every process it started has ended.
+  int PartEnded(int code) {
+    const int result = follower_->OnEnded(code, children_.size());
+    if (result >= 0) EndProgressLine();
+    return result;
   }
 
   // A log line after a progress line drawn in place starts on a line of its own.
@@ -391,6 +417,8 @@ class Launcher {
 
   config::Experiment cfg_;
   const RunFlags& flags_;
+  RunParts parts_;                        // --only, --ids (app/cli/run_parts.h)
+  std::optional<PartFollower> follower_;  // set once the domain is known
   std::optional<DomainLock> lock_;
   int domain_ = 0;
   std::string out_;
