@@ -25,6 +25,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # bioforage certs, and the credential checks of --secure
 
 # The interpreter `bioforage report` runs the plotting script with (needs numpy and
 # matplotlib: Debian's /usr/bin/python3 has them, a bare pyenv build does not). Overridable at

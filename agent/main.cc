@@ -4,7 +4,8 @@
 //
 // Reads:  bioforage_SensorFrame    (its own robot's frames only: partition "robot<N>")
 //         bioforage_Reward         (the global Rw)
-// Writes: bioforage_MotorCommand   (its wheel speeds for each tick; a hello at start)
+// Writes: bioforage_MotorCommand   (its wheel speeds for each tick; a hello at start; in its
+//                                   robot's partition "robot<N>")
 //         bioforage_AgentTelemetry (thresholds and spike counts after each Rw, for observers)
 #include <spdlog/spdlog.h>
 
@@ -15,6 +16,7 @@
 #include "core/util/peer_watch.h"
 #include "process/flags.h"
 #include "process/log.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
 
@@ -23,14 +25,15 @@ namespace {
 
 class AgentNode {
  public:
-  AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path)
+  AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path,
+            const SecureFlags& secure)
       : cfg_(cfg),
         step_(cfg, id),
         state_path_(std::move(state_path)),
-        participant_(domain),
+        participant_(domain, {{secure.dir, secure.IdentityOr(dds::AgentIdentity(id))}}),
         frames_(participant_, id),
         rewards_(participant_),
-        commands_(participant_),
+        commands_(participant_, id),
         telemetry_(participant_),
         waitset_(participant_) {
     waitset_.Attach(frames_);
@@ -142,6 +145,8 @@ int main(int argc, char** argv) {
                  "File of the learned state: resumed from if it exists, saved after each Rw and "
                  "at exit (none if empty)")
       ->type_name("FILE");
+  SecureFlags secure;
+  AddSecureFlags(app, &secure);
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
@@ -150,7 +155,7 @@ int main(int argc, char** argv) {
                        " for this config's " + std::to_string(cfg.robots()) + " robots");
     }
     SetupLogging("agent " + std::to_string(id), common.log_level);  // "agent 2: ..."
-    agent::AgentNode node(cfg, id, domain, state);
+    agent::AgentNode node(cfg, id, domain, state, secure);
     return node.Run();
   });
 }

@@ -10,6 +10,7 @@
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
 #include "process/flags.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
 #include "supervisor/supervisor_step.h"
 #include "transport/convert.h"
@@ -22,10 +23,11 @@ constexpr double kTelemetryWaitS = 3.0;
 
 class SupervisorNode : public SupervisorStep::Outputs {
  public:
-  SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out)
+  SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out,
+                 const SecureFlags& secure)
       : cfg_(cfg),
         step_(cfg, out, domain),
-        participant_(domain),
+        participant_(domain, {{secure.dir, secure.IdentityOr("supervisor")}}),
         states_(participant_),
         telemetry_(participant_),
         targets_(participant_),
@@ -115,10 +117,12 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Folder for the run's events.csv, run.pb and summary.json")
       ->required()
       ->type_name("DIR");
+  SecureFlags secure;
+  AddSecureFlags(app, &secure);
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
-    supervisor::SupervisorNode node(cfg, domain, out);
+    supervisor::SupervisorNode node(cfg, domain, out, secure);
     return node.Run();
   });
 }

@@ -17,5 +17,6 @@ add_library(bioforage_transport STATIC ${_srcs} ${_idl_srcs}
             ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc)
 target_include_directories(bioforage_transport PUBLIC ${_idl_incs})
 target_link_libraries(bioforage_transport PUBLIC bioforage_core CycloneDDS::ddsc Threads::Threads
+                      OpenSSL::Crypto ${CMAKE_DL_LIBS}
                       PRIVATE spdlog::spdlog)
 target_compile_options(bioforage_transport PRIVATE ${BIOFORAGE_WARNINGS})

@@ -96,11 +96,32 @@ Participant::DomainUse::~DomainUse() {
   reg.domains.erase(it);
 }
 
-Participant::Participant(dds_domainid_t domain)
+namespace {
+
+dds_entity_t CreateParticipant(dds_domainid_t domain, const ParticipantOptions& options) {
+  const std::string what = "create participant on domain " + std::to_string(domain);
+  const SecurityOptions& sec = options.security;
+  if (!sec.enabled()) return Check(dds_create_participant(domain, nullptr, nullptr), what);
+  const SecurityFiles files = FilesIn(sec.dir, sec.identity);
+  CheckCredentials(files);
+  dds_qos_t* qos = dds_create_qos();
+  SetSecurityProperties(qos, files);
+  const dds_entity_t p = dds_create_participant(domain, qos, nullptr);
+  dds_delete_qos(qos);
+  if (p < 0) {
+    throw SecurityError(sec.dir, "DDS Security refused the credentials of " + sec.identity +
+                                     " (" + what + ": " + dds_strretcode(p) +
+                                     "; Cyclone's log above says why)");
+  }
+  return p;
+}
+
+}  // namespace
+
+Participant::Participant(dds_domainid_t domain, const ParticipantOptions& options)
     : domain_(domain),
       domain_use_(domain),
-      participant_(Check(dds_create_participant(domain, nullptr, nullptr),
-                         "create participant on domain " + std::to_string(domain))) {}
+      participant_(CreateParticipant(domain, options)) {}
 
 Entity MakePublisher(const Participant& participant, const std::string& partition) {
   if (partition.empty()) return Entity();

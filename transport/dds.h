@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "transport/security.h"
+
 namespace bioforage::dds {
 
 class DdsError : public std::runtime_error {
@@ -79,12 +81,20 @@ class Qos {
   dds_qos_t* qos_;
 };
 
+// How a participant joins its domain.
+struct ParticipantOptions {
+  // DDS Security (transport/security.h): the credentials of one identity; none by default.
+  SecurityOptions security;
+};
+
 // A domain participant on `domain`. Unless CYCLONEDDS_URI is set, the domain is first created
 // with LoopbackConfigXml(), so nothing leaves loopback by default. Cyclone's own log goes through
-// a sink that summarises repeated warnings (transport/cyclone_log.h).
+// a sink that summarises repeated warnings (transport/cyclone_log.h). With options.security, the
+// credentials are checked first (SecurityError if bad) and the participant authenticates,
+// encrypts and is access-controlled as its permissions say.
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain);
+  explicit Participant(dds_domainid_t domain, const ParticipantOptions& options = {});
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
   dds_entity_t handle() const { return participant_.handle(); }

@@ -14,25 +14,31 @@
 
 #include <bioforage.h>
 
+#include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "transport/dds.h"
 
 namespace bioforage::topics {
 
-// Sensor frames travel in one partition per robot, so an agent's reader only ever matches the
-// world's writer for its own robot: agents never receive each other's frames.
+// Sensor frames and motor commands travel in one partition per robot, so an agent's reader only
+// ever matches the world's writer for its own robot (agents never receive each other's frames),
+// and under DDS Security the permissions of agent N grant exactly the partition "robot<N>" of
+// both topics (`bioforage certs`): agent N can neither read robot M's frames nor move robot M.
 inline std::string RobotPartition(int robot) { return "robot" + std::to_string(robot); }
 
 // The lockstep topics are reliable and transient-local with depth 1: a late joiner (an agent
 // started after the world, a restarted agent) gets the latest sample, so no sample is lost to
 // discovery, and within a tick there is never more than one sample to keep.
 inline dds::QosSpec LockstepQos() { return dds::QosSpec{true, true, 1, "", 0}; }
-inline dds::QosSpec SensorFrameQos(int robot) {
+inline dds::QosSpec RobotLockstepQos(int robot) {
   dds::QosSpec q = LockstepQos();
   q.partition = RobotPartition(robot);
   return q;
 }
+inline dds::QosSpec SensorFrameQos(int robot) { return RobotLockstepQos(robot); }
 // Every Rw must reach every agent; a few are kept for agents that lag a tick behind.
 inline dds::QosSpec RewardQos() { return dds::QosSpec{true, true, 16, "", 0}; }
 // Telemetry and contact events are kept whole for observers.
@@ -46,12 +52,13 @@ struct SensorFrameTopic {
   static dds::QosSpec Qos(int robot) { return SensorFrameQos(robot); }
 };
 
-// agent N -> world: the answer to each frame, and a hello (tick -1) at start. Lockstep QoS.
+// agent N -> world: the answer to each frame, and a hello (tick -1) at start, in the partition
+// RobotPartition(N). Lockstep QoS.
 struct MotorCommandTopic {
   using Sample = bioforage_msg_MotorCommand;
   static constexpr const char* kName = "bioforage_MotorCommand";
   static const dds_topic_descriptor_t* Descriptor() { return &bioforage_msg_MotorCommand_desc; }
-  static dds::QosSpec Qos(int = 0) { return LockstepQos(); }
+  static dds::QosSpec Qos(int robot) { return RobotLockstepQos(robot); }
 };
 
 // supervisor -> world, once per world tick: the active target, and the tick's ack. Lockstep QoS.
@@ -145,6 +152,46 @@ class Subscription : private TopicMember<Tr>, public Reader<Tr> {
  public:
   explicit Subscription(const dds::Participant& participant, int robot = 0)
       : TopicMember<Tr>(participant), Reader<Tr>(participant, this->topic, robot) {}
+};
+
+// One reader of Tr (a topic with one partition per robot and a robot_id key) per robot, for the
+// world reading every agent's commands. A sample reaches the caller only from its own robot's
+// partition: one claiming another robot (an agent writing for a robot its permissions do not
+// grant it) is handed to `foreign` and dropped.
+template <typename Tr>
+class PerRobotSubscription {
+ public:
+  using Sample = typename Tr::Sample;
+  PerRobotSubscription(const dds::Participant& participant, int robots) : topic_(participant) {
+    for (int r = 0; r < robots; ++r) {
+      readers_.push_back(std::make_unique<Reader<Tr>>(participant, topic_, r));
+    }
+  }
+  void AttachTo(dds::WaitSet& waitset) const {
+    for (const auto& r : readers_) waitset.Attach(*r);
+  }
+  // Calls f(const Sample* sample_or_null, const dds_sample_info_t&, std::optional<Sample> gone)
+  // for each sample of every partition, `gone` as dds::Reader::GoneInstanceKey gives it, and
+  // foreign(int partition_robot, const Sample&) for each sample or gone instance of another robot.
+  template <typename F, typename G>
+  void TakeAll(F&& f, G&& foreign) {
+    for (int r = 0; r < static_cast<int>(readers_.size()); ++r) {
+      Reader<Tr>& reader = *readers_[r];
+      reader.TakeAll([&](const Sample* s, const dds_sample_info_t& info) {
+        std::optional<Sample> gone = reader.GoneInstanceKey(info);
+        const Sample* claimed = s != nullptr ? s : (gone ? &*gone : nullptr);
+        if (claimed != nullptr && claimed->robot_id != r) {
+          foreign(r, *claimed);
+          return;
+        }
+        f(s, info, gone);
+      });
+    }
+  }
+
+ private:
+  Topic<Tr> topic_;
+  std::vector<std::unique_ptr<Reader<Tr>>> readers_;
 };
 
 }  // namespace bioforage::topics

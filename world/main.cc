@@ -1,7 +1,9 @@
 // world: owns the Bullet world and renders every robot's sensor frame, in lockstep with the
 // agents and the supervisor. The rules are in world/world_step.h; this file adapts them to DDS.
 //
-// Reads:  bioforage_MotorCommand   (every agent's wheel speeds for a tick, or its hello)
+// Reads:  bioforage_MotorCommand   (every agent's wheel speeds for a tick, or its hello; one
+//                                   reader per partition "robot<N>", a sample for another robot
+//                                   than its partition's is logged and dropped)
 //         bioforage_TargetState    (the supervisor's active target; the tick's acknowledgement)
 // Writes: bioforage_SensorFrame    (one per robot per tick, in the partition "robot<N>")
 //         bioforage_WorldState     (ground truth per tick: poses, travelled distance, liveness)
@@ -12,10 +14,12 @@
 #include <spdlog/spdlog.h>
 
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "core/util/clock.h"
 #include "process/flags.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
 #include "world/world_step.h"
@@ -30,6 +34,7 @@ struct Options {
   std::string camera_dir;
   long long camera_every = 0;
   long long log_every = 2000;
+  SecureFlags secure;
 };
 
 class WorldNode {
@@ -38,8 +43,8 @@ class WorldNode {
       : cfg_(cfg),
         opt_(opt),
         step_(cfg, NowSeconds()),
-        participant_(opt.domain),
-        commands_(participant_),
+        participant_(opt.domain, {{opt.secure.dir, opt.secure.IdentityOr("world")}}),
+        commands_(participant_, cfg.robots()),
         targets_(participant_),
         contacts_(participant_),
         states_(participant_),
@@ -48,7 +53,7 @@ class WorldNode {
       frames_.push_back(
           std::make_unique<topics::Publication<topics::SensorFrameTopic>>(participant_, r));
     }
-    waitset_.Attach(commands_);
+    commands_.AttachTo(waitset_);
     waitset_.Attach(targets_);
   }
 
@@ -108,14 +113,22 @@ class WorldNode {
   }
 
   void Drain() {
-    commands_.TakeAll([&](const bioforage_msg_MotorCommand* c, const dds_sample_info_t& info) {
-      if (c != nullptr)
-        step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds());
-      if (auto key = commands_.GoneInstanceKey(info)) {  // its writer is gone or disposed it
-        step_.OnAgentGone(key->robot_id, info.publication_handle,
-                          info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED);
-      }
-    });
+    using Command = bioforage_msg_MotorCommand;
+    commands_.TakeAll(
+        [&](const Command* c, const dds_sample_info_t& info, const std::optional<Command>& gone) {
+          if (c != nullptr)
+            step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds());
+          if (gone) {  // its writer is gone or disposed it
+            step_.OnAgentGone(gone->robot_id, info.publication_handle,
+                              info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED);
+          }
+        },
+        [&](int partition, const Command& c) {
+          spdlog::warn(
+              "dropped a command from robot {} for tick {} at tick {}: written in the partition "
+              "of robot {}",
+              c.robot_id, c.tick, step_.tick(), partition);
+        });
     targets_.TakeAll([&](const bioforage_msg_TargetState* t, const dds_sample_info_t&) {
       if (t != nullptr) step_.OnTarget(convert::FromSample(*t));
     });
@@ -126,7 +139,7 @@ class WorldNode {
   WorldStep step_;
   dds::Participant participant_;
   std::vector<std::unique_ptr<topics::Publication<topics::SensorFrameTopic>>> frames_;
-  topics::Subscription<topics::MotorCommandTopic> commands_;
+  topics::PerRobotSubscription<topics::MotorCommandTopic> commands_;
   topics::Subscription<topics::TargetStateTopic> targets_;
   topics::Publication<topics::TargetContactTopic> contacts_;
   topics::Publication<topics::WorldStateTopic> states_;
@@ -158,6 +171,7 @@ int main(int argc, char** argv) {
   };
   ticks("--camera-png-every", &opt.camera_every, "Save the camera PNGs every K ticks (0: never)");
   ticks("--log-every", &opt.log_every, "Log progress every K ticks (0: never)");
+  AddSecureFlags(app, &opt.secure);
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(opt.config);

@@ -16,6 +16,7 @@ int CampaignMain(int argc, char** argv);  // bioforage campaign SPEC --jobs J --
 int ReportMain(int argc, char** argv);    // bioforage report DIR
 int TopicsMain(int argc, char** argv);    // bioforage topics: a domain's topics, endpoints, rates
 int EchoMain(int argc, char** argv);      // bioforage echo TOPIC: its samples, one line each
+int CertsMain(int argc, char** argv);     // bioforage certs DIR: DDS Security credentials
 
 // docs/outputs.md's topic table (Markdown), generated from the topic table of app/cli/topics.cc.
 std::string TopicTableMarkdown();

@@ -20,9 +20,10 @@
 namespace bioforage::cli {
 
 struct Observer::Impl {
-  Impl(int domain, const config::Experiment& c, const ViewOptions& view, const std::string& out_dir)
+  Impl(int domain, const config::Experiment& c, const ViewOptions& view, const std::string& out_dir,
+       const std::string& secure_dir)
       : cfg(c),
-        participant(domain),
+        participant(domain, {{secure_dir, "observer"}}),
         target_topic(participant, &bioforage_msg_TargetState_desc, topics::kTargetState),
         reward_topic(participant, &bioforage_msg_Reward_desc, topics::kReward),
         contact_topic(participant, &bioforage_msg_TargetContact_desc, topics::kTargetContact),
@@ -201,8 +202,8 @@ struct Observer::Impl {
 };
 
 Observer::Observer(int domain, const config::Experiment& cfg, const ViewOptions& view,
-                   const std::string& out)
-    : impl_(std::make_unique<Impl>(domain, cfg, view, out)) {}
+                   const std::string& out, const std::string& secure_dir)
+    : impl_(std::make_unique<Impl>(domain, cfg, view, out, secure_dir)) {}
 Observer::~Observer() = default;
 void Observer::Poll(std::chrono::milliseconds timeout) { impl_->Poll(timeout); }
 int Observer::cycle() const { return impl_->cycle; }

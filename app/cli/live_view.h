@@ -19,8 +19,10 @@ struct ViewOptions {
 
 class Observer {
  public:
+  // secure_dir: join with the identity "observer" of that `bioforage certs` folder (DDS
+  // Security), or plain when empty.
   Observer(int domain, const config::Experiment& cfg, const ViewOptions& view,
-           const std::string& out);
+           const std::string& out, const std::string& secure_dir = "");
   ~Observer();
   // Takes what arrived, waiting up to `timeout` for something.
   void Poll(std::chrono::milliseconds timeout);

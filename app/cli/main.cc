@@ -34,6 +34,8 @@ constexpr Command kCommands[] = {
     {"topics", "List a running experiment's DDS topics with their writers and readers",
      bioforage::cli::TopicsMain},
     {"echo", "Print a topic's samples live, one line each (read-only)", bioforage::cli::EchoMain},
+    {"certs", "Make DDS Security credentials (CA, identities, permissions) for --secure",
+     bioforage::cli::CertsMain},
 };
 
 }  // namespace

@@ -30,7 +30,9 @@
 #include "process/domain_lock.h"
 #include "process/flags.h"
 #include "process/paths.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
+#include "transport/security.h"
 
 namespace bioforage::cli {
 namespace {
@@ -59,6 +61,7 @@ struct RunFlags {
   bool agent_state = false;
   bool no_pictures = false;
   std::string kill_agent;
+  SecureFlags secure;
   ViewOptions view;
   // Which of the experiment's fields the command line overrides.
   CLI::Option* robots_opt = nullptr;
@@ -125,6 +128,7 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
                "At the end, skip the run's pictures and report.html (the closing summary stays)");
   app.add_flag("--agent-state", f->agent_state,
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
+  AddSecureFlags(app, &f->secure, /*identity_flag=*/false);  // each child: its own identity
   app.footer(
       "Starts the world, the supervisor and N agents over DDS (loopback); at the end writes the "
       "run's pictures and report.html into OUT and prints a closing summary. Exit codes: 0 when "
@@ -236,8 +240,9 @@ class Launcher {
                         "run).\n" +
                             ExperimentToText(cfg_));
     tty_ = isatty(1) && !flags_.quiet;
+    CheckSecureCredentials();
     // The observer joins first so it sees every event of the run.
-    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_);
+    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_, flags_.secure.dir);
     StartProcesses();
     spdlog::info("{} robots, {} cycles, seed {}, domain {}, output in {}", cfg_.robots(),
                  cfg_.cycles(), cfg_.seed(), domain_, out_);
@@ -266,6 +271,15 @@ class Launcher {
   }
 
  private:
+  // With --secure: every process's credentials are there and signed by DIR's CA, before any
+  // starts (a SecurityError, exit 2, names the file).
+  void CheckSecureCredentials() const {
+    if (!flags_.secure.enabled()) return;
+    std::vector<std::string> names = {"observer", "world", "supervisor"};
+    for (int r = 0; r < cfg_.robots(); ++r) names.push_back(dds::AgentIdentity(r));
+    for (const std::string& n : names) dds::CheckCredentials(dds::FilesIn(flags_.secure.dir, n));
+  }
+
   void StartProcesses() {
     const std::string bin = ExecutableDir();
     auto start = [&](const std::string& name, const std::string& exe,
@@ -273,6 +287,8 @@ class Launcher {
       std::vector<std::string> args = {bin + "/" + exe, "--config", config_path_, "--domain",
                                        std::to_string(domain_)};
       args.insert(args.end(), extra.begin(), extra.end());
+      const std::vector<std::string> secure = SecureChildArgs(flags_.secure, name);
+      args.insert(args.end(), secure.begin(), secure.end());
       ChildOptions options;
       options.log = out_ + "/logs/" + name + ".log";
       // A launcher killed outright (SIGKILL, a test's deadline) still stops its run.

@@ -25,6 +25,7 @@
 #include "core/colours.h"
 #include "core/util/clock.h"
 #include "process/flags.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
 #include "transport/dds.h"
 
@@ -212,7 +213,7 @@ const std::vector<TopicEntry>& Topics() {
       Entry<SensorFrameTopic>("sensor-frame", "robot_id", "`robot<N>`",
                               "world (one writer per robot)", "agent N", "1 per robot per tick",
                               SensorFrameLine),
-      Entry<MotorCommandTopic>("motor-command", "robot_id", "default", "agent N", "world",
+      Entry<MotorCommandTopic>("motor-command", "robot_id", "`robot<N>`", "agent N", "world",
                                "1 per robot per tick, and a hello (tick -1)", MotorCommandLine),
       Entry<TargetStateTopic>("target-state", "-", "default", "supervisor",
                               "world, `bioforage run`", "1 per tick, and one at start (tick -1)",
@@ -315,8 +316,13 @@ struct Rate {
   }
 };
 
-int ListTopics(int domain, double wait_s, bool rates) {
-  dds::Participant participant(domain);
+// The participant options of a tool that joins as an observer (identity "observer" by default).
+dds::ParticipantOptions ObserverOptions(const SecureFlags& secure) {
+  return {{secure.dir, secure.IdentityOr("observer")}};
+}
+
+int ListTopics(int domain, double wait_s, bool rates, const SecureFlags& secure) {
+  dds::Participant participant(domain, ObserverOptions(secure));
   const dds_entity_t p = participant.handle();
   dds::Entity pubs(
       dds::Check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
@@ -384,12 +390,13 @@ struct EchoOptions {
   long long count = 0;   // 0: until stopped
   double timeout_s = 0;  // 0: none
   bool rate = false;
+  SecureFlags secure;
 };
 
 int Echo(const EchoOptions& opt) {
   const TopicEntry* e = FindTopic(opt.topic);
   if (e == nullptr) throw UsageError("TOPIC: no topic '" + opt.topic + "'");
-  dds::Participant participant(opt.domain);
+  dds::Participant participant(opt.domain, ObserverOptions(opt.secure));
   dds::WaitSet waitset(participant);
   std::unique_ptr<EchoReader> sub = e->subscribe(participant, waitset, opt.robot);
   std::fprintf(stderr, "bioforage echo: %s (%s) on domain %d%s; Ctrl-C stops\n", e->name.c_str(),
@@ -467,13 +474,15 @@ int TopicsMain(int argc, char** argv) {
   app.add_flag("--rate", rates, "Also measure each topic's sample rate and latency");
   app.add_flag("--markdown", markdown,
                "Print the topic table of docs/outputs.md (from the code; no DDS) and exit");
+  SecureFlags secure;
+  AddSecureFlags(app, &secure);
   InstallStopHandlers();
   return RunApp(app, common, argc, argv, [&] {
     if (markdown) {
       std::fputs(TopicTableMarkdown().c_str(), stdout);
       return kExitOk;
     }
-    return ListTopics(domain, wait_s, rates);
+    return ListTopics(domain, wait_s, rates, secure);
   });
 }
 
@@ -505,6 +514,7 @@ int EchoMain(int argc, char** argv) {
   app.add_flag("--rate", opt.rate,
                "Print the rate (samples/s) and latency (source timestamp to receipt) every second "
                "instead of the samples");
+  AddSecureFlags(app, &opt.secure);
   InstallStopHandlers();
   return RunApp(app, common, argc, argv, [&] { return Echo(opt); });
 }

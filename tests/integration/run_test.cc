@@ -311,7 +311,8 @@ TEST(IntegrationRunTest, BadCommandSamplesAreDroppedCountedAndLogged) {
     dds::Participant p(domain);
     dds::Topic<bioforage_msg_MotorCommand> t(p, &bioforage_msg_MotorCommand_desc,
                                              topics::kMotorCommand);
-    dds::Writer<bioforage_msg_MotorCommand> w(p, t, topics::LockstepQos());
+    // In robot 1's partition, where a live robot's commands travel (transport/topics.h).
+    dds::Writer<bioforage_msg_MotorCommand> w(p, t, topics::MotorCommandTopic::Qos(1));
     const std::vector<std::tuple<int, int64_t, std::string>> rogue = {
         {99, 1, "dropped a command from robot 99 for tick 1 at tick"},
         {-5, 1, "dropped a command from robot -5 for tick 1 at tick"},
@@ -406,7 +407,7 @@ TEST(IntegrationRunTest, NonFiniteWheelSpeedsHoldTheRobotAndAreLogged) {
   dds::Topic<bioforage_msg_MotorCommand> ct(p, &bioforage_msg_MotorCommand_desc,
                                             topics::kMotorCommand);
   dds::Reader<bioforage_msg_SensorFrame> frames(p, ft, topics::SensorFrameQos(1));
-  dds::Writer<bioforage_msg_MotorCommand> commands(p, ct, topics::LockstepQos());
+  dds::Writer<bioforage_msg_MotorCommand> commands(p, ct, topics::MotorCommandTopic::Qos(1));
   bioforage_msg_MotorCommand c{};
   c.robot_id = 1;
   c.tick = -1;

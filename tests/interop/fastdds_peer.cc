@@ -195,8 +195,10 @@ class Peer {
     return r;
   }
 
-  fdds::DataWriter* MakeWriter(fdds::Topic* topic) {
-    fdds::Publisher* pub = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::DataWriter* MakeWriter(fdds::Topic* topic, const std::string& partition) {
+    fdds::PublisherQos pq = fdds::PUBLISHER_QOS_DEFAULT;
+    if (!partition.empty()) pq.partition().push_back(partition.c_str());
+    fdds::Publisher* pub = participant_->create_publisher(pq);
     Require(pub != nullptr, "cannot create a publisher");
     fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
     wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -334,8 +336,9 @@ std::pair<double, double> DriveCommand(int k, int phase) {
 
 int Drive(const Options& opt) {
   Peer peer(opt);
-  auto* commands =
-      peer.MakeWriter(peer.MakeTopic(kMotorCommand, new msg::MotorCommandPubSubType()));
+  // Commands travel in the robot's partition, as the frames do (transport/topics.h).
+  auto* commands = peer.MakeWriter(
+      peer.MakeTopic(kMotorCommand, new msg::MotorCommandPubSubType()), "robot" + std::to_string(opt.robot));
   auto* frames = peer.MakeReader(peer.MakeTopic(kSensorFrame, new msg::SensorFramePubSubType()),
                                  "robot" + std::to_string(opt.robot));
   auto* world = peer.MakeReader(peer.MakeTopic(kWorldState, new msg::WorldStatePubSubType()), "");
