@@ -109,8 +109,8 @@ dds_entity_t CreateParticipant(dds_domainid_t domain, const ParticipantOptions& 
   const dds_entity_t p = dds_create_participant(domain, qos, nullptr);
   dds_delete_qos(qos);
   if (p < 0) {
-    throw SecurityError(sec.dir, "DDS Security refused the credentials of " + sec.identity +
-                                     " (" + what + ": " + dds_strretcode(p) +
+    throw SecurityError(sec.dir, "DDS Security refused the credentials of " + sec.identity + " (" +
+                                     what + ": " + dds_strretcode(p) +
                                      "; Cyclone's log above says why)");
   }
   return p;
@@ -119,9 +119,7 @@ dds_entity_t CreateParticipant(dds_domainid_t domain, const ParticipantOptions& 
 }  // namespace
 
 Participant::Participant(dds_domainid_t domain, const ParticipantOptions& options)
-    : domain_(domain),
-      domain_use_(domain),
-      participant_(CreateParticipant(domain, options)) {}
+    : domain_(domain), domain_use_(domain), participant_(CreateParticipant(domain, options)) {}
 
 Entity MakePublisher(const Participant& participant, const std::string& partition) {
   if (partition.empty()) return Entity();

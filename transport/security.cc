@@ -1,36 +1,20 @@
 #include "transport/security.h"
 
 #include <dlfcn.h>
-#include <openssl/bio.h>
-#include <openssl/err.h>
 #include <openssl/pem.h>
-#include <openssl/pkcs7.h>
-#include <openssl/x509.h>
 
 #include <filesystem>
 #include <memory>
 
+#include "transport/openssl.h"
+
 namespace bioforage::dds {
 namespace {
 
-template <typename T, void (*Free)(T*)>
-struct Deleter {
-  void operator()(T* p) const { Free(p); }
-};
-using BioPtr = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
-using X509Ptr = std::unique_ptr<X509, Deleter<X509, X509_free>>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
-
-// OpenSSL's last error, for a message.
-std::string OpenSslError() {
-  const unsigned long e = ERR_get_error();
-  ERR_clear_error();
-  if (e == 0) return "no detail";
-  char buf[256];
-  ERR_error_string_n(e, buf, sizeof buf);
-  return buf;
-}
+using ossl::BioPtr;
+using ossl::KeyPtr;
+using ossl::Pkcs7Ptr;
+using ossl::X509Ptr;
 
 BioPtr OpenFile(const std::string& path) {
   BioPtr bio(BIO_new_file(path.c_str(), "r"));
@@ -40,7 +24,7 @@ BioPtr OpenFile(const std::string& path) {
 
 X509Ptr ReadCert(const std::string& path) {
   X509Ptr cert(PEM_read_bio_X509(OpenFile(path).get(), nullptr, nullptr, nullptr));
-  if (!cert) throw SecurityError(path, "not a PEM certificate: " + OpenSslError());
+  if (!cert) throw SecurityError(path, "not a PEM certificate: " + ossl::LastError());
   return cert;
 }
 
@@ -50,7 +34,7 @@ void CheckSignedBy(const std::string& path, X509* ca, const std::string& ca_path
   BIO* content = nullptr;
   Pkcs7Ptr p7(SMIME_read_PKCS7(OpenFile(path).get(), &content));
   BioPtr content_owner(content);
-  if (!p7) throw SecurityError(path, "not an S/MIME document: " + OpenSslError());
+  if (!p7) throw SecurityError(path, "not an S/MIME document: " + ossl::LastError());
   if (content == nullptr) throw SecurityError(path, "S/MIME document without its signed text");
   STACK_OF(X509)* signers = sk_X509_new_null();
   sk_X509_push(signers, ca);
@@ -60,7 +44,7 @@ void CheckSignedBy(const std::string& path, X509* ca, const std::string& ca_path
   sk_X509_free(signers);
   if (ok != 1) {
     throw SecurityError(path, "not signed by the permissions CA " + ca_path +
-                                  " (signed by another CA?): " + OpenSslError());
+                                  " (signed by another CA?): " + ossl::LastError());
   }
 }
 
@@ -92,8 +76,9 @@ std::string AgentIdentity(int id) { return "agent-" + std::to_string(id); }
 void CheckCredentials(const SecurityFiles& f) {
   for (const std::string* p : {&f.ca_cert, &f.governance, &f.cert, &f.key, &f.permissions}) {
     if (!std::filesystem::is_regular_file(*p)) {
-      throw SecurityError(*p, "missing (make the credentials with `bioforage certs DIR`; an "
-                              "agent id beyond them needs `bioforage certs DIR --robots N`)");
+      throw SecurityError(*p,
+                          "missing (make the credentials with `bioforage certs DIR`; an "
+                          "agent id beyond them needs `bioforage certs DIR --robots N`)");
     }
   }
   X509Ptr ca = ReadCert(f.ca_cert);

@@ -154,10 +154,10 @@ class Subscription : private TopicMember<Tr>, public Reader<Tr> {
       : TopicMember<Tr>(participant), Reader<Tr>(participant, this->topic, robot) {}
 };
 
-// One reader of Tr (a topic with one partition per robot and a robot_id key) per robot, for the
-// world reading every agent's commands. A sample reaches the caller only from its own robot's
-// partition: one claiming another robot (an agent writing for a robot its permissions do not
-// grant it) is handed to `foreign` and dropped.
+// One reader of Tr (a topic with one partition per robot) per robot, for the world reading every
+// agent's commands: each sample comes with the robot whose partition it arrived in, so the world
+// step can refuse a sample that claims another robot (an agent writing for a robot its DDS
+// Security permissions do not grant it).
 template <typename Tr>
 class PerRobotSubscription {
  public:
@@ -170,21 +170,15 @@ class PerRobotSubscription {
   void AttachTo(dds::WaitSet& waitset) const {
     for (const auto& r : readers_) waitset.Attach(*r);
   }
-  // Calls f(const Sample* sample_or_null, const dds_sample_info_t&, std::optional<Sample> gone)
-  // for each sample of every partition, `gone` as dds::Reader::GoneInstanceKey gives it, and
-  // foreign(int partition_robot, const Sample&) for each sample or gone instance of another robot.
-  template <typename F, typename G>
-  void TakeAll(F&& f, G&& foreign) {
+  // Calls f(int partition_robot, const Sample* sample_or_null, const dds_sample_info_t&,
+  // const std::optional<Sample>& gone) for each sample of every partition, `gone` as
+  // dds::Reader::GoneInstanceKey gives it.
+  template <typename F>
+  void TakeAll(F&& f) {
     for (int r = 0; r < static_cast<int>(readers_.size()); ++r) {
       Reader<Tr>& reader = *readers_[r];
       reader.TakeAll([&](const Sample* s, const dds_sample_info_t& info) {
-        std::optional<Sample> gone = reader.GoneInstanceKey(info);
-        const Sample* claimed = s != nullptr ? s : (gone ? &*gone : nullptr);
-        if (claimed != nullptr && claimed->robot_id != r) {
-          foreign(r, *claimed);
-          return;
-        }
-        f(s, info, gone);
+        f(r, s, info, reader.GoneInstanceKey(info));
       });
     }
   }

@@ -17,10 +17,14 @@ void Lockstep::BeginTick(int64_t tick, double now_s) {
 }
 
 Lockstep::CommandResult Lockstep::OnCommand(int robot, int64_t tick, uint64_t writer,
-                                            WheelSpeeds speeds, double now_s) {
+                                            WheelSpeeds speeds, double now_s, int partition) {
   if (robot < 0 || robot >= robots()) {
     ++dropped_;
     return CommandResult::kUnknownRobot;
+  }
+  if (partition >= 0 && partition != robot) {
+    ++dropped_;
+    return CommandResult::kWrongPartition;
   }
   Slot& s = slots_[robot];
   bool joined = false;
@@ -58,8 +62,9 @@ Lockstep::CommandResult Lockstep::OnCommand(int robot, int64_t tick, uint64_t wr
   return joined ? CommandResult::kJoined : CommandResult::kAccepted;
 }
 
-bool Lockstep::OnAgentGone(int robot, uint64_t writer) {
+bool Lockstep::OnAgentGone(int robot, uint64_t writer, int partition) {
   if (robot < 0 || robot >= robots()) return false;
+  if (partition >= 0 && partition != robot) return false;
   Slot& s = slots_[robot];
   if (!s.live) return false;
   if (writer != 0 && s.writer != writer) return false;  // an older process of this id
@@ -128,6 +133,8 @@ const char* ToString(Lockstep::CommandResult result) {
       return "duplicate";
     case Lockstep::CommandResult::kUnknownRobot:
       return "unknown robot id";
+    case Lockstep::CommandResult::kWrongPartition:
+      return "written in another robot's partition";
     case Lockstep::CommandResult::kBadValue:
       return "non-finite wheel speeds";
   }

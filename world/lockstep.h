@@ -19,14 +19,16 @@ namespace bioforage {
 class Lockstep {
  public:
   enum class CommandResult {
-    kAccepted,      // an answer for the current tick
-    kHello,         // a live agent's hello (tick -1): nothing to do
-    kJoined,        // a robot not live before is live now (first hello, or a restarted agent)
-    kStale,         // an answer for an earlier tick: dropped
-    kFuture,        // an answer for a tick not yet published: dropped
-    kDuplicate,     // a second answer for the current tick: dropped
-    kUnknownRobot,  // robot id outside 0 .. robots - 1: dropped
-    kBadValue,      // non-finite wheel speeds: the robot holds still this tick
+    kAccepted,        // an answer for the current tick
+    kHello,           // a live agent's hello (tick -1): nothing to do
+    kJoined,          // a robot not live before is live now (first hello, or a restarted agent)
+    kStale,           // an answer for an earlier tick: dropped
+    kFuture,          // an answer for a tick not yet published: dropped
+    kDuplicate,       // a second answer for the current tick: dropped
+    kUnknownRobot,    // robot id outside 0 .. robots - 1: dropped
+    kWrongPartition,  // written in another robot's partition (an agent claiming a robot its
+                      // DDS Security permissions do not grant it): dropped
+    kBadValue,        // non-finite wheel speeds: the robot holds still this tick
   };
 
   Lockstep(int robots, double agent_timeout_s);
@@ -34,13 +36,14 @@ class Lockstep {
   // Starts waiting for tick `tick` (clears the answers) at wall time now_s.
   void BeginTick(int64_t tick, double now_s);
   // A motor command sample for `robot` answering `tick` (-1: hello) from `writer`
-  // (its DDS publication handle).
+  // (its DDS publication handle), received in the partition of robot `partition` (-1: not
+  // known). Only robot `partition` may be commanded from its partition.
   CommandResult OnCommand(int robot, int64_t tick, uint64_t writer, WheelSpeeds speeds,
-                          double now_s);
+                          double now_s, int partition = -1);
   // DDS reports the robot's command `writer` gone (disposed, or no writers left); a
-  // report about an older writer of a restarted agent is ignored (writer 0 matches any).
-  // Returns true if the robot was live.
-  bool OnAgentGone(int robot, uint64_t writer);
+  // report about an older writer of a restarted agent, or from another robot's partition, is
+  // ignored (writer 0 matches any). Returns true if the robot was live.
+  bool OnAgentGone(int robot, uint64_t writer, int partition = -1);
   // The supervisor acknowledged `tick`.
   void OnSupervisorAck(int64_t tick);
   // Drops live agents that have not answered within the timeout; returns their ids.

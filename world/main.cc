@@ -2,8 +2,8 @@
 // agents and the supervisor. The rules are in world/world_step.h; this file adapts them to DDS.
 //
 // Reads:  bioforage_MotorCommand   (every agent's wheel speeds for a tick, or its hello; one
-//                                   reader per partition "robot<N>", a sample for another robot
-//                                   than its partition's is logged and dropped)
+//                                   reader per partition "robot<N>"; the step drops and logs a
+//                                   sample for another robot than its partition's)
 //         bioforage_TargetState    (the supervisor's active target; the tick's acknowledgement)
 // Writes: bioforage_SensorFrame    (one per robot per tick, in the partition "robot<N>")
 //         bioforage_WorldState     (ground truth per tick: poses, travelled distance, liveness)
@@ -114,21 +114,16 @@ class WorldNode {
 
   void Drain() {
     using Command = bioforage_msg_MotorCommand;
-    commands_.TakeAll(
-        [&](const Command* c, const dds_sample_info_t& info, const std::optional<Command>& gone) {
-          if (c != nullptr)
-            step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds());
-          if (gone) {  // its writer is gone or disposed it
-            step_.OnAgentGone(gone->robot_id, info.publication_handle,
-                              info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED);
-          }
-        },
-        [&](int partition, const Command& c) {
-          spdlog::warn(
-              "dropped a command from robot {} for tick {} at tick {}: written in the partition "
-              "of robot {}",
-              c.robot_id, c.tick, step_.tick(), partition);
-        });
+    commands_.TakeAll([&](int partition, const Command* c, const dds_sample_info_t& info,
+                          const std::optional<Command>& gone) {
+      if (c != nullptr) {
+        step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds(), partition);
+      }
+      if (gone) {  // its writer is gone or disposed it
+        step_.OnAgentGone(gone->robot_id, info.publication_handle,
+                          info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED, partition);
+      }
+    });
     targets_.TakeAll([&](const bioforage_msg_TargetState* t, const dds_sample_info_t&) {
       if (t != nullptr) step_.OnTarget(convert::FromSample(*t));
     });

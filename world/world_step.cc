@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string>
 
 #include "world/camera.h"
 
@@ -24,8 +25,8 @@ void WorldStep::SetAlive(int robot, bool alive) {
   if (cfg_.dead_robot() == config::Experiment::DEAD_ROBOT_REMOVED) sim_.SetPresent(robot, alive);
 }
 
-void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_s) {
-  const auto result = lockstep_.OnCommand(c.robot, c.tick, writer, c.speeds, now_s);
+void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_s, int partition) {
+  const auto result = lockstep_.OnCommand(c.robot, c.tick, writer, c.speeds, now_s, partition);
   switch (result) {
     case Lockstep::CommandResult::kJoined:
       spdlog::info("agent {} joined at tick {}", c.robot, lockstep_.tick());
@@ -36,14 +37,17 @@ void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_
       break;
     default:
       if (++warnings_ <= 50) {
-        spdlog::info("dropped a command from robot {} for tick {} at tick {}: {}", c.robot, c.tick,
-                     lockstep_.tick(), ToString(result));
+        spdlog::info("dropped a command from robot {} for tick {} at tick {}: {}{}", c.robot,
+                     c.tick, lockstep_.tick(), ToString(result),
+                     result == Lockstep::CommandResult::kWrongPartition
+                         ? " (robot" + std::to_string(partition) + ")"
+                         : "");
       }
   }
 }
 
-void WorldStep::OnAgentGone(int robot, uint64_t writer, bool disposed) {
-  if (!lockstep_.OnAgentGone(robot, writer)) return;
+void WorldStep::OnAgentGone(int robot, uint64_t writer, bool disposed, int partition) {
+  if (!lockstep_.OnAgentGone(robot, writer, partition)) return;
   spdlog::info("agent {} is gone (DDS: {}) at tick {}; its robot stops", robot,
                disposed ? "disposed" : "no writers", lockstep_.tick());
   SetAlive(robot, false);

@@ -33,9 +33,11 @@ class WorldStep {
   WorldStep(const config::Experiment& config, double now_s);
 
   // What arrives, at any time. `writer` identifies the sample's DDS writer (a restarted agent
-  // has a new one).
-  void OnCommand(const MotorCommandMsg& command, uint64_t writer, double now_s);
-  void OnAgentGone(int robot, uint64_t writer, bool disposed);
+  // has a new one). `partition`: the robot whose DDS partition the sample came in (-1: not
+  // known); a command or a gone instance for another robot than the partition's is dropped
+  // (logged), so an agent can move only the robot its permissions grant it.
+  void OnCommand(const MotorCommandMsg& command, uint64_t writer, double now_s, int partition = -1);
+  void OnAgentGone(int robot, uint64_t writer, bool disposed, int partition = -1);
   void OnTarget(const TargetStateMsg& target);
 
   // Before tick 0: the start rule.

@@ -37,29 +37,22 @@
 #include "core/config.h"
 #include "core/util/atomic_file.h"
 #include "process/flags.h"
+#include "transport/openssl.h"
 #include "transport/security.h"
 #include "transport/topics.h"
 
 namespace bioforage::cli {
 namespace {
 
-template <typename T, void (*Free)(T*)>
-struct Deleter {
-  void operator()(T* p) const { Free(p); }
-};
-using BioPtr = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
-using X509Ptr = std::unique_ptr<X509, Deleter<X509, X509_free>>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
+using ossl::BioPtr;
+using ossl::KeyPtr;
+using ossl::Pkcs7Ptr;
+using ossl::X509Ptr;
 
 // Throws with OpenSSL's last error unless ok.
 void Require(bool ok, const std::string& what) {
   if (ok) return;
-  const unsigned long e = ERR_get_error();
-  char buf[256] = "no detail";
-  if (e != 0) ERR_error_string_n(e, buf, sizeof buf);
-  ERR_clear_error();
-  throw std::runtime_error("bioforage certs: " + what + ": " + buf);
+  throw std::runtime_error("bioforage certs: " + what + ": " + ossl::LastError());
 }
 
 // The text of a memory BIO.
@@ -112,7 +105,8 @@ X509Ptr NewCert(const std::string& name, EVP_PKEY* key, X509* issuer, EVP_PKEY* 
   X509_set_issuer_name(cert.get(), X509_get_subject_name(signer));
   if (issuer == nullptr) {
     AddExtension(cert.get(), signer, NID_basic_constraints, "critical,CA:TRUE");
-    AddExtension(cert.get(), signer, NID_key_usage, "critical,keyCertSign,cRLSign,digitalSignature");
+    AddExtension(cert.get(), signer, NID_key_usage,
+                 "critical,keyCertSign,cRLSign,digitalSignature");
   } else {
     AddExtension(cert.get(), signer, NID_basic_constraints, "CA:FALSE");
     AddExtension(cert.get(), signer, NID_key_usage, "critical,digitalSignature,keyAgreement");
@@ -164,7 +158,7 @@ constexpr const char* kXmlHead =
     "xsi:noNamespaceSchemaLocation=\"https://www.omg.org/spec/DDS-SECURITY/20170901/"
     "omg_shared_ca_%s.xsd\">\n";
 constexpr const char* kDomains =
-    "<domains><id_range><min>0</min><max>232</max></id_range></domains>\n";
+    "<domains><id_range><min>0</min><max>230</max></id_range></domains>\n";
 
 std::string XmlHead(const std::string& schema) {
   char buf[512];
@@ -201,8 +195,10 @@ struct Rule {
 std::vector<Rule> GrantOf(const std::string& identity, int agent) {
   using namespace topics;  // NOLINT: the topic names of transport/topics.h
   if (identity == "world") {
-    return {{true, kSensorFrame, "robot*"},  {true, kWorldState, ""},
-            {true, kTargetContact, ""},      {false, kMotorCommand, "robot*"},
+    return {{true, kSensorFrame, "robot*"},
+            {true, kWorldState, ""},
+            {true, kTargetContact, ""},
+            {false, kMotorCommand, "robot*"},
             {false, kTargetState, ""}};
   }
   if (identity == "supervisor") {
@@ -318,9 +314,10 @@ int CertsMain(int argc, char** argv) {
     std::vector<std::string> names = {"world", "supervisor", "observer"};
     for (const std::string& n : names) MakeIdentity(dir, n, -1, ca, days);
     for (int r = 0; r < robots; ++r) MakeIdentity(dir, dds::AgentIdentity(r), r, ca, days);
-    std::printf("bioforage certs: %s CA, governance and %d identities (world, supervisor, "
-                "observer, agent-0..agent-%d) in %s\n",
-                made ? "a new" : "the existing", robots + 3, robots - 1, dir.c_str());
+    std::printf(
+        "bioforage certs: %s CA, governance and %d identities (world, supervisor, "
+        "observer, agent-0..agent-%d) in %s\n",
+        made ? "a new" : "the existing", robots + 3, robots - 1, dir.c_str());
     return kExitOk;
   });
 }

@@ -90,7 +90,8 @@ TEST(IntegrationEchoTest, EchoPrintsLivePosesAndTopicsListsTheRun) {
       << out;
   EXPECT_NE(row("bioforage_SensorFrame").find("2       2  robot0,robot1"), std::string::npos)
       << out;
-  EXPECT_NE(row("bioforage_MotorCommand").find("2       2  robot0,robot1"), std::string::npos) << out;
+  EXPECT_NE(row("bioforage_MotorCommand").find("2       2  robot0,robot1"), std::string::npos)
+      << out;
 
   // None of it joined the lockstep: the world still has the two agents it started with.
   const std::string world_log = ReadFile(dir.path() + "/out/logs/world.log");

@@ -337,8 +337,8 @@ std::pair<double, double> DriveCommand(int k, int phase) {
 int Drive(const Options& opt) {
   Peer peer(opt);
   // Commands travel in the robot's partition, as the frames do (transport/topics.h).
-  auto* commands = peer.MakeWriter(
-      peer.MakeTopic(kMotorCommand, new msg::MotorCommandPubSubType()), "robot" + std::to_string(opt.robot));
+  auto* commands = peer.MakeWriter(peer.MakeTopic(kMotorCommand, new msg::MotorCommandPubSubType()),
+                                   "robot" + std::to_string(opt.robot));
   auto* frames = peer.MakeReader(peer.MakeTopic(kSensorFrame, new msg::SensorFramePubSubType()),
                                  "robot" + std::to_string(opt.robot));
   auto* world = peer.MakeReader(peer.MakeTopic(kWorldState, new msg::WorldStatePubSubType()), "");

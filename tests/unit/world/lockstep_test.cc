@@ -59,6 +59,25 @@ TEST(LockstepTest, StaleFutureDuplicateAndUnknownAreDroppedAndCounted) {
   EXPECT_EQ(l.dropped(), 5);
 }
 
+// Commands travel in their robot's DDS partition; one in another robot's partition (an agent
+// claiming a robot its permissions do not grant it) neither answers for nor moves that robot,
+// and its writer going away does not drop that robot either.
+TEST(LockstepTest, ACommandFromAnotherRobotsPartitionIsDropped) {
+  Lockstep l = Joined(3);
+  l.BeginTick(4, 0.0);
+  EXPECT_EQ(l.OnCommand(2, 4, 900, {1, 1}, 0.0, /*partition=*/1), R::kWrongPartition);
+  EXPECT_FALSE(l.answered(2));
+  EXPECT_DOUBLE_EQ(l.command(2).left, 0.0);
+  EXPECT_EQ(l.dropped(), 1);
+  EXPECT_FALSE(l.OnAgentGone(2, 0, /*partition=*/1));
+  EXPECT_TRUE(l.live(2));
+  EXPECT_EQ(l.OnCommand(2, 4, 102, {0.3, 0.3}, 0.0, /*partition=*/2), R::kAccepted);
+  EXPECT_DOUBLE_EQ(l.command(2).left, 0.3);
+  // An unknown id is said so, whatever the partition.
+  EXPECT_EQ(l.OnCommand(9, 4, 900, {1, 1}, 0.0, /*partition=*/1), R::kUnknownRobot);
+  EXPECT_STREQ(ToString(R::kWrongPartition), "written in another robot's partition");
+}
+
 TEST(LockstepTest, NonFiniteSpeedsHoldTheRobotStill) {
   Lockstep l = Joined(1);
   l.BeginTick(0, 0.0);
