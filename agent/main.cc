@@ -44,6 +44,7 @@ class AgentNode {
   }
 
   int Run() {
+    WaitForSupervisor();
     // Hello: the world waits for every agent before tick 0.
     convert::Write(commands_, MotorCommandMsg{step_.id(), -1, WheelSpeeds{}});
     spdlog::info("up on domain {}, waiting for the world", participant_.domain());
@@ -85,6 +86,22 @@ class AgentNode {
   }
 
  private:
+  // Says hello only once the supervisor's Rw writer is matched (up to the startup timeout), so
+  // the world never starts with an agent that cannot hear the Rw yet: with DDS Security each
+  // pair of participants first completes an authentication handshake, which with many
+  // participants on a loaded machine can take seconds.
+  void WaitForSupervisor() {
+    const double start = NowSeconds();
+    while (rewards_.MatchedWriters() == 0 && !StopRequested()) {
+      if (NowSeconds() - start > cfg_.timing().startup_timeout_s()) {
+        spdlog::warn("no Rw writer matched after {:.0f} s; saying hello anyway",
+                     NowSeconds() - start);
+        return;
+      }
+      rewards_.Wait(std::chrono::milliseconds(20));
+    }
+  }
+
   void DrainRewards() {
     rewards_.TakeAll([&](const bioforage_msg_Reward* r, const dds_sample_info_t&) {
       if (r != nullptr) step_.OnReward(convert::FromSample(*r));

@@ -229,6 +229,13 @@ class Reader {
     return rc > 0;
   }
 
+  // Number of writers currently matched (under DDS Security: authenticated and permitted).
+  uint32_t MatchedWriters() const {
+    dds_subscription_matched_status_t st;
+    Check(dds_get_subscription_matched_status(reader_.handle(), &st), "matched status");
+    return st.current_count;
+  }
+
   dds_entity_t handle() const { return reader_.handle(); }
   dds_entity_t read_condition() const { return condition_.handle(); }
 
