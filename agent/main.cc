@@ -12,8 +12,10 @@
 #include <optional>
 
 #include "agent/agent_step.h"
+#include "agent/calibration_file.h"
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
+#include "core/util/stage_stats.h"
 #include "process/flags.h"
 #include "process/log.h"
 #include "process/security_flags.h"
@@ -26,10 +28,11 @@ namespace {
 class AgentNode {
  public:
   AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path,
-            const SecureFlags& secure)
+            std::string stats_path, const SecureFlags& secure)
       : cfg_(cfg),
         step_(cfg, id),
         state_path_(std::move(state_path)),
+        stats_path_(std::move(stats_path)),
         participant_(domain, {{secure.dir, secure.IdentityOr(dds::AgentIdentity(id))}}),
         frames_(participant_, id),
         rewards_(participant_),
@@ -41,6 +44,12 @@ class AgentNode {
     if (!state_path_.empty() && step_.LoadStateFrom(state_path_)) {
       spdlog::info("resumed learned state from {}", state_path_);
     }
+    stats::Totals() = {};  // the brain's construction (calibration) is not a tick's cost
+  }
+
+  ~AgentNode() {
+    stats::WriteStageStats(stats_path_,
+                           {{"node", "agent"}, {"id", step_.id()}, {"frames", frames_seen_}});
   }
 
   int Run() {
@@ -56,14 +65,20 @@ class AgentNode {
         SaveState();
         return ExitCodeForSignal(StopSignal());
       }
-      waitset_.Wait(std::chrono::milliseconds(100));
-      DrainRewards();
+      {
+        const stats::ScopedStage timed(stats::Stage::kWaitDds);
+        waitset_.Wait(std::chrono::milliseconds(100));
+      }
       std::optional<SensorFrameMsg> frame;
-      frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
-        if (f == nullptr) return;
-        SensorFrameMsg m = convert::FromSample(*f);
-        if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
-      });
+      {
+        const stats::ScopedStage timed(stats::Stage::kTake);
+        DrainRewards();
+        frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
+          if (f == nullptr) return;
+          SensorFrameMsg m = convert::FromSample(*f);
+          if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
+        });
+      }
       if (!frame) {
         if (!world.Gone(NowSeconds())) continue;
         spdlog::error("no sensor frame for {:.0f} s; the world is gone, exiting",
@@ -72,6 +87,7 @@ class AgentNode {
         return kExitFailure;
       }
       world.Heard(NowSeconds());
+      ++frames_seen_;
       step_.OnFrame(*frame);
       if (!CatchUpRewards()) return kExitFailure;
       if (frame->finished) {
@@ -81,7 +97,9 @@ class AgentNode {
         dds_wait_for_acks(telemetry_.handle(), DDS_SECS(2));
         return kExitOk;
       }
-      convert::Write(commands_, step_.Act());
+      const MotorCommandMsg command = step_.Act();
+      const stats::ScopedStage timed(stats::Stage::kPublish);
+      convert::Write(commands_, command);
     }
   }
 
@@ -135,6 +153,8 @@ class AgentNode {
   const config::Experiment& cfg_;
   AgentStep step_;
   std::string state_path_;
+  std::string stats_path_;
+  long long frames_seen_ = 0;
   dds::Participant participant_;
   topics::Subscription<topics::SensorFrameTopic> frames_;
   topics::Subscription<topics::RewardTopic> rewards_;
@@ -152,7 +172,7 @@ int main(int argc, char** argv) {
   CommonFlags common;
   AddCommonFlags(app, "agent", &common);
   int id = 0, domain = 0;
-  std::string config, state;
+  std::string config, state, stats_path, calibration;
   app.add_option("--id", id, "The robot this agent drives, 0 .. robots - 1")
       ->required()
       ->type_name("N");
@@ -161,6 +181,13 @@ int main(int argc, char** argv) {
   app.add_option("--state", state,
                  "File of the learned state: resumed from if it exists, saved after each Rw and "
                  "at exit (none if empty)")
+      ->type_name("FILE");
+  app.add_option("--calibration", calibration,
+                 "The network's calibration: read from FILE if it holds one for this config, "
+                 "else computed and written there (bioforage run writes it once for all agents)")
+      ->type_name("FILE");
+  app.add_option("--stats", stats_path,
+                 "Write stage timings as JSON to FILE at exit (none if empty)")
       ->type_name("FILE");
   SecureFlags secure;
   AddSecureFlags(app, &secure);
@@ -172,7 +199,8 @@ int main(int argc, char** argv) {
                        " for this config's " + std::to_string(cfg.robots()) + " robots");
     }
     SetupLogging("agent " + std::to_string(id), common.log_level);  // "agent 2: ..."
-    agent::AgentNode node(cfg, id, domain, state, secure);
+    agent::SetCalibrationFile(calibration);
+    agent::AgentNode node(cfg, id, domain, state, stats_path, secure);
     return node.Run();
   });
 }

@@ -4,6 +4,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -108,6 +109,7 @@ void CheckSetsAndScalars(const Spec& spec, const SpecLocator& at) {
                 std::to_string(spec.first_domain()));
   }
   if (!(spec.max_sim_time_s() >= 0)) at.Fail("max_sim_time_s", 0, "max_sim_time_s must be >= 0");
+  if (!(spec.stall_time_s() >= 0)) at.Fail("stall_time_s", 0, "stall_time_s must be >= 0");
   if (spec.record_pose_every() < 0) {
     at.Fail("record_pose_every", 0, "record_pose_every must be >= 0 (0 keeps the arena's)");
   }
@@ -196,15 +198,74 @@ ArenaEntry LoadArena(const Spec& spec, int i, const Sequences& sequences, const 
   return arena;
 }
 
+// A name of a variant or fault: unique, and [A-Za-z0-9._]+ (it goes into run ids); an empty
+// variant name is the plain run's. Fault schedules need a name; a fault without one is "none".
+void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
+  auto good = [](const std::string& name) {
+    return std::all_of(name.begin(), name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_';
+    });
+  };
+  std::set<std::string> seen;
+  for (int i = 0; i < spec.variant_size(); ++i) {
+    const std::string& name = spec.variant(i).name();
+    if (!good(name)) at.Fail("variant", i, "variant name \"" + name + "\" not [A-Za-z0-9._]*");
+    if (!seen.insert(name).second) {
+      at.Fail("variant", i, "variant \"" + name + "\" is listed twice");
+    }
+  }
+  seen.clear();
+  for (int i = 0; i < spec.fault_size(); ++i) {
+    const Fault& f = spec.fault(i);
+    if (f.name().empty() || !good(f.name())) {
+      at.Fail("fault", i, "fault name \"" + f.name() + "\" not [A-Za-z0-9._]+ (e.g. \"killY\")");
+    }
+    if (!seen.insert(f.name()).second) at.Fail("fault", i, "fault \"" + f.name() + "\" twice");
+    if (!f.faults().empty() && !f.kill_agent().empty()) {
+      at.Fail("fault", i, "fault \"" + f.name() + "\": give faults or kill_agent, not both");
+    }
+  }
+}
+
+// Fault.kill_agent for one run: "ID@K" as written, "random@K" with ID = seed mod robots; throws
+// ConfigError at the fault's line for anything else or an ID the run has no robot for.
+std::string KillAgentOf(const Fault& f, int index, const Run& run, const SpecLocator& at) {
+  const std::string& v = f.kill_agent();
+  if (v.empty()) return "";
+  const size_t pos = v.find('@');
+  const std::string who = pos == std::string::npos ? "" : v.substr(0, pos);
+  const std::string when = pos == std::string::npos ? "" : v.substr(pos + 1);
+  auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() < 9 &&
+           std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (!digits(when) || (who != "random" && !digits(who))) {
+    throw ConfigError(
+        at.file(), at.Line("fault", index),
+        "fault \"" + f.name() + "\": kill_agent wants ID@K or random@K, got \"" + v + "\"");
+  }
+  const int id = who == "random" ? static_cast<int>(run.seed % static_cast<uint64_t>(run.robots))
+                                 : std::stoi(who);
+  if (id >= run.robots) {
+    throw ConfigError(at.file(), at.Line("fault", index),
+                      "fault \"" + f.name() + "\": kill_agent " + v + " but run " + run.id +
+                          " has robots 0.." + std::to_string(run.robots - 1));
+  }
+  return std::to_string(id) + "@" + when;
+}
+
 // The run's experiment: the arena config with the run's values and the spec's overrides.
-config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, const Run& run) {
+config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, const Run& run,
+                                 const Variant* variant) {
   config::Experiment e = arena.config;
+  if (variant != nullptr) e.mutable_brain()->MergeFrom(variant->brain());
   e.set_robots(run.robots);
   e.set_sequence(run.sequence);
   e.mutable_brain()->set_alpha(run.alpha);
   e.set_seed(run.seed);
   e.set_cycles(run.cycles);
   if (spec.max_sim_time_s() > 0) e.set_max_sim_time_s(spec.max_sim_time_s());
+  if (spec.stall_time_s() > 0) e.set_stall_time_s(spec.stall_time_s());
   if (spec.record_pose_every() > 0) {
     e.mutable_timing()->set_record_pose_every(spec.record_pose_every());
   }
@@ -219,6 +280,24 @@ config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, cons
   return e;
 }
 
+// One value of the variant x fault axes (nullptr: the axis is not used).
+struct AxisValue {
+  const Variant* variant = nullptr;
+  const Fault* fault = nullptr;
+  int fault_index = -1;
+};
+std::vector<AxisValue> AxisValues(const Spec& spec) {
+  std::vector<const Variant*> variants;
+  for (const Variant& v : spec.variant()) variants.push_back(&v);
+  if (variants.empty()) variants.push_back(nullptr);
+  std::vector<AxisValue> out;
+  for (const Variant* v : variants) {
+    for (int f = 0; f < spec.fault_size(); ++f) out.push_back({v, &spec.fault(f), f});
+    if (spec.fault_size() == 0) out.push_back({v, nullptr, -1});
+  }
+  return out;
+}
+
 // Every combination of one arena, seed varying fastest.
 void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLocator& at,
              Campaign* campaign, std::set<std::string>* ids) {
@@ -226,29 +305,37 @@ void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLoca
   for (int r = 0; r < spec.robots_size(); ++r) {
     for (const auto& sequence : sequences) {
       for (int a = 0; a < spec.alpha_size(); ++a) {
-        for (int sd = 0; sd < spec.seed_size(); ++sd) {
-          Run run;
-          run.index = campaign->runs.size();
-          run.arena = arena.name;
-          run.arena_class = arena.config.arena().arena_class();
-          run.arena_file = arena.file;
-          run.robots = spec.robots(r);
-          run.sequence = NormalisedSequence(sequence);
-          run.alpha = spec.alpha(a);
-          run.seed = spec.seed(sd);
-          run.cycles = spec.cycles();
-          run.id = RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed);
-          if (!ids->insert(run.id).second) {
-            throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
+        for (const AxisValue& axis : AxisValues(spec)) {
+          for (int sd = 0; sd < spec.seed_size(); ++sd) {
+            Run run;
+            run.index = campaign->runs.size();
+            run.arena = arena.name;
+            run.arena_class = arena.config.arena().arena_class();
+            run.arena_file = arena.file;
+            run.robots = spec.robots(r);
+            run.sequence = NormalisedSequence(sequence);
+            run.alpha = spec.alpha(a);
+            run.seed = spec.seed(sd);
+            run.cycles = spec.cycles();
+            run.variant = axis.variant ? axis.variant->name() : "";
+            run.fault_name = axis.fault ? axis.fault->name() : "";
+            run.faults = axis.fault ? axis.fault->faults() : "";
+            run.id = RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed);
+            if (!run.variant.empty()) run.id += "-" + run.variant;
+            if (!run.fault_name.empty()) run.id += "-" + run.fault_name;
+            if (axis.fault) run.kill_agent = KillAgentOf(*axis.fault, axis.fault_index, run, at);
+            if (!ids->insert(run.id).second) {
+              throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
+            }
+            run.experiment = RunExperiment(spec, arena, run, axis.variant);
+            try {
+              ValidateExperiment(run.experiment, run.id);
+            } catch (const ConfigError& err) {
+              throw ConfigError(at.file(), at.Line("robots", r),
+                                "run " + run.id + " (arena " + arena.file + "): " + err.message());
+            }
+            campaign->runs.push_back(std::move(run));
           }
-          run.experiment = RunExperiment(spec, arena, run);
-          try {
-            ValidateExperiment(run.experiment, run.id);
-          } catch (const ConfigError& err) {
-            throw ConfigError(at.file(), at.Line("robots", r),
-                              "run " + run.id + " (arena " + arena.file + "): " + err.message());
-          }
-          campaign->runs.push_back(std::move(run));
         }
       }
     }
@@ -287,6 +374,7 @@ Campaign ParseCampaign(const std::string& text, const std::string& name,
   const SpecLocator at(&tree, name, text);
   CheckSetsAndScalars(spec, at);
   CheckValues(spec, at);
+  CheckAxisNames(spec, at);
   const Sequences sequences = ParseSequences(spec, at);
   std::vector<ArenaEntry> arenas;
   std::set<std::string> arena_names;

@@ -19,6 +19,7 @@
 #include <optional>
 #include <sstream>
 
+#include "agent/calibration_file.h"
 #include "app/cli/closing_summary.h"
 #include "app/cli/commands.h"
 #include "app/cli/live_view.h"
@@ -60,6 +61,7 @@ struct RunFlags {
   bool quiet = false;
   bool agent_state = false;
   bool no_pictures = false;
+  bool stats = false;
   std::string kill_agent;
   SecureFlags secure;
   ViewOptions view;
@@ -126,6 +128,9 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
       ->type_name("ID@CYCLE");
   app.add_flag("--no-pictures", f->no_pictures,
                "At the end, skip the run's pictures and report.html (the closing summary stays)");
+  app.add_flag("--stats", f->stats,
+               "Each process writes its stage timings to OUT/stats/NAME.json at exit (bioforage "
+               "bench reads them)");
   app.add_flag("--agent-state", f->agent_state,
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
   AddSecureFlags(app, &f->secure, /*identity_flag=*/false);  // each child: its own identity
@@ -261,7 +266,7 @@ class Launcher {
           observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str());
       std::fflush(stdout);
     }
-    if (result == kExitOk || result == kExitMaxSimTime) {
+    if (result == kExitOk || result == kExitMaxSimTime) {  // kExitStalled is 3 too
       const RunPictures pictures =
           flags_.no_pictures ? RunPictures{{}, "--no-pictures"} : WriteRunPictures(out_);
       std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
@@ -289,6 +294,10 @@ class Launcher {
       args.insert(args.end(), extra.begin(), extra.end());
       const std::vector<std::string> secure = SecureChildArgs(flags_.secure, name);
       args.insert(args.end(), secure.begin(), secure.end());
+      if (flags_.stats) {
+        std::filesystem::create_directories(out_ + "/stats");
+        args.insert(args.end(), {"--stats", out_ + "/stats/" + name + ".json"});
+      }
       ChildOptions options;
       options.log = out_ + "/logs/" + name + ".log";
       // A launcher killed outright (SIGKILL, a test's deadline) still stops its run.
@@ -299,8 +308,11 @@ class Launcher {
     if (flags_.realtime) world_args.push_back("--realtime");
     start("world", "world", world_args);
     start("supervisor", "supervisor", {"--out", out_});
+    // Calibrated once here, while the world and the supervisor start, instead of in each agent.
+    const std::string calibration = out_ + "/calibration.txt";
+    agent::WriteCalibrationFile(cfg_, calibration);
     for (int r = 0; r < cfg_.robots(); ++r) {
-      std::vector<std::string> extra = {"--id", std::to_string(r)};
+      std::vector<std::string> extra = {"--id", std::to_string(r), "--calibration", calibration};
       if (flags_.agent_state) {
         extra.push_back("--state");
         extra.push_back(out_ + "/agent-" + std::to_string(r) + ".state");
@@ -343,6 +355,13 @@ class Launcher {
     if (name == "supervisor") {
       if (code == kExitOk) return kExitOk;
       EndProgressLine();
+      if (code == kExitStalled && std::filesystem::exists(out_ + "/stall.json")) {
+        spdlog::warn("{} after {} of {} cycles (see {}/stall.json)",
+                     nlohmann::json::parse(ReadFileOrThrow(out_ + "/stall.json"))
+                         .value("message", "stalled"),
+                     observer_->cycle(), cfg_.cycles(), out_);
+        return kExitStalled;
+      }
       if (code == kExitMaxSimTime) {
         spdlog::warn("stopped at the max simulated time ({:.0f} s) after {} of {} cycles",
                      cfg_.max_sim_time_s(), observer_->cycle(), cfg_.cycles());
