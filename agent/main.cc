@@ -5,7 +5,8 @@
 //
 // Reads:  bioforage_SensorFrame    (its own robot's frames only: partition "robot<N>")
 //         bioforage_Reward         (the global Rw)
-// Writes: bioforage_MotorCommand   (its wheel speeds for each tick; a hello at start)
+// Writes: bioforage_MotorCommand   (its wheel speeds for each tick; a hello at start; in its
+//                                   robot's partition "robot<N>")
 //         bioforage_AgentTelemetry (thresholds and spike counts after each Rw, for observers)
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -26,6 +27,7 @@
 #include "process/flags.h"
 #include "process/log.h"
 #include "process/network_flags.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
 #include "transport/participant_directory.h"
@@ -36,7 +38,7 @@ namespace {
 class AgentNode {
  public:
   AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path,
-            const NetworkFlags& net, std::string stats_path)
+            const NetworkFlags& net, std::string stats_path, const SecureFlags& secure)
       : cfg_(cfg),
         net_(net),
         step_(cfg, id),
@@ -44,11 +46,12 @@ class AgentNode {
         stats_path_(std::move(stats_path)),
         // Past the DDS lease (3 s), so a killed agent's restart is not refused.
         claim_(MyClaim(id), cfg.timing().agent_timeout_s() + 3.0),
-        participant_(domain, Options(net, claim_.mine())),
+        participant_(domain, Options(net, claim_.mine(),
+                                     {secure.dir, secure.IdentityOr(dds::AgentIdentity(id))})),
         directory_(participant_),
         frames_(participant_, id),
         rewards_(participant_),
-        commands_(participant_),
+        commands_(participant_, id),
         telemetry_(participant_),
         waitset_(participant_) {
     waitset_.Attach(frames_);
@@ -65,6 +68,7 @@ class AgentNode {
   }
 
   int Run() {
+    WaitForSupervisor();
     // Hello: the world waits for every agent before tick 0.
     convert::Write(commands_, MotorCommandMsg{step_.id(), -1, WheelSpeeds{}});
     spdlog::info("up on domain {}, waiting for the world", participant_.domain());
@@ -156,8 +160,9 @@ class AgentNode {
     return paren == std::string::npos || paren + 2 >= text.size() || text[paren + 2] != 'Z';
   }
 
-  static dds::ParticipantOptions Options(const NetworkFlags& net, const AgentClaim& claim) {
-    dds::ParticipantOptions o = dds::OnNetwork(net.resolved);
+  static dds::ParticipantOptions Options(const NetworkFlags& net, const AgentClaim& claim,
+                                         dds::SecurityOptions security) {
+    dds::ParticipantOptions o = dds::OnNetwork(net.resolved, std::move(security));
     o.user_data = claim.ToText();
     return o;
   }
@@ -187,6 +192,22 @@ class AgentNode {
                    claim_.mine().id, claim_.holder().Describe(), claim_.mine().Describe());
     }
     return -1;
+  }
+
+  // Says hello only once the supervisor's Rw writer is matched (up to the startup timeout), so
+  // the world never starts with an agent that cannot hear the Rw yet: with DDS Security each
+  // pair of participants first completes an authentication handshake, which with many
+  // participants on a loaded machine can take seconds.
+  void WaitForSupervisor() {
+    const double start = NowSeconds();
+    while (rewards_.MatchedWriters() == 0 && !StopRequested()) {
+      if (NowSeconds() - start > cfg_.timing().startup_timeout_s()) {
+        spdlog::warn("no Rw writer matched after {:.0f} s; saying hello anyway",
+                     NowSeconds() - start);
+        return;
+      }
+      rewards_.Wait(std::chrono::milliseconds(20));
+    }
   }
 
   void DrainRewards() {
@@ -278,6 +299,8 @@ int main(int argc, char** argv) {
   app.add_option("--stats", stats_path,
                  "Write stage timings as JSON to FILE at exit (none if empty)")
       ->type_name("FILE");
+  SecureFlags secure;
+  AddSecureFlags(app, &secure);
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
@@ -287,7 +310,7 @@ int main(int argc, char** argv) {
     }
     SetupLogging("agent " + std::to_string(id), common.log_level);  // "agent 2: ..."
     agent::SetCalibrationFile(calibration);
-    agent::AgentNode node(cfg, id, domain, state, net, stats_path);
+    agent::AgentNode node(cfg, id, domain, state, net, stats_path, secure);
     return node.Run();
   });
 }

@@ -9,7 +9,7 @@
 //   bench_pingpong ping --domain D [--count N] [--warmup W]
 //       prints one line: "rtt_us MEDIAN p10 P10 p90 P90 n N" (a full round trip, microseconds)
 //
-// Reads / writes: bioforage_SensorFrame (partition robot0), bioforage_MotorCommand.
+// Reads / writes: bioforage_SensorFrame and bioforage_MotorCommand (both in partition robot0).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

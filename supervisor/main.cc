@@ -12,6 +12,7 @@
 #include "core/util/stage_stats.h"
 #include "process/flags.h"
 #include "process/network_flags.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
 #include "supervisor/supervisor_step.h"
 #include "transport/convert.h"
@@ -25,12 +26,14 @@ constexpr double kTelemetryWaitS = 3.0;
 class SupervisorNode : public SupervisorStep::Outputs {
  public:
   SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out,
-                 const NetworkFlags& net, std::string stats_path, bool resume)
+                 const NetworkFlags& net, std::string stats_path, bool resume,
+                 const SecureFlags& secure)
       : cfg_(cfg),
         net_(net),
         stats_path_(std::move(stats_path)),
         step_(cfg, out, domain, resume),
-        participant_(domain, dds::OnNetwork(net.resolved)),
+        participant_(domain,
+                     dds::OnNetwork(net.resolved, {secure.dir, secure.IdentityOr("supervisor")})),
         states_(participant_),
         telemetry_(participant_),
         targets_(participant_),
@@ -141,10 +144,12 @@ int main(int argc, char** argv) {
   app.add_option("--stats", stats_path,
                  "Write stage timings as JSON to FILE at exit (none if empty)")
       ->type_name("FILE");
+  SecureFlags secure;
+  AddSecureFlags(app, &secure);
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     const config::Experiment cfg = LoadConfigOrDefault(config);
-    supervisor::SupervisorNode node(cfg, domain, out, net, stats_path, resume);
+    supervisor::SupervisorNode node(cfg, domain, out, net, stats_path, resume, secure);
     return node.Run();
   });
 }

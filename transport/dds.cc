@@ -110,14 +110,26 @@ Participant::DomainUse::~DomainUse() {
 namespace {
 
 dds_entity_t CreateParticipant(dds_domainid_t domain, const ParticipantOptions& options) {
+  const std::string what = "create participant on domain " + std::to_string(domain);
+  const SecurityOptions& sec = options.security;
   dds_qos_t* qos = nullptr;
+  if (!options.user_data.empty() || sec.enabled()) qos = dds_create_qos();
   if (!options.user_data.empty()) {
-    qos = dds_create_qos();
     dds_qset_userdata(qos, options.user_data.data(), options.user_data.size());
+  }
+  if (sec.enabled()) {
+    const SecurityFiles files = FilesIn(sec.dir, sec.identity);
+    CheckCredentials(files);
+    SetSecurityProperties(qos, files);
   }
   const dds_entity_t p = dds_create_participant(domain, qos, nullptr);
   if (qos != nullptr) dds_delete_qos(qos);
-  return Check(p, "create participant on domain " + std::to_string(domain));
+  if (p < 0 && sec.enabled()) {
+    throw SecurityError(sec.dir, "DDS Security refused the credentials of " + sec.identity + " (" +
+                                     what + ": " + dds_strretcode(p) +
+                                     "; Cyclone's log above says why)");
+  }
+  return Check(p, what);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "transport/network_config.h"
+#include "transport/security.h"
 
 namespace bioforage::dds {
 
@@ -88,12 +89,15 @@ struct ParticipantOptions {
   // The participant's USER_DATA QoS, seen by every other participant (ParticipantDirectory);
   // empty: none.
   std::string user_data;
+  // DDS Security (transport/security.h): the credentials of one identity; none by default.
+  SecurityOptions security;
 };
 
-// Options with only the network part set (the mains' one-liner).
-inline ParticipantOptions OnNetwork(NetworkOptions network) {
+// Options with the network and security parts set (the mains' one-liner).
+inline ParticipantOptions OnNetwork(NetworkOptions network, SecurityOptions security = {}) {
   ParticipantOptions options;
   options.network = std::move(network);
+  options.security = std::move(security);
   return options;
 }
 
@@ -102,7 +106,9 @@ inline ParticipantOptions OnNetwork(NetworkOptions network) {
 // the options name peers or an interface, so nothing leaves loopback by default. The first
 // participant of a process on a domain logs which interface and peers it uses (at info when
 // options name peers or an interface, at debug otherwise). Cyclone's own log goes
-// through a sink that summarises repeated warnings (transport/cyclone_log.h).
+// through a sink that summarises repeated warnings (transport/cyclone_log.h). With
+// options.security, the credentials are checked first (SecurityError if bad) and the participant
+// authenticates, encrypts and is access-controlled as its permissions say.
 class Participant {
  public:
   explicit Participant(dds_domainid_t domain, const ParticipantOptions& options = {});
@@ -238,6 +244,13 @@ class Reader {
     const dds_return_t rc = dds_waitset_wait(waitset_.handle(), nullptr, 0, timeout.count());
     Check(rc, "wait on " + topic_name_);
     return rc > 0;
+  }
+
+  // Number of writers currently matched (under DDS Security: authenticated and permitted).
+  uint32_t MatchedWriters() const {
+    dds_subscription_matched_status_t st;
+    Check(dds_get_subscription_matched_status(reader_.handle(), &st), "matched status");
+    return st.current_count;
   }
 
   dds_entity_t handle() const { return reader_.handle(); }

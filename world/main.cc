@@ -1,7 +1,9 @@
 // world: owns the Bullet world and renders every robot's sensor frame, in lockstep with the
 // agents and the supervisor. The rules are in world/world_step.h; this file adapts them to DDS.
 //
-// Reads:  bioforage_MotorCommand   (every agent's wheel speeds for a tick, or its hello)
+// Reads:  bioforage_MotorCommand   (every agent's wheel speeds for a tick, or its hello; one
+//                                   reader per partition "robot<N>"; the step drops and logs a
+//                                   sample for another robot than its partition's)
 //         bioforage_TargetState    (the supervisor's active target; the tick's acknowledgement)
 // Writes: bioforage_SensorFrame    (one per robot per tick, in the partition "robot<N>")
 //         bioforage_WorldState     (ground truth per tick: poses, travelled distance, liveness)
@@ -19,6 +21,7 @@
 #include "core/util/stage_stats.h"
 #include "process/flags.h"
 #include "process/network_flags.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
 #include "world/checkpoint.h"
@@ -35,6 +38,7 @@ struct Options {
   long long camera_every = 0;
   long long log_every = 2000;
   NetworkFlags net;
+  SecureFlags secure;
   std::string stats;  // --stats FILE: stage timings at exit (core/util/stage_stats.h)
   std::string checkpoint;
   bool resume = false;
@@ -46,8 +50,9 @@ class WorldNode {
       : cfg_(cfg),
         opt_(opt),
         step_(cfg, NowSeconds()),
-        participant_(opt.domain, dds::OnNetwork(opt.net.resolved)),
-        commands_(participant_),
+        participant_(opt.domain, dds::OnNetwork(opt.net.resolved,
+                                                {opt.secure.dir, opt.secure.IdentityOr("world")})),
+        commands_(participant_, cfg.robots()),
         targets_(participant_),
         contacts_(participant_),
         states_(participant_),
@@ -56,7 +61,7 @@ class WorldNode {
       frames_.push_back(
           std::make_unique<topics::Publication<topics::SensorFrameTopic>>(participant_, r));
     }
-    waitset_.Attach(commands_);
+    commands_.AttachTo(waitset_);
     waitset_.Attach(targets_);
     if (opt.resume) {
       if (std::optional<WorldCheckpoint> cp = LoadCheckpoint(opt.checkpoint)) {
@@ -142,12 +147,15 @@ class WorldNode {
 
   void Drain() {
     const stats::ScopedStage timed(stats::Stage::kTake);
-    commands_.TakeAll([&](const bioforage_msg_MotorCommand* c, const dds_sample_info_t& info) {
-      if (c != nullptr)
-        step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds());
-      if (auto key = commands_.GoneInstanceKey(info)) {  // its writer is gone or disposed it
-        step_.OnAgentGone(key->robot_id, info.publication_handle,
-                          info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED);
+    using Command = bioforage_msg_MotorCommand;
+    commands_.TakeAll([&](int partition, const Command* c, const dds_sample_info_t& info,
+                          const std::optional<Command>& gone) {
+      if (c != nullptr) {
+        step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds(), partition);
+      }
+      if (gone) {  // its writer is gone or disposed it
+        step_.OnAgentGone(gone->robot_id, info.publication_handle,
+                          info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED, partition);
       }
     });
     targets_.TakeAll([&](const bioforage_msg_TargetState* t, const dds_sample_info_t&) {
@@ -160,7 +168,7 @@ class WorldNode {
   WorldStep step_;
   dds::Participant participant_;
   std::vector<std::unique_ptr<topics::Publication<topics::SensorFrameTopic>>> frames_;
-  topics::Subscription<topics::MotorCommandTopic> commands_;
+  topics::PerRobotSubscription<topics::MotorCommandTopic> commands_;
   topics::Subscription<topics::TargetStateTopic> targets_;
   topics::Publication<topics::TargetContactTopic> contacts_;
   topics::Publication<topics::WorldStateTopic> states_;
@@ -202,6 +210,7 @@ int main(int argc, char** argv) {
       ->type_name("FILE");
   app.add_flag("--resume", opt.resume,
                "Go on from the --checkpoint file (a restarted world) at the run's current tick");
+  AddSecureFlags(app, &opt.secure);
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
     if (opt.resume && opt.checkpoint.empty()) throw UsageError("--resume needs --checkpoint FILE");

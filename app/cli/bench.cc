@@ -49,6 +49,7 @@ struct BenchFlags {
   bool no_probe = false;
   bool keep = false;
   bool long_run = false;  // --long: app/cli/bench_long.h instead
+  bool secure = false;    // each team also with DDS Security (credentials in OUT/certs)
 };
 
 json ReadJson(const std::string& path) {
@@ -101,8 +102,9 @@ json MeasureRoundTrip(const BenchFlags& f, int domain, const std::string& dir) {
 }
 
 // Starts `bioforage run --stats` of `config` into `out` on `domain` (`cycles` > 0 overrides the
-// config's).
-Child StartRun(const std::string& config, const std::string& out, int domain, int cycles) {
+// config's), with DDS Security if `secure_dir` (a `bioforage certs` folder) is not empty.
+Child StartRun(const std::string& config, const std::string& out, int domain, int cycles,
+               const std::string& secure_dir = "") {
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(out);
   std::vector<std::string> args = {ExecutableDir() + "/bioforage",
@@ -117,6 +119,7 @@ Child StartRun(const std::string& config, const std::string& out, int domain, in
                                    "--out",
                                    out};
   if (cycles > 0) args.insert(args.end(), {"--cycles", std::to_string(cycles)});
+  if (!secure_dir.empty()) args.insert(args.end(), {"--secure", secure_dir});
   return Child::Spawn(args, LoggedTo(out + ".log"));
 }
 
@@ -165,14 +168,17 @@ json TeamFigures(const std::string& out, double launch_unix_s, double rtt_us) {
   return team;
 }
 
-// 2. One team: its run, waited for (at most 4 minutes), and its figures.
-json RunTeam(int robots, const BenchFlags& f, int domain, const std::string& dir, double rtt_us) {
+// 2. One team: its run (secure with the credentials in secure_dir unless empty), waited for (at
+// most 4 minutes), and its figures.
+json RunTeam(int robots, const BenchFlags& f, int domain, const std::string& dir, double rtt_us,
+             const std::string& secure_dir = "") {
   const std::string config = f.config_dir + "/team" + std::to_string(robots) + ".textproto";
   if (!std::filesystem::exists(config))
     throw UsageError("--teams " + std::to_string(robots) + ": no bench config " + config);
-  const std::string out = dir + "/team" + std::to_string(robots);
+  const std::string out =
+      dir + "/team" + std::to_string(robots) + (secure_dir.empty() ? "" : "-secure");
   const double launch = stats::WallNow();
-  Child run = StartRun(config, out, domain, f.cycles);
+  Child run = StartRun(config, out, domain, f.cycles, secure_dir);
   if (!run.Wait(seconds(240))) {
     run.Stop(seconds(5));
     throw std::runtime_error("bench: the " + std::to_string(robots) + "-robot run took over 4 " +
@@ -185,6 +191,7 @@ json RunTeam(int robots, const BenchFlags& f, int domain, const std::string& dir
   }
   json team = TeamFigures(out, launch, rtt_us);
   team["config"] = config;
+  team["secure"] = !secure_dir.empty();
   return team;
 }
 
@@ -235,17 +242,18 @@ void PrintTable(const json& result) {
       "(p10 %.1f, p90 %.1f; %d trips)\n\n",
       rtt.at("frame_bytes").get<int>(), rtt.at("median_us").get<double>(),
       rtt.at("p10_us").get<double>(), rtt.at("p90_us").get<double>(), rtt.at("count").get<int>());
-  std::printf("%6s %9s %9s %7s %9s %9s\n", "robots", "ticks/s", "us/tick", "x RTT", "x realtm",
-              "startup s");
+  std::printf("%6s %9s %9s %7s %9s %9s %7s\n", "robots", "ticks/s", "us/tick", "x RTT", "x realtm",
+              "startup s", "dds");
   for (const json& t : result.at("teams")) {
-    std::printf("%6d %9.0f %9.0f %7.1f %9.1f %9.2f\n", t.at("robots").get<int>(),
+    std::printf("%6d %9.0f %9.0f %7.1f %9.1f %9.2f %7s\n", t.at("robots").get<int>(),
                 t.at("ticks_per_s").get<double>(), t.at("tick_us").get<double>(),
                 t.at("ratio_to_rtt").get<double>(), t.at("realtime_factor").get<double>(),
-                t.at("startup_s").get<double>());
+                t.at("startup_s").get<double>(), t.value("secure", false) ? "secure" : "plain");
   }
   std::printf("\nStages, us per tick (world: the whole team; agent: one agent, the mean)\n");
   for (const json& t : result.at("teams")) {
-    std::printf("%3d robots  world:", t.at("robots").get<int>());
+    std::printf("%3d robots%s  world:", t.at("robots").get<int>(),
+                t.value("secure", false) ? " (secure)" : "");
     for (const auto& [name, us] : t.at("stages").at("world").items()) {
       std::printf(" %s %.0f", name.c_str(), us.get<double>());
     }
@@ -303,9 +311,26 @@ void AddBenchFlags(CLI::App& app, BenchFlags* f) {
                "Instead: one long run of the default experiment (--cycles, default 10,000): the "
                "cost per tick of cycles N/10+1..2N/10 and 9N/10+1..N and their ratio, each "
                "process's peak RSS, the output sizes (--out: the run's folder, kept)");
+  app.add_flag("--secure", f->secure,
+               "Also run each team with DDS Security (`bioforage certs OUT/certs`, `bioforage run "
+               "--secure`; docs/deploy.md), its figures beside the plain run's");
   app.add_option("--json", f->json_path, "Also write the figures as JSON to FILE")
       ->type_name("FILE");
   // --long (the long-run soak, app/cli/bench_long.h) is wired in here by its own flag.
+}
+
+// For --secure: `bioforage certs OUT/certs` for the largest team; returns the folder.
+std::string MakeCredentials(const BenchFlags& f) {
+  const std::string dir = f.out + "/certs";
+  const int robots = *std::max_element(f.teams.begin(), f.teams.end());
+  Child certs = Child::Spawn(
+      {ExecutableDir() + "/bioforage", "certs", dir, "--robots", std::to_string(robots)},
+      LoggedTo(dir + ".log"));
+  if (!certs.Wait(seconds(120)) || certs.exit_code() != kExitOk) {
+    certs.Stop(seconds(5));
+    throw std::runtime_error("bench: bioforage certs failed; see " + dir + ".log");
+  }
+  return dir;
 }
 
 int Bench(BenchFlags f) {
@@ -326,10 +351,14 @@ int Bench(BenchFlags f) {
   const double rtt_us = result["rtt"]["median_us"];
   result["rtt_us"] = rtt_us;
   result["teams"] = json::array();
+  const std::string certs = f.secure ? MakeCredentials(f) : "";
   for (int n : f.teams) {
     if (StopRequested()) return ExitCodeForSignal(StopSignal());
     spdlog::info("bench: {} robots", n);
     result["teams"].push_back(RunTeam(n, f, domains.first() + 1, f.out, rtt_us));
+    if (certs.empty() || StopRequested()) continue;
+    spdlog::info("bench: {} robots, DDS Security", n);
+    result["teams"].push_back(RunTeam(n, f, domains.first() + 1, f.out, rtt_us, certs));
   }
   if (!f.no_probe && !StopRequested()) {
     spdlog::info("bench: {} runs at once, for the campaign projection", f.jobs);

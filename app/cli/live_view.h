@@ -20,9 +20,11 @@ struct ViewOptions {
 
 class Observer {
  public:
-  // `net`: --peers / --interface of the launcher (default: loopback).
+  // `net`: --peers / --interface of the launcher (default: loopback). secure_dir: join with the
+  // identity "observer" of that `bioforage certs` folder (DDS Security), or plain when empty.
   Observer(int domain, const config::Experiment& cfg, const ViewOptions& view,
-           const std::string& out, const NetworkFlags& net = {});
+           const std::string& out, const NetworkFlags& net = {},
+           const std::string& secure_dir = "");
   ~Observer();
   // Takes what arrived, waiting up to `timeout` for something.
   void Poll(std::chrono::milliseconds timeout);

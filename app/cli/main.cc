@@ -37,6 +37,8 @@ constexpr Command kCommands[] = {
     {"echo", "Print a topic's samples live, one line each (read-only)", bioforage::cli::EchoMain},
     {"bench", "Speed: the DDS round trip, then 4, 16 and 64 robots in lockstep, per stage",
      bioforage::cli::BenchMain},
+    {"certs", "Make DDS Security credentials (CA, identities, permissions) for --secure",
+     bioforage::cli::CertsMain},
 };
 
 }  // namespace

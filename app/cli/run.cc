@@ -33,7 +33,9 @@
 #include "process/flags.h"
 #include "process/network_flags.h"
 #include "process/paths.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
+#include "transport/security.h"
 
 namespace bioforage::cli {
 namespace {
@@ -63,6 +65,7 @@ struct RunFlags {
   bool no_pictures = false;
   bool stats = false;
   FaultFlags faults;
+  SecureFlags secure;
   ViewOptions view;
   NetworkFlags net;    // --peers, --interface: passed on to every process
   RunPartFlags parts;  // --only, --ids (app/cli/run_parts.h)
@@ -134,6 +137,7 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
   AddNetworkFlags(app, &f->net);
   AddRunPartFlags(app, &f->parts);
+  AddSecureFlags(app, &f->secure, /*identity_flag=*/false);  // each child: its own identity
   app.footer(
       "Starts the world, the supervisor and N agents over DDS (loopback; across hosts with --peers "
       "and --only, docs/deploy.md); at the end writes the run's pictures and report.html into OUT "
@@ -224,8 +228,10 @@ class Launcher {
                             ExperimentToText(cfg_));
     tty_ = isatty(1) && !flags_.quiet;
     faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_);
+    CheckSecureCredentials();
     // The observer joins first so it sees every event of the run.
-    observer_ = std::make_unique<Observer>(domain_, cfg_, flags_.view, out_, flags_.net);
+    observer_ =
+        std::make_unique<Observer>(domain_, cfg_, flags_.view, out_, flags_.net, flags_.secure.dir);
     follower_.emplace(parts_, flags_.net, domain_, cfg_.robots());
     StartProcesses();
     spdlog::info("{} robots, {} cycles, seed {}, domain {}, output in {}", cfg_.robots(),
@@ -260,6 +266,15 @@ class Launcher {
   }
 
  private:
+  // With --secure: every process's credentials are there and signed by DIR's CA, before any
+  // starts (a SecurityError, exit 2, names the file).
+  void CheckSecureCredentials() const {
+    if (!flags_.secure.enabled()) return;
+    std::vector<std::string> names = {"observer", "world", "supervisor"};
+    for (int r = 0; r < cfg_.robots(); ++r) names.push_back(dds::AgentIdentity(r));
+    for (const std::string& n : names) dds::CheckCredentials(dds::FilesIn(flags_.secure.dir, n));
+  }
+
   // Starts the process `name` ("world", "supervisor", "agent-N"); `restart`: it resumes what
   // the one before it saved (faults only).
   Child Spawn(const std::string& name, bool restart) {
@@ -284,6 +299,8 @@ class Launcher {
     if (restart && args[0] != "agent") args.push_back("--resume");
     const std::vector<std::string> net = flags_.net.AsArgs();
     args.insert(args.end(), net.begin(), net.end());
+    const std::vector<std::string> secure = SecureChildArgs(flags_.secure, name);
+    args.insert(args.end(), secure.begin(), secure.end());
     if (flags_.stats) {
       std::filesystem::create_directories(out_ + "/stats");
       args.insert(args.end(), {"--stats", out_ + "/stats/" + name + ".json"});

@@ -26,6 +26,7 @@
 #include "core/util/clock.h"
 #include "process/flags.h"
 #include "process/network_flags.h"
+#include "process/security_flags.h"
 #include "process/signals.h"
 #include "transport/dds.h"
 
@@ -213,7 +214,7 @@ const std::vector<TopicEntry>& Topics() {
       Entry<SensorFrameTopic>("sensor-frame", "robot_id", "`robot<N>`",
                               "world (one writer per robot)", "agent N", "1 per robot per tick",
                               SensorFrameLine),
-      Entry<MotorCommandTopic>("motor-command", "robot_id", "default", "agent N", "world",
+      Entry<MotorCommandTopic>("motor-command", "robot_id", "`robot<N>`", "agent N", "world",
                                "1 per robot per tick, and a hello (tick -1)", MotorCommandLine),
       Entry<TargetStateTopic>("target-state", "-", "default", "supervisor",
                               "world, `bioforage run`", "1 per tick, and one at start (tick -1)",
@@ -316,8 +317,14 @@ struct Rate {
   }
 };
 
-int ListTopics(int domain, double wait_s, bool rates, const NetworkFlags& net) {
-  dds::Participant participant(domain, dds::OnNetwork(net.resolved));
+// The participant options of a tool that joins as an observer (identity "observer" by default).
+dds::ParticipantOptions ObserverOptions(const NetworkFlags& net, const SecureFlags& secure) {
+  return dds::OnNetwork(net.resolved, {secure.dir, secure.IdentityOr("observer")});
+}
+
+int ListTopics(int domain, double wait_s, bool rates, const NetworkFlags& net,
+               const SecureFlags& secure) {
+  dds::Participant participant(domain, ObserverOptions(net, secure));
   const dds_entity_t p = participant.handle();
   dds::Entity pubs(
       dds::Check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
@@ -386,12 +393,13 @@ struct EchoOptions {
   double timeout_s = 0;  // 0: none
   bool rate = false;
   NetworkFlags net;
+  SecureFlags secure;
 };
 
 int Echo(const EchoOptions& opt) {
   const TopicEntry* e = FindTopic(opt.topic);
   if (e == nullptr) throw UsageError("TOPIC: no topic '" + opt.topic + "'");
-  dds::Participant participant(opt.domain, dds::OnNetwork(opt.net.resolved));
+  dds::Participant participant(opt.domain, ObserverOptions(opt.net, opt.secure));
   dds::WaitSet waitset(participant);
   std::unique_ptr<EchoReader> sub = e->subscribe(participant, waitset, opt.robot);
   std::fprintf(stderr, "bioforage echo: %s (%s) on domain %d%s; Ctrl-C stops\n", e->name.c_str(),
@@ -471,13 +479,15 @@ int TopicsMain(int argc, char** argv) {
   app.add_flag("--rate", rates, "Also measure each topic's sample rate and latency");
   app.add_flag("--markdown", markdown,
                "Print the topic table of docs/outputs.md (from the code; no DDS) and exit");
+  SecureFlags secure;
+  AddSecureFlags(app, &secure);
   InstallStopHandlers();
   return RunApp(app, common, argc, argv, [&] {
     if (markdown) {
       std::fputs(TopicTableMarkdown().c_str(), stdout);
       return kExitOk;
     }
-    return ListTopics(domain, wait_s, rates, net);
+    return ListTopics(domain, wait_s, rates, net, secure);
   });
 }
 
@@ -510,6 +520,7 @@ int EchoMain(int argc, char** argv) {
   app.add_flag("--rate", opt.rate,
                "Print the rate (samples/s) and latency (source timestamp to receipt) every second "
                "instead of the samples");
+  AddSecureFlags(app, &opt.secure);
   InstallStopHandlers();
   return RunApp(app, common, argc, argv, [&] { return Echo(opt); });
 }
