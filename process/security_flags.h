@@ -5,7 +5,7 @@
 //
 //   SecureFlags secure;
 //   AddSecureFlags(app, &secure);
-//   ... dds::ParticipantOptions{{secure.dir, secure.IdentityOr("world")}} (transport/security.h)
+//   ... dds::OnNetwork(net, {secure.dir, secure.IdentityOr("world")}) (transport/security.h)
 #ifndef BIOFORAGE_PROCESS_SECURITY_FLAGS_H_
 #define BIOFORAGE_PROCESS_SECURITY_FLAGS_H_
 

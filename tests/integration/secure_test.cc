@@ -135,7 +135,7 @@ TEST(IntegrationSecureTest, StrangersAndOtherAgentsCanNeitherReadNorMoveARobot) 
   }
   {
     // Agent 1's credentials: robot 1's frames arrive, robot 2's partition is refused.
-    dds::Participant impostor(domain, {{creds, dds::AgentIdentity(1)}});
+    dds::Participant impostor(domain, dds::OnNetwork({}, {creds, dds::AgentIdentity(1)}));
     topics::Topic<topics::SensorFrameTopic> frames(impostor);
     topics::Topic<topics::MotorCommandTopic> commands(impostor);
     EXPECT_THROW(topics::Reader<topics::SensorFrameTopic>(impostor, frames, 2), dds::DdsError);
