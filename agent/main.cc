@@ -68,10 +68,10 @@ class AgentNode {
   }
 
   int Run() {
-    WaitForSupervisor();
+    spdlog::info("up on domain {}, waiting for the world", participant_.domain());
+    if (const int refused = WaitForSupervisor(); refused >= 0) return refused;
     // Hello: the world waits for every agent before tick 0.
     convert::Write(commands_, MotorCommandMsg{step_.id(), -1, WheelSpeeds{}});
-    spdlog::info("up on domain {}, waiting for the world", participant_.domain());
     const auto& t = cfg_.timing();
     PeerWatch world(t.startup_timeout_s(), t.peer_timeout_s(), NowSeconds());
     WaitingNotice waiting("world", participant_.domain(), net_);
@@ -198,16 +198,22 @@ class AgentNode {
   // the world never starts with an agent that cannot hear the Rw yet: with DDS Security each
   // pair of participants first completes an authentication handshake, which with many
   // participants on a loaded machine can take seconds.
-  void WaitForSupervisor() {
+  // Meanwhile it says every few seconds what it waits for and watches for a second agent with its
+  // id; returns the exit code when this one is refused, else -1.
+  int WaitForSupervisor() {
     const double start = NowSeconds();
+    WaitingNotice waiting("supervisor", participant_.domain(), net_);
     while (rewards_.MatchedWriters() == 0 && !StopRequested()) {
-      if (NowSeconds() - start > cfg_.timing().startup_timeout_s()) {
-        spdlog::warn("no Rw writer matched after {:.0f} s; saying hello anyway",
-                     NowSeconds() - start);
-        return;
+      const double now = NowSeconds();
+      if (const int refused = CheckClaim(now, false); refused >= 0) return refused;
+      if (now - start > cfg_.timing().startup_timeout_s()) {
+        spdlog::warn("no Rw writer matched after {:.0f} s; saying hello anyway", now - start);
+        return -1;
       }
+      waiting.Poll(now);
       rewards_.Wait(std::chrono::milliseconds(20));
     }
+    return -1;
   }
 
   void DrainRewards() {
