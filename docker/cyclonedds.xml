@@ -4,7 +4,9 @@
      instead of lo, and unicast peers by service name: the world, the supervisor and the container
      itself (${HOSTNAME}, which compose sets to the service name; Cyclone expands it). Every
      process finds the world and the supervisor, and they find each agent when it announces
-     itself, so an agent container that is stopped and started again rejoins. Multicast stays
+     itself, so an agent container that is stopped and started again rejoins; participants
+     announce themselves every second (SPDPInterval, as --peers configs do), so a container cut
+     off past the lease finds the others again within a second of coming back. Multicast stays
      off; message size, lease and participant range are the shipped config's. The image sets
      CYCLONEDDS_URI to this file (scripts/docker-image). -->
 <CycloneDDS xmlns="https://cdds.io/config">
@@ -24,6 +26,7 @@
         <Peer Address="supervisor"/>
         <Peer Address="${HOSTNAME}"/>
       </Peers>
+      <SPDPInterval>1s</SPDPInterval>
       <LeaseDuration>3s</LeaseDuration>
     </Discovery>
     <Tracing>
