@@ -14,7 +14,6 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "core/exit_codes.h"
@@ -30,6 +29,7 @@ using testing::ReadFile;
 using testing::RunCommand;
 using testing::UniqueDomain;
 using testing::WaitForText;
+using testing::WaitUntil;
 
 // Three namespaces "<p>0".."<p>2" with 10.77.<n>.1..3 on eth0, bridged in "<p>br".
 class Namespaces {
@@ -129,17 +129,6 @@ SplitRun StartSplit(const Namespaces& ns, const std::string& dir,
   return ::testing::AssertionSuccess();
 }
 
-// Polls `done` every 20 ms for up to `timeout_s`; true once it holds.
-template <typename F>
-bool WaitUntil(F done, double timeout_s) {
-  const double deadline = NowSeconds() + timeout_s;
-  while (!done()) {
-    if (NowSeconds() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
-}
-
 // The robots of the events.csv retrievals after `tick`.
 std::set<int> RetrieversAfter(const std::string& events, long long tick) {
   std::set<int> out;
@@ -206,7 +195,8 @@ TEST(IntegrationNetnsTest, ASplitRunGivesTheLoopbackEventsAndAgentsRejoinAfterAn
     return log.find("agent " + std::to_string(robot) + " silent") != std::string::npos ||
            log.find("agent " + std::to_string(robot) + " is gone") != std::string::npos;
   };
-  EXPECT_TRUE(WaitUntil([&] { return stopped(2) && stopped(3); }, 10)) << ReadFile(world_log);
+  EXPECT_TRUE(WaitUntil([&] { return stopped(2) && stopped(3); }, 10, &r.hosts[0]))
+      << ReadFile(world_log);
   EXPECT_FALSE(stopped(0) || stopped(1)) << ReadFile(world_log);
   ASSERT_TRUE(ns.SetLink(2, true));
   // Both come back by themselves and the run completes.
@@ -215,7 +205,7 @@ TEST(IntegrationNetnsTest, ASplitRunGivesTheLoopbackEventsAndAgentsRejoinAfterAn
         const std::string log = ReadFile(world_log);
         return BackTick(log, 2) >= 0 && BackTick(log, 3) >= 0;
       },
-      20))
+      20, &r.hosts[0]))
       << ReadFile(world_log);
   ASSERT_TRUE(AllEnded(r, 60));
   const std::string world = ReadFile(world_log);

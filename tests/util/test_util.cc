@@ -121,20 +121,23 @@ Child Start(const std::vector<std::string>& args, const std::string& log) {
   return Child::Spawn(args, options);
 }
 
-bool WaitForText(const std::string& path, const std::string& text, double timeout_s, Child* watch) {
+bool WaitUntil(const std::function<bool()>& done, double timeout_s, Child* watch) {
   const double deadline = NowSeconds() + timeout_s;
   for (;;) {
-    if (ReadFile(path).find(text) != std::string::npos) return true;
+    if (done()) return true;
     if (NowSeconds() >= deadline) return false;
     if (watch != nullptr && watch->valid()) {
       // The pause is a wait on the child: a child that ends wakes it at once.
-      if (watch->Wait(std::chrono::milliseconds(20))) {
-        return ReadFile(path).find(text) != std::string::npos;
-      }
+      if (watch->Wait(std::chrono::milliseconds(20))) return done();
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
+}
+
+bool WaitForText(const std::string& path, const std::string& text, double timeout_s, Child* watch) {
+  return WaitUntil([&] { return ReadFile(path).find(text) != std::string::npos; }, timeout_s,
+                   watch);
 }
 
 nlohmann::json ReadJson(const std::string& path) {

@@ -3,6 +3,7 @@
 #ifndef BIOFORAGE_TESTS_TEST_UTIL_H_
 #define BIOFORAGE_TESTS_TEST_UTIL_H_
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -56,9 +57,12 @@ int RunCommand(const std::string& command, const std::string& log = "", double t
 // process dies first.
 Child Start(const std::vector<std::string>& args, const std::string& log);
 
-// Waits until `path` contains `text`, up to `timeout_s`; false at the deadline, or at once if
-// `watch` (when given) ends first. Checks whenever `watch` may have changed state, at least
-// every 20 ms.
+// Waits until `done()` holds, up to `timeout_s`; false at the deadline, or at once if `watch`
+// (when given) ends first and `done()` still does not hold. Checks whenever `watch` may have
+// changed state, at least every 20 ms.
+bool WaitUntil(const std::function<bool()>& done, double timeout_s, Child* watch = nullptr);
+
+// WaitUntil `path` contains `text`.
 bool WaitForText(const std::string& path, const std::string& text, double timeout_s,
                  Child* watch = nullptr);
 
