@@ -18,7 +18,7 @@
 namespace bioforage::agent {
 namespace {
 
-constexpr const char* kHeader = "# bioforage network calibration 1 (agent/calibration_file.h)";
+constexpr const char* kHeader = "# bioforage network calibration 2 (agent/calibration_file.h)";
 
 std::string& FilePath() {
   static std::string path;
@@ -37,7 +37,10 @@ std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
       {"o_bias", &p->o_bias},
       {"measured_baseline_hz", &p->measured_baseline_hz},
       {"tau_k_s", &p->tau_k_s},
-      {"k_bias", &p->k_bias}};
+      {"k_bias", &p->k_bias},
+      {"search_forward_m", &p->search_forward_m},
+      {"search_pause_ms", &p->search_pause_ms},
+      {"tau_s_io", &p->tau_s_io}};
   const std::pair<const char*, std::array<double, 2>*> pairs[] = {{"speed_iv_c", &p->speed_iv_c},
                                                                   {"speed_iv_l", &p->speed_iv_l},
                                                                   {"speed_iv_r", &p->speed_iv_r},
@@ -51,7 +54,9 @@ std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
                                                                   {"w_s", &p->w_s},
                                                                   {"w_io_l", &p->w_io_l},
                                                                   {"w_io_r", &p->w_io_r},
-                                                                  {"w_io_c", &p->w_io_c}};
+                                                                  {"w_io_c", &p->w_io_c},
+                                                                  {"speed_f", &p->speed_f},
+                                                                  {"w_f", &p->w_f}};
   for (const auto& [name, a] : pairs) {
     f.push_back({std::string(name) + ".0", &(*a)[0]});
     f.push_back({std::string(name) + ".1", &(*a)[1]});
@@ -102,7 +107,7 @@ bool ReadFile(const std::string& path, std::string* text) {
 
 ForagingParams Calibrate(const ForagingParams& p, const CalibrationKey& key) {
   return ForagingNetwork::Calibrate(p, key.forward_mps, key.turn_mps, key.search_turn_deg,
-                                    key.wheel_base_m);
+                                    key.wheel_base_m, key.search_forward_m);
 }
 
 // The network's parameters before calibration, and what its calibration depends on.
@@ -125,7 +130,8 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
           b.forward_speed_mps(),
           b.turn_speed_mps(),
           b.search_turn_deg(),
-          config.robot().wheel_base_m()};
+          config.robot().wheel_base_m(),
+          config.retrieval().search_forward_m()};
   return p;
 }
 
@@ -134,16 +140,17 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
 std::string CalibrationKey::ToText() const {
   return Hex(dt_ms) + " " + std::to_string(steps_per_tick) + " " + Hex(i_ina) + " " +
          Hex(vth_reference) + " " + Hex(forward_mps) + " " + Hex(turn_mps) + " " +
-         Hex(search_turn_deg) + " " + Hex(wheel_base_m);
+         Hex(search_turn_deg) + " " + Hex(wheel_base_m) + " " + Hex(search_forward_m);
 }
 
 ForagingParams NetworkParamsOf(const config::Experiment& config) {
   CalibrationKey key;
   const ForagingParams p = UncalibratedParamsOf(config, &key);
   // Calibration is deterministic; brains of one process with the same settings share it.
-  using Key = std::tuple<double, int, double, double, double, double, double, double>;
-  const Key k{key.dt_ms,       key.steps_per_tick, key.i_ina,           key.vth_reference,
-              key.forward_mps, key.turn_mps,       key.search_turn_deg, key.wheel_base_m};
+  using Key = std::tuple<double, int, double, double, double, double, double, double, double>;
+  const Key k{key.dt_ms,           key.steps_per_tick, key.i_ina,
+              key.vth_reference,   key.forward_mps,    key.turn_mps,
+              key.search_turn_deg, key.wheel_base_m,   key.search_forward_m};
   static std::mutex mutex;
   static std::map<Key, ForagingParams> cache;
   std::lock_guard<std::mutex> lock(mutex);

@@ -23,7 +23,8 @@ struct CalibrationKey {
   int steps_per_tick = 0;
   double i_ina = 0, vth_reference = 0;
   double forward_mps = 0, turn_mps = 0, search_turn_deg = 0, wheel_base_m = 0;
-  std::string ToText() const;  // one line, exact
+  double search_forward_m = 0;  // config.retrieval.search_forward_m
+  std::string ToText() const;   // one line, exact
 };
 
 // The network's parameters for `config`, calibrated once per process and settings (through

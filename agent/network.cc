@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "core/types.h"
@@ -255,20 +256,29 @@ SearchRun MeasureSearch(const ForagingParams& p, double wheel_base_m) {
   return r;
 }
 
+// Which ticks MeasureOutputs averages over: all (after settling), those in which S fires at
+// least 5 spikes (the search's rotations), or those in which F does and S is silent (the search's
+// forward moves).
+enum class Ticks { kAll, kSearchTurn, kSearchForward };
+
 // Mean spike counts of O_L and O_R per tick while the network gets `in` (after 1 s to
-// settle, over 4 s); with search_only, over the ticks in which S fires at least 5 spikes.
+// settle, over 4 s, or 12 s for the search's ticks).
 std::array<double, 2> MeasureOutputs(const ForagingParams& p, const NetworkInputs& in,
-                                     bool search_only) {
+                                     Ticks which) {
   ForagingNetwork net(std::vector<char>{'B'}, p);
   net.SetThresholds({p.vth_reference});
   const double tick_ms = p.steps_per_tick * p.dt_ms;
   const int settle = static_cast<int>(std::ceil(1000.0 / tick_ms));
-  const int ticks = static_cast<int>(std::ceil((search_only ? 12000.0 : 4000.0) / tick_ms));
+  const int ticks =
+      static_cast<int>(std::ceil((which == Ticks::kAll ? 4000.0 : 12000.0) / tick_ms));
   std::array<double, 2> sum{};
   int used = 0;
   for (int i = 0; i < settle + ticks; ++i) {
     net.Step(in);
-    if (i < settle || (search_only && net.last_tick_spikes(net.s()) < 5)) continue;
+    if (i < settle) continue;
+    const uint32_t s = net.last_tick_spikes(net.s());
+    if (which == Ticks::kSearchTurn && s < 5) continue;
+    if (which == Ticks::kSearchForward && (s > 0 || net.last_tick_spikes(net.f()) < 5)) continue;
     ++used;
     for (int side = 0; side < 2; ++side) sum[side] += net.last_tick_spikes(net.o(side));
   }
@@ -279,7 +289,9 @@ std::array<double, 2> MeasureOutputs(const ForagingParams& p, const NetworkInput
 }  // namespace
 
 ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, double turn_mps,
-                                          double search_turn_deg, double wheel_base_m) {
+                                          double search_turn_deg, double wheel_base_m,
+                                          double search_forward_m) {
+  if (!(search_forward_m >= 0)) throw std::invalid_argument("search forward move must be >= 0");
   if (!(forward_mps > 0) || !(turn_mps > 0) || !(search_turn_deg > 0) || !(wheel_base_m > 0)) {
     throw std::invalid_argument("forward and turn speeds, search turn and wheel base must be > 0");
   }
@@ -295,6 +307,14 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
   p.speed_io_l = {2.0 * t, 0.0};
   p.speed_io_r = {0.0, 2.0 * t};
   p.speed_io_c = {-t / 3.0, -5.0 * t / 3.0};
+  p.speed_f = {f, f};
+  p.search_forward_m = search_forward_m;
+  if (search_forward_m > 0) {
+    // The forward move fills the pause between two rotations; distances interrupt it (S's
+    // inhibition of IO_x ends soon after the rotation), so the robot avoids what is ahead.
+    p.search_pause_ms = search_forward_m / f * 1000.0;
+    p.tau_s_io = 100.0;
+  }
 
   // Read-out: O_x's bias gives the baseline rate; each driver's weights give, with the driver
   // firing fast (synapse saturated), the rates whose read-out is the wanted wheel speeds.
@@ -314,6 +334,7 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
   p.w_io_l = weights(p.speed_io_l);
   p.w_io_r = weights(p.speed_io_r);
   p.w_io_c = weights(p.speed_io_c);
+  p.w_f = weights(p.speed_f);
 
   // Search: one rotation of search_turn_deg at turn speed t takes
   // T = angle * wheel_base / (2 t). S fires while the K -> S current w e^(-t / tau) exceeds
@@ -332,33 +353,38 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
     std::array<double, 2>* w;
     const std::array<double, 2>* speed;
     NetworkInputs in;
-    bool search_only;
+    Ticks which;
   };
   NetworkInputs none;
   none.vision.assign(1, {0, 0, 0});
   none.target.assign(1, 0);
   std::vector<Driver> drivers;
   auto add = [&](std::array<double, 2>* w, const std::array<double, 2>* speed, NetworkInputs in,
-                 bool search_only) {
-    drivers.push_back({w, speed, in, search_only});
+                 Ticks which) {
+    drivers.push_back({w, speed, in, which});
   };
   NetworkInputs in = none;
   in.vision[0] = {0, 1, 0};
-  add(&p.w_iv_c, &p.speed_iv_c, in, false);
+  add(&p.w_iv_c, &p.speed_iv_c, in, Ticks::kAll);
   in.vision[0] = {1, 0, 0};
-  add(&p.w_iv_l, &p.speed_iv_l, in, false);
+  add(&p.w_iv_l, &p.speed_iv_l, in, Ticks::kAll);
   in.vision[0] = {0, 0, 1};
-  add(&p.w_iv_r, &p.speed_iv_r, in, false);
-  add(&p.w_s, &p.speed_s, none, true);
+  add(&p.w_iv_r, &p.speed_iv_r, in, Ticks::kAll);
+  add(&p.w_s, &p.speed_s, none, Ticks::kSearchTurn);
+  if (search_forward_m > 0) add(&p.w_f, &p.speed_f, none, Ticks::kSearchForward);
   for (int x = 0; x < 3; ++x) {
     in = none;
     in.proximity[x] = 1.0;
     in.contact[x] = 1.0;
     add(x == 0 ? &p.w_io_l : (x == 1 ? &p.w_io_c : &p.w_io_r),
-        x == 0 ? &p.speed_io_l : (x == 1 ? &p.speed_io_c : &p.speed_io_r), in, false);
+        x == 0 ? &p.speed_io_l : (x == 1 ? &p.speed_io_c : &p.speed_io_r), in, Ticks::kAll);
   }
   for (const Driver& d : drivers) {
     std::array<double, 2> wanted{}, slope{}, last_w{}, last_rate{};
+    // Per side, the weights seen to give a rate below and above the wanted one: once both are
+    // known the next weight lies between them (the rate can rise steeply with the weight, where
+    // secants alone overshoot back and forth).
+    std::array<std::optional<std::pair<double, double>>, 2> below, above;  // (w, rate)
     for (int side = 0; side < 2; ++side) {
       wanted[side] = p.measured_baseline_hz + (*d.speed)[side] / p.wheel_gain;
       // First guess of dI/drate from the isolated neuron; then secants through the network.
@@ -366,23 +392,34 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
                      CurrentForRate(p, std::max(wanted[side] - 20.0, 1.0))) /
                     (wanted[side] + 20.0 - std::max(wanted[side] - 20.0, 1.0));
     }
-    for (int iter = 0; iter < 12; ++iter) {
-      const std::array<double, 2> counts = MeasureOutputs(p, d.in, d.search_only);
+    for (int iter = 0; iter < 16; ++iter) {
+      const std::array<double, 2> counts = MeasureOutputs(p, d.in, d.which);
+      std::array<double, 2> rate{}, error{};
       double worst = 0;
       for (int side = 0; side < 2; ++side) {
-        if (wanted[side] <= 0) continue;  // silent: any strong inhibition does
-        const double rate = counts[side] / tick_s;
-        if (iter > 0 && std::abs(rate - last_rate[side]) > 1.0) {
-          const double secant = ((*d.w)[side] - last_w[side]) / (rate - last_rate[side]);
-          if (secant > 0) slope[side] = std::clamp(secant, 0.5 * slope[side], 4.0 * slope[side]);
-        }
-        last_w[side] = (*d.w)[side];
-        last_rate[side] = rate;
-        const double error = wanted[side] - rate;
-        (*d.w)[side] += slope[side] * error;
-        worst = std::max(worst, std::abs(error));
+        rate[side] = counts[side] / tick_s;
+        error[side] = wanted[side] - rate[side];
+        if (wanted[side] > 0) worst = std::max(worst, std::abs(error[side]));
       }
       if (worst * p.wheel_gain < 0.004) break;  // within 4 mm/s
+      for (int side = 0; side < 2; ++side) {
+        if (wanted[side] <= 0) continue;  // silent: any strong inhibition does
+        double& w = (*d.w)[side];
+        if (iter > 0 && std::abs(rate[side] - last_rate[side]) > 1.0) {
+          const double secant = (w - last_w[side]) / (rate[side] - last_rate[side]);
+          if (secant > 0) slope[side] = std::clamp(secant, 0.5 * slope[side], 4.0 * slope[side]);
+        }
+        last_w[side] = w;
+        last_rate[side] = rate[side];
+        (error[side] > 0 ? below : above)[side] = std::pair{w, rate[side]};
+        if (below[side] && above[side]) {
+          const auto [w0, r0] = *below[side];
+          const auto [w1, r1] = *above[side];
+          w = w0 + std::clamp((wanted[side] - r0) / (r1 - r0), 0.1, 0.9) * (w1 - w0);
+        } else {
+          w += slope[side] * error[side];
+        }
+      }
     }
   }
 
@@ -425,6 +462,7 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   for (int x = 0; x < 3; ++x) iv_[x] = net_.AddNeuron(std::string("IV_") + kSide[x]);
   k_ = net_.AddNeuron("K", p_.k_bias);
   s_ = net_.AddNeuron("S", p_.s_bias);
+  if (p_.search_forward_m > 0) f_ = net_.AddNeuron("F", p_.f_bias);
   // Output layer.
   o_[0] = net_.AddNeuron("O_L", p_.o_bias);
   o_[1] = net_.AddNeuron("O_R", p_.o_bias);
@@ -449,6 +487,14 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   net_.AddSynapse(io_[kCentre], io_[kRight], p_.w_ioc_ios, p_.tau_ioc_ios);
   net_.AddSynapse(k_, s_, p_.w_k_s, p_.tau_k_s);
   for (int x = 0; x < 3; ++x) net_.AddSynapse(s_, io_[x], p_.w_s_io, p_.tau_s_io);
+  if (f_ >= 0) {
+    // The forward move: only while S rests and nothing is seen or avoided.
+    net_.AddSynapse(s_, f_, p_.w_inhibit_f, p_.tau_s_f);
+    for (int y = 0; y < 3; ++y) {
+      net_.AddSynapse(iv_[y], f_, p_.w_inhibit_f, p_.tau_inhibit_f);
+      net_.AddSynapse(io_[y], f_, p_.w_inhibit_f, p_.tau_inhibit_f);
+    }
+  }
   // Inter -> output.
   auto to_o = [&](int pre, const std::array<double, 2>& w, double tau) {
     for (int side = 0; side < 2; ++side) {
@@ -459,6 +505,7 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   to_o(iv_[kLeft], p_.w_iv_l, p_.tau_to_o);
   to_o(iv_[kRight], p_.w_iv_r, p_.tau_to_o);
   to_o(s_, p_.w_s, p_.tau_to_o);
+  if (f_ >= 0) to_o(f_, p_.w_f, p_.tau_to_o);
   to_o(io_[kLeft], p_.w_io_l, p_.tau_io_o);
   to_o(io_[kCentre], p_.w_io_c, p_.tau_io_o);
   to_o(io_[kRight], p_.w_io_r, p_.tau_io_o);

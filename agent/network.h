@@ -149,7 +149,10 @@ struct ForagingParams {
   double vision_margin = 0.1;
 
   // Synapses: input layer -> inter layer.
-  double w_v_iv = 100.0, tau_v_iv = 60.0;         // V^c_x -> IV_x
+  // V^c_x -> IV_x: tau bridges the gaps between the spikes of a vision neuron just above the
+  // gate (6 Hz at g_a V_th = 14.6), so IV_x fires fast for any attractive threshold and the
+  // approach speed does not depend on it (the paper's "fixed speed").
+  double w_v_iv = 150.0, tau_v_iv = 200.0;
   double w_d_io = 80.0, tau_d_io = 20.0;          // D_x -> IO_x
   double w_c_io = 120.0, tau_c_io = 20.0;         // C_x -> IO_x
   double w_io_iv = -150.0, tau_io_iv = 50.0;      // IO_y -> IV_x (obstacles first)
@@ -158,7 +161,12 @@ struct ForagingParams {
   // The search pair: the clock K fires once per search step; each K spike opens the K -> S
   // synapse, which holds S firing for the step's rotation.
   double search_pause_ms = 300.0;  // wanted stillness between two rotations, ms
-  double k_bias = 0.0;             // derived: K's period = rotation + pause
+  // After each rotation, a forward move of this length (m; 0: none, the robot stands still for
+  // search_pause_ms) driven by the search-forward neuron F at search_forward_mps.
+  double search_forward_m = 0.0;
+  double f_bias = 100.0;  // F fires tonically unless inhibited (by S, IV_x, IO_x)
+  double w_inhibit_f = -800.0, tau_s_f = 30.0, tau_inhibit_f = 150.0;
+  double k_bias = 0.0;  // derived: K's period = rotation + pause
   // S sits far below its rheobase and K's synapse far above it, so that the decaying K -> S
   // current crosses S's firing range quickly: S fires fast for tau ln(w / (I* - s_bias)) and
   // then stops, which makes the rotation start and stop sharply.
@@ -181,7 +189,7 @@ struct ForagingParams {
   double o_bias = 0.0;                // derived
   double measured_baseline_hz = 0.0;  // derived: the long-run rate of O_x at o_bias
   double wheel_gain = 0.002;          // m/s per Hz
-  double tau_to_o = 30.0;             // synapses onto O_x from IV_x and S
+  double tau_to_o = 30.0;             // synapses onto O_x from IV_x, S and F
   double tau_io_o = 300.0;            // from IO_x: an avoidance lasts a while after the obstacle
   // Wheel speeds (m/s) each driver asks for when it fires alone; weights onto O_L, O_R derived.
   std::array<double, 2> speed_iv_c{0.25, 0.25};    // target ahead: forward
@@ -191,8 +199,9 @@ struct ForagingParams {
   std::array<double, 2> speed_io_l{0.3, 0.0};      // obstacle left: veer right, away from it
   std::array<double, 2> speed_io_r{0.0, 0.3};      // obstacle right: veer left
   std::array<double, 2> speed_io_c{-0.05, -0.25};  // obstacle ahead: back off turning right
+  std::array<double, 2> speed_f{0.25, 0.25};       // search forward move
   // Derived weights [O_L, O_R] for each driver.
-  std::array<double, 2> w_iv_c{}, w_iv_l{}, w_iv_r{}, w_s{}, w_io_l{}, w_io_r{}, w_io_c{};
+  std::array<double, 2> w_iv_c{}, w_iv_l{}, w_iv_r{}, w_s{}, w_io_l{}, w_io_r{}, w_io_c{}, w_f{};
 };
 
 class ForagingNetwork {
@@ -202,9 +211,11 @@ class ForagingNetwork {
   ForagingNetwork(const std::vector<char>& letters, const ForagingParams& params);
 
   // Derives the output weights, the read-out baseline and the search timing from the wanted
-  // speeds (see docs/model.md). forward/turn in m/s, search_turn_deg in deg, wheel_base in m.
+  // speeds (see docs/model.md). forward/turn in m/s, search_turn_deg in deg, wheel_base in m,
+  // search_forward_m: the forward move after each search rotation (0: none).
   static ForagingParams Calibrate(ForagingParams p, double forward_mps, double turn_mps,
-                                  double search_turn_deg, double wheel_base_m);
+                                  double search_turn_deg, double wheel_base_m,
+                                  double search_forward_m = 0.0);
 
   // The bias g_a V_th of each S&SM's vision neurons (the T_aN outputs).
   void SetThresholds(const std::vector<double>& g_a_vth);
@@ -231,6 +242,7 @@ class ForagingNetwork {
   int iv(int side) const { return iv_[side]; }
   int k() const { return k_; }
   int s() const { return s_; }
+  int f() const { return f_; }                // search forward; -1 when search_forward_m is 0
   int o(int side) const { return o_[side]; }  // 0 left, 1 right
 
  private:
@@ -241,7 +253,7 @@ class ForagingNetwork {
   std::vector<int> t_;
   std::vector<double> vth_;
   std::array<int, 3> c_{}, d_{}, io_{}, iv_{};
-  int k_ = -1, s_ = -1;
+  int k_ = -1, s_ = -1, f_ = -1;
   std::array<int, 2> o_{};
   std::vector<uint32_t> tick_counts_;
   std::vector<uint32_t> before_;

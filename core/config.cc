@@ -297,6 +297,11 @@ void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
     at.Fail({"brain", "hunger_rate_per_s"},
             "brain.hunger_rate_per_s must be > 0 per s, got " + Num(b.hunger_rate_per_s()));
   }
+  const double forward = e.retrieval().search_forward_m();
+  if (!(forward >= 0 && forward <= 10)) {
+    at.Fail({"retrieval", "search_forward_m"},
+            "retrieval.search_forward_m must be in [0, 10] m, got " + Num(forward));
+  }
 
   // Timing.
   const config::Timing& tm = e.timing();

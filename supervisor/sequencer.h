@@ -45,9 +45,11 @@ class Sequencer {
     std::optional<RetrievalEvent> retrieval;
     std::optional<RwEvent> rw;
   };
-  // One world tick: `on_target` lists the robots whose centre is on the active target, nearest
-  // first (the first retrieves it); travelled_m is each robot's distance since the start (if it
-  // goes down, a world restarted from a checkpoint, what was lost still counts for the cycle).
+  // One world tick: `on_target` lists the robots that may retrieve the active target (the
+  // world's retrieval rule), nearest first: the first retrieves it and is alone credited (the
+  // world shows the colour under it alone, so it alone stores it in its STM); travelled_m is
+  // each robot's distance since the start (if it goes down, a world restarted from a
+  // checkpoint, what was lost still counts for the cycle).
   Result Step(int64_t tick, double sim_time, const std::vector<int>& on_target,
               const std::vector<double>& travelled_m);
 

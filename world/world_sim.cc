@@ -18,81 +18,14 @@
 #include "core/colours.h"
 #include "core/util/stage_stats.h"
 #include "world/camera.h"
+#include "world/retrieval.h"
 
 namespace bioforage::world {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr int kMaxPlacementTries = 10000;
-constexpr double kStartWallMargin = 0.02;   // m between a start footprint and the walls
-constexpr double kStartGap = 0.02;          // m between two start footprints
 constexpr double kCollisionMargin = 0.002;  // Bullet collision margin of every box, m
 constexpr double kTouchDistance = 0.001;    // a manifold point this close counts as contact, m
-
-double NormaliseAngle(double a) {
-  a = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
-  if (a <= -kPi) a += 2.0 * kPi;
-  return a;
-}
-
-// Uniform in [lo, hi) from the top 53 bits of a 64-bit draw (independent of the standard
-// library's distributions, so the same seed places robots identically everywhere).
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  return lo + (hi - lo) * u;
-}
-
-struct Footprint {
-  std::array<double, 4> x, y;  // corners
-};
-
-Footprint Corners(const Pose2& p, double hl, double hw) {
-  const double c = std::cos(p.theta), s = std::sin(p.theta);
-  const double lx[4] = {hl, hl, -hl, -hl};
-  const double ly[4] = {-hw, hw, hw, -hw};
-  Footprint f;
-  for (int k = 0; k < 4; ++k) {
-    f.x[k] = p.x + c * lx[k] - s * ly[k];
-    f.y[k] = p.y + s * lx[k] + c * ly[k];
-  }
-  return f;
-}
-
-// Separating-axis test of two oriented rectangles grown by gap/2 each.
-bool RectanglesOverlap(const Pose2& a, const Pose2& b, double hl, double hw, double gap) {
-  const double g = gap / 2.0;
-  const Footprint fa = Corners(a, hl + g, hw + g);
-  const Footprint fb = Corners(b, hl + g, hw + g);
-  const double axes[4][2] = {{std::cos(a.theta), std::sin(a.theta)},
-                             {-std::sin(a.theta), std::cos(a.theta)},
-                             {std::cos(b.theta), std::sin(b.theta)},
-                             {-std::sin(b.theta), std::cos(b.theta)}};
-  for (const auto& ax : axes) {
-    double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-    for (int k = 0; k < 4; ++k) {
-      const double pa = fa.x[k] * ax[0] + fa.y[k] * ax[1];
-      const double pb = fb.x[k] * ax[0] + fb.y[k] * ax[1];
-      amin = std::min(amin, pa), amax = std::max(amax, pa);
-      bmin = std::min(bmin, pb), bmax = std::max(bmax, pb);
-    }
-    if (amax < bmin || bmax < amin) return false;
-  }
-  return true;
-}
-
-bool FootprintInside(const config::Arena& arena, const Pose2& p, double hl, double hw,
-                     double margin) {
-  const Footprint f = Corners(p, hl, hw);
-  for (int k = 0; k < 4; ++k) {
-    if (arena.shape() == config::Arena::CIRCLE) {
-      if (std::hypot(f.x[k], f.y[k]) > arena.diameter_m() / 2.0 - margin) return false;
-    } else if (std::abs(f.x[k]) > arena.width_m() / 2.0 - margin ||
-               std::abs(f.y[k]) > arena.height_m() / 2.0 - margin) {
-      return false;
-    }
-  }
-  return true;
-}
 
 // Distance from the centre of a box (half sizes hl, hw) to its outline along local bearing a.
 double EdgeDistance(double a, double hl, double hw) {
@@ -116,73 +49,6 @@ struct ExcludingRay : btCollisionWorld::ClosestRayResultCallback {
 
 }  // namespace
 
-std::vector<Pose2> StartPoses(const config::Experiment& config) {
-  const int n = config.robots();
-  const config::Arena& arena = config.arena();
-  const double hl = config.robot().length_m() / 2.0;
-  const double hw = config.robot().width_m() / 2.0;
-  const double half_diag = std::hypot(hl, hw);
-  std::vector<Pose2> poses(n);
-  std::vector<bool> placed(n, false);
-  for (const config::RobotStart& s : config.start()) {
-    if (s.id() < 0 || s.id() >= n) continue;
-    poses[s.id()] = {s.position().x(), s.position().y(),
-                     NormaliseAngle(s.heading_deg() * kPi / 180.0)};
-    placed[s.id()] = true;
-  }
-  std::vector<int> order;  // explicitly placed robots first, so drawn ones avoid them
-  for (int i = 0; i < n; ++i) {
-    if (placed[i]) order.push_back(i);
-  }
-  const size_t fixed = order.size();
-
-  std::mt19937_64 rng(config.seed());
-  const bool circle = arena.shape() == config::Arena::CIRCLE;
-  // Centres are drawn where a robot could fit in its narrowest orientation, then checked.
-  const double ex = (circle ? arena.diameter_m() : arena.width_m()) / 2.0 - kStartWallMargin - hw;
-  const double ey = (circle ? arena.diameter_m() : arena.height_m()) / 2.0 - kStartWallMargin - hw;
-  if (ex <= 0 || ey <= 0) {
-    throw std::runtime_error("cannot place robots: the arena is narrower than a robot");
-  }
-  for (int i = 0; i < n; ++i) {
-    if (placed[i]) continue;
-    bool ok = false;
-    for (int attempt = 0; attempt < kMaxPlacementTries && !ok; ++attempt) {
-      Pose2 p;
-      p.x = Uniform(rng, -ex, ex);
-      p.y = Uniform(rng, -ey, ey);
-      p.theta = Uniform(rng, -kPi, kPi);
-      if (circle && std::hypot(p.x, p.y) > ex) continue;
-      if (!FootprintInside(arena, p, hl, hw, kStartWallMargin)) continue;
-      bool clear = true;
-      for (const config::Target& t : config.target()) {
-        if (std::hypot(p.x - t.position().x(), p.y - t.position().y()) <=
-            t.radius_m() + half_diag) {
-          clear = false;
-          break;
-        }
-      }
-      for (size_t k = 0; clear && k < order.size(); ++k) {
-        if (RectanglesOverlap(p, poses[order[k]], hl, hw, kStartGap)) clear = false;
-      }
-      if (!clear) continue;
-      poses[i] = p;
-      placed[i] = true;
-      order.push_back(i);
-      ok = true;
-    }
-    if (!ok) {
-      throw std::runtime_error(
-          "cannot place robot " + std::to_string(i) + " of " + std::to_string(n) + " in arena " +
-          (arena.name().empty() ? std::string("(unnamed)") : arena.name()) + " after " +
-          std::to_string(kMaxPlacementTries) + " random draws (seed " +
-          std::to_string(config.seed()) + ", " + std::to_string(order.size() - fixed) +
-          " placed from the seed): too many robots for the free floor?");
-    }
-  }
-  return poses;
-}
-
 struct WorldSim::Impl {
   struct Robot {
     std::unique_ptr<btRigidBody> body;
@@ -197,6 +63,7 @@ struct WorldSim::Impl {
   explicit Impl(const config::Experiment& cfg)
       : config(cfg),
         camera(cfg),
+        retrieval(cfg.retrieval().rule(), cfg.robots()),
         dispatcher(&collision_config),
         world(&dispatcher, &broadphase, &solver, &collision_config) {
     const config::Robot& rc = config.robot();
@@ -283,6 +150,9 @@ struct WorldSim::Impl {
   }
 
   void Step() {
+    // The robot that retrieved the target at the last tick (if it is still active: a sequence
+    // may activate the same target again) must leave it before it retrieves it again.
+    if (const std::vector<int> r = Retrievers(); !r.empty()) retrieval.Retrieved(r.front());
     const config::Robot& rc = config.robot();
     const double max_dv = rc.max_wheel_accel_mps2() * dt;
     for (Robot& r : robots) r.contact = {false, false, false};
@@ -307,6 +177,22 @@ struct WorldSim::Impl {
       CollectContacts();
     }
     ++tick;
+    retrieval.Update(OnDisc());
+  }
+
+  // A new active target: the retrieval rule learns who is on its disc now.
+  void Activate(int target) {
+    if (target == active_target) return;
+    active_target = target;
+    retrieval.Activate(OnDisc());
+  }
+
+  // Whether each robot's centre is on the active disc now.
+  std::vector<bool> OnDisc() const {
+    std::vector<bool> on(robots.size(), false);
+    double d = 0;
+    for (size_t i = 0; i < robots.size(); ++i) on[i] = Inside(static_cast<int>(i), &d);
+    return on;
   }
 
   // ORs into each robot's contact flags the manifold points touching it, classified by the
@@ -402,17 +288,31 @@ struct WorldSim::Impl {
     camera.Render(seen, self, active_target, out->rgb.data());
   }
 
-  bool OnActive(int robot, double* dist) const {
+  // The robot's centre is on the active disc (dist: from its centre).
+  bool Inside(int robot, double* dist) const {
     if (active_target < 0 || !robots[robot].present) return false;
     const config::Target& t = config.target(active_target);
     *dist = std::hypot(poses[robot].x - t.position().x(), poses[robot].y - t.position().y());
     return *dist < t.radius_m();
   }
 
+  // The robots the retrieval rule lets retrieve the active target now, nearest first; a
+  // disabled robot (its agent gone) retrieves nothing.
+  std::vector<int> Retrievers() const {
+    std::vector<RetrievalRule::OnDisc> on;
+    double d = 0;
+    for (size_t i = 0; i < robots.size(); ++i) {
+      const int r = static_cast<int>(i);
+      if (Inside(r, &d)) on.push_back({r, d, robots[i].enabled});
+    }
+    return retrieval.Retrievers(std::move(on));
+  }
+
   bool Valid(int robot) const { return robot >= 0 && robot < static_cast<int>(robots.size()); }
 
   config::Experiment config;
   world::Camera camera;
+  RetrievalRule retrieval;
   double half_length = 0, half_width = 0, dt = 0;
   int64_t tick = 0;
   int active_target = -1;
@@ -441,8 +341,8 @@ double WorldSim::sim_time() const {
 }
 
 void WorldSim::SetActiveTarget(int target_index) {
-  impl_->active_target =
-      (target_index >= 0 && target_index < impl_->config.target_size()) ? target_index : -1;
+  impl_->Activate((target_index >= 0 && target_index < impl_->config.target_size()) ? target_index
+                                                                                    : -1);
 }
 int WorldSim::active_target() const { return impl_->active_target; }
 
@@ -532,18 +432,7 @@ double WorldSim::travelled(int robot) const {
   return impl_->Valid(robot) ? impl_->robots[robot].travelled : 0.0;
 }
 
-std::vector<int> WorldSim::RobotsOnActiveTarget() const {
-  std::vector<std::pair<double, int>> on;
-  for (int i = 0; i < num_robots(); ++i) {
-    double d = 0;
-    if (impl_->OnActive(i, &d)) on.emplace_back(d, i);
-  }
-  std::sort(on.begin(), on.end());
-  std::vector<int> ids;
-  ids.reserve(on.size());
-  for (const auto& [d, i] : on) ids.push_back(i);
-  return ids;
-}
+std::vector<int> WorldSim::RobotsOnActiveTarget() const { return impl_->Retrievers(); }
 
 SensorData WorldSim::Sense(int robot) const {
   SensorData out;
@@ -571,8 +460,9 @@ void WorldSim::Sense(int robot, SensorData* out) const {
     impl_->Ranges(robot, out);
   }
   out->contact = impl_->robots[robot].contact;
-  double d = 0;
-  out->ground_colour = impl_->OnActive(robot, &d)
+  // Only the robot that retrieves the target has it under its target sensor.
+  const std::vector<int> retrievers = impl_->Retrievers();
+  out->ground_colour = !retrievers.empty() && retrievers.front() == robot
                            ? static_cast<int>(impl_->config.target(impl_->active_target).colour())
                            : 0;
 }

@@ -33,7 +33,8 @@ class WorldSim {
   double sim_time() const;  // s, tick() * control_period_s
 
   // Which target (index into config.target) is active; -1 none. Only it is seen and sensed.
-  // An index out of range means none.
+  // An index out of range means none. Under config.retrieval.rule RETRIEVAL_ENTER, robots whose
+  // centre is on the disc when it becomes active cannot retrieve it until they have left it.
   void SetActiveTarget(int target_index);
   int active_target() const;
 
@@ -65,11 +66,14 @@ class WorldSim {
   const std::vector<Pose2>& poses() const;  // every robot's pose, by id
   double travelled(int robot) const;        // m travelled by the robot's centre since the start
 
-  // Robots whose centre lies inside the active target, nearest to its centre first, ties by
-  // lower id.
+  // Robots whose centre lies inside the active target and that may retrieve it (enabled, and
+  // under RETRIEVAL_ENTER entered since it became active or since they last retrieved it),
+  // nearest to its centre first, ties by lower id. The first one retrieves it; under
+  // RETRIEVAL_ENTER the next Step makes it leave the disc before it can retrieve it again.
   std::vector<int> RobotsOnActiveTarget() const;
 
-  // The robot's sensor frame now: camera image, distance rays, contacts, target sensor.
+  // The robot's sensor frame now: camera image, distance rays, contacts, target sensor (the
+  // active colour for the first of RobotsOnActiveTarget() alone, the retriever; else 0).
   SensorData Sense(int robot) const;
   void Sense(int robot, SensorData* out) const;  // reuses out's buffers
 

@@ -121,6 +121,8 @@ void WorldStep::Sense() {
   for (int r : sim_.RobotsOnActiveTarget()) {
     if (lockstep_.live(r)) on_target_.push_back(r);
   }
+  // The first of on_target_ (the robot the supervisor credits) is the one whose frame shows the
+  // colour under it: WorldSim leaves disabled robots out as lockstep_ leaves dead ones.
   for (int r = 0; r < cfg_.robots(); ++r) sim_.Sense(r, &frames_[r]);
 }
 

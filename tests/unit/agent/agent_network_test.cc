@@ -2,8 +2,10 @@
 // network decides from its inputs: approach, search, obstacle avoidance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "agent/network.h"
@@ -101,6 +103,27 @@ TEST(NetworkTest, TargetAheadMovesForwardAtTheFixedSpeed) {
   EXPECT_LT(std::abs(m.yaw), 0.1);
 }
 
+// The paper: "If a target is present in the environment the robots move toward it with a fixed
+// speed". The threshold decides whether a target attracts, not how fast the robot goes to it:
+// from just above the gate (14.6) to the top (22) the approach speed is forward_speed_mps, within
+// the read-out's granularity (a spike of O_x more or less per tick is 0.04 m/s; O_x switches
+// between two rates near the calibrated one). Before issue 11 it was 0.12 m/s at 14.6 and
+// 0.28 m/s at 22.
+TEST(NetworkTest, ApproachSpeedDoesNotDependOnTheThreshold) {
+  NetworkInputs in = Nothing();
+  in.vision[0] = {0.0, 1.0, 0.0};
+  std::vector<double> speeds;
+  for (double vth : {14.6, 18.0, 22.0}) {
+    const Motion m = Drive(in, 100, vth);
+    EXPECT_NEAR(m.forward, kForward, 0.035) << "g_a V_th " << vth;
+    EXPECT_LT(std::abs(m.yaw), 0.1) << "g_a V_th " << vth;
+    speeds.push_back(m.forward);
+  }
+  const auto [lo, hi] = std::minmax_element(speeds.begin(), speeds.end());
+  EXPECT_LT(*hi - *lo, 0.05) << "14.6: " << speeds[0] << ", 18: " << speeds[1]
+                             << ", 22: " << speeds[2] << " m/s";
+}
+
 TEST(NetworkTest, TargetOnASideTurnsTowardIt) {
   NetworkInputs in = Nothing();
   in.vision[0] = {1.0, 0.0, 0.0};
@@ -120,6 +143,33 @@ TEST(NetworkTest, NothingInViewSearchesClockwiseOnTheSpot) {
   const Motion m = Drive(Nothing(), 400);
   EXPECT_LT(m.yaw, -0.5);                // clockwise
   EXPECT_LT(std::abs(m.forward), 0.02);  // on the spot
+}
+
+// retrieval.search_forward_m > 0: each 45 deg rotation on the spot is followed by a forward move
+// of about that length (the network's search-forward neuron F), not by a pause standing still.
+TEST(NetworkTest, SearchWithForwardMovesRotatesThenAdvances) {
+  static const ForagingParams p =
+      ForagingNetwork::Calibrate(ForagingParams{}, kForward, kTurn, 45.0, kWheelBase, 0.3);
+  ForagingNetwork net({'B'}, p);
+  net.SetThresholds({20.0});
+  ASSERT_GE(net.f(), 0);
+  const NetworkInputs in = Nothing();
+  double turned = 0, path = 0;
+  int beats = 0;
+  const double dt = 0.05;
+  for (int i = 0; i < 400; ++i) {  // 20 s
+    const std::array<double, 2> w = net.Step(in);
+    turned += (w[1] - w[0]) / kWheelBase * dt;
+    path += std::max(0.0, (w[0] + w[1]) / 2.0) * dt;
+    if (net.last_tick_spikes(net.k()) > 0) ++beats;
+  }
+  ASSERT_GE(beats, 5);
+  // Clockwise about 45 deg per beat, and about 0.3 m forward per beat.
+  EXPECT_NEAR(-turned * 180.0 / std::numbers::pi / beats, 45.0, 6.0);
+  EXPECT_NEAR(path / beats, 0.3, 0.08);
+  // Without a forward move there is no F neuron and the robot stays on the spot.
+  ForagingNetwork still({'B'}, Calibrated());
+  EXPECT_EQ(still.f(), -1);
 }
 
 TEST(NetworkTest, UnattractiveColourInViewIsIgnored) {

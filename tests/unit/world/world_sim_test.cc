@@ -2,8 +2,6 @@
 // start placement and determinism.
 #include "world/world_sim.h"
 
-#include "core/colours.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/colours.h"
 #include "core/config.h"
 #include "tests/util/test_util.h"
 
@@ -33,6 +32,9 @@ constexpr double kFloatAccumTol = 1e-5;
 struct Start {
   double x, y, heading_deg;
 };
+
+// The retrieval rule before issue 11: a robot standing on the disc retrieves it at once.
+constexpr char kOnDisc[] = "retrieval { rule: RETRIEVAL_ON_DISC }\n";
 
 constexpr char kOneTarget[] = "target { colour: BLUE position { x: -1.2 y: 0.75 } }\n";
 
@@ -475,7 +477,10 @@ TEST(WorldSimTest, ADisabledRobotStops) {
 
 TEST(WorldSimTest, TargetSensorAndRobotsOnTheActiveTarget) {
   // A big blue disc at the origin; robot 1 starts further in than robot 0 meets it.
-  WorldSim sim(Arena({{-0.7, 0.0, 0.0}, {0.5, 0.0, 180.0}, {1.0, 0.7, 0.0}}, "",
+  // Under RETRIEVAL_ON_DISC, so that both stay allowed while the target stays active (under
+  // the default rule the world counts a retrieval at every tick someone is on it, and the
+  // retriever must leave before it retrieves again).
+  WorldSim sim(Arena({{-0.7, 0.0, 0.0}, {0.5, 0.0, 180.0}, {1.0, 0.7, 0.0}}, kOnDisc,
                      "target { colour: BLUE position { x: 0.0 y: 0.0 } radius_m: 0.3 }\n"
                      "target { colour: YELLOW position { x: 1.0 y: -0.7 } }\n"));
   EXPECT_TRUE(sim.RobotsOnActiveTarget().empty());  // none active
@@ -485,8 +490,10 @@ TEST(WorldSimTest, TargetSensorAndRobotsOnTheActiveTarget) {
   sim.SetCommand(1, {0.2, 0.2});
   StepN(&sim, 60);  // they meet head-on with robot 0 at about -0.25 and robot 1 at 0.05
   EXPECT_EQ(sim.RobotsOnActiveTarget(), (std::vector<int>{1, 0}));
-  EXPECT_EQ(sim.Sense(0).ground_colour, config::BLUE);
+  // Two robots on one disc: the nearer (robot 1) retrieves it and it alone has the colour under
+  // its target sensor (so it alone stores it in its STM); the supervisor credits it alone.
   EXPECT_EQ(sim.Sense(1).ground_colour, config::BLUE);
+  EXPECT_EQ(sim.Sense(0).ground_colour, 0);
   EXPECT_EQ(sim.Sense(2).ground_colour, 0);
   // Only the active target is sensed.
   sim.SetActiveTarget(1);
@@ -498,7 +505,7 @@ TEST(WorldSimTest, TargetSensorAndRobotsOnTheActiveTarget) {
 
 TEST(WorldSimTest, ARobotTakenOutOfTheArenaIsNeitherSeenNorHitNorOnATarget) {
   // Robot 1 stands on the blue target 0.55 m ahead of robot 0.
-  WorldSim sim(Arena({{0.0, 0.0, 0.0}, {0.55, 0.0, 90.0}}, "",
+  WorldSim sim(Arena({{0.0, 0.0, 0.0}, {0.55, 0.0, 90.0}}, kOnDisc,
                      "target { colour: BLUE position { x: 0.55 y: 0.0 } }\n"));
   sim.SetActiveTarget(0);
   ASSERT_EQ(sim.RobotsOnActiveTarget(), (std::vector<int>{1}));
@@ -531,6 +538,31 @@ TEST(WorldSimTest, ARobotTakenOutOfTheArenaIsNeitherSeenNorHitNorOnATarget) {
   sim.SetEnabled(1, true);
   EXPECT_NEAR(sim.pose(1).x, 0.55, 1e-6);
   EXPECT_EQ(sim.RobotsOnActiveTarget(), (std::vector<int>{1}));
+}
+
+// The default rule (RETRIEVAL_ENTER): robot 1 stands on the disc when it becomes active; it
+// retrieves it only after leaving it and coming back, and again only after leaving it again.
+TEST(WorldSimTest, UnderTheEnterRuleARobotOnTheDiscMustLeaveAndComeBack) {
+  WorldSim sim(Arena({{-1.0, 0.7, 0.0}, {0.0, 0.0, 0.0}}, "",
+                     "target { colour: BLUE position { x: 0.0 y: 0.0 } radius_m: 0.1 }\n"));
+  sim.SetActiveTarget(0);
+  EXPECT_TRUE(sim.RobotsOnActiveTarget().empty());
+  EXPECT_EQ(sim.Sense(1).ground_colour, 0);
+  StepN(&sim, 5);  // standing still on it
+  EXPECT_TRUE(sim.RobotsOnActiveTarget().empty());
+  sim.SetCommand(1, {0.2, 0.2});  // forward off the disc (0.1 m at 0.2 m/s: under a second)
+  StepN(&sim, 20);
+  ASSERT_GT(sim.pose(1).x, 0.1);
+  sim.SetCommand(1, {-0.2, -0.2});  // and back onto it
+  for (int i = 0; i < 40 && sim.RobotsOnActiveTarget().empty(); ++i) sim.Step();
+  ASSERT_EQ(sim.RobotsOnActiveTarget(), (std::vector<int>{1}));
+  EXPECT_EQ(sim.Sense(1).ground_colour, config::BLUE);
+  // The same target stays active (a sequence may activate it again): retrieved once, robot 1
+  // must leave before it retrieves it again.
+  sim.SetCommand(1, {0.0, 0.0});
+  sim.Step();
+  EXPECT_TRUE(sim.RobotsOnActiveTarget().empty());
+  EXPECT_EQ(sim.Sense(1).ground_colour, 0);
 }
 
 }  // namespace

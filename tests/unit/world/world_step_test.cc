@@ -14,7 +14,9 @@
 namespace bioforage::world {
 namespace {
 
-// Two robots in a 3 m x 2 m arena: robot 0 far from the blue target, robot 1 standing on it.
+// Two robots in a 3 m x 2 m arena: robot 0 far from the blue target, robot 1 standing on it
+// (under the rule RETRIEVAL_ON_DISC, so that it retrieves it at once: these tests are about who
+// may retrieve, not about the rule; world_retrieval_test is).
 config::Experiment TwoRobots(const std::string& extra = "") {
   return ParseExperiment(
       "arena { name: \"T\" shape: RECTANGLE width_m: 3.0 height_m: 2.0 }\n"
@@ -23,7 +25,8 @@ config::Experiment TwoRobots(const std::string& extra = "") {
       "robots: 2\n"
       "start { id: 0 position { x: -1.0 y: 0.0 } heading_deg: 0 }\n"
       "start { id: 1 position { x: 0.55 y: 0.0 } heading_deg: 90 }\n"
-      "timing { agent_timeout_s: 3 peer_timeout_s: 10 startup_timeout_s: 20 join_wait_s: 5 }\n" +
+      "timing { agent_timeout_s: 3 peer_timeout_s: 10 startup_timeout_s: 20 join_wait_s: 5 }\n"
+      "retrieval { rule: RETRIEVAL_ON_DISC }\n" +
           extra,
       "test");
 }
@@ -133,10 +136,12 @@ TEST(WorldStepTest, ARobotWhoseAgentIsGoneRetrievesNothingAndStaysAsAnObstacle) 
   Started s("dead_robot: DEAD_ROBOT_OBSTACLE\n");
   s.w.OnAgentGone(1, 101, /*disposed=*/false);
   s.w.Sense();
-  // Still in the arena on the target (an obstacle), but it retrieves nothing.
+  // Still in the arena on the target (an obstacle), but it retrieves nothing and its target
+  // sensor shows nothing.
   EXPECT_TRUE(s.w.sim().present(1));
   EXPECT_FALSE(s.w.sim().enabled(1));
-  EXPECT_EQ(s.w.sim().RobotsOnActiveTarget(), (std::vector<int>{1}));
+  EXPECT_TRUE(s.w.sim().RobotsOnActiveTarget().empty());
+  EXPECT_EQ(s.w.sim().Sense(1).ground_colour, 0);
   EXPECT_TRUE(s.w.State().on_target.empty());
   EXPECT_FALSE(s.w.State().robots[1].alive);
   EXPECT_TRUE(s.w.Contacts().empty());
