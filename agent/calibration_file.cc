@@ -40,7 +40,9 @@ std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
       {"k_bias", &p->k_bias},
       {"search_forward_m", &p->search_forward_m},
       {"search_pause_ms", &p->search_pause_ms},
-      {"tau_s_io", &p->tau_s_io}};
+      {"tau_s_io", &p->tau_s_io},
+      {"leave_m", &p->leave_m},
+      {"tau_t_f", &p->tau_t_f}};
   const std::pair<const char*, std::array<double, 2>*> pairs[] = {{"speed_iv_c", &p->speed_iv_c},
                                                                   {"speed_iv_l", &p->speed_iv_l},
                                                                   {"speed_iv_r", &p->speed_iv_r},
@@ -123,6 +125,9 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
   }
   p.i_ina = b.i_ina();
   p.vth_reference = b.vth_initial();
+  if (config.retrieval().rule() == config::Retrieval::RETRIEVAL_ENTER) {
+    p.leave_m = ForagingParams::kLeaveMoveM;
+  }
   *key = {p.dt_ms,
           p.steps_per_tick,
           p.i_ina,
@@ -131,7 +136,8 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
           b.turn_speed_mps(),
           b.search_turn_deg(),
           config.robot().wheel_base_m(),
-          config.retrieval().search_forward_m()};
+          config.retrieval().search_forward_m(),
+          p.leave_m};
   return p;
 }
 
@@ -140,17 +146,19 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
 std::string CalibrationKey::ToText() const {
   return Hex(dt_ms) + " " + std::to_string(steps_per_tick) + " " + Hex(i_ina) + " " +
          Hex(vth_reference) + " " + Hex(forward_mps) + " " + Hex(turn_mps) + " " +
-         Hex(search_turn_deg) + " " + Hex(wheel_base_m) + " " + Hex(search_forward_m);
+         Hex(search_turn_deg) + " " + Hex(wheel_base_m) + " " + Hex(search_forward_m) + " " +
+         Hex(leave_m);
 }
 
 ForagingParams NetworkParamsOf(const config::Experiment& config) {
   CalibrationKey key;
   const ForagingParams p = UncalibratedParamsOf(config, &key);
   // Calibration is deterministic; brains of one process with the same settings share it.
-  using Key = std::tuple<double, int, double, double, double, double, double, double, double>;
-  const Key k{key.dt_ms,           key.steps_per_tick, key.i_ina,
-              key.vth_reference,   key.forward_mps,    key.turn_mps,
-              key.search_turn_deg, key.wheel_base_m,   key.search_forward_m};
+  using Key =
+      std::tuple<double, int, double, double, double, double, double, double, double, double>;
+  const Key k{
+      key.dt_ms,    key.steps_per_tick,  key.i_ina,        key.vth_reference,    key.forward_mps,
+      key.turn_mps, key.search_turn_deg, key.wheel_base_m, key.search_forward_m, key.leave_m};
   static std::mutex mutex;
   static std::map<Key, ForagingParams> cache;
   std::lock_guard<std::mutex> lock(mutex);

@@ -265,7 +265,11 @@ enum class Ticks { kAll, kSearchTurn, kSearchForward };
 // settle, over 4 s, or 12 s for the search's ticks).
 std::array<double, 2> MeasureOutputs(const ForagingParams& p, const NetworkInputs& in,
                                      Ticks which) {
-  ForagingNetwork net(std::vector<char>{'B'}, p);
+  ForagingParams q = p;
+  // The forward move's weights are fitted with F firing tonically, also when it only makes the
+  // leave move (F silent unless a retrieval drives it).
+  if (which == Ticks::kSearchForward) q.f_tonic = true;
+  ForagingNetwork net(std::vector<char>{'B'}, q);
   net.SetThresholds({p.vth_reference});
   const double tick_ms = p.steps_per_tick * p.dt_ms;
   const int settle = static_cast<int>(std::ceil(1000.0 / tick_ms));
@@ -314,6 +318,12 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
     // inhibition of IO_x ends soon after the rotation), so the robot avoids what is ahead.
     p.search_pause_ms = search_forward_m / f * 1000.0;
     p.tau_s_io = 100.0;
+  }
+  if (p.leave_m > 0) {
+    // F fires while w_t_f e^(-t / tau) exceeds its rheobase less s_bias: from the end of IV_x's
+    // inhibition (leave_delay_ms after the target vanished) for leave_m at speed f.
+    p.tau_t_f = (p.leave_delay_ms + p.leave_m / f * 1000.0) /
+                std::log(p.w_t_f / (SaddleNodeCurrent(p.neuron) - p.s_bias));
   }
 
   // Read-out: O_x's bias gives the baseline rate; each driver's weights give, with the driver
@@ -371,7 +381,9 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
   in.vision[0] = {0, 0, 1};
   add(&p.w_iv_r, &p.speed_iv_r, in, Ticks::kAll);
   add(&p.w_s, &p.speed_s, none, Ticks::kSearchTurn);
-  if (search_forward_m > 0) add(&p.w_f, &p.speed_f, none, Ticks::kSearchForward);
+  if (search_forward_m > 0 || p.leave_m > 0) {
+    add(&p.w_f, &p.speed_f, none, Ticks::kSearchForward);
+  }
   for (int x = 0; x < 3; ++x) {
     in = none;
     in.proximity[x] = 1.0;
@@ -462,7 +474,9 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   for (int x = 0; x < 3; ++x) iv_[x] = net_.AddNeuron(std::string("IV_") + kSide[x]);
   k_ = net_.AddNeuron("K", p_.k_bias);
   s_ = net_.AddNeuron("S", p_.s_bias);
-  if (p_.search_forward_m > 0) f_ = net_.AddNeuron("F", p_.f_bias);
+  if (p_.search_forward_m > 0 || p_.leave_m > 0) {
+    f_ = net_.AddNeuron("F", p_.search_forward_m > 0 || p_.f_tonic ? p_.f_bias : p_.s_bias);
+  }
   // Output layer.
   o_[0] = net_.AddNeuron("O_L", p_.o_bias);
   o_[1] = net_.AddNeuron("O_R", p_.o_bias);
@@ -494,6 +508,11 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
       net_.AddSynapse(iv_[y], f_, p_.w_inhibit_f, p_.tau_inhibit_f);
       net_.AddSynapse(io_[y], f_, p_.w_inhibit_f, p_.tau_inhibit_f);
     }
+  }
+  if (f_ >= 0 && p_.leave_m > 0) {
+    for (int t : t_) net_.AddSynapse(t, f_, p_.w_t_f, p_.tau_t_f);
+    // No rotation while leaving (when F is not also the search's tonic forward move).
+    if (p_.search_forward_m <= 0) net_.AddSynapse(f_, s_, p_.w_inhibit_f, p_.tau_s_f);
   }
   // Inter -> output.
   auto to_o = [&](int pre, const std::array<double, 2>& w, double tau) {

@@ -166,7 +166,17 @@ struct ForagingParams {
   double search_forward_m = 0.0;
   double f_bias = 100.0;  // F fires tonically unless inhibited (by S, IV_x, IO_x)
   double w_inhibit_f = -800.0, tau_s_f = 30.0, tau_inhibit_f = 150.0;
-  double k_bias = 0.0;  // derived: K's period = rotation + pause
+  // The leave move (under retrieval.rule RETRIEVAL_ENTER): after a retrieval of its own (a target
+  // neuron T spikes), the robot drives forward about this far (m; 0: none) before it searches,
+  // so that it is off the disc when it becomes active again. Each T opens a T -> F synapse
+  // (w_t_f, tau_t_f derived) that holds F firing; F holds S (the search rotation) off meanwhile.
+  // F is silent without it when search_forward_m is 0.
+  double leave_m = 0.0;
+  static constexpr double kLeaveMoveM = 0.4;  // leave_m under RETRIEVAL_ENTER, m
+  double w_t_f = 600.0, tau_t_f = 0.0;
+  double leave_delay_ms = 600.0;  // IV_x's inhibition of F after the target vanished, about
+  bool f_tonic = false;           // F fires tonically even without search_forward_m (calibration)
+  double k_bias = 0.0;            // derived: K's period = rotation + pause
   // S sits far below its rheobase and K's synapse far above it, so that the decaying K -> S
   // current crosses S's firing range quickly: S fires fast for tau ln(w / (I* - s_bias)) and
   // then stops, which makes the rotation start and stop sharply.
@@ -242,7 +252,7 @@ class ForagingNetwork {
   int iv(int side) const { return iv_[side]; }
   int k() const { return k_; }
   int s() const { return s_; }
-  int f() const { return f_; }                // search forward; -1 when search_forward_m is 0
+  int f() const { return f_; }  // search forward; -1 when search_forward_m and leave_m are 0
   int o(int side) const { return o_[side]; }  // 0 left, 1 right
 
  private:

@@ -24,6 +24,7 @@ void ExpectSameCalibration(const ForagingParams& a, const ForagingParams& b) {
   EXPECT_TRUE(same(a.tau_k_s, b.tau_k_s));
   EXPECT_TRUE(same(a.k_bias, b.k_bias));
   EXPECT_TRUE(same(a.search_pause_ms, b.search_pause_ms));
+  EXPECT_TRUE(same(a.tau_t_f, b.tau_t_f));
   for (auto f : {&ForagingParams::w_iv_c, &ForagingParams::w_iv_l, &ForagingParams::w_iv_r,
                  &ForagingParams::w_s, &ForagingParams::w_io_l, &ForagingParams::w_io_r,
                  &ForagingParams::w_io_c, &ForagingParams::speed_io_c, &ForagingParams::w_f}) {
@@ -54,6 +55,7 @@ TEST(CalibrationFileTest, ReadBackExactlyAndMalformedIgnored) {
   key.search_turn_deg = cfg.brain().search_turn_deg();
   key.wheel_base_m = cfg.robot().wheel_base_m();
   key.search_forward_m = cfg.retrieval().search_forward_m();
+  key.leave_m = base.leave_m;
   const ForagingParams computed = CalibrateShared(base, key);  // malformed: computed afresh
   ExpectSameCalibration(from_file, computed);
   EXPECT_EQ(ReadFile(bad), "not a calibration\n");  // left alone

@@ -172,6 +172,42 @@ TEST(NetworkTest, SearchWithForwardMovesRotatesThenAdvances) {
   EXPECT_EQ(still.f(), -1);
 }
 
+// leave_m > 0 (retrieval.rule RETRIEVAL_ENTER): after a retrieval of its own the robot drives
+// forward about leave_m, off the disc, and then searches on the spot; without a retrieval F is
+// silent and the search has no forward move.
+TEST(NetworkTest, AfterARetrievalTheRobotLeavesThenSearchesOnTheSpot) {
+  ForagingParams base;
+  base.leave_m = 0.4;
+  static const ForagingParams p =
+      ForagingNetwork::Calibrate(base, kForward, kTurn, 45.0, kWheelBase, 0.0);
+  ForagingNetwork net({'B'}, p);
+  net.SetThresholds({22.0});
+  ASSERT_GE(net.f(), 0);
+  NetworkInputs in = Nothing();
+  in.vision[0] = {0.0, 1.0, 0.0};
+  for (int i = 0; i < 40; ++i) net.Step(in);  // approaching
+  in.target[0] = 1.0;                         // on the disc: retrieved
+  net.Step(in);
+  in = Nothing();  // the next target is elsewhere
+  const double dt = 0.05;
+  double path = 0, turned = 0;
+  for (int i = 0; i < 50; ++i) {  // 2.5 s: the leave move
+    const std::array<double, 2> w = net.Step(in);
+    path += (w[0] + w[1]) / 2.0 * dt;
+    turned += (w[1] - w[0]) / kWheelBase * dt;
+  }
+  EXPECT_NEAR(path, 0.5, 0.15);  // about leave_m, after the approach's own run-out
+  EXPECT_LT(std::abs(turned), 0.2);
+  path = turned = 0;
+  for (int i = 0; i < 100; ++i) {  // then 5 s of search: on the spot, clockwise
+    const std::array<double, 2> w = net.Step(in);
+    path += (w[0] + w[1]) / 2.0 * dt;
+    turned += (w[1] - w[0]) / kWheelBase * dt;
+  }
+  EXPECT_LT(std::abs(path), 0.05);
+  EXPECT_LT(turned, -2.0);
+}
+
 TEST(NetworkTest, UnattractiveColourInViewIsIgnored) {
   NetworkInputs in = Nothing();
   in.vision[0] = {0.0, 1.0, 0.0};
