@@ -125,7 +125,9 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
   }
   p.i_ina = b.i_ina();
   p.vth_reference = b.vth_initial();
-  if (config.retrieval().rule() == config::Retrieval::RETRIEVAL_ENTER) {
+  // The leave move, for a search on the spot under the enter rule (docs/model.md, "Retrieval").
+  if (config.retrieval().rule() == config::Retrieval::RETRIEVAL_ENTER &&
+      config.retrieval().search_forward_m() == 0) {
     p.leave_m = ForagingParams::kLeaveMoveM;
   }
   *key = {p.dt_ms,

@@ -1,8 +1,11 @@
 // The loss of a specialist (issue 14), as the shipped configs run it: with the hunger mechanism
 // (configs/fault-tolerance.textproto) four robots in A1 lose robot 2 after Rw 40 and still
-// complete 80 cycles; with the default config (no mechanism) the colony cannot recover and the
-// supervisor's stall detector ends the run by itself, "stalled", exit 3, naming the colour no
-// live robot is attracted to. Each run on its own domain; deadlines below the ctest timeout.
+// complete 80 cycles; the same experiment without the mechanism (hunger_after_s 0) cannot
+// recover and the supervisor's stall detector ends the run by itself, "stalled", exit 3, naming
+// the colour no live robot is attracted to. That config keeps the retrieval rule before issue 11
+// (specialists wait on their targets, so each colour has one robot); under the default rule
+// robot 2 and its partner share their colours and the loss of robot 2 orphans none
+// (docs/model.md, "Retrieval"). Each run on its own domain; deadlines below the ctest timeout.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -45,8 +48,14 @@ TEST(FaultToleranceTest, WithHungerTheColonyCompletesItsCyclesAfterLosingAgentTw
 
 TEST(FaultToleranceTest, WithoutItTheStallDetectorEndsTheRunNamingTheOrphanedColour) {
   ScratchDir dir("faultstall");
-  const std::string out = dir.path() + "/default";
-  const int rc = RunFault("--kill-agent 2@40 --cycles 80", out, 280);
+  const std::string out = dir.path() + "/nohunger";
+  std::string config = ReadFile(SourceDir() + "/configs/fault-tolerance.textproto");
+  const std::string hunger = "hunger_after_s: 120";
+  ASSERT_NE(config.find(hunger), std::string::npos);
+  config.replace(config.find(hunger), hunger.size(), "hunger_after_s: 0");
+  testing::WriteFile(dir.path() + "/nohunger.textproto", config);
+  const int rc = RunFault(
+      "--config " + dir.path() + "/nohunger.textproto --kill-agent 2@40 --cycles 80", out, 280);
   const std::string log = ReadFile(out + ".log");
   ASSERT_EQ(rc, kExitStalled) << log;
   const auto summary = ReadJson(out + "/summary.json");

@@ -90,6 +90,24 @@ TEST(WorldArenasTest, TheDefaultExperimentIsA1) {
   }
 }
 
+// configs/arenas/A1-five.textproto (issue 11): A1's four targets and a green fifth, clear of
+// the others and of the walls, with five robots that can be placed.
+TEST(WorldArenasTest, AOneWithAFifthTargetKeepsAOnesFour) {
+  const config::Experiment a1 = Load("A1");
+  const config::Experiment five = Load("A1-five");
+  ASSERT_EQ(five.target_size(), 5);
+  for (int i = 0; i < a1.target_size(); ++i) {
+    EXPECT_EQ(five.target(i).colour(), a1.target(i).colour());
+    EXPECT_DOUBLE_EQ(five.target(i).position().x(), a1.target(i).position().x());
+    EXPECT_DOUBLE_EQ(five.target(i).position().y(), a1.target(i).position().y());
+  }
+  EXPECT_EQ(five.sequence(), "B-Y-R-V-G");
+  EXPECT_EQ(five.robots(), 5);
+  for (char other : {'B', 'Y', 'R', 'V'}) EXPECT_GT(Distance(five, 'G', other), 0.9) << other;
+  EXPECT_GT(WallClearance(five, ByLetter(five, 'G')), 0.3);
+  EXPECT_EQ(StartPoses(five).size(), 5u);
+}
+
 TEST(WorldArenasTest, CompetitiveArenasMoveYellowToTheMiddleOfBlueAndRed) {
   for (const auto& [comp, base] : {std::pair{"A3", "A1"}, std::pair{"A4", "A2"}}) {
     SCOPED_TRACE(comp);
