@@ -87,7 +87,7 @@ class AgentNode {
         const stats::ScopedStage timed(stats::Stage::kWaitDds);
         waitset_.Wait(std::chrono::milliseconds(unanswered ? 50 : 100));
       }
-      std::optional<SensorFrameMsg> frame;
+      bool frame = false;
       {
         const stats::ScopedStage timed(stats::Stage::kTake);
         DrainRewards();
@@ -98,7 +98,7 @@ class AgentNode {
       if (frame) {
         world.Heard(now);
         ++frames_seen_;
-        step_.OnFrame(*frame);
+        step_.OnFrame(frame_);
         if (step_.rejoined()) LogRejoin();
         unanswered = true;
         rw_wait_since = now;
@@ -223,14 +223,18 @@ class AgentNode {
   }
 
   // The newest of this robot's frames that arrived and are to be acted on, if any.
-  std::optional<SensorFrameMsg> TakeNewestFrame() {
-    std::optional<SensorFrameMsg> frame;
+  // The newest acceptable frame into frame_ (true if one came). Samples are converted into
+  // buffers kept across ticks (taken_, frame_), so a tick allocates nothing.
+  bool TakeNewestFrame() {
+    bool got = false;
     frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
       if (f == nullptr) return;
-      SensorFrameMsg m = convert::FromSample(*f);
-      if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
+      convert::FromSample(*f, &taken_);
+      if (!step_.Accepts(taken_) || (got && taken_.data.tick < frame_.data.tick)) return;
+      std::swap(frame_, taken_);
+      got = true;
     });
-    return frame;
+    return got;
   }
 
   // Learns every announced Rw that has arrived, in order.
@@ -264,6 +268,8 @@ class AgentNode {
   std::string state_path_;
   std::string stats_path_;
   long long frames_seen_ = 0;
+  SensorFrameMsg frame_;  // the newest frame taken (TakeNewestFrame)
+  SensorFrameMsg taken_;  // a sample being converted
   ClaimWatch claim_;
   ClaimWatch::Verdict claim_verdict_ = ClaimWatch::Verdict::kFree;
   double claim_checked_ = -1e9;

@@ -67,9 +67,9 @@ class SupervisorNode : public SupervisorStep::Outputs {
       bool progressed = false;
       states_.TakeAll([&](const bioforage_msg_WorldState* s, const dds_sample_info_t&) {
         if (s == nullptr) return;
-        const WorldStateMsg m = convert::FromSample(*s);
-        if (!step_.Accepts(m)) return;
-        step_.OnWorldTick(m, *this);
+        convert::FromSample(*s, &state_);  // reuses state_'s storage: no allocation per tick
+        if (!step_.Accepts(state_)) return;
+        step_.OnWorldTick(state_, *this);
         progressed = true;
       });
       const double now = NowSeconds();
@@ -108,6 +108,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
   const config::Experiment& cfg_;
   const NetworkFlags& net_;
   std::string stats_path_;
+  WorldStateMsg state_;  // the last world state taken, its storage reused each tick
   SupervisorStep step_;
   dds::Participant participant_;
   topics::Subscription<topics::WorldStateTopic> states_;

@@ -18,8 +18,8 @@ void BorrowConst(Seq* seq, const V& v) {
 
 }  // namespace
 
-SensorFrameMsg FromSample(const bioforage_msg_SensorFrame& f) {
-  SensorFrameMsg m;
+void FromSample(const bioforage_msg_SensorFrame& f, SensorFrameMsg* out) {
+  SensorFrameMsg& m = *out;
   m.robot = f.robot_id;
   m.cycle = f.cycle;
   m.finished = f.finished;
@@ -28,12 +28,17 @@ SensorFrameMsg FromSample(const bioforage_msg_SensorFrame& f) {
   s.sim_time = f.sim_time;
   s.width = f.width;
   s.height = f.height;
-  s.rgb = ToVector<uint8_t>(f.image);
+  s.rgb.assign(f.image._buffer, f.image._buffer + f.image._length);  // reuses the capacity
   for (int i = 0; i < 3; ++i) {
     s.range_m[i] = f.range_m[i];
     s.contact[i] = f.contact[i];
   }
   s.ground_colour = f.ground_colour;
+}
+
+SensorFrameMsg FromSample(const bioforage_msg_SensorFrame& f) {
+  SensorFrameMsg m;
+  FromSample(f, &m);
   return m;
 }
 
@@ -54,17 +59,23 @@ TargetContactMsg FromSample(const bioforage_msg_TargetContact& c) {
   return TargetContactMsg{c.tick, c.robot_id, c.target, c.colour, c.cycle};
 }
 
-WorldStateMsg FromSample(const bioforage_msg_WorldState& s) {
-  WorldStateMsg m;
+void FromSample(const bioforage_msg_WorldState& s, WorldStateMsg* out) {
+  WorldStateMsg& m = *out;
   m.tick = s.tick;
   m.sim_time = s.sim_time;
   m.active_target = s.active_target;
+  m.robots.resize(s.robots._length);  // reuses the capacity
   for (uint32_t i = 0; i < s.robots._length; ++i) {
     const bioforage_msg_RobotState& r = s.robots._buffer[i];
-    m.robots.push_back(
-        RobotStateMsg{r.robot_id, Pose2{r.pose.x, r.pose.y, r.pose.theta}, r.travelled_m, r.alive});
+    m.robots[i] =
+        RobotStateMsg{r.robot_id, Pose2{r.pose.x, r.pose.y, r.pose.theta}, r.travelled_m, r.alive};
   }
-  m.on_target = ToVector<int>(s.on_target);
+  m.on_target.assign(s.on_target._buffer, s.on_target._buffer + s.on_target._length);
+}
+
+WorldStateMsg FromSample(const bioforage_msg_WorldState& s) {
+  WorldStateMsg m;
+  FromSample(s, &m);
   return m;
 }
 
@@ -143,7 +154,10 @@ void Write(const dds::Writer<bioforage_msg_WorldState>& w, const WorldStateMsg& 
   ws.tick = m.tick;
   ws.sim_time = m.sim_time;
   ws.active_target = m.active_target;
-  std::vector<bioforage_msg_RobotState> robots(m.robots.size());
+  // Scratch kept from one tick to the next, so a write allocates nothing once it has grown.
+  thread_local std::vector<bioforage_msg_RobotState> robots;
+  thread_local std::vector<int32_t> on;
+  robots.resize(m.robots.size());
   for (size_t i = 0; i < m.robots.size(); ++i) {
     const RobotStateMsg& r = m.robots[i];
     robots[i].robot_id = r.robot;
@@ -151,7 +165,7 @@ void Write(const dds::Writer<bioforage_msg_WorldState>& w, const WorldStateMsg& 
     robots[i].travelled_m = r.travelled_m;
     robots[i].alive = r.alive;
   }
-  std::vector<int32_t> on(m.on_target.begin(), m.on_target.end());
+  on.assign(m.on_target.begin(), m.on_target.end());
   dds::Borrow(&ws.robots, robots);
   dds::Borrow(&ws.on_target, on);
   w.Write(ws);

@@ -1,7 +1,8 @@
 // Conversions between the DDS samples of idl/bioforage.idl and the plain structs of
 // core/messages.h, one pair per topic, used by every node. From*: a sample into a plain struct
-// (copies). Write: a plain struct out through a writer (the sample borrows the struct's storage
-// for the duration of the write).
+// (copies; the out-parameter forms, for what arrives every tick, reuse the struct's storage, so a
+// node that keeps its struct allocates nothing per tick). Write: a plain struct out through a
+// writer (the sample borrows the struct's storage for the duration of the write).
 #ifndef BIOFORAGE_TRANSPORT_CONVERT_H_
 #define BIOFORAGE_TRANSPORT_CONVERT_H_
 
@@ -11,11 +12,13 @@
 namespace bioforage::convert {
 
 SensorFrameMsg FromSample(const bioforage_msg_SensorFrame& s);
+void FromSample(const bioforage_msg_SensorFrame& s, SensorFrameMsg* out);
 MotorCommandMsg FromSample(const bioforage_msg_MotorCommand& s);
 TargetStateMsg FromSample(const bioforage_msg_TargetState& s);
 RewardMsg FromSample(const bioforage_msg_Reward& s);
 TargetContactMsg FromSample(const bioforage_msg_TargetContact& s);
 WorldStateMsg FromSample(const bioforage_msg_WorldState& s);
+void FromSample(const bioforage_msg_WorldState& s, WorldStateMsg* out);
 TelemetryMsg FromSample(const bioforage_msg_AgentTelemetry& s);
 
 // The frame of `data` for `robot`, with the cycle and finished flag of the tick.

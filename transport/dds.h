@@ -28,6 +28,12 @@ class DdsError : public std::runtime_error {
 
 // Throws DdsError if rc < 0; returns rc otherwise.
 dds_return_t Check(dds_return_t rc, const std::string& what);
+// The same for a call made every tick: the message "<what> <name>" is built only on failure, so
+// a successful call allocates nothing.
+inline dds_return_t Check(dds_return_t rc, const char* what, const std::string& name) {
+  if (rc < 0) throw DdsError(std::string(what) + " " + name, rc);
+  return rc;
+}
 
 // The Cyclone DDS XML the project ships (configs/cyclonedds.xml, compiled in): loopback only,
 // unicast peer 127.0.0.1, no multicast, automatic participant index with room for 110.
@@ -169,7 +175,7 @@ class Writer {
                      "create writer for " + topic_name_));
   }
   void Write(const T& sample) const {
-    Check(dds_write(writer_.handle(), &sample), "write " + topic_name_);
+    Check(dds_write(writer_.handle(), &sample), "write", topic_name_);
   }
   // Number of readers currently matched.
   uint32_t MatchedReaders() const {
@@ -218,7 +224,7 @@ class Reader {
       void* samples[kBatch] = {nullptr};
       dds_sample_info_t infos[kBatch];
       const dds_return_t n =
-          Check(dds_take(reader_.handle(), samples, infos, kBatch, kBatch), "take " + topic_name_);
+          Check(dds_take(reader_.handle(), samples, infos, kBatch, kBatch), "take", topic_name_);
       for (int i = 0; i < n; ++i) {
         f(infos[i].valid_data ? static_cast<const T*>(samples[i]) : nullptr, infos[i]);
       }
@@ -242,7 +248,7 @@ class Reader {
   // Blocks until data (or an instance-state change) is available or the timeout passes.
   bool Wait(std::chrono::nanoseconds timeout) const {
     const dds_return_t rc = dds_waitset_wait(waitset_.handle(), nullptr, 0, timeout.count());
-    Check(rc, "wait on " + topic_name_);
+    Check(rc, "wait on", topic_name_);
     return rc > 0;
   }
 

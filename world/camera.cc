@@ -191,12 +191,16 @@ void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target
   // Sky above the horizon, floor below: rows whose centre looks above the horizontal.
   const double horizon = cy_ - fx_ * std::tan(tilt_rad_);
   const int sky_rows = std::clamp(static_cast<int>(std::ceil(horizon - 0.5)), 0, height_);
-  if (sky_rows > 0) {
-    img.rowRange(0, sky_rows).setTo(cv::Scalar(kSkyRgb[0], kSkyRgb[1], kSkyRgb[2]));
-  }
-  if (sky_rows < height_) {
-    img.rowRange(sky_rows, height_).setTo(cv::Scalar(kFloorRgb[0], kFloorRgb[1], kFloorRgb[2]));
-  }
+  // (A plain loop: cv::Mat::setTo allocates a scratch buffer on each call.)
+  const auto paint_rows = [&](int r0, int r1, const std::array<uint8_t, 3>& c) {
+    for (uint8_t *p = rgb + 3 * r0 * width_, *end = rgb + 3 * r1 * width_; p < end; p += 3) {
+      p[0] = c[0];
+      p[1] = c[1];
+      p[2] = c[2];
+    }
+  };
+  paint_rows(0, sky_rows, kSkyRgb);
+  paint_rows(sky_rows, height_, kFloorRgb);
 
   Painter painter(&img, fx_, cx_, cy_);
   Poly poly;

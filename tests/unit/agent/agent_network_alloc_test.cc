@@ -1,45 +1,28 @@
 // The spiking network allocates nothing while it runs: its Eigen buffers are sized when the
-// network is built. This binary counts every malloc / calloc / realloc (operator new and
-// Eigen's allocations go through them) by interposing them over glibc's.
+// network is built. This binary counts every malloc / calloc / realloc
+// (tests/util/count_allocations.h).
 #include <gtest/gtest.h>
 
 #include <cstddef>
 #include <vector>
 
 #include "agent/network.h"
-
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t count, size_t size);
-void* __libc_realloc(void* pointer, size_t size);
+#include "tests/util/count_allocations.h"
 
 namespace {
-long allocations = 0;
 void* volatile sink = nullptr;
 }  // namespace
-
-void* malloc(size_t size) {
-  ++allocations;
-  return __libc_malloc(size);
-}
-void* calloc(size_t count, size_t size) {
-  ++allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, size_t size) {
-  ++allocations;
-  return __libc_realloc(pointer, size);
-}
-}
 
 namespace bioforage::agent {
 namespace {
 
+using testing::Allocations;
+
 TEST(NetworkAllocationTest, TheCounterSeesAllocations) {
-  const long before = allocations;
+  const long before = Allocations();
   std::vector<double> v(100);
   sink = v.data();
-  EXPECT_EQ(allocations - before, 1);
+  EXPECT_EQ(Allocations() - before, 1);
 }
 
 TEST(NetworkAllocationTest, RunAllocatesNothing) {
@@ -51,9 +34,9 @@ TEST(NetworkAllocationTest, RunAllocatesNothing) {
   net.set_noise(2.0, 7);
   net.set_noisy(pre, true);
   net.Run(1, 1.0);  // builds W for this dt
-  const long before = allocations;
+  const long before = Allocations();
   net.Run(1000, 1.0);
-  EXPECT_EQ(allocations - before, 0);
+  EXPECT_EQ(Allocations() - before, 0);
   EXPECT_GT(net.count(pre), 0u);
 }
 
@@ -67,9 +50,9 @@ TEST(NetworkAllocationTest, ForagingStepAllocatesNothing) {
   in.proximity = {0.3, 0.0, 0.0};
   in.contact = {0.0, 0.0, 1.0};
   net.Step(in);
-  const long before = allocations;
+  const long before = Allocations();
   for (int i = 0; i < 100; ++i) net.Step(in);
-  EXPECT_EQ(allocations - before, 0);
+  EXPECT_EQ(Allocations() - before, 0);
 }
 
 }  // namespace
