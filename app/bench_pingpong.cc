@@ -9,10 +9,18 @@
 //   bench_pingpong ping --domain D [--count N] [--warmup W]
 //       prints one line: "rtt_us MEDIAN p10 P10 p90 P90 n N" (a full round trip, microseconds)
 //
-// Reads / writes: bioforage_SensorFrame and bioforage_MotorCommand (both in partition robot0).
+// The batching trial (issue 12, docs/performance.md): with --agents A, ping plays a world of A
+// robots and waits for A pongs (`pong --id I`, I < A) to answer each tick; by default it writes
+// one frame per robot, each in its robot's partition (what the world does); with --batched it
+// writes one sample per tick holding all A frames, which every pong reads.
+//
+// Reads / writes: bioforage_SensorFrame and bioforage_MotorCommand (partition robot<I>; with
+// --batched the frames all in partition robot0).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/util/clock.h"
@@ -33,11 +41,16 @@ SensorData Frame(const config::Experiment& cfg) {
   return f;
 }
 
-int Pong(int domain) {
+struct Trial {
+  int agents = 1;        // pongs answering each tick
+  bool batched = false;  // one frames sample for all of them
+};
+
+int Pong(int domain, int id, const Trial& trial) {
   dds::Participant participant(domain);
-  topics::Subscription<topics::SensorFrameTopic> frames(participant, 0);
-  topics::Publication<topics::MotorCommandTopic> commands(participant);
-  convert::Write(commands, MotorCommandMsg{0, -1, WheelSpeeds{}});  // hello
+  topics::Subscription<topics::SensorFrameTopic> frames(participant, trial.batched ? 0 : id);
+  topics::Publication<topics::MotorCommandTopic> commands(participant, id);
+  convert::Write(commands, MotorCommandMsg{id, -1, WheelSpeeds{}});  // hello
   const double deadline = NowSeconds() + 60.0;
   while (!StopRequested() && NowSeconds() < deadline) {
     frames.Wait(milliseconds(200));
@@ -45,30 +58,48 @@ int Pong(int domain) {
     frames.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
       if (f == nullptr) return;
       if (f->finished) finished = true;
-      convert::Write(commands, MotorCommandMsg{0, f->tick, WheelSpeeds{}});
+      convert::Write(commands, MotorCommandMsg{id, f->tick, WheelSpeeds{}});
     });
     if (finished) return kExitOk;
   }
   return kExitFailure;
 }
 
-int Ping(int domain, int count, int warmup) {
+// Waits until every pong's command with `tick` has come (-1: the hellos); false after `timeout`.
+bool AwaitCommands(topics::PerRobotSubscription<topics::MotorCommandTopic>& commands,
+                   dds::WaitSet& waitset, int agents, long long tick, double timeout_s) {
+  int answered = 0;
+  for (const double until = NowSeconds() + timeout_s; answered < agents;) {
+    if (StopRequested() || NowSeconds() > until) return false;
+    waitset.Wait(milliseconds(100));
+    using Command = bioforage_msg_MotorCommand;
+    commands.TakeAll(
+        [&](int, const Command* c, const dds_sample_info_t&, const std::optional<Command>&) {
+          if (c != nullptr && c->tick == tick) ++answered;
+        });
+  }
+  return true;
+}
+
+int Ping(int domain, int count, int warmup, const Trial& trial) {
   const config::Experiment cfg = LoadConfigOrDefault("");
   SensorData frame = Frame(cfg);
+  const size_t frame_bytes = frame.rgb.size();
+  const int writers = trial.batched ? 1 : trial.agents;
+  if (trial.batched) frame.rgb.resize(frame_bytes * trial.agents, 128);
   dds::Participant participant(domain);
-  topics::Publication<topics::SensorFrameTopic> frames(participant, 0);
-  topics::Subscription<topics::MotorCommandTopic> commands(participant);
-  // The pong's hello: discovery is done both ways.
-  bool up = false;
-  for (const double until = NowSeconds() + 30.0; !up && NowSeconds() < until;) {
-    if (StopRequested()) return kExitFailure;
-    commands.Wait(milliseconds(100));
-    commands.TakeAll([&](const bioforage_msg_MotorCommand* c, const dds_sample_info_t&) {
-      if (c != nullptr && c->tick == -1) up = true;
-    });
+  std::vector<std::unique_ptr<topics::Publication<topics::SensorFrameTopic>>> frames;
+  for (int r = 0; r < writers; ++r) {
+    frames.push_back(
+        std::make_unique<topics::Publication<topics::SensorFrameTopic>>(participant, r));
   }
-  if (!up) {
-    std::fprintf(stderr, "bench_pingpong: no pong on domain %d after 30 s\n", domain);
+  topics::PerRobotSubscription<topics::MotorCommandTopic> commands(participant, trial.agents);
+  dds::WaitSet waitset(participant);
+  commands.AttachTo(waitset);
+  // The pongs' hellos: discovery is done both ways.
+  if (!AwaitCommands(commands, waitset, trial.agents, -1, 30.0)) {
+    std::fprintf(stderr, "bench_pingpong: not all %d pongs on domain %d after 30 s\n", trial.agents,
+                 domain);
     return kExitFailure;
   }
   std::vector<double> rtt;
@@ -76,20 +107,17 @@ int Ping(int domain, int count, int warmup) {
   for (int k = 0; k < warmup + count; ++k) {
     frame.tick = k;
     const double t0 = NowSeconds();
-    convert::Write(frames, 0, 0, false, frame);
-    for (bool answered = false; !answered;) {
-      if (!commands.Wait(std::chrono::seconds(5))) {
-        std::fprintf(stderr, "bench_pingpong: no answer to tick %d\n", k);
-        return kExitFailure;
-      }
-      commands.TakeAll([&](const bioforage_msg_MotorCommand* c, const dds_sample_info_t&) {
-        if (c != nullptr && c->tick == k) answered = true;
-      });
+    for (int r = 0; r < writers; ++r) convert::Write(*frames[r], r, 0, false, frame);
+    if (!AwaitCommands(commands, waitset, trial.agents, k, 5.0)) {
+      std::fprintf(stderr, "bench_pingpong: not every answer to tick %d\n", k);
+      return kExitFailure;
     }
     if (k >= warmup) rtt.push_back(1e6 * (NowSeconds() - t0));
   }
-  convert::Write(frames, 0, 0, true, frame);  // the pong may go
-  dds_wait_for_acks(frames.handle(), DDS_SECS(2));
+  for (int r = 0; r < writers; ++r) {
+    convert::Write(*frames[r], r, 0, true, frame);  // the pongs may go
+    dds_wait_for_acks(frames[r]->handle(), DDS_SECS(2));
+  }
   std::sort(rtt.begin(), rtt.end());
   auto at = [&](double q) { return rtt[static_cast<size_t>(q * (rtt.size() - 1))]; };
   std::printf("rtt_us %.1f p10 %.1f p90 %.1f n %zu bytes %zu\n", at(0.5), at(0.1), at(0.9),
@@ -106,7 +134,8 @@ int main(int argc, char** argv) {
   CommonFlags common;
   AddCommonFlags(app, "bench_pingpong", &common);
   std::string role;
-  int domain = 0, count = 2000, warmup = 200;
+  int domain = 0, count = 2000, warmup = 200, id = 0;
+  Trial trial;
   app.add_option("role", role, "ping (the world's side, prints the figures) or pong")
       ->required()
       ->check(CLI::IsMember({"ping", "pong"}));
@@ -117,8 +146,16 @@ int main(int argc, char** argv) {
   app.add_option("--warmup", warmup, "Round trips before measuring")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--agents", trial.agents, "ping: pongs that answer each tick (ids 0..A-1)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--id", id, "pong: its robot id (partition robot<ID>)")
+      ->check(CLI::Range(0, 255))
+      ->capture_default_str();
+  app.add_flag("--batched", trial.batched,
+               "One frames sample per tick for every pong instead of one per robot (both roles)");
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
-    return role == "ping" ? Ping(domain, count, warmup) : Pong(domain);
+    return role == "ping" ? Ping(domain, count, warmup, trial) : Pong(domain, id, trial);
   });
 }
