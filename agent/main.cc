@@ -73,7 +73,8 @@ class AgentNode {
     // Hello: the world waits for every agent before tick 0.
     convert::Write(commands_, MotorCommandMsg{step_.id(), -1, WheelSpeeds{}});
     const auto& t = cfg_.timing();
-    PeerWatch world(t.startup_timeout_s(), t.peer_timeout_s(), NowSeconds());
+    PeerWatch world(t.startup_timeout_s(), t.peer_timeout_s(), NowSeconds(), t.lost_wait_s());
+    SleepWatch clock(NowSeconds());
     WaitingNotice waiting("world", participant_.domain(), net_);
     bool unanswered = false;  // a frame has come that is not answered yet
     double rw_wait_since = 0;
@@ -94,9 +95,12 @@ class AgentNode {
         frame = TakeNewestFrame();
       }
       const double now = NowSeconds();
+      const double slept = clock.Look(now);
+      world.Excuse(slept);  // its own sleep is not the world's silence
+      rw_wait_since += slept;
       if (const int refused = CheckClaim(now, false); refused >= 0) return refused;
       if (frame) {
-        world.Heard(now);
+        if (world.Heard(now)) spdlog::warn("the world is back (tick {})", frame->data.tick);
         ++frames_seen_;
         step_.OnFrame(*frame);
         if (step_.rejoined()) LogRejoin();
@@ -104,6 +108,11 @@ class AgentNode {
         rw_wait_since = now;
       } else if (!unanswered) {
         if (!world.heard()) waiting.Poll(now);
+        if (world.TakeLost(now)) {
+          spdlog::warn(
+              "no sensor frame for {:.0f} s; the world is lost, waiting up to {:.0f} s more",
+              world.silent_s(now), t.lost_wait_s());
+        }
         if (!world.Gone(now)) continue;
         SaveState();
         if (!world.heard()) {
@@ -116,7 +125,7 @@ class AgentNode {
       LearnArrived();
       if (!step_.CaughtUp()) {
         // Waiting for a late Rw; a newer frame (the world went on without this agent) ends it.
-        if (now - rw_wait_since <= t.peer_timeout_s()) continue;
+        if (now - rw_wait_since <= t.peer_timeout_s() + t.lost_wait_s()) continue;
         spdlog::error("Rw {} announced but never received; exiting", step_.learned_cycle() + 1);
         return kExitFailure;
       }

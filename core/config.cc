@@ -302,6 +302,7 @@ void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
   const config::Timing& tm = e.timing();
   if (!(tm.agent_timeout_s() > 0)) at.Fail({"timing", "agent_timeout_s"}, "must be > 0");
   if (!(tm.peer_timeout_s() > 0)) at.Fail({"timing", "peer_timeout_s"}, "must be > 0");
+  if (!(tm.lost_wait_s() >= 0)) at.Fail({"timing", "lost_wait_s"}, "must be >= 0");
   if (!(tm.startup_timeout_s() > 0)) at.Fail({"timing", "startup_timeout_s"}, "must be > 0");
   if (!(tm.join_wait_s() >= 0)) at.Fail({"timing", "join_wait_s"}, "must be >= 0");
   if (tm.record_pose_every() < 1) at.Fail({"timing", "record_pose_every"}, "must be >= 1");

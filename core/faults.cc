@@ -287,6 +287,18 @@ Chaos::Fault Chaos::Next() {
   return f;
 }
 
+double LostWaitFor(const std::vector<Event>& events, const config::Timing& timing) {
+  double wait = timing.lost_wait_s();
+  for (const Event& e : events) {
+    const bool peer =
+        e.target.kind == Target::Kind::kWorld || e.target.kind == Target::Kind::kSupervisor;
+    if (e.action == Action::kPause && peer) {
+      wait = std::max(wait, e.for_s - timing.peer_timeout_s() + kLostWaitMarginS);
+    }
+  }
+  return wait;
+}
+
 std::string AgentName(int id) { return "agent-" + std::to_string(id); }
 
 }  // namespace bioforage::faults

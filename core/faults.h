@@ -66,6 +66,12 @@ std::vector<Event> ParseSchedule(const std::string& spec, const std::string& sou
 void ValidateSchedule(const std::vector<Event>& events, const config::Experiment& cfg,
                       const std::string& source);
 
+// How long the run's processes wait for a lost world or supervisor with this schedule:
+// timing.lost_wait_s, raised so that its longest `pause world` / `pause supervisor` (past
+// peer_timeout_s) is waited for with kLostWaitMarginS to spare.
+constexpr double kLostWaitMarginS = 30.0;
+double LostWaitFor(const std::vector<Event>& events, const config::Timing& timing);
+
 const char* ToString(Action action);  // "kill", "restart", "pause"
 
 // --chaos SEED[:MEAN_S]: kill a random agent (with --chaos-all: or the world or the supervisor)

@@ -51,7 +51,9 @@ class SupervisorNode : public SupervisorStep::Outputs {
     Ack(step_.Ack(-1));           // up: the world may start
     spdlog::info("domain {}, sequence {}, {} cycles; waiting for the world", participant_.domain(),
                  cfg_.sequence(), cfg_.cycles());
-    PeerWatch world(cfg_.timing().startup_timeout_s(), cfg_.timing().peer_timeout_s(), start);
+    const config::Timing& t = cfg_.timing();
+    PeerWatch world(t.startup_timeout_s(), t.peer_timeout_s(), start, t.lost_wait_s());
+    SleepWatch clock(start);
     WaitingNotice waiting("world", participant_.domain(), net_);
     while (!step_.finished()) {
       if (StopRequested()) {
@@ -62,6 +64,10 @@ class SupervisorNode : public SupervisorStep::Outputs {
       {
         const stats::ScopedStage timed(stats::Stage::kWaitDds);
         waitset_.Wait(std::chrono::milliseconds(100));
+      }
+      if (const double slept = clock.Look(NowSeconds()); slept > 0) {
+        world.Excuse(slept);  // its own sleep is not the world's silence
+        step_.OnAsleep(slept);
       }
       DrainTelemetry();
       bool progressed = false;
@@ -75,7 +81,8 @@ class SupervisorNode : public SupervisorStep::Outputs {
       const double now = NowSeconds();
       if (progressed) {
         if (!world.heard()) start = now;
-        world.Heard(now);
+        const double silent = world.silent_s(now);
+        if (world.Heard(now)) step_.OnWorldBack(silent);
       } else if (!world.heard() && world.Gone(now)) {
         step_.Abort("world gone", now - start);
         return NeverHeard("world", participant_.domain(), net_, world.silent_s(now));
@@ -86,6 +93,8 @@ class SupervisorNode : public SupervisorStep::Outputs {
                       world.silent_s(now));
         step_.Abort("world gone", now - start);
         return kExitFailure;
+      } else if (world.TakeLost(now)) {
+        step_.OnWorldLost(world.silent_s(now));
       }
     }
     // The final ack (finished) is out. Collect the telemetry of the last Rw from the live agents.

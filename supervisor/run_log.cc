@@ -1,5 +1,6 @@
 #include "supervisor/run_log.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -113,15 +114,17 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
   WriteSummary(false, metrics::RunStatusReason(metrics::RunStatus::kRunning), 0, 0.0, 0.0);
 }
 
-void RunLog::OnResumed(int cycle, int64_t tick, const std::string& detail) {
-  std::fprintf(events_, "resumed:supervisor,%d,%lld,%.3f,,,,,\n", cycle,
-               static_cast<long long>(tick),
-               static_cast<double>(tick) * config_.physics().control_period_s());
+void RunLog::OnFault(const std::string& action, const std::string& process, int cycle, int64_t tick,
+                     const std::string& detail) {
+  std::fprintf(
+      events_, "%s:%s,%d,%lld,%.3f,,,,,\n", action.c_str(), process.c_str(), cycle,
+      static_cast<long long>(tick),
+      static_cast<double>(std::max<int64_t>(0, tick)) * config_.physics().control_period_s());
   std::fflush(events_);
   record::RecordEntry entry;
   record::Fault* f = entry.mutable_fault();
-  f->set_action("resumed");
-  f->set_process("supervisor");
+  f->set_action(action);
+  f->set_process(process);
   f->set_robot_id(-1);
   f->set_cycle(cycle);
   f->set_tick(tick);

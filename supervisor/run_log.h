@@ -87,9 +87,13 @@ class RunLog {
   void Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s);
   void Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s);
 
-  // A row of events.csv ("resumed:supervisor") and a Fault entry: where a restarted supervisor
-  // resumed.
-  void OnResumed(int cycle, int64_t tick, const std::string& detail);
+  // A row of events.csv ("ACTION:PROCESS": "resumed:supervisor" where a restarted supervisor
+  // resumed, "lost:world", "rejoined:world", ...) and a Fault entry of the record.
+  void OnFault(const std::string& action, const std::string& process, int cycle, int64_t tick,
+               const std::string& detail);
+  void OnResumed(int cycle, int64_t tick, const std::string& detail) {
+    OnFault("resumed", "supervisor", cycle, tick, detail);
+  }
   // Resuming: what the record held.
   const RunLogResume& resume() const { return resume_; }
 

@@ -47,12 +47,44 @@ TargetStateMsg SupervisorStep::Ack(int64_t tick) const {
 }
 
 bool SupervisorStep::Accepts(const WorldStateMsg& s) const {
-  if (resumed_ && s.tick == last_tick_) return true;
+  if ((resumed_ || woke_) && s.tick == last_tick_) return true;
   return s.tick > last_tick_ && !finished();
 }
 
+void SupervisorStep::OnWorldLost(double silent_s) {
+  char detail[160];
+  std::snprintf(detail, sizeof detail,
+                "no world state for %.1f s (peer_timeout_s %.1f); waiting up to %.0f s more",
+                silent_s, cfg_.timing().peer_timeout_s(), cfg_.timing().lost_wait_s());
+  log_.OnFault("lost", "world", sequencer_.cycles_completed(), last_tick_, detail);
+  spdlog::warn("the world is lost: {}", detail);
+}
+
+void SupervisorStep::OnWorldBack(double silent_s) {
+  char detail[96];
+  std::snprintf(detail, sizeof detail, "a world state again after %.1f s", silent_s);
+  log_.OnFault("rejoined", "world", sequencer_.cycles_completed(), last_tick_, detail);
+  spdlog::warn("the world is back: {}", detail);
+}
+
+void SupervisorStep::OnAsleep(double slept_s) {
+  if (slept_s <= cfg_.timing().peer_timeout_s()) {
+    spdlog::info("the supervisor was asleep for {:.1f} s; within peer_timeout_s", slept_s);
+    return;
+  }
+  woke_ = true;
+  char detail[160];
+  std::snprintf(detail, sizeof detail,
+                "the supervisor was asleep for %.1f s (peer_timeout_s %.1f) after tick %lld",
+                slept_s, cfg_.timing().peer_timeout_s(), static_cast<long long>(last_tick_));
+  log_.OnFault("lost", "supervisor", sequencer_.cycles_completed(), last_tick_, detail);
+  log_.OnFault("rejoined", "supervisor", sequencer_.cycles_completed(), last_tick_,
+               "continued; it acknowledges the world's current tick");
+  spdlog::warn("{}; the world had lost it, it rejoins", detail);
+}
+
 void SupervisorStep::OnWorldTick(const WorldStateMsg& s, Outputs& out) {
-  if (s.tick == last_tick_) {  // resumed: recorded before, perhaps never acknowledged
+  if (s.tick == last_tick_) {  // resumed or woken: recorded before, perhaps never acknowledged
     out.Ack(Ack(s.tick));
     return;
   }

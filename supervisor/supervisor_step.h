@@ -5,6 +5,11 @@
 // The stall detector: once no Rw has been given for stall_time_s of simulated time, the run ends
 // "stalled" (exit kExitStalled), naming the colours no live robot is attracted to (every live
 // robot's threshold at its last telemetry below I_ina), also written to stall.json.
+// A world silent past peer_timeout_s is lost ("lost:world" in events.csv and the record) and
+// waited for lost_wait_s more; its next state is "rejoined:world". The supervisor itself asleep
+// past peer_timeout_s (stopped and continued) was lost to the world: it says so
+// ("lost:supervisor", "rejoined:supervisor") and acknowledges again the tick it acknowledged
+// last, which a world that had lost it may not have received; no tick is counted twice.
 // supervisor/main.cc feeds it the world's states and the agents' telemetry.
 #ifndef BIOFORAGE_SUPERVISOR_SUPERVISOR_STEP_H_
 #define BIOFORAGE_SUPERVISOR_SUPERVISOR_STEP_H_
@@ -42,6 +47,11 @@ class SupervisorStep {
   bool Accepts(const WorldStateMsg& state) const;
   void OnWorldTick(const WorldStateMsg& state, Outputs& out);
   void OnTelemetry(const TelemetryMsg& telemetry);
+  // The world silent for silent_s, past peer_timeout_s (lost); heard again after silent_s.
+  void OnWorldLost(double silent_s);
+  void OnWorldBack(double silent_s);
+  // The supervisor itself was asleep for slept_s (supervisor/main.cc's SleepWatch).
+  void OnAsleep(double slept_s);
   // Every live agent's telemetry of the last Rw is in.
   bool TelemetryComplete() const;
 
@@ -79,6 +89,7 @@ class SupervisorStep {
   std::vector<std::vector<float>> thresholds_;  // per robot, at its latest telemetry
   std::vector<int> thresholds_cycle_;           // the cycle of that telemetry (-1: none)
   bool resumed_ = false;                        // a restarted supervisor (docs/faults.md)
+  bool woke_ = false;                           // asleep past peer_timeout_s once
 };
 
 }  // namespace bioforage::supervisor

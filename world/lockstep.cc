@@ -80,6 +80,10 @@ void Lockstep::OnSupervisorAck(int64_t tick) {
   if (tick > acked_) acked_ = tick;
 }
 
+void Lockstep::RestartWait(double since_s) {
+  for (Slot& s : slots_) s.waiting_since_s = since_s;
+}
+
 std::vector<int> Lockstep::ExpireSilent(double now_s) {
   std::vector<int> expired;
   for (int r = 0; r < robots(); ++r) {

@@ -47,6 +47,9 @@ class Lockstep {
   bool OnAgentGone(int robot, uint64_t writer, int partition = -1);
   // The supervisor acknowledged `tick`.
   void OnSupervisorAck(int64_t tick);
+  // The wait for the current tick's answers counts from since_s (which may be ahead of now: a
+  // grace) for every agent.
+  void RestartWait(double since_s);
   // Drops live agents that have not answered within the timeout; returns their ids.
   std::vector<int> ExpireSilent(double now_s);
 

@@ -79,6 +79,7 @@ class WorldNode {
     for (WorldStep::Start s = WorldStep::Start::kWaiting; s != WorldStep::Start::kStarted;) {
       if (StopRequested()) return ExitCodeForSignal(StopSignal());
       waitset_.Wait(std::chrono::milliseconds(50));
+      LookAtClock();
       Drain();
       s = step_.TryStart(NowSeconds());
       if (s == WorldStep::Start::kNoSupervisor) return kExitFailure;
@@ -89,6 +90,7 @@ class WorldNode {
       Publish(/*finished=*/false);
       step_.BeginTick(NowSeconds());
       for (WorldStep::Wait w = WorldStep::Wait::kWaiting; w != WorldStep::Wait::kComplete;) {
+        LookAtClock();
         Drain();
         if (StopRequested()) {
           spdlog::info("stopped by signal {} at tick {}", StopSignal(), step_.tick());
@@ -131,6 +133,12 @@ class WorldNode {
   }
 
  private:
+  // Stopped and continued (SIGSTOP): the step knows it was the world that slept.
+  void LookAtClock() {
+    const double now = NowSeconds();
+    if (const double slept = clock_.Look(now); slept > 0) step_.OnAsleep(slept, now);
+  }
+
   void Publish(bool finished) {
     step_.Sense();
     if (opt_.camera_every > 0 && step_.tick() % opt_.camera_every == 0) {
@@ -155,7 +163,8 @@ class WorldNode {
       }
       if (gone) {  // its writer is gone or disposed it
         step_.OnAgentGone(gone->robot_id, info.publication_handle,
-                          info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED, partition);
+                          info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED, partition,
+                          NowSeconds());
       }
     });
     targets_.TakeAll([&](const bioforage_msg_TargetState* t, const dds_sample_info_t&) {
@@ -173,6 +182,7 @@ class WorldNode {
   topics::Publication<topics::TargetContactTopic> contacts_;
   topics::Publication<topics::WorldStateTopic> states_;
   dds::WaitSet waitset_;
+  SleepWatch clock_{NowSeconds()};  // after the participant: its start-up is no sleep
 };
 
 }  // namespace

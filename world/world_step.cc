@@ -15,7 +15,8 @@ WorldStep::WorldStep(const config::Experiment& config, double now_s)
     : cfg_(config),
       sim_(config),
       lockstep_(config.robots(), config.timing().agent_timeout_s()),
-      supervisor_(config.timing().startup_timeout_s(), config.timing().peer_timeout_s(), now_s),
+      supervisor_(config.timing().startup_timeout_s(), config.timing().peer_timeout_s(), now_s,
+                  config.timing().lost_wait_s()),
       start_s_(now_s),
       frames_(config.robots()),
       left_at_(config.robots(), -1) {
@@ -55,12 +56,38 @@ void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_
   }
 }
 
-void WorldStep::OnAgentGone(int robot, uint64_t writer, bool disposed, int partition) {
+void WorldStep::OnAgentGone(int robot, uint64_t writer, bool disposed, int partition,
+                            double now_s) {
+  if (now_s < grace_until_) {
+    if (lockstep_.live(robot)) {
+      spdlog::info(
+          "agent {}: DDS says its writer is gone, but the world was the one asleep; "
+          "it stays live (grace until {:.1f} s from now)",
+          robot, grace_until_ - now_s);
+    }
+    return;
+  }
   if (!lockstep_.OnAgentGone(robot, writer, partition)) return;
   spdlog::info("agent {} is gone (DDS: {}) at tick {}; its robot stops", robot,
                disposed ? "disposed" : "no writers", lockstep_.tick());
   left_at_[robot] = lockstep_.tick();
   SetAlive(robot, false);
+}
+
+void WorldStep::OnAsleep(double slept_s, double now_s) {
+  supervisor_.Excuse(slept_s);
+  grace_until_ = now_s + kRejoinGraceS;
+  lockstep_.RestartWait(grace_until_);
+  spdlog::warn(
+      "the world was asleep for {:.1f} s (stopped and continued) at tick {}; its peers get {:.0f} "
+      "s to find it again before any silence counts",
+      slept_s, sim_.tick(), kRejoinGraceS);
+}
+
+void WorldStep::HeardSupervisor(double now_s) {
+  if (supervisor_.Heard(now_s)) {
+    spdlog::warn("the supervisor is back at tick {}; the run goes on", sim_.tick());
+  }
 }
 
 void WorldStep::OnTarget(const TargetStateMsg& t) {
@@ -154,8 +181,8 @@ void WorldStep::SaveFrames(const std::string& dir) const {
 }
 
 void WorldStep::BeginTick(double now_s) {
-  lockstep_.BeginTick(sim_.tick(), now_s);
-  supervisor_.Heard(now_s);  // the supervisor's silence counts from the start of each tick
+  lockstep_.BeginTick(sim_.tick(), std::max(now_s, grace_until_));
+  HeardSupervisor(now_s);  // the supervisor's silence counts from the start of each tick
 }
 
 WorldStep::Wait WorldStep::Poll(double now_s) {
@@ -167,11 +194,16 @@ WorldStep::Wait WorldStep::Poll(double now_s) {
     SetAlive(r, false);
   }
   if (lockstep_.supervisor_acked()) {
-    supervisor_.Heard(now_s);
+    HeardSupervisor(now_s);
   } else if (supervisor_.Gone(now_s)) {
     spdlog::error("the supervisor has not acknowledged tick {} for {:.0f} s; it is gone, exiting",
                   sim_.tick(), supervisor_.silent_s(now_s));
     return Wait::kSupervisorGone;
+  } else if (supervisor_.TakeLost(now_s)) {
+    spdlog::warn(
+        "the supervisor has not acknowledged tick {} for {:.0f} s; it is lost, waiting up to "
+        "{:.0f} s more for it (or a restarted one)",
+        sim_.tick(), supervisor_.silent_s(now_s), supervisor_.lost_wait_s());
   }
   return lockstep_.Complete() ? Wait::kComplete : Wait::kWaiting;
 }

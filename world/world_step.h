@@ -11,7 +11,11 @@
 // - Tick k completes when every live agent has answered k and the supervisor acknowledged k; a
 //   robot that did not answer gets a zero command. Commands above the top speed are clamped
 //   (counted; the first five logged). The supervisor silent for peer_timeout_s within a tick:
-//   it is gone.
+//   it is lost (logged; the world waits for it, or a restarted one, lost_wait_s more); then gone.
+// - The world itself asleep (stopped and continued, OnAsleep): its sleep is nobody's silence;
+//   for kRejoinGraceS after it wakes every live agent stays live (DDS's reports that their
+//   writers are gone, its own view of them expired while it slept, are ignored) and the wait for
+//   their answers counts from the end of the grace.
 #ifndef BIOFORAGE_WORLD_WORLD_STEP_H_
 #define BIOFORAGE_WORLD_WORLD_STEP_H_
 
@@ -39,7 +43,11 @@ class WorldStep {
   // known); a command or a gone instance for another robot than the partition's is dropped
   // (logged), so an agent can move only the robot its permissions grant it.
   void OnCommand(const MotorCommandMsg& command, uint64_t writer, double now_s, int partition = -1);
-  void OnAgentGone(int robot, uint64_t writer, bool disposed, int partition = -1);
+  void OnAgentGone(int robot, uint64_t writer, bool disposed, int partition = -1,
+                   double now_s = 0.0);
+  // The world was asleep for slept_s until now_s (world/main.cc's SleepWatch).
+  static constexpr double kRejoinGraceS = 5.0;
+  void OnAsleep(double slept_s, double now_s);
   void OnTarget(const TargetStateMsg& target);
 
   // A restarted world (docs/faults.md): the checkpoint's robots now; TryStart goes on at the
@@ -83,6 +91,7 @@ class WorldStep {
 
  private:
   void SetAlive(int robot, bool alive);
+  void HeardSupervisor(double now_s);
   const config::Experiment& cfg_;
   WorldSim sim_;
   Lockstep lockstep_;
@@ -98,6 +107,7 @@ class WorldStep {
   int64_t checkpoint_tick_ = 0;
   std::vector<int64_t> left_at_;  // per robot: the tick its agent was last dropped, -1: never
   long long clamped_ = 0;
+  double grace_until_ = -1e300;  // after a sleep: agents kept live until then
 };
 
 }  // namespace bioforage::world

@@ -294,6 +294,16 @@ std::unique_ptr<FaultExecutor> FaultExecutor::FromFlags(const FaultFlags& flags,
   return std::unique_ptr<FaultExecutor>(new FaultExecutor(std::move(impl)));
 }
 
+void FaultExecutor::FitTiming(config::Experiment* cfg) const {
+  std::vector<Event> events;
+  for (const auto& s : impl_->events) events.push_back(s.event);
+  const double wait = faults::LostWaitFor(events, cfg->timing());
+  if (wait > cfg->timing().lost_wait_s()) {
+    spdlog::info("timing.lost_wait_s raised to {:.0f} s for the schedule's longest pause", wait);
+    cfg->mutable_timing()->set_lost_wait_s(wait);
+  }
+}
+
 bool FaultExecutor::Expected(const std::string& name) const { return impl_->down.count(name) > 0; }
 
 void FaultExecutor::ContinuePaused(ChildGroup& children) {

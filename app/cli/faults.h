@@ -53,6 +53,10 @@ class FaultExecutor {
                                                   const std::string& out_dir, int domain);
   ~FaultExecutor();
 
+  // The run's config with this schedule: timing.lost_wait_s raised to wait out its longest
+  // pause of the world or the supervisor (faults::LostWaitFor).
+  void FitTiming(config::Experiment* cfg) const;
+
   // Fires what is due: `cycle` Rw done and `tick` acknowledged (as the launcher observes them),
   // now_s the wall time. `spawn` restarts a process.
   void Poll(ChildGroup& children, int cycle, long long tick, double now_s, const Spawn& spawn);

@@ -221,13 +221,14 @@ class Launcher {
     }
     out_ = flags_.out.empty() ? DefaultOutDir(cfg_.seed()) : flags_.out;
     std::filesystem::create_directories(out_ + "/logs");
+    faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_);
+    if (faults_) faults_->FitTiming(&cfg_);
     config_path_ = out_ + "/config.textproto";
     WriteFileAtomically(config_path_,
                         "# The config of this run, every default filled in (written by bioforage "
                         "run).\n" +
                             ExperimentToText(cfg_));
     tty_ = isatty(1) && !flags_.quiet;
-    faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_);
     CheckSecureCredentials();
     // The observer joins first so it sees every event of the run.
     observer_ =

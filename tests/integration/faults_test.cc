@@ -1,8 +1,8 @@
 // The fault schedule (bioforage run --faults, docs/faults.md) end to end: each kind of fault once
-// (an agent, the supervisor and the world killed and restarted; an agent paused), each run
-// ending complete with every Rw counted once, in order, and every fault a row of events.csv and
-// a Fault entry of the record. The launcher owns every process (process/child.h); each test
-// runs on its own DDS domain and waits only for exits, with deadlines.
+// (an agent, the supervisor and the world killed and restarted; an agent, the world and the
+// supervisor paused), each run ending complete with every Rw counted once, in order, and every
+// fault a row of events.csv and a Fault entry of the record. The launcher owns every process
+// (process/child.h); each test runs on its own DDS domain and waits only for exits, with deadlines.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -96,15 +96,47 @@ TEST(IntegrationFaultsTest, AKilledWorldRestartedGoesOnFromItsCheckpoint) {
 }
 
 TEST(IntegrationFaultsTest, APausedAgentIsDroppedAndRejoinsWhenContinued) {
-  // Paused longer than agent_timeout_s (3 s): the world drops it, then takes it back.
+  // Paused longer than agent_timeout_s (3 s): the world drops it, then takes it back (enough
+  // cycles that the run, faster without it, is not over before it is found again).
   const FaultRun r =
-      RunWithFaults("--robots 3 --cycles 5 --seed 7", "pause agent-2 @cycle 1 for 4s");
-  ExpectContinuous(r, 5);
+      RunWithFaults("--robots 3 --cycles 9 --seed 7", "pause agent-2 @cycle 1 for 4s");
+  ExpectContinuous(r, 9);
   ExpectFaults(r, {"pause:agent-2", "continue:agent-2"});
   size_t dropped = r.world_log.find("agent 2 silent");
   if (dropped == std::string::npos) dropped = r.world_log.find("agent 2 is gone");
   ASSERT_NE(dropped, std::string::npos) << r.world_log << r.log;
   EXPECT_NE(r.world_log.find("agent 2 joined at tick", dropped), std::string::npos) << r.world_log;
+}
+
+// The default experiment with the world and the supervisor lost after 4 s of silence (not 15 s),
+// so a pause of 8 s is past the deadline.
+std::string ShortPeerTimeout(const ScratchDir& dir) {
+  const std::string path = dir.path() + "/short-peer-timeout.textproto";
+  testing::WriteFile(
+      path, ReadFile(testing::DataDir() + "/default.textproto") + "timing { peer_timeout_s: 4 }\n");
+  return path;
+}
+
+TEST(IntegrationFaultsTest, APausedWorldIsLostThenRejoinsWithoutDroppingItsAgents) {
+  ScratchDir dir("faults-cfg");
+  const FaultRun r = RunWithFaults("--config " + ShortPeerTimeout(dir) + " --robots 3 --cycles 3",
+                                   "pause world @cycle 1 for 8s");
+  ExpectContinuous(r, 3);
+  ExpectFaults(r, {"pause:world", "continue:world", "lost:world", "rejoined:world"});
+  // The world was the one asleep: it keeps every agent (DDS's expired view of them is ignored).
+  EXPECT_NE(r.world_log.find("the world was asleep"), std::string::npos) << r.world_log;
+  EXPECT_EQ(r.world_log.find(" is gone ("), std::string::npos) << r.world_log;
+  EXPECT_EQ(r.world_log.find(" silent for "), std::string::npos) << r.world_log;
+}
+
+TEST(IntegrationFaultsTest, APausedSupervisorIsLostThenRejoinsCountingNoCycleTwice) {
+  ScratchDir dir("faults-cfg");
+  const FaultRun r = RunWithFaults("--config " + ShortPeerTimeout(dir) + " --robots 3 --cycles 3",
+                                   "pause supervisor @cycle 1 for 8s");
+  ExpectContinuous(r, 3);
+  ExpectFaults(
+      r, {"pause:supervisor", "continue:supervisor", "lost:supervisor", "rejoined:supervisor"});
+  EXPECT_NE(r.world_log.find("the supervisor is back"), std::string::npos) << r.world_log;
 }
 
 TEST(IntegrationFaultsTest, ABadScheduleExitsTwoNamingTheEvent) {

@@ -69,6 +69,7 @@ std::vector<ConfigRow> ConfigRows() {
       {b + "brain { input_noise: -1 }\n", 7, "input_noise must be >= 0"},
       {b + "timing { agent_timeout_s: 0 }\n", 7, "must be > 0"},
       {b + "timing { peer_timeout_s: -1 }\n", 7, "must be > 0"},
+      {b + "timing { lost_wait_s: -1 }\n", 7, "must be >= 0"},
       {b + "timing { startup_timeout_s: 0 }\n", 7, "must be > 0"},
       {b + "timing { join_wait_s: -1 }\n", 7, "must be >= 0"},
       {b + "timing { record_pose_every: 0 }\n", 7, "must be >= 1"},

@@ -130,5 +130,13 @@ TEST(FaultsTest, ChaosParsesAndIsDrawnFromTheSeed) {
   for (int i = 0; i < 50; ++i) EXPECT_EQ(agents_only.Next().process.rfind("agent-", 0), 0u);
 }
 
+TEST(FaultsTest, ALongPauseOfTheWorldOrSupervisorRaisesTheLostWait) {
+  config::Timing t;  // peer_timeout_s 15, lost_wait_s 120
+  EXPECT_DOUBLE_EQ(LostWaitFor(ParseSchedule("pause world @cycle 1 for 20s", "t"), t), 120);
+  EXPECT_DOUBLE_EQ(LostWaitFor(ParseSchedule("pause supervisor @cycle 1 for 300s", "t"), t),
+                   300 - 15 + kLostWaitMarginS);
+  EXPECT_DOUBLE_EQ(LostWaitFor(ParseSchedule("pause agent-1 @cycle 1 for 300s", "t"), t), 120);
+}
+
 }  // namespace
 }  // namespace bioforage::faults

@@ -21,6 +21,33 @@ TEST(PeerWatchTest, StartupTimeoutUntilHeardThenPeerTimeout) {
   EXPECT_DOUBLE_EQ(w.silent_s(136), 16);
 }
 
+TEST(PeerWatchTest, LostAfterPeerTimeoutGoneAfterTheLostWaitAndBackWhenHeard) {
+  PeerWatch w(/*startup_timeout_s=*/60, /*peer_timeout_s=*/15, /*now_s=*/0, /*lost_wait_s=*/30);
+  w.Heard(10);
+  EXPECT_FALSE(w.TakeLost(24));
+  EXPECT_TRUE(w.Lost(26));
+  EXPECT_TRUE(w.TakeLost(26));
+  EXPECT_FALSE(w.TakeLost(27));  // once
+  EXPECT_FALSE(w.Gone(54));      // 15 + 30 s
+  EXPECT_TRUE(w.Gone(56));
+  EXPECT_TRUE(w.Heard(50));  // it was lost: back
+  EXPECT_FALSE(w.Heard(51));
+  EXPECT_FALSE(w.Lost(60));
+}
+
+TEST(PeerWatchTest, TheWatchersOwnSleepIsNotThePeersSilence) {
+  SleepWatch clock(0);
+  EXPECT_DOUBLE_EQ(clock.Look(0.1), 0.0);
+  EXPECT_DOUBLE_EQ(clock.Look(1.9), 0.0);  // a slow wait, not a sleep
+  EXPECT_DOUBLE_EQ(clock.Look(21.9), 20.0);
+  PeerWatch w(60, 15, 0);
+  w.Heard(1.9);
+  w.Excuse(20.0);  // asleep from 1.9 to 21.9: silent only since 21.9
+  EXPECT_NEAR(w.silent_s(22.0), 0.1, 1e-9);
+  EXPECT_FALSE(w.Lost(30));
+  EXPECT_TRUE(w.Lost(37));
+}
+
 TEST(RepeatSummaryTest, MessagesOfAKindAreCountedAndSummarisedOncePerWindow) {
   RepeatSummary s(1.0);
   const std::string a = "ddsi_udp_conn_write to udp/127.0.0.1:7413 failed with retcode -1";

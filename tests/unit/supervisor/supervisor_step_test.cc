@@ -281,6 +281,33 @@ TEST(SupervisorResumeTest, ARestartedSupervisorCountsNoCycleTwiceAndLosesNone) {
   EXPECT_EQ(faults, 1);
 }
 
+TEST_F(SupervisorStepTest, ALostWorldAndTheSupervisorsOwnSleepAreRowsAndRecordEntries) {
+  step.OnWorldTick(State(0, {}), out);
+  step.OnWorldTick(State(1, {0}), out);
+  step.OnWorldLost(16.0);
+  step.OnWorldBack(20.0);
+  step.OnAsleep(3.0);  // shorter than peer_timeout_s: nobody lost it
+  out.sent.clear();
+  EXPECT_FALSE(step.Accepts(State(1, {0})));
+  step.OnAsleep(20.0);  // past peer_timeout_s: the world had lost it
+  // The world's state of the tick acknowledged last comes again: acknowledged, not counted.
+  ASSERT_TRUE(step.Accepts(State(1, {0})));
+  step.OnWorldTick(State(1, {0}), out);
+  EXPECT_EQ(out.sent, std::vector<std::string>{"ack 1"});
+  EXPECT_EQ(step.sequencer().sequence_pos(), 1);
+  const std::string events = ReadFile(dir.path() + "/events.csv");
+  for (const char* row : {"\nlost:world,0,1,", "\nrejoined:world,0,1,", "\nlost:supervisor,0,1,",
+                          "\nrejoined:supervisor,0,1,"}) {
+    EXPECT_NE(events.find(row), std::string::npos) << row << events;
+  }
+  std::vector<std::string> faults;
+  EXPECT_TRUE(ReadRecord(dir.path() + "/run.pb", [&](const record::RecordEntry& e) {
+    if (e.has_fault()) faults.push_back(e.fault().action() + ":" + e.fault().process());
+  }));
+  EXPECT_EQ(faults, (std::vector<std::string>{"lost:world", "rejoined:world", "lost:supervisor",
+                                              "rejoined:supervisor"}));
+}
+
 TEST(SupervisorResumeTest, ResumingWithoutARecordThrows) {
   testing::ScratchDir dir("resume");
   config::Experiment cfg = DefaultExperiment();

@@ -23,7 +23,8 @@ config::Experiment TwoRobots(const std::string& extra = "") {
       "robots: 2\n"
       "start { id: 0 position { x: -1.0 y: 0.0 } heading_deg: 0 }\n"
       "start { id: 1 position { x: 0.55 y: 0.0 } heading_deg: 90 }\n"
-      "timing { agent_timeout_s: 3 peer_timeout_s: 10 startup_timeout_s: 20 join_wait_s: 5 }\n" +
+      "timing { agent_timeout_s: 3 peer_timeout_s: 10 startup_timeout_s: 20 join_wait_s: 5 "
+      "lost_wait_s: 30 }\n" +
           extra,
       "test");
 }
@@ -190,14 +191,54 @@ TEST(WorldStepTest, CommandsAboveTheTopSpeedAreClampedAndCounted) {
   EXPECT_EQ(s.w.clamped(), 7);
 }
 
-TEST(WorldStepTest, TheSupervisorSilentForPeerTimeoutWithinATickIsGone) {
+TEST(WorldStepTest, TheSupervisorSilentForPeerTimeoutAndTheLostWaitWithinATickIsGone) {
   Started s;
   s.w.Sense();
   s.w.BeginTick(100.0);
   Answer(s.w, 0, {}, 100.0);
   Answer(s.w, 1, {}, 100.0);
   EXPECT_EQ(s.w.Poll(109.0), WorldStep::Wait::kWaiting);
-  EXPECT_EQ(s.w.Poll(110.5), WorldStep::Wait::kSupervisorGone);
+  EXPECT_EQ(s.w.Poll(110.5), WorldStep::Wait::kWaiting);  // lost
+  EXPECT_EQ(s.w.Poll(140.5), WorldStep::Wait::kSupervisorGone);
+}
+
+TEST(WorldStepTest, TheSupervisorLostIsWaitedForAndTakenBackWhenItAcks) {
+  Started s;  // peer_timeout_s 10, lost_wait_s 30
+  s.w.Sense();
+  s.w.BeginTick(100.0);
+  Answer(s.w, 0, {}, 100.0);
+  Answer(s.w, 1, {}, 100.0);
+  EXPECT_EQ(s.w.Poll(111.0), WorldStep::Wait::kWaiting);  // lost after 10 s: it waits
+  EXPECT_EQ(s.w.Poll(139.0), WorldStep::Wait::kWaiting);
+  s.w.OnTarget(Ack(0));  // continued (or restarted): the tick completes
+  EXPECT_EQ(s.w.Poll(139.5), WorldStep::Wait::kComplete);
+  s.w.ApplyAndStep();
+  s.w.Sense();
+  s.w.BeginTick(140.0);
+  EXPECT_EQ(s.w.Poll(150.5), WorldStep::Wait::kWaiting);  // lost again, from this tick
+  EXPECT_EQ(s.w.Poll(180.5), WorldStep::Wait::kSupervisorGone);
+}
+
+TEST(WorldStepTest, AWorldThatWasAsleepKeepsItsAgentsAndDoesNotLoseTheSupervisor) {
+  Started s;
+  s.w.Sense();
+  s.w.BeginTick(100.0);
+  Answer(s.w, 0, {}, 100.0);
+  s.w.OnTarget(Ack(0));
+  // Asleep from 100 to 120: DDS's view of the agents expired meanwhile.
+  s.w.OnAsleep(20.0, 120.0);
+  s.w.OnAgentGone(0, 100, false, -1, 120.0);
+  s.w.OnAgentGone(1, 101, false, -1, 120.0);
+  EXPECT_TRUE(s.w.lockstep().live(0));
+  EXPECT_TRUE(s.w.lockstep().live(1));
+  // Robot 1's wait counts from the end of the grace (125 s), not from 100 s.
+  EXPECT_EQ(s.w.Poll(127.0), WorldStep::Wait::kWaiting);
+  EXPECT_TRUE(s.w.lockstep().live(1));
+  Answer(s.w, 1, {}, 127.0);
+  EXPECT_EQ(s.w.Poll(127.0), WorldStep::Wait::kComplete);
+  // After the grace DDS's word counts again.
+  s.w.OnAgentGone(1, 101, false, -1, 126.0);
+  EXPECT_FALSE(s.w.lockstep().live(1));
 }
 
 TEST(WorldStepTest, TheFinishedAckEndsTheRunAndOldAcksAreIgnored) {
