@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 #include <openssl/pem.h>
+#include <spdlog/spdlog.h>
 
 #include <filesystem>
 #include <memory>
@@ -127,6 +128,8 @@ void SetSecurityProperties(dds_qos_t* qos, const SecurityFiles& f) {
       {"dds.sec.access.permissions", file(f.permissions)},
   };
   for (const auto& [name, value] : props) dds_qset_prop(qos, name, value.c_str());
+  spdlog::info("DDS Security on: identity {}, plugins {}", f.cert,
+               plugins.empty() ? "from the library path" : "in " + plugins);
 }
 
 }  // namespace bioforage::dds

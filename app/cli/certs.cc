@@ -208,11 +208,12 @@ std::vector<Rule> GrantOf(const std::string& identity, int agent) {
             {false, kAgentTelemetry, ""}};
   }
   if (identity == "observer") {
+    // The run's world state only, what `bioforage run`'s progress line and live view read:
+    // no camera frame, no agent's telemetry, and it writes nothing.
     return {{false, kWorldState, ""},
             {false, kTargetState, ""},
             {false, kTargetContact, ""},
-            {false, kReward, ""},
-            {false, kAgentTelemetry, ""}};
+            {false, kReward, ""}};
   }
   const std::string own = RobotPartition(agent);
   return {{true, kMotorCommand, own},

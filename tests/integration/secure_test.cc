@@ -1,6 +1,8 @@
 // DDS Security (bioforage certs, --secure DIR) against real runs: a secure run completes with the
 // events of a plain one; a participant without credentials discovers none of the run's topics
 // and moves no robot; agent 1's credentials can neither read robot 2's frames nor move robot 2;
+// the observer's read the world's state and no robot's frames or agent's telemetry, and write
+// nothing;
 // credentials signed by another CA are refused at start with exit 2. Every process is a Child,
 // every wait has a deadline.
 #include <bioforage.h>
@@ -156,6 +158,49 @@ TEST(IntegrationSecureTest, StrangersAndOtherAgentsCanNeitherReadNorMoveARobot) 
     EXPECT_TRUE(WriteUntilLogged(impostor, 1, rogue, world_log,
                                  "dropped a command from robot 2 for tick 1 at tick", 20, &run))
         << testing::ReadFile(world_log);
+  }
+  {
+    // The observer's credentials: the world's state arrives; no robot's frames, no agent's
+    // telemetry, and it may write nothing.
+    dds::Participant observer(domain, dds::OnNetwork({}, {creds, "observer"}));
+    // Refused at the topic (no rule names it) or at the reader or writer.
+    auto refused = [&](auto make) {
+      try {
+        make();
+      } catch (const dds::DdsError&) {
+        return true;
+      }
+      return false;
+    };
+    using topics::AgentTelemetryTopic, topics::MotorCommandTopic, topics::SensorFrameTopic;
+    for (int r : {0, 1, 2}) {
+      EXPECT_TRUE(refused([&] {
+        topics::Topic<SensorFrameTopic> t(observer);
+        topics::Reader<SensorFrameTopic> x(observer, t, r);
+      })) << "robot "
+          << r << "'s frames";
+      EXPECT_TRUE(refused([&] {
+        topics::Topic<MotorCommandTopic> t(observer);
+        topics::Writer<MotorCommandTopic> x(observer, t, r);
+      })) << "robot "
+          << r << "'s commands";
+    }
+    EXPECT_TRUE(refused([&] {
+      topics::Topic<AgentTelemetryTopic> t(observer);
+      topics::Reader<AgentTelemetryTopic> x(observer, t);
+    }));
+    topics::Topic<topics::WorldStateTopic> states(observer);
+    EXPECT_TRUE(refused([&] { topics::Writer<topics::WorldStateTopic> x(observer, states); }));
+    topics::Reader<topics::WorldStateTopic> world(observer, states);
+    bool got_state = false;
+    const double start = NowSeconds();
+    while (!got_state && NowSeconds() - start < 20) {
+      world.Wait(milliseconds(200));
+      world.TakeAll([&](const bioforage_msg_WorldState* s, const dds_sample_info_t&) {
+        got_state = got_state || s != nullptr;
+      });
+    }
+    EXPECT_TRUE(got_state) << "the observer's credentials read no world state";
   }
   ASSERT_TRUE(run.Wait(seconds(150))) << testing::ReadFile(world_log);
   EXPECT_EQ(run.exit_code(), kExitMaxSimTime) << testing::ReadFile(dir.path() + "/run.log");
