@@ -85,6 +85,25 @@ Solution SolutionOfCycles(It first, It last, int robots, double min_share) {
   return solution;
 }
 
+RetrievalCount operator+(RetrievalCount a, RetrievalCount b) {
+  return {a.fitting + b.fitting, a.total + b.total};
+}
+RetrievalCount operator-(RetrievalCount a, RetrievalCount b) {
+  return {a.fitting - b.fitting, a.total - b.total};
+}
+
+// N_s / N_i; 0 for N_i = 0.
+double Share(RetrievalCount n) {
+  return n.total == 0 ? 0.0 : static_cast<double>(n.fitting) / static_cast<double>(n.total);
+}
+
+// One cycle's contribution to N_s and N_i under `count`.
+RetrievalCount Counted(const CycleRecord& cycle, const Solution& solution,
+                       SpecialisationCount count) {
+  if (count == SpecialisationCount::kRetrievals) return RetrievalMatches(cycle, solution);
+  return {CycleMatches(cycle, solution) ? 1 : 0, 1};
+}
+
 }  // namespace
 
 int SolutionWindow(size_t cycles, int window) {
@@ -147,11 +166,12 @@ Solution CycleWindow::solution() const {
   return SolutionOfCycles(cycles_.begin(), cycles_.end(), robots_, kSolutionShare);
 }
 
-std::optional<double> CycleWindow::Specialisation(const Solution& solution) const {
+std::optional<double> CycleWindow::Specialisation(const Solution& solution,
+                                                  SpecialisationCount count) const {
   if (cycles_.empty()) return std::nullopt;
-  int matches = 0;
-  for (const CycleRecord& c : cycles_) matches += CycleMatches(c, solution);
-  return static_cast<double>(matches) / static_cast<double>(cycles_.size());
+  RetrievalCount sum;
+  for (const CycleRecord& c : cycles_) sum = sum + Counted(c, solution, count);
+  return Share(sum);
 }
 
 void StableSolution::Add(const CycleRecord& cycle) {
@@ -171,21 +191,56 @@ bool CycleMatches(const CycleRecord& cycle, const Solution& solution) {
   return true;
 }
 
-std::vector<double> SpecialisationIndex(const std::vector<CycleRecord>& cycles,
-                                        const Solution& solution, int window) {
-  std::vector<double> values;
-  if (window < 1 || cycles.size() < static_cast<size_t>(window)) return values;
-  std::vector<int> matches(cycles.size());
-  for (size_t k = 0; k < cycles.size(); ++k) matches[k] = CycleMatches(cycles[k], solution);
-  int in_window = 0;
-  for (size_t k = 0; k < cycles.size(); ++k) {
-    in_window += matches[k];
-    if (k >= static_cast<size_t>(window)) in_window -= matches[k - static_cast<size_t>(window)];
-    if (k + 1 >= static_cast<size_t>(window)) {
-      values.push_back(static_cast<double>(in_window) / static_cast<double>(window));
+RetrievalCount RetrievalMatches(const CycleRecord& cycle, const Solution& solution) {
+  RetrievalCount n;
+  const size_t positions = std::min(cycle.colours.size(), cycle.retrievers.size());
+  for (size_t p = 0; p < positions; ++p) {
+    const int robot = cycle.retrievers[p];
+    ++n.total;
+    if (robot >= 0 && robot < static_cast<int>(solution.size()) &&
+        solution[static_cast<size_t>(robot)].count(cycle.colours[p])) {
+      ++n.fitting;
     }
   }
+  return n;
+}
+
+std::vector<double> SpecialisationIndex(const std::vector<CycleRecord>& cycles,
+                                        const Solution& solution, int window,
+                                        SpecialisationCount count) {
+  std::vector<double> values;
+  if (window < 1 || cycles.size() < static_cast<size_t>(window)) return values;
+  std::vector<RetrievalCount> per_cycle(cycles.size());
+  for (size_t k = 0; k < cycles.size(); ++k) per_cycle[k] = Counted(cycles[k], solution, count);
+  RetrievalCount in_window;
+  const size_t w = static_cast<size_t>(window);
+  for (size_t k = 0; k < cycles.size(); ++k) {
+    in_window = in_window + per_cycle[k];
+    if (k >= w) in_window = in_window - per_cycle[k - w];
+    if (k + 1 >= w) values.push_back(Share(in_window));
+  }
   return values;
+}
+
+int HeldOutWindow(size_t cycles, int window) {
+  if (cycles < 2) return 0;
+  return static_cast<int>(std::min<size_t>(static_cast<size_t>(std::max(window, 1)), cycles / 2));
+}
+
+RunSpecialisation SpecialisationOfRun(const std::vector<CycleRecord>& cycles, int robots,
+                                      int window) {
+  RunSpecialisation out;
+  out.window = HeldOutWindow(cycles.size(), window);
+  out.solution = Solution(static_cast<size_t>(std::max(robots, 0)));
+  if (out.window == 0) return out;
+  out.solution = SolutionOverWindow(cycles, robots, cycles.size(), out.window);
+  // The measured cycles: all but the held-out last W.
+  const std::vector<CycleRecord> measured(cycles.begin(),
+                                          cycles.end() - static_cast<std::ptrdiff_t>(out.window));
+  out.cycles = SpecialisationIndex(measured, out.solution, out.window);
+  out.retrievals =
+      SpecialisationIndex(measured, out.solution, out.window, SpecialisationCount::kRetrievals);
+  return out;
 }
 
 double Diversity(const std::vector<std::vector<float>>& thresholds, double i_ina) {

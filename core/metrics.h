@@ -39,6 +39,13 @@ inline constexpr int kSolutionWindow = 10;
 // its solution.
 inline constexpr double kSolutionShare = 0.2;
 
+// The two counts of eq. 6 (the paper does not say which it used; docs/model.md, "S(w)"):
+// kCycles: N_s = the window's cycles whose every retrieval fits the solution (CycleMatches),
+//          N_i = the window's cycles;
+// kRetrievals: N_s = the window's single retrievals that fit it (RetrievalMatches),
+//          N_i = the window's retrievals (a cycle of a four-colour sequence holds four).
+enum class SpecialisationCount { kCycles, kRetrievals };
+
 // The window used for a run of `cycles` cycles: w cut to the run's length, at least 1. The
 // solution and S(w) of a run are taken over it.
 int SolutionWindow(size_t cycles, int window = kSolutionWindow);
@@ -68,8 +75,11 @@ class CycleWindow {
   Solution solution() const;
   // S = N_s / N_i (eq. 6) over the min(window, n) cycles kept against `solution`: the last value
   // of SpecialisationIndex(all cycles so far, solution, SolutionWindow(n, window)), as the report
-  // gives it for the run; nullopt before the first cycle.
-  std::optional<double> Specialisation(const Solution& solution) const;
+  // gives it for the run; nullopt before the first cycle. Measured over the very cycles the
+  // window's own solution comes from, it is the in-window figure the supervisor shows live, not
+  // the report's held-out S(w) (SpecialisationOfRun).
+  std::optional<double> Specialisation(
+      const Solution& solution, SpecialisationCount count = SpecialisationCount::kCycles) const;
   const std::deque<CycleRecord>& cycles() const { return cycles_; }  // oldest first
   int added() const { return added_; }                               // cycles added in all
   int window() const { return window_; }
@@ -109,10 +119,36 @@ class StableSolution {
 // True if every retrieval of the cycle was made by a robot whose solution has that colour.
 bool CycleMatches(const CycleRecord& cycle, const Solution& solution);
 
+// The retrievals of the cycle made by a robot whose solution has that colour (an unknown
+// retriever never fits), and all its retrievals.
+struct RetrievalCount {
+  int fitting = 0;
+  int total = 0;
+};
+RetrievalCount RetrievalMatches(const CycleRecord& cycle, const Solution& solution);
+
 // S(w) = N_s(w) / N_i(w) (eq. 6) over sliding windows of `window` cycles, one value per window
-// end from `window` to cycles.size(), against the final solution `solution`.
+// end from `window` to cycles.size(), against the solution `solution`; an N_i of 0 gives 0.
 std::vector<double> SpecialisationIndex(const std::vector<CycleRecord>& cycles,
-                                        const Solution& solution, int window);
+                                        const Solution& solution, int window,
+                                        SpecialisationCount count = SpecialisationCount::kCycles);
+
+// The rule for a run's final solution and its S(w) (docs/model.md, "The solution and S(w)"):
+// the final solution is held out, taken over the run's last W cycles, and S(w) is measured
+// only over windows of W cycles that end at or before the held-out window begins, so no
+// measured cycle is one the solution was taken from. W = min(window, cycles / 2); 0 for a run
+// of fewer than 2 cycles (no solution, no S).
+int HeldOutWindow(size_t cycles, int window = kSolutionWindow);
+
+struct RunSpecialisation {
+  int window = 0;     // W = HeldOutWindow(cycles, window)
+  Solution solution;  // over cycles (n - W, n], robots sized; empty sets for W = 0
+  // S(w) of the windows of W cycles ending at Rw W .. n - W (n - 2W + 1 values), each count.
+  std::vector<double> cycles;
+  std::vector<double> retrievals;
+};
+RunSpecialisation SpecialisationOfRun(const std::vector<CycleRecord>& cycles, int robots,
+                                      int window = kSolutionWindow);
 
 // D(k) = 1 - sum_i (q_i / R)^2 (eq. 7), q_i = N_i / N_t (eq. 8): thresholds[i] are robot i's
 // vision-neuron thresholds (g_a V_th); N_i counts those above i_ina (g_a V_th >= i_ina: the paper's

@@ -6,8 +6,9 @@ usage: PYTHON report_plots.py DATA.json OUTDIR   (bioforage report runs it with 
 Campaign mode (DATA.json from a campaign report):
 
 DATA.json is written by `bioforage report` (format bioforage-report-data/1): one group per arena
-class x group size x alpha, with per-run improvements and rise times and the mean and SEM
-curves of S(w) and D(k). Writes into OUTDIR:
+class x group size x memory (alpha and the LTM reading; "alphas" and "memories" list the memories
+by their labels, each group's "memory"), with per-run improvements and rise times and the mean
+and SEM curves of S(w) (both counts: whole cycles and single retrievals) and D(k). Writes into OUTDIR:
   fig3_improvement.png       Fig. 3 like: improvement of space per robot and of Rw time
   table4_specialisation.png  Table 4 like: S(w) mean and SEM against Rw windows
   table5_diversity.png       Table 5 like: D(k), STM alone against STM + LTM
@@ -50,12 +51,8 @@ def mean_sem(values):
     return float(v.mean()), float(v.std(ddof=1) / np.sqrt(v.size))
 
 
-def memory_label(alpha):
-    if alpha == 1.0:
-        return "STM (α = 1)"
-    if alpha == 0.0:
-        return "LTM only (α = 0)"
-    return "STM + LTM (α = %g)" % alpha
+def memory_label(memory):
+    return memory.replace("alpha", "α")
 
 
 def no_data(ax, text="no runs"):
@@ -86,7 +83,7 @@ def fig3(data, out_dir):
         for i, (r, a) in enumerate(series):
             means, sems = [], []
             for c in classes:
-                g = groups_with(data, arena_class=c, robots=r, alpha=a)
+                g = groups_with(data, arena_class=c, robots=r, memory=a)
                 m, s = mean_sem(g[0][key]) if g else (np.nan, 0.0)
                 means.append(m)
                 sems.append(s)
@@ -115,7 +112,8 @@ def fig3(data, out_dir):
 
 
 def curve_grid(data, out_dir, file_name, alphas, x_key, mean_key, sem_key, ylabel, title,
-               ylim=None):
+               ylim=None, dashed=None):
+    """dashed: (mean_key, sem_key, label) of a second curve per memory, drawn dashed."""
     classes = data["classes"]
     robots = data["robots"]
     fig, axes = plt.subplots(len(classes), len(robots), figsize=(4.5 * len(robots),
@@ -126,7 +124,7 @@ def curve_grid(data, out_dir, file_name, alphas, x_key, mean_key, sem_key, ylabe
             ax = axes[i][j]
             drawn = False
             for n, a in enumerate(alphas):
-                g = groups_with(data, arena_class=c, robots=r, alpha=a)
+                g = groups_with(data, arena_class=c, robots=r, memory=a)
                 if not g or not g[0][x_key]:
                     continue
                 x = np.array(g[0][x_key], dtype=float)
@@ -136,6 +134,14 @@ def curve_grid(data, out_dir, file_name, alphas, x_key, mean_key, sem_key, ylabe
                 ax.plot(x, m, marker="." if len(x) <= 30 else None, color=colour,
                         label="%s (%d runs)" % (memory_label(a), g[0]["runs"]))
                 ax.fill_between(x, m - s, m + s, alpha=0.25, color=colour)
+                if dashed and g[0].get(dashed[0]):
+                    m2 = np.array([np.nan if v is None else v for v in g[0][dashed[0]]],
+                                  dtype=float)
+                    s2 = np.array([0.0 if v is None else v for v in g[0][dashed[1]]],
+                                  dtype=float)
+                    ax.plot(x, m2, linestyle="--", color=colour,
+                            label="%s, %s" % (memory_label(a), dashed[2]))
+                    ax.fill_between(x, m2 - s2, m2 + s2, alpha=0.12, color=colour)
                 drawn = True
             if not drawn:
                 no_data(ax)
@@ -163,7 +169,7 @@ def fig4(data, out_dir):
     for r in robots:
         for a in memories:
             rises = []
-            for g in groups_with(data, robots=r, alpha=a):
+            for g in groups_with(data, robots=r, memory=a):
                 rises.extend(finite(g["rise"]))
             labels.append("%d robots\n%s" % (r, memory_label(a)))
             values.append(rises)
@@ -332,8 +338,9 @@ def main(argv):
     written = [
         fig3(data, out_dir),
         curve_grid(data, out_dir, "table4_specialisation.png", data["alphas"], "s_end", "s_mean",
-                   "s_sem", "S(w)", "Specialisation index S(w), w = %d (mean ± SEM)"
-                   % data["window"], ylim=(0, 1.05)),
+                   "s_sem", "S(w)", "Specialisation index S(w), w = %d (mean ± SEM): "
+                   "whole cycles (solid), single retrievals (dashed)" % data["window"],
+                   ylim=(0, 1.05), dashed=("s_retrieval_mean", "s_retrieval_sem", "retrievals")),
         curve_grid(data, out_dir, "table5_diversity.png", all_alphas, "d_k", "d_mean", "d_sem",
                    "D(k)", "Diversity D(k), eq. 7 (mean ± SEM): STM alone against STM + LTM"),
         fig4(data, out_dir),

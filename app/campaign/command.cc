@@ -114,6 +114,7 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
   bool report = false;
   std::string python = env.python;
   SlurmFlags slurm;
+  int cycles = 0;
   app.add_option("spec", o.spec_path, "The campaign spec (core/proto/campaign.proto, text)")
       ->type_name("SPEC");
   app.add_option("--out", o.out_dir, "The campaign folder (created; resumed if it exists)")
@@ -134,6 +135,15 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
   app.add_flag("--report", report,
                "Write DIR/report.md (bioforage report DIR) when every run "
                "succeeded");
+  app.add_option("--cycles", cycles,
+                 "Rw cycles of every run instead of the spec's, to try a spec small (such "
+                 "records are redone when the folder is resumed at the spec's length)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber)
+      ->default_str("the spec's cycles");
+  app.add_flag("--dry-run", o.dry_run,
+               "Say how many runs and Rw the campaign has and how many of them are still to run "
+               "in DIR, then exit 0 without starting any");
   AddPythonFlag(app, &python, env);
   AddSlurmFlags(app, &slurm);
   return RunCommand(app, common, argc, argv, [&]() -> int {
@@ -148,7 +158,12 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
-    const Campaign campaign = LoadCampaign(o.spec_path, env.data_dir);  // ConfigError: exit 2
+    Campaign campaign = LoadCampaign(o.spec_path, env.data_dir);  // ConfigError: exit 2
+    if (cycles > 0) OverrideCycles(cycles, &campaign);
+    if (o.dry_run && (slurm.slurm || report))
+      throw UsageError(
+          "--dry-run starts nothing: drop "
+          "--slurm and --report");
     CheckSlurmFlags(app, slurm, campaign.runs.size(), report);
     if (slurm.slurm && o.shard.count > 1)
       throw UsageError("--shard " + shard +

@@ -87,15 +87,16 @@ RunMetrics AnalyseRun(const RunRecord& record, int window) {
   const size_t n = record.cycles.size();
   m.cycles = static_cast<int>(n);
   m.complete = IsComplete(record) && n > 0;
+  m.ltm_mode = c.brain().ltm_mode();
   window = std::max(window, 1);
-  m.window = n == 0 ? 0 : metrics::SolutionWindow(n, window);
   m.early_window = n >= 2 ? static_cast<int>(std::min<size_t>(static_cast<size_t>(window), n / 2))
                           : static_cast<int>(n);
-  m.solution = metrics::SolutionOverWindow(record.cycles, m.robots, n, std::max(m.window, 1));
+  metrics::RunSpecialisation s = metrics::SpecialisationOfRun(record.cycles, m.robots, window);
+  m.window = s.window;
+  m.solution = std::move(s.solution);
   m.solution_string = metrics::SolutionString(m.solution, m.sequence_colours);
-  if (m.window >= 1) {
-    m.specialisation = metrics::SpecialisationIndex(record.cycles, m.solution, m.window);
-  }
+  m.specialisation = std::move(s.cycles);
+  m.specialisation_retrievals = std::move(s.retrievals);
   m.solution_entropy = metrics::SocialEntropy(m.solution);
 
   const size_t ew = static_cast<size_t>(m.early_window);

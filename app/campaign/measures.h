@@ -22,11 +22,17 @@ struct RunMetrics {
   int cycles = 0;         // completed cycles in the record
   bool complete = false;  // End present with every requested cycle
   std::vector<int> sequence_colours;
-  int window = 0;                       // metrics::SolutionWindow(cycles, w)
-  int early_window = 0;                 // cycles averaged for "early" and "late": min(w, cycles/2)
-  metrics::Solution solution;           // over the last `window` cycles
-  std::string solution_string;          // the paper's notation
-  std::vector<double> specialisation;   // S(w), window ends window..cycles
+  // brain.ltm_mode (config::Brain::LtmMode): which reading of eq. 5 the LTM used; it matters
+  // only for alpha < 1.
+  int ltm_mode = 0;
+  int window = 0;               // W = metrics::HeldOutWindow(cycles, w)
+  int early_window = 0;         // cycles averaged for "early" and "late": min(w, cycles/2)
+  metrics::Solution solution;   // held out: over the last `window` cycles
+  std::string solution_string;  // the paper's notation
+  // S(w) (eq. 6) against `solution`, window ends window .. cycles - window (the windows before
+  // the held-out one; metrics::SpecialisationOfRun): whole cycles, and single retrievals.
+  std::vector<double> specialisation;
+  std::vector<double> specialisation_retrievals;
   std::vector<double> diversity;        // D(k) eq. 7 as printed, k = 0 (start) .. cycles
   std::vector<double> caste_diversity;  // CasteDiversity(k), k = 0 .. cycles
   int diversity_rise = -1;              // RiseTime(diversity), cycles

@@ -129,7 +129,8 @@ RunState CheckRun(const std::string& run_dir, const Run& run) {
   const config::Experiment& c = rec.config;
   if (c.robots() != run.robots || c.seed() != run.seed || c.sequence() != run.sequence ||
       FormatAlpha(c.brain().alpha()) != FormatAlpha(run.alpha) || c.cycles() != run.cycles ||
-      c.arena().name() != run.experiment.arena().name()) {
+      c.arena().name() != run.experiment.arena().name() ||
+      c.brain().ltm_mode() != run.experiment.brain().ltm_mode()) {
     return RunState::kPartial;  // a record of another run: redo it
   }
   if (rec.cycles_completed >= run.cycles) return RunState::kComplete;

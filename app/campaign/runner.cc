@@ -108,6 +108,7 @@ class Runner {
   Runner& operator=(const Runner&) = delete;
 
   int Run() {
+    if (o_.dry_run) return DryRun();
     if (const int rc = TakeLocks(); rc != kExitOk) return rc;
     WriteFileAtomically((fs::path(o_.out_dir) / "campaign.textproto").string(),
                         ReadFileOrThrow(o_.spec_path));
@@ -162,6 +163,17 @@ class Runner {
           taken, DomainLock::LockPath(DomainLock::kRunPrefix, taken));
       return kExitFailure;
     }
+    return kExitOk;
+  }
+
+  int DryRun() {
+    LoadRows();
+    long long all_rw = 0;
+    long long to_run_rw = 0;
+    for (const RunRow& row : rows_) all_rw += row.run->cycles;
+    for (size_t i : pending_) to_run_rw += rows_[i].run->cycles;
+    spdlog::info("dry run: {} runs of {} Rw in all; {} runs of {} Rw to run; nothing started",
+                 rows_.size(), all_rw, pending_.size(), to_run_rw);
     return kExitOk;
   }
 

@@ -22,6 +22,9 @@ struct RunnerOptions {
   std::string exe;                // the bioforage binary: `exe run --config ... --out ...`
   double dir_lock_wait_s = 60.0;  // for another campaign's processes to leave OUT_DIR
   double domain_lock_wait_s = 2.0;
+  // Only say what would run (runs and Rw, those already complete in OUT_DIR) and exit 0: no
+  // lock taken, nothing written or started.
+  bool dry_run = false;
 };
 
 // Exit: 0 every run succeeded (ok or max_sim_time), 1 some failed or the folder or a domain is

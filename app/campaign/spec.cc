@@ -135,6 +135,19 @@ void CheckValues(const Spec& spec, const SpecLocator& at) {
       at.Fail("alpha", i, "alpha " + FormatAlpha(a) + " is listed twice");
     }
   }
+  std::set<int> ltm_seen;
+  const bool any_ltm =
+      std::any_of(spec.alpha().begin(), spec.alpha().end(), [](double a) { return a < 1.0; });
+  for (int i = 0; i < spec.ltm_mode_size(); ++i) {
+    const std::string name = config::Brain::LtmMode_Name(spec.ltm_mode(i));
+    if (!ltm_seen.insert(spec.ltm_mode(i)).second) {
+      at.Fail("ltm_mode", i, "ltm_mode " + name + " is listed twice");
+    }
+    if (!any_ltm) {
+      at.Fail("ltm_mode", i,
+              "ltm_mode " + name + " is listed but no alpha is below 1, so no run uses the LTM");
+    }
+  }
   std::set<uint64_t> seeds_seen;
   for (int i = 0; i < spec.seed_size(); ++i) {
     if (!seeds_seen.insert(spec.seed(i)).second) {
@@ -262,6 +275,9 @@ config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, cons
   e.set_robots(run.robots);
   e.set_sequence(run.sequence);
   e.mutable_brain()->set_alpha(run.alpha);
+  if (run.ltm_mode >= 0) {
+    e.mutable_brain()->set_ltm_mode(static_cast<config::Brain::LtmMode>(run.ltm_mode));
+  }
   e.set_seed(run.seed);
   e.set_cycles(run.cycles);
   if (spec.max_sim_time_s() > 0) e.set_max_sim_time_s(spec.max_sim_time_s());
@@ -298,43 +314,79 @@ std::vector<AxisValue> AxisValues(const Spec& spec) {
   return out;
 }
 
+// The LTM readings a run with `alpha` is made with: Spec.ltm_mode for alpha < 1 if listed, else
+// the arena config's (-1).
+std::vector<int> LtmModes(const Spec& spec, double alpha) {
+  if (alpha >= 1.0 || spec.ltm_mode_size() == 0) return {-1};
+  return {spec.ltm_mode().begin(), spec.ltm_mode().end()};
+}
+
+// "-ramp", "-ltmoff", or "" (the loss-history reading, or the arena config's).
+std::string LtmSuffix(int ltm_mode) {
+  if (ltm_mode == config::Brain::LTM_RAMP) return "-ramp";
+  if (ltm_mode == config::Brain::LTM_OFF) return "-ltmoff";
+  return "";
+}
+
+// The indices of one combination of the spec's axes.
+struct Combination {
+  int robots = 0;  // index into Spec.robots
+  int alpha = 0;   // index into Spec.alpha
+  int ltm_mode = -1;
+  int seed = 0;  // index into Spec.seed
+};
+
+// The run of one combination of one arena, validated; its id must be new.
+Run MakeRun(const ArenaEntry& arena, const std::vector<config::Colour>& sequence,
+            const Combination& c, const AxisValue& axis, const SpecLocator& at, Campaign* campaign,
+            std::set<std::string>* ids) {
+  const Spec& spec = campaign->spec;
+  Run run;
+  run.index = campaign->runs.size();
+  run.arena = arena.name;
+  run.arena_class = arena.config.arena().arena_class();
+  run.arena_file = arena.file;
+  run.robots = spec.robots(c.robots);
+  run.sequence = NormalisedSequence(sequence);
+  run.alpha = spec.alpha(c.alpha);
+  run.ltm_mode = c.ltm_mode;
+  run.seed = spec.seed(c.seed);
+  run.cycles = spec.cycles();
+  run.variant = axis.variant ? axis.variant->name() : "";
+  run.fault_name = axis.fault ? axis.fault->name() : "";
+  run.faults = axis.fault ? axis.fault->faults() : "";
+  run.id =
+      RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed) + LtmSuffix(run.ltm_mode);
+  if (!run.variant.empty()) run.id += "-" + run.variant;
+  if (!run.fault_name.empty()) run.id += "-" + run.fault_name;
+  if (axis.fault) run.kill_agent = KillAgentOf(*axis.fault, axis.fault_index, run, at);
+  if (!ids->insert(run.id).second) {
+    throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
+  }
+  run.experiment = RunExperiment(spec, arena, run, axis.variant);
+  try {
+    ValidateExperiment(run.experiment, run.id);
+  } catch (const ConfigError& err) {
+    throw ConfigError(at.file(), at.Line("robots", c.robots),
+                      "run " + run.id + " (arena " + arena.file + "): " + err.message());
+  }
+  return run;
+}
+
 // Every combination of one arena, seed varying fastest.
 void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLocator& at,
              Campaign* campaign, std::set<std::string>* ids) {
   const Spec& spec = campaign->spec;
-  for (int r = 0; r < spec.robots_size(); ++r) {
+  Combination c;
+  for (c.robots = 0; c.robots < spec.robots_size(); ++c.robots) {
     for (const auto& sequence : sequences) {
-      for (int a = 0; a < spec.alpha_size(); ++a) {
-        for (const AxisValue& axis : AxisValues(spec)) {
-          for (int sd = 0; sd < spec.seed_size(); ++sd) {
-            Run run;
-            run.index = campaign->runs.size();
-            run.arena = arena.name;
-            run.arena_class = arena.config.arena().arena_class();
-            run.arena_file = arena.file;
-            run.robots = spec.robots(r);
-            run.sequence = NormalisedSequence(sequence);
-            run.alpha = spec.alpha(a);
-            run.seed = spec.seed(sd);
-            run.cycles = spec.cycles();
-            run.variant = axis.variant ? axis.variant->name() : "";
-            run.fault_name = axis.fault ? axis.fault->name() : "";
-            run.faults = axis.fault ? axis.fault->faults() : "";
-            run.id = RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed);
-            if (!run.variant.empty()) run.id += "-" + run.variant;
-            if (!run.fault_name.empty()) run.id += "-" + run.fault_name;
-            if (axis.fault) run.kill_agent = KillAgentOf(*axis.fault, axis.fault_index, run, at);
-            if (!ids->insert(run.id).second) {
-              throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
+      for (c.alpha = 0; c.alpha < spec.alpha_size(); ++c.alpha) {
+        for (int ltm : LtmModes(spec, spec.alpha(c.alpha))) {
+          c.ltm_mode = ltm;
+          for (const AxisValue& axis : AxisValues(spec)) {
+            for (c.seed = 0; c.seed < spec.seed_size(); ++c.seed) {
+              campaign->runs.push_back(MakeRun(arena, sequence, c, axis, at, campaign, ids));
             }
-            run.experiment = RunExperiment(spec, arena, run, axis.variant);
-            try {
-              ValidateExperiment(run.experiment, run.id);
-            } catch (const ConfigError& err) {
-              throw ConfigError(at.file(), at.Line("robots", r),
-                                "run " + run.id + " (arena " + arena.file + "): " + err.message());
-            }
-            campaign->runs.push_back(std::move(run));
           }
         }
       }
@@ -392,6 +444,13 @@ Campaign ParseCampaign(const std::string& text, const std::string& name,
 Campaign LoadCampaign(const std::string& path, const std::string& data_dir) {
   const std::string text = ReadFileOrThrow(path);
   return ParseCampaign(text, path, fs::path(path).parent_path().string(), data_dir);
+}
+
+void OverrideCycles(int cycles, Campaign* campaign) {
+  for (Run& run : campaign->runs) {
+    run.cycles = cycles;
+    run.experiment.set_cycles(cycles);
+  }
 }
 
 }  // namespace bioforage::campaign

@@ -27,6 +27,7 @@ struct Run {
   int robots = 0;
   std::string sequence;  // normalised, e.g. "B-Y-R-V"
   double alpha = 1.0;
+  int ltm_mode = -1;  // Spec.ltm_mode value (config::Brain::LtmMode); -1: the arena config's
   uint64_t seed = 0;
   int cycles = 0;
   std::string variant;            // Spec.variant name ("" without variants or for the plain one)
@@ -39,7 +40,8 @@ struct Run {
 struct Campaign {
   std::string spec_file;
   Spec spec;
-  // arena x robots x sequence x alpha x variant x fault x seed, seed varying fastest
+  // arena x robots x sequence x alpha (x LTM reading for alpha < 1) x variant x fault x seed,
+  // seed varying fastest
   std::vector<Run> runs;
 };
 
@@ -52,12 +54,18 @@ std::string ResolveArena(const std::string& entry, const std::string& spec_dir,
 // Parses and validates a spec; `name` is its file name in errors, `spec_dir` the folder arenas
 // are resolved from first. Throws ConfigError("file", line, message) for every problem: parse
 // errors, unknown arenas, an empty set (no arena, robots, sequence, alpha or seed), duplicate
-// values, robots < 1, alpha outside [0, 1], bad sequences or ones naming a colour an arena lacks,
+// values, robots < 1, alpha outside [0, 1], an ltm_mode without an alpha < 1 to use it, bad
+// sequences or ones naming a colour an arena lacks,
 // cycles < 1, variant or fault names that are unnamed, repeated or not [A-Za-z0-9._]+, and
 // combinations the arena config rejects.
 Campaign ParseCampaign(const std::string& text, const std::string& name,
                        const std::string& spec_dir, const std::string& data_dir);
 Campaign LoadCampaign(const std::string& path, const std::string& data_dir);
+
+// Sets every run's cycles (and its experiment's) to `cycles`, for `bioforage campaign --cycles
+// N`: the whole design tried small. A record of another length is never taken for a complete run
+// (CheckRun compares the cycles), so a campaign folder resumed at the spec's length redoes them.
+void OverrideCycles(int cycles, Campaign* campaign);
 
 }  // namespace bioforage::campaign
 

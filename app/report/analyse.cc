@@ -98,30 +98,52 @@ Axes MakeAxes(const ReportInput& input) {
   Axes ax;
   ax.classes = kKnownClasses;
   std::set<int> robots;
-  std::set<double, std::greater<double>> alphas;
   for (const ReportRun& r : input.runs) {
     const RunMetrics& m = r.metrics;
     if (std::find(ax.classes.begin(), ax.classes.end(), m.arena_class) == ax.classes.end()) {
       ax.classes.push_back(m.arena_class);
     }
     robots.insert(m.robots);
-    alphas.insert(m.alpha);
+    const Memory mem = MemoryOf(m);
+    if (std::find(ax.alphas.begin(), ax.alphas.end(), mem) == ax.alphas.end()) {
+      ax.alphas.push_back(mem);
+    }
     ax.arena_class.emplace(m.arena, m.arena_class);
   }
   ax.robots.assign(robots.begin(), robots.end());
   if (ax.robots.empty()) ax.robots = {3, 4};
-  ax.alphas.assign(alphas.begin(), alphas.end());
-  if (ax.alphas.empty()) ax.alphas = {1.0};
-  ax.memories = {1.0, 0.5};
-  for (double a : ax.alphas) {
-    if (a != 1.0 && a != 0.5) ax.memories.push_back(a);
+  std::sort(ax.alphas.begin(), ax.alphas.end(), MemoryBefore);
+  if (ax.alphas.empty()) ax.alphas = {Memory{}};
+  ax.memories = {Memory{1.0, 0}, Memory{0.5, 0}};
+  for (const Memory& a : ax.alphas) {
+    if (std::find(ax.memories.begin(), ax.memories.end(), a) == ax.memories.end()) {
+      ax.memories.push_back(a);
+    }
   }
+  std::sort(ax.memories.begin(), ax.memories.end(), MemoryBefore);
   for (const std::string& c : ax.classes) {
     for (const auto& [arena, cls] : ax.arena_class) {
       if (cls == c) ax.arenas.push_back(arena);
     }
   }
   return ax;
+}
+
+Memory MemoryOf(const RunMetrics& m) { return {m.alpha, m.alpha < 1.0 ? m.ltm_mode : 0}; }
+
+bool MemoryBefore(const Memory& a, const Memory& b) {
+  if (a.alpha != b.alpha) return a.alpha > b.alpha;
+  return a.ltm_mode < b.ltm_mode;
+}
+
+std::string MemoryLabel(const Memory& memory) {
+  if (memory.alpha >= 1.0 || memory.ltm_mode == config::Brain::LTM_LOSS_HISTORY) {
+    return MemoryLabel(memory.alpha);
+  }
+  const std::string reading = memory.ltm_mode == config::Brain::LTM_RAMP ? "ramp" : "off";
+  const std::string a = campaign::FormatAlpha(memory.alpha);
+  if (memory.alpha == 0.0) return "LTM only, " + reading + " (alpha = 0)";
+  return "STM + LTM " + reading + " (alpha = " + a + ")";
 }
 
 std::string MemoryLabel(double alpha) {
@@ -136,6 +158,12 @@ double SpecialisationAt(const RunMetrics& m, int end) {
   const int j = end - m.window;
   if (j < 0 || j >= static_cast<int>(m.specialisation.size())) return std::nan("");
   return m.specialisation[static_cast<size_t>(j)];
+}
+
+double RetrievalSpecialisationAt(const RunMetrics& m, int end) {
+  const int j = end - m.window;
+  if (j < 0 || j >= static_cast<int>(m.specialisation_retrievals.size())) return std::nan("");
+  return m.specialisation_retrievals[static_cast<size_t>(j)];
 }
 
 double DiversityAt(const std::vector<double>& d, int k) {

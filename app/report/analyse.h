@@ -38,12 +38,23 @@ struct ReportInput {
 ReportInput CollectRuns(const std::vector<std::string>& dirs,
                         int window = metrics::kSolutionWindow);
 
+// A run's memory: alpha (eq. 3) and, for alpha < 1, the reading of eq. 5 its LTM used
+// (config::Brain::LtmMode; 0, the loss-history reading, for alpha = 1, where the LTM is unused).
+struct Memory {
+  double alpha = 1.0;
+  int ltm_mode = 0;
+  bool operator==(const Memory&) const = default;
+};
+Memory MemoryOf(const RunMetrics& m);
+// Ordered as the report shows them: alpha descending, then the LTM reading.
+bool MemoryBefore(const Memory& a, const Memory& b);
+
 // What the report is grouped by.
 struct Axes {
   std::vector<std::string> classes;  // the three of the paper, then any other found
   std::vector<int> robots;           // group sizes found ({3, 4} if none)
-  std::vector<double> alphas;        // found, descending ({1} if none)
-  std::vector<double> memories;      // 1 and 0.5 always, then any other found
+  std::vector<Memory> alphas;        // found, in MemoryBefore order ({STM} if none)
+  std::vector<Memory> memories;      // STM and STM + LTM (0.5) always, then any other found
   std::vector<std::string> arenas;   // found, by class then name
   std::map<std::string, std::string> arena_class;
 };
@@ -67,8 +78,12 @@ std::vector<double> Values(const std::vector<const RunMetrics*>& runs, F f) {
   return out;
 }
 
-// "STM (alpha = 1)", "LTM only (alpha = 0)", "STM + LTM (alpha = 0.5)".
+// "STM (alpha = 1)", "LTM only (alpha = 0)", "STM + LTM (alpha = 0.5)"; with the ramp reading of
+// eq. 5 "STM + LTM ramp (alpha = 0.5)", with the LTM off "STM + LTM off (alpha = 0.5)".
 std::string MemoryLabel(double alpha);
+std::string MemoryLabel(const Memory& memory);
+// S(w) by the single-retrieval count of the window that ends at Rw `end`; NaN if none.
+double RetrievalSpecialisationAt(const RunMetrics& m, int end);
 // The class, or "unclassified".
 std::string ClassLabel(const std::string& arena_class);
 // S(w) of the window that ends at Rw `end`; NaN if the run has none.

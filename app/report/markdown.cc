@@ -129,12 +129,16 @@ class Writer {
     for (const std::string& note : in_.notes) md_ << "- " << note << "\n";
     if (!in_.notes.empty()) md_ << "\n";
     md_ << "Measures (see `core/metrics.h`): w = " << in_.window
-        << " Rw. The solution of a run is taken over its last w cycles (a robot keeps a colour "
-           "it retrieved in at least 20 % of them). *Early* and *late* are the means over the "
-           "first and the last min(w, cycles / 2) cycles. Rw time: simulated seconds between two "
-           "Rw. Space: the group's distance in a cycle divided by the closed tour through the "
-           "targets in sequence order. S(w) (eq. 6): the share of the last w cycles whose "
-           "retrievals all fit the run's final solution. D(k) (eqs. 7, 8 as printed): 1 - sum_i "
+        << " Rw. The final solution of a run is held out: taken over its last W = min(w, "
+           "cycles / 2) cycles (a robot keeps a colour it retrieved in at least 20 % of them), "
+           "and S(w) is measured only over the windows of W cycles that end before it, so no "
+           "measured cycle is one the solution came from. *Early* and *late* are the means over "
+           "the first and the last min(w, cycles / 2) cycles. Rw time: simulated seconds between "
+           "two Rw. Space: the group's distance in a cycle divided by the closed tour through the "
+           "targets in sequence order. S(w) (eq. 6), two counts: *cycles*, the share of a "
+           "window's cycles whose retrievals all fit the final solution; *retrievals*, the share "
+           "of its single retrievals made by the robot the final solution gives that colour. "
+           "D(k) (eqs. 7, 8 as printed): 1 - sum_i "
            "(q_i / R)^2, q_i the share of robot i's vision neurons with g_a V_th >= I_ina; it "
            "starts at 1 - 1/R. Caste D: Simpson's diversity of the robots' sets of active "
            "neurons (0 while all robots are alike). Rise time: cycles until a series first "
@@ -144,7 +148,7 @@ class Writer {
   }
 
   // One arena class and memory of Tables 1-3: a column per arena.
-  void Table123(double alpha, size_t ci) {
+  void Table123(const Memory& alpha, size_t ci) {
     const std::string& cls = ax_.classes[ci];
     md_ << "### Table " << (ci < 3 ? std::to_string(ci + 1) : "3+") << " like: " << ClassLabel(cls)
         << " arenas, " << MemoryLabel(alpha) << "\n\n";
@@ -176,7 +180,7 @@ class Writer {
       std::vector<std::string> space = {"Space, early → late (" + n + " robots)"};
       for (const std::string& a : arenas) {
         const auto runs = Select(in_, [&](const RunMetrics& m) {
-          return m.arena == a && m.robots == robots && m.alpha == alpha;
+          return m.arena == a && m.robots == robots && MemoryOf(m) == alpha;
         });
         count.push_back(Count(runs));
         sol.push_back(SolutionsCell(runs));
@@ -195,7 +199,7 @@ class Writer {
 
   void Tables123() {
     md_ << "## Tables 1-3 like: emerging solutions, Rw time and space per arena\n\n";
-    for (double alpha : ax_.alphas) {
+    for (const Memory& alpha : ax_.alphas) {
       for (size_t ci = 0; ci < ax_.classes.size(); ++ci) Table123(alpha, ci);
     }
   }
@@ -209,9 +213,9 @@ class Writer {
     auto per_robot = [](double v, const RunMetrics& m) { return v / std::max(1, m.robots); };
     for (const std::string& cls : ax_.classes) {
       for (int robots : ax_.robots) {
-        for (double alpha : ax_.alphas) {
+        for (const Memory& alpha : ax_.alphas) {
           const auto runs = Select(in_, [&](const RunMetrics& m) {
-            return m.arena_class == cls && m.robots == robots && m.alpha == alpha;
+            return m.arena_class == cls && m.robots == robots && MemoryOf(m) == alpha;
           });
           t.Row({ClassLabel(cls), std::to_string(robots), MemoryLabel(alpha), Count(runs),
                  EarlyLate(
@@ -238,14 +242,18 @@ class Writer {
 
   void Table4() {
     md_ << "## Table 4 like: specialisation index S(w), w = " << in_.window << "\n\n"
-        << "Rows: the Rw at the end of the window. Cells: mean ± SEM (n = runs).\n\n";
+        << "Rows: the Rw at the end of the window (windows before each run's held-out final "
+           "window). Per group two columns side by side: S(w) counted by whole *cycles* and by "
+           "single *retrievals*. Cells: mean ± SEM (n = runs).\n\n";
     const std::vector<int> s_rows = SpecialisationRows(in_);
-    for (double alpha : ax_.alphas) {
+    for (const Memory& alpha : ax_.alphas) {
       md_ << "### S(w), " << MemoryLabel(alpha) << "\n\n";
       std::vector<std::string> header = {"Window end (Rw)"};
       for (const std::string& cls : ax_.classes) {
         for (int robots : ax_.robots) {
-          header.push_back(ClassLabel(cls) + ", " + std::to_string(robots) + " robots");
+          const std::string g = ClassLabel(cls) + ", " + std::to_string(robots) + " robots";
+          header.push_back(g + ": cycles");
+          header.push_back(g + ": retrievals");
         }
       }
       Table t(header);
@@ -259,26 +267,31 @@ class Writer {
         for (const std::string& cls : ax_.classes) {
           for (int robots : ax_.robots) {
             const auto runs = Select(in_, [&](const RunMetrics& m) {
-              return m.arena_class == cls && m.robots == robots && m.alpha == alpha;
+              return m.arena_class == cls && m.robots == robots && MemoryOf(m) == alpha;
             });
             row.push_back(MeanSemN(
                 Values(runs, [&](const RunMetrics& m) { return SpecialisationAt(m, end); }), 2));
+            row.push_back(MeanSemN(
+                Values(runs,
+                       [&](const RunMetrics& m) { return RetrievalSpecialisationAt(m, end); }),
+                2));
           }
         }
         t.Row(row);
       }
       md_ << t.str();
     }
-    Image("table4_specialisation.png", "Table 4 like: S(w) against Rw windows");
+    Image("table4_specialisation.png",
+          "Table 4 like: S(w) against Rw windows (solid: cycles, dashed: retrievals)");
   }
 
   std::vector<std::string> Table5Arenas() const {
     return ax_.arenas.empty() ? std::vector<std::string>{"any"} : ax_.arenas;
   }
 
-  Runs ArenaRuns(const std::string& arena, int robots, double alpha) const {
+  Runs ArenaRuns(const std::string& arena, int robots, const Memory& alpha) const {
     return Select(in_, [&](const RunMetrics& m) {
-      return m.arena == arena && m.robots == robots && m.alpha == alpha;
+      return m.arena == arena && m.robots == robots && MemoryOf(m) == alpha;
     });
   }
 
@@ -293,7 +306,7 @@ class Writer {
     Table t(header);
     for (const std::string& arena : Table5Arenas()) {
       for (int robots : ax_.robots) {
-        for (double alpha : ax_.memories) {
+        for (const Memory& alpha : ax_.memories) {
           const Runs runs = ArenaRuns(arena, robots, alpha);
           std::vector<std::string> row = {arena, std::to_string(robots), MemoryLabel(alpha),
                                           Count(runs)};
@@ -317,7 +330,7 @@ class Writer {
              "Rise time of caste D (cycles)", "H of the solution", "H of the active sets"});
     for (const std::string& arena : Table5Arenas()) {
       for (int robots : ax_.robots) {
-        for (double alpha : ax_.memories) {
+        for (const Memory& alpha : ax_.memories) {
           const Runs runs = ArenaRuns(arena, robots, alpha);
           v.Row({arena, std::to_string(robots), MemoryLabel(alpha), Count(runs),
                  EarlyLate(
@@ -338,9 +351,9 @@ class Writer {
     Table t({"Robots", "Memory", "Runs", "Runs where D rose", "Median (cycles)", "25th pct",
              "75th pct", "Min", "Max", "Mean ± SEM"});
     for (int robots : ax_.robots) {
-      for (double alpha : ax_.memories) {
+      for (const Memory& alpha : ax_.memories) {
         const auto runs = Select(
-            in_, [&](const RunMetrics& m) { return m.robots == robots && m.alpha == alpha; });
+            in_, [&](const RunMetrics& m) { return m.robots == robots && MemoryOf(m) == alpha; });
         std::vector<double> rises;
         for (const RunMetrics* m : runs) {
           if (m->diversity_rise >= 0) rises.push_back(m->diversity_rise);
@@ -359,18 +372,19 @@ class Writer {
 
   void AllRuns() {
     md_ << "## All runs\n\n";
-    Table t({"Run", "Cycles", "Solution", "S(w) at the end", "Rise time of D",
-             "Rw time (s), early → late", "Space, early → late"});
+    Table t({"Run", "Cycles", "Solution", "Last S(w) before it, cycles / retrievals",
+             "Rise time of D", "Rw time (s), early → late", "Space, early → late"});
     if (in_.runs.empty()) t.Row({kNoRuns, kNoRuns, kNoRuns, kNoRuns, kNoRuns, kNoRuns, kNoRuns});
     for (const ReportRun& r : in_.runs) {
       const RunMetrics& m = r.metrics;
-      t.Row(
-          {r.id, std::to_string(m.cycles),
-           m.solution_string.empty() ? "(no robot kept a target)" : "`" + m.solution_string + "`",
-           m.specialisation.empty() ? "n/a (fewer cycles than w)" : Num(m.specialisation.back(), 2),
-           m.diversity_rise >= 0 ? std::to_string(m.diversity_rise) : "n/a (never rose)",
-           Num(m.rw_time_first, 1) + " → " + Num(m.rw_time_last, 1),
-           Num(m.space_first, 2) + " → " + Num(m.space_last, 2)});
+      t.Row({r.id, std::to_string(m.cycles),
+             m.solution_string.empty() ? "(no robot kept a target)" : "`" + m.solution_string + "`",
+             m.specialisation.empty() ? "n/a (fewer than 2 cycles)"
+                                      : Num(m.specialisation.back(), 2) + " / " +
+                                            Num(m.specialisation_retrievals.back(), 2),
+             m.diversity_rise >= 0 ? std::to_string(m.diversity_rise) : "n/a (never rose)",
+             Num(m.rw_time_first, 1) + " → " + Num(m.rw_time_last, 1),
+             Num(m.space_first, 2) + " → " + Num(m.space_last, 2)});
     }
     md_ << t.str();
   }

@@ -7,6 +7,7 @@
 #include "app/campaign/format.h"
 #include "app/campaign/slurm.h"
 #include "app/report/analyse.h"
+#include "app/report/claims.h"
 #include "app/report/faults.h"
 #include "app/report/html.h"
 #include "app/report/markdown.h"
@@ -100,7 +101,13 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
   }
   const std::string report = (fs::path(out_dir) / "report.md").string();
   try {
+    const std::vector<report::Claim> claims = report::EvaluateClaims(input);
+    const std::string claims_md = report::ClaimsMarkdown(claims, input);
+    WriteFileAtomically((fs::path(out_dir) / "claims.md").string(), claims_md);
+    WriteFileAtomically((fs::path(out_dir) / "claims.json").string(),
+                        report::ClaimsJson(claims, input));
     const std::string md = report::ReportMarkdown(input, plots, plot_error) +
+                           "## The paper's claims, computed\n\n" + claims_md +
                            report::FaultsSection(input, python, data_dir, out_dir);
     WriteFileAtomically(report, md);
     report::WriteHtmlReport(md, "Campaign report" + (input.title.empty() ? "" : ": " + input.title),

@@ -1,6 +1,6 @@
 // `bioforage report` without its flags: collect the runs, write report_data.json, draw the
-// plots, write report.md and report.html; or, for one run's folder, the run report
-// (app/report/run_report.h).
+// plots, write report.md, report.html, claims.md and claims.json (app/report/claims.h); or, for
+// one run's folder, the run report (app/report/run_report.h).
 #ifndef BIOFORAGE_APP_REPORT_REPORT_H_
 #define BIOFORAGE_APP_REPORT_REPORT_H_
 

@@ -21,17 +21,24 @@ void AddSpecialisation(const Runs& runs, Json* group) {
     }
   }
   Json end = Json::array(), mean = Json::array(), sem = Json::array();
+  Json r_mean = Json::array(), r_sem = Json::array();
   for (int e = 1; e <= max_end; ++e) {
     const Stat s =
         Describe(Values(runs, [&](const RunMetrics& m) { return SpecialisationAt(m, e); }));
     if (s.n == 0) continue;
+    const Stat r = Describe(
+        Values(runs, [&](const RunMetrics& m) { return RetrievalSpecialisationAt(m, e); }));
     end.push_back(e);
     mean.push_back(s.mean);
     sem.push_back(std::isfinite(s.sem) ? s.sem : 0.0);
+    r_mean.push_back(r.mean);
+    r_sem.push_back(std::isfinite(r.sem) ? r.sem : 0.0);
   }
   (*group)["s_end"] = end;
   (*group)["s_mean"] = mean;
   (*group)["s_sem"] = sem;
+  (*group)["s_retrieval_mean"] = r_mean;  // the single-retrieval count of eq. 6
+  (*group)["s_retrieval_sem"] = r_sem;
 }
 
 // Mean and SEM curves of D(k) and of caste D by k.
@@ -60,12 +67,13 @@ void AddDiversity(const Runs& runs, Json* group) {
   (*group)["caste_sem"] = c_sem;
 }
 
-Json Group(const std::string& cls, int robots, double alpha, const Runs& runs) {
+Json Group(const std::string& cls, int robots, const Memory& memory, const Runs& runs) {
   Json g;
   g["arena_class"] = cls;
   g["robots"] = robots;
-  g["alpha"] = alpha;
-  g["memory"] = MemoryLabel(alpha);
+  g["alpha"] = memory.alpha;
+  g["ltm_mode"] = memory.ltm_mode;
+  g["memory"] = MemoryLabel(memory);
   g["runs"] = runs.size();
   Json space = Json::array(), rw = Json::array(), rise = Json::array();
   for (const RunMetrics* m : runs) {
@@ -91,22 +99,25 @@ std::string ReportJson(const ReportInput& input) {
   js["window"] = input.window;
   js["classes"] = ax.classes;
   js["robots"] = ax.robots;
-  js["alphas"] = ax.alphas;
-  js["memories"] = ax.memories;
-  std::vector<double> all_alphas = ax.alphas;
-  for (double m : ax.memories) {
-    if (std::find(all_alphas.begin(), all_alphas.end(), m) == all_alphas.end()) {
-      all_alphas.push_back(m);
-    }
+  // The memories by their labels (each group's "memory"): those with S(w) curves, and those
+  // Table 5 and Fig. 4 compare.
+  Json alphas = Json::array(), memories = Json::array();
+  for (const Memory& m : ax.alphas) alphas.push_back(MemoryLabel(m));
+  for (const Memory& m : ax.memories) memories.push_back(MemoryLabel(m));
+  js["alphas"] = alphas;
+  js["memories"] = memories;
+  std::vector<Memory> all = ax.alphas;
+  for (const Memory& m : ax.memories) {
+    if (std::find(all.begin(), all.end(), m) == all.end()) all.push_back(m);
   }
   Json groups = Json::array();
   for (const std::string& cls : ax.classes) {
     for (int robots : ax.robots) {
-      for (double alpha : all_alphas) {
+      for (const Memory& memory : all) {
         const auto runs = Select(input, [&](const RunMetrics& m) {
-          return m.arena_class == cls && m.robots == robots && m.alpha == alpha;
+          return m.arena_class == cls && m.robots == robots && MemoryOf(m) == memory;
         });
-        groups.push_back(Group(cls, robots, alpha, runs));
+        groups.push_back(Group(cls, robots, memory, runs));
       }
     }
   }

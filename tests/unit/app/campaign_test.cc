@@ -222,6 +222,41 @@ TEST(Campaign, VariantAndFaultAxes) {
   }
 }
 
+TEST(Campaign, LtmReadingAxisOnlyWhereAlphaIsBelowOne) {
+  ScratchDir dir("campaign-ltm");
+  WriteArena(dir.path(), "T1.textproto", "T1");
+  const Campaign c = ParseCampaign(
+      "arena: \"T1\"\nrobots: 3\nsequence: \"B-Y-R-V\"\nalpha: [1.0, 0.5]\nseed: [1, 2]\n"
+      "ltm_mode: [LTM_LOSS_HISTORY, LTM_RAMP]\n",
+      "spec.textproto", dir.path(), dir.path());
+  // alpha 1 once, alpha 0.5 once per reading: (1 + 2) x 2 seeds.
+  ASSERT_EQ(c.runs.size(), 6u);
+  EXPECT_EQ(c.runs[0].id, "T1-r3-BYRV-a1.0-s1");
+  EXPECT_EQ(c.runs[0].ltm_mode, -1);
+  EXPECT_EQ(c.runs[2].id, "T1-r3-BYRV-a0.5-s1");
+  EXPECT_EQ(c.runs[2].experiment.brain().ltm_mode(), config::Brain::LTM_LOSS_HISTORY);
+  EXPECT_EQ(c.runs[4].id, "T1-r3-BYRV-a0.5-s1-ramp");
+  EXPECT_EQ(c.runs[4].experiment.brain().ltm_mode(), config::Brain::LTM_RAMP);
+  EXPECT_EQ(c.runs[5].id, "T1-r3-BYRV-a0.5-s2-ramp");
+  const std::string base = "arena: \"T1\"\nrobots: 3\nsequence: \"B-Y-R-V\"\nseed: 1\n";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"alpha: 0.5\nltm_mode: [LTM_RAMP, LTM_RAMP]\n",
+       "spec.textproto:6: ltm_mode LTM_RAMP is listed twice"},
+      {"alpha: 1\nltm_mode: LTM_RAMP\n",
+       "spec.textproto:6: ltm_mode LTM_RAMP is listed but no alpha is below 1"},
+      {"alpha: 0.5\nltm_mode: LTM_SQUARE\n",
+       "spec.textproto:7: column 1: Unknown enumeration value"},
+  };
+  for (const auto& [tail, expect] : bad) {
+    try {
+      ParseCampaign(base + tail, "spec.textproto", dir.path(), dir.path());
+      ADD_FAILURE() << "accepted " << tail;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << tail << ": " << e.what();
+    }
+  }
+}
+
 TEST(Campaign, TheShippedSpecsLoad) {
   // configs/ is laid out as the data folder (share/bioforage): campaigns/, arenas/.
   const std::string data = bioforage::testing::SourceDir() + "/configs";

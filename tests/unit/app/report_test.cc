@@ -12,6 +12,7 @@
 #include "app/campaign/command.h"
 #include "app/campaign/runs.h"
 #include "app/report/analyse.h"
+#include "app/report/claims.h"
 #include "app/report/markdown.h"
 #include "app/report/plots.h"
 #include "app/report/report_json.h"
@@ -35,6 +36,7 @@ struct Synthetic {
   std::string arena_class = "asymmetric";
   int robots = 3;
   double alpha = 1.0;
+  config::Brain::LtmMode ltm_mode = config::Brain::LTM_LOSS_HISTORY;
   uint64_t seed = 1;
   int cycles = 20;
   bool end = true;
@@ -53,9 +55,11 @@ std::string WriteRun(const std::string& dir, const Synthetic& s) {
   c.mutable_arena()->set_arena_class(s.arena_class);
   c.set_robots(s.robots);
   c.mutable_brain()->set_alpha(s.alpha);
+  c.mutable_brain()->set_ltm_mode(s.ltm_mode);
   c.set_seed(s.seed);
   c.set_cycles(s.requested > 0 ? s.requested : s.cycles);
-  const std::string id = RunId(s.arena, s.robots, c.sequence(), s.alpha, s.seed);
+  const std::string id = RunId(s.arena, s.robots, c.sequence(), s.alpha, s.seed) +
+                         (s.ltm_mode == config::Brain::LTM_RAMP ? "-ramp" : "");
   const fs::path run_dir = fs::path(dir) / "runs" / id;
   fs::create_directories(run_dir);
   RecordWriter w((run_dir / "run.pb").string());
@@ -226,9 +230,11 @@ TEST_F(ReportTest, TablesMatchTheSyntheticRuns) {
   has("| asymmetric | 3 | STM (alpha = 1) | 2 | 1.000 ± 0.000 → 0.500 ± 0.000 | 50.0 ± 0.0 | "
       "110.0 ± 10.0 → 55.0 ± 5.0 | 50.0 ± 0.0 |");
   has("| competitive | 3 | STM (alpha = 1) | n/a (no runs) |");
-  // Table 4: S(w) is 0 for the window ending at Rw 10 and 1 for the one ending at Rw 20.
-  has("| 10 | 0.00 ± 0.00 (n=2) | n/a (no runs) |");
-  has("| 20 | 1.00 ± 0.00 (n=2) | n/a (no runs) |");
+  // Table 4: the final solution is held out (Rw 11-20), so S(w) is measured for the window
+  // ending at Rw 10 only: no cycle of it fits (cycles), two of its four retrievals do (B and V
+  // by robot 0: retrievals). The window ending at Rw 20 is the held-out one: not measured.
+  has("| 10 | 0.00 ± 0.00 (n=2) | 0.50 ± 0.00 (n=2) | n/a (no runs) | n/a (no runs) |");
+  EXPECT_EQ(md.find("| 20 | 1.00"), std::string::npos);
   // Table 5: D starts at 1 - 1/3 and reaches 23/24 at Rw 5 (rise time 5); with 4 robots it goes
   // from 0.75 to 1 - 1/64 at Rw 2.
   has("| A1 | 3 | STM (alpha = 1) | 2 | 0.667 ± 0.000 | 0.667 ± 0.000 | 0.958 ± 0.000 | "
@@ -244,8 +250,8 @@ TEST_F(ReportTest, TablesMatchTheSyntheticRuns) {
   has("| 4 | STM + LTM (alpha = 0.5) | 1 | 1 | 2.0 | 2.0 | 2.0 | 2.0 | 2.0 | 2.0 |");
   has("| 3 | STM + LTM (alpha = 0.5) | n/a (no runs) |");
   // All runs, and the plots.
-  has("| A1-r3-BYRV-a1.0-s2 | 20 | `R_{B,V} - R_Y - R_R` | 1.00 | 5 | 120.0 → 60.0 | 3.00 → 1.50 "
-      "|");
+  has("| A1-r3-BYRV-a1.0-s2 | 20 | `R_{B,V} - R_Y - R_R` | 0.00 / 0.50 | 5 | 120.0 → 60.0 | "
+      "3.00 → 1.50 |");
   EXPECT_EQ(md.find("999.0"), std::string::npos) << "the duplicate from the second shard is used";
   EXPECT_EQ(md.find("Plots missing"), std::string::npos);
   for (const std::string& png : PlotFiles()) has("](" + png + ")");
@@ -275,7 +281,34 @@ TEST_F(ReportTest, TheDataForThePlotsParses) {
   EXPECT_NEAR(d[0].get<double>(), 2.0 / 3.0, 1e-12);
   EXPECT_NEAR(d[5].get<double>(), 23.0 / 24.0, 1e-12);
   EXPECT_EQ(three->at("s_end").front(), 10);
-  EXPECT_EQ(three->at("s_mean").back(), 1.0);
+  EXPECT_EQ(three->at("s_end").back(), 10);  // the windows before the held-out one
+  EXPECT_EQ(three->at("s_mean").back(), 0.0);
+  EXPECT_EQ(three->at("s_retrieval_mean").back(), 0.5);
+}
+
+TEST_F(ReportTest, BothLtmReadingsSideBySide) {
+  Synthetic ramp = FourRobots("A1", "asymmetric", 0.5);
+  ramp.ltm_mode = config::Brain::LTM_RAMP;
+  WriteRun(d1_.path(), ramp);
+  // An STM run's reading does not matter: it stays in the STM group.
+  Synthetic stm = FourRobots("A2", "asymmetric", 1.0);
+  stm.ltm_mode = config::Brain::LTM_RAMP;
+  WriteRun(d1_.path(), stm);
+  const ReportInput input = CollectRuns({d1_.path()});
+  const Axes ax = MakeAxes(input);
+  ASSERT_EQ(ax.alphas.size(), 3u);
+  EXPECT_EQ(MemoryLabel(ax.alphas[0]), "STM (alpha = 1)");
+  EXPECT_EQ(MemoryLabel(ax.alphas[1]), "STM + LTM (alpha = 0.5)");
+  EXPECT_EQ(MemoryLabel(ax.alphas[2]), "STM + LTM ramp (alpha = 0.5)");
+  const std::string md = ReportMarkdown(input, PlotFiles(), "");
+  ExpectEveryTableFilled(md);
+  EXPECT_NE(md.find("### S(w), STM + LTM ramp (alpha = 0.5)"), std::string::npos);
+  EXPECT_NE(md.find("| A1 | 4 | STM + LTM ramp (alpha = 0.5) | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| A1 | 4 | STM + LTM (alpha = 0.5) | 1 |"), std::string::npos);
+  EXPECT_NE(md.find("| A2 | 4 | STM (alpha = 1) | 1 |"), std::string::npos);
+  const nlohmann::json js = nlohmann::json::parse(ReportJson(input));
+  EXPECT_EQ(js.at("alphas"), nlohmann::json({"STM (alpha = 1)", "STM + LTM (alpha = 0.5)",
+                                             "STM + LTM ramp (alpha = 0.5)"}));
 }
 
 TEST_F(ReportTest, OutFolderAndWindow) {
@@ -299,6 +332,44 @@ TEST_F(ReportTest, WithoutPythonTheTablesAreWrittenAndItExitsOne) {
   EXPECT_NE(md.find("**Plots missing**: cannot run /nonexistent/python3"), std::string::npos) << md;
   EXPECT_NE(md.find("| Solutions (3 robots) | `R_{B,V} - R_Y - R_R` 2/2 |"), std::string::npos);
   EXPECT_NE(md.find("*Plot fig3_improvement.png missing (see above).*"), std::string::npos);
+}
+
+// The claims table: each verdict follows from the synthetic runs by its stated rule.
+TEST_F(ReportTest, ClaimsAreComputedFromTheRuns) {
+  Synthetic four = FourRobots("A1", "asymmetric", 1.0);  // A1: 3 robots 55 s late, 4 robots 80 s
+  WriteRun(d1_.path(), four);
+  const ReportInput input = CollectRuns({d1_.path(), d2_.path()});
+  const std::vector<Claim> claims = EvaluateClaims(input);
+  std::map<std::string, const Claim*> by_id;
+  for (const Claim& c : claims) by_id[c.id] = &c;
+  auto verdict = [&](const std::string& id) {
+    EXPECT_TRUE(by_id.count(id)) << id;
+    return by_id.count(id) ? VerdictName(by_id[id]->verdict) : std::string("missing");
+  };
+  // Both A1 three-robot runs end R_{B,V} - R_Y - R_R; both four-robot STM runs one colour each.
+  EXPECT_EQ(verdict("a1_three"), "agrees");
+  EXPECT_EQ(by_id["a1_three"]->figure, "2/2 (100 %)");
+  EXPECT_EQ(verdict("labour_division"), "agrees");
+  EXPECT_EQ(verdict("a2_three"), "not tested");              // no A2 runs
+  EXPECT_EQ(verdict("competitive_sequence"), "not tested");  // one sequence
+  // STM shares nothing here, so there is nothing for the LTM to remove; one row per reading.
+  EXPECT_EQ(verdict("ltm_removes_sharing/a0.5-loss_history"), "not tested");
+  // The late Rw time of A1 rises from 3 robots (55 s) to 4 (80 s): the plateau claim fails.
+  EXPECT_EQ(verdict("plateau_group_size"), "no");
+  EXPECT_EQ(by_id["plateau_group_size"]->figure, "A1: 3 robots 55.0 s, 4 robots 80.0 s");
+  // S(w) before the held-out window: the three-robot runs end at 0 by cycles, 0.5 by retrievals;
+  // the four-robot ones at 1.
+  EXPECT_EQ(verdict("s_end/cycles"), "partly");
+  EXPECT_NE(by_id["s_end/retrievals"]->figure.find("asymmetric 3 0.50"), std::string::npos)
+      << by_id["s_end/retrievals"]->figure;
+  const std::string md = ClaimsMarkdown(claims, input);
+  EXPECT_NE(md.find("| The paper's claim | Criterion | Ours | Verdict | Rule |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| **agrees** |"), std::string::npos);
+  const nlohmann::json js = nlohmann::json::parse(ClaimsJson(claims, input));
+  EXPECT_EQ(js.at("format"), "bioforage-claims/1");
+  EXPECT_EQ(js.at("claims").size(), claims.size());
+  EXPECT_EQ(js.at("claims")[0].at("id"), claims[0].id);
 }
 
 TEST(Report, RunsEndedByMaxSimTimeAreKept) {

@@ -114,6 +114,84 @@ TEST(SpecialisationIndex, SlidingWindowAgainstTheFinalSolution) {
   EXPECT_TRUE(SpecialisationIndex(cycles, s, 0).empty());
 }
 
+TEST(RetrievalMatches, EachRetrievalAgainstTheSolutionsRobotForItsColour) {
+  const Solution s = {{B, V}, {Y}, {R}};
+  const RetrievalCount all = RetrievalMatches(Cycle(1, {0, 1, 2, 0}), s);
+  EXPECT_EQ(all.fitting, 4);
+  EXPECT_EQ(all.total, 4);
+  const RetrievalCount one_off = RetrievalMatches(Cycle(1, {0, 1, 2, 2}), s);  // robot 2 took V
+  EXPECT_EQ(one_off.fitting, 3);
+  EXPECT_EQ(one_off.total, 4);
+  const RetrievalCount unknown = RetrievalMatches(Cycle(1, {-1, 7, 2, 0}), s);
+  EXPECT_EQ(unknown.fitting, 2);
+  EXPECT_EQ(unknown.total, 4);
+}
+
+TEST(SpecialisationIndex, BothCountsOfEquationSix) {
+  const Solution s = {{B, V}, {Y}, {R}};
+  const CycleRecord match = Cycle(0, {0, 1, 2, 0});
+  const CycleRecord one_off = Cycle(0, {1, 1, 2, 0});  // robot 1 took B: 3 of 4 fit
+  const CycleRecord two_off = Cycle(0, {1, 0, 2, 0});  // 2 of 4 fit
+  const std::vector<CycleRecord> cycles = {one_off, two_off, match, match};
+  // Whole cycles, w = 2: 0/2, 1/2, 2/2. Single retrievals: (3 + 2) / 8, (2 + 4) / 8, 8 / 8.
+  const std::vector<double> whole = SpecialisationIndex(cycles, s, 2);
+  const std::vector<double> single =
+      SpecialisationIndex(cycles, s, 2, SpecialisationCount::kRetrievals);
+  ASSERT_EQ(whole.size(), 3u);
+  ASSERT_EQ(single.size(), 3u);
+  EXPECT_DOUBLE_EQ(whole[0], 0.0);
+  EXPECT_DOUBLE_EQ(whole[1], 0.5);
+  EXPECT_DOUBLE_EQ(whole[2], 1.0);
+  EXPECT_DOUBLE_EQ(single[0], 5.0 / 8.0);
+  EXPECT_DOUBLE_EQ(single[1], 6.0 / 8.0);
+  EXPECT_DOUBLE_EQ(single[2], 1.0);
+  // A single retrieval never counts less than its whole cycle.
+  for (size_t i = 0; i < whole.size(); ++i) EXPECT_GE(single[i], whole[i]);
+}
+
+TEST(HeldOutWindow, TheNominalWindowOrHalfTheRun) {
+  EXPECT_EQ(HeldOutWindow(0), 0);
+  EXPECT_EQ(HeldOutWindow(1), 0);
+  EXPECT_EQ(HeldOutWindow(2), 1);
+  EXPECT_EQ(HeldOutWindow(12), 6);
+  EXPECT_EQ(HeldOutWindow(20), 10);
+  EXPECT_EQ(HeldOutWindow(150), 10);
+  EXPECT_EQ(HeldOutWindow(150, 30), 30);
+}
+
+TEST(SpecialisationOfRun, TheSolutionIsHeldOutOfTheMeasuredWindows) {
+  // 30 cycles, w = 10. Cycles 1-20 are robot 0 B, 1 Y, 2 R and V; cycles 21-30 move V to
+  // robot 0. The final solution comes from cycles 21-30 alone: R_{B,V} - R_Y - R_R.
+  std::vector<CycleRecord> cycles;
+  for (int k = 1; k <= 20; ++k) cycles.push_back(Cycle(k, {0, 1, 2, 2}));
+  for (int k = 21; k <= 30; ++k) cycles.push_back(Cycle(k, {0, 1, 2, 0}));
+  const RunSpecialisation run = SpecialisationOfRun(cycles, 3);
+  EXPECT_EQ(run.window, 10);
+  EXPECT_EQ(run.solution, (Solution{{B, V}, {Y}, {R}}));
+  // Windows ending at Rw 10 .. 20 only (11 values): none of cycles 21-30 is measured, so every
+  // measured cycle misses (robot 2 took V) although the last window itself would give 1.
+  ASSERT_EQ(run.cycles.size(), 11u);
+  ASSERT_EQ(run.retrievals.size(), 11u);
+  for (double v : run.cycles) EXPECT_DOUBLE_EQ(v, 0.0);
+  for (double v : run.retrievals) EXPECT_DOUBLE_EQ(v, 0.75);
+  EXPECT_DOUBLE_EQ(*SpecialisationIndex(cycles, run.solution, 10).rbegin(), 1.0);
+  // A run the same throughout measures 1 with both counts.
+  std::vector<CycleRecord> steady(30, Cycle(0, {0, 1, 2, 0}));
+  const RunSpecialisation same = SpecialisationOfRun(steady, 3);
+  ASSERT_EQ(same.cycles.size(), 11u);
+  EXPECT_DOUBLE_EQ(same.cycles.back(), 1.0);
+  EXPECT_DOUBLE_EQ(same.retrievals.back(), 1.0);
+  // Short runs: 12 cycles hold out the last 6 and measure one window (cycles 1-6); one cycle
+  // has no solution and no S.
+  EXPECT_EQ(
+      SpecialisationOfRun(std::vector<CycleRecord>(12, Cycle(0, {0, 1, 2, 0})), 3).cycles.size(),
+      1u);
+  const RunSpecialisation one = SpecialisationOfRun({Cycle(1, {0, 1, 2, 0})}, 3);
+  EXPECT_EQ(one.window, 0);
+  EXPECT_TRUE(one.cycles.empty());
+  EXPECT_EQ(one.solution.size(), 3u);
+}
+
 TEST(Diversity, EquationsSevenAndEightAsPrinted) {
   const double i_ina = 14.0;
   // Four robots, every neuron active: q_i = 1, D = 1 - 4 (1/4)^2 = 0.75.
@@ -304,6 +382,10 @@ TEST(CycleWindow, MatchesSolutionAtAndTheLastSpecialisationAfterEveryCycle) {
         SpecialisationIndex(cycles, expected, SolutionWindow(cycles.size()));
     ASSERT_FALSE(s.empty());
     ASSERT_EQ(window.Specialisation(expected), s.back()) << "after cycle " << k;
+    const std::vector<double> single = SpecialisationIndex(
+        cycles, expected, SolutionWindow(cycles.size()), SpecialisationCount::kRetrievals);
+    ASSERT_EQ(window.Specialisation(expected, SpecialisationCount::kRetrievals), single.back())
+        << "after cycle " << k;
     EXPECT_LE(window.cycles().size(), static_cast<size_t>(kSolutionWindow));
   }
 }
