@@ -213,8 +213,18 @@ TEST(ClosedLoopTest, FindsATargetBehindBySearching) {
   EXPECT_TRUE(brain.adaptation().stm()[1]);
 }
 
+// The search on the spot as the paper reads (retrieval.search_forward_m 0; the default's forward
+// move after each step is agent_network_test's SearchWithForwardMovesRotatesThenAdvances), under
+// the rule RETRIEVAL_ON_DISC, which has no leave move after a retrieval.
+config::Experiment OnTheSpot() {
+  config::Experiment cfg = DefaultExperiment();
+  cfg.mutable_retrieval()->set_search_forward_m(0);
+  cfg.mutable_retrieval()->set_rule(config::Retrieval::RETRIEVAL_ON_DISC);
+  return cfg;
+}
+
 TEST(ClosedLoopTest, WithoutTargetRotatesClockwiseInStepsOfAbout45Degrees) {
-  const config::Experiment cfg = DefaultExperiment();
+  const config::Experiment cfg = OnTheSpot();
   Brain brain(cfg, 0);
   SimRobot robot(cfg);
   std::vector<double> heading;
@@ -253,7 +263,8 @@ TEST(ClosedLoopTest, WithoutTargetRotatesClockwiseInStepsOfAbout45Degrees) {
 }
 
 TEST(ClosedLoopTest, NoLongerApproachesAColourBelowIina) {
-  const config::Experiment cfg = DefaultExperiment();
+  // Searching on the spot, so that any approach would be the colour's attraction.
+  const config::Experiment cfg = OnTheSpot();
   Brain brain(cfg, 0);
   // Eleven rewards in which this robot retrieved yellow but never blue: blue at
   // 20 - 11 x 0.6 = 13.4 < 14, yellow at the top, 22.
