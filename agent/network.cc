@@ -290,6 +290,55 @@ std::array<double, 2> MeasureOutputs(const ForagingParams& p, const NetworkInput
   return {sum[0] / used, sum[1] / used};
 }
 
+// Fits one driver's two weights *w (into *p) so that the whole network, given `in`, drives the
+// wheels at `speed` over the ticks `which` selects: secant steps from the isolated neuron's
+// f-I slope, until within 4 mm/s.
+void FitDriver(ForagingParams* p, std::array<double, 2>* w, const std::array<double, 2>& speed,
+               const NetworkInputs& in, Ticks which) {
+  const double tick_s = p->steps_per_tick * p->dt_ms / 1000.0;
+  std::array<double, 2> wanted{}, slope{}, last_w{}, last_rate{};
+  // Per side, the weights seen to give a rate below and above the wanted one: once both are
+  // known the next weight lies between them (the rate can rise steeply with the weight, where
+  // secants alone overshoot back and forth).
+  std::array<std::optional<std::pair<double, double>>, 2> below, above;  // (w, rate)
+  for (int side = 0; side < 2; ++side) {
+    wanted[side] = p->measured_baseline_hz + speed[side] / p->wheel_gain;
+    // First guess of dI/drate from the isolated neuron; then secants through the network.
+    slope[side] = (CurrentForRate(*p, wanted[side] + 20.0) -
+                   CurrentForRate(*p, std::max(wanted[side] - 20.0, 1.0))) /
+                  (wanted[side] + 20.0 - std::max(wanted[side] - 20.0, 1.0));
+  }
+  for (int iter = 0; iter < 16; ++iter) {
+    const std::array<double, 2> counts = MeasureOutputs(*p, in, which);
+    std::array<double, 2> rate{}, error{};
+    double worst = 0;
+    for (int side = 0; side < 2; ++side) {
+      rate[side] = counts[side] / tick_s;
+      error[side] = wanted[side] - rate[side];
+      if (wanted[side] > 0) worst = std::max(worst, std::abs(error[side]));
+    }
+    if (worst * p->wheel_gain < 0.004) break;  // within 4 mm/s
+    for (int side = 0; side < 2; ++side) {
+      if (wanted[side] <= 0) continue;  // silent: any strong inhibition does
+      double& wx = (*w)[side];
+      if (iter > 0 && std::abs(rate[side] - last_rate[side]) > 1.0) {
+        const double secant = (wx - last_w[side]) / (rate[side] - last_rate[side]);
+        if (secant > 0) slope[side] = std::clamp(secant, 0.5 * slope[side], 4.0 * slope[side]);
+      }
+      last_w[side] = wx;
+      last_rate[side] = rate[side];
+      (error[side] > 0 ? below : above)[side] = std::pair{wx, rate[side]};
+      if (below[side] && above[side]) {
+        const auto [w0, r0] = *below[side];
+        const auto [w1, r1] = *above[side];
+        wx = w0 + std::clamp((wanted[side] - r0) / (r1 - r0), 0.1, 0.9) * (w1 - w0);
+      } else {
+        wx += slope[side] * error[side];
+      }
+    }
+  }
+}
+
 }  // namespace
 
 ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, double turn_mps,
@@ -358,7 +407,6 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
   // In the network the drivers fire irregularly (their synapses onto O_x are not always
   // saturated): correct each driver's weights from the rates the whole network gives when
   // that driver alone is active, w += (dI/drate) (wanted rate - measured rate).
-  const double tick_s = p.steps_per_tick * p.dt_ms / 1000.0;
   struct Driver {
     std::array<double, 2>* w;
     const std::array<double, 2>* speed;
@@ -391,49 +439,7 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
     add(x == 0 ? &p.w_io_l : (x == 1 ? &p.w_io_c : &p.w_io_r),
         x == 0 ? &p.speed_io_l : (x == 1 ? &p.speed_io_c : &p.speed_io_r), in, Ticks::kAll);
   }
-  for (const Driver& d : drivers) {
-    std::array<double, 2> wanted{}, slope{}, last_w{}, last_rate{};
-    // Per side, the weights seen to give a rate below and above the wanted one: once both are
-    // known the next weight lies between them (the rate can rise steeply with the weight, where
-    // secants alone overshoot back and forth).
-    std::array<std::optional<std::pair<double, double>>, 2> below, above;  // (w, rate)
-    for (int side = 0; side < 2; ++side) {
-      wanted[side] = p.measured_baseline_hz + (*d.speed)[side] / p.wheel_gain;
-      // First guess of dI/drate from the isolated neuron; then secants through the network.
-      slope[side] = (CurrentForRate(p, wanted[side] + 20.0) -
-                     CurrentForRate(p, std::max(wanted[side] - 20.0, 1.0))) /
-                    (wanted[side] + 20.0 - std::max(wanted[side] - 20.0, 1.0));
-    }
-    for (int iter = 0; iter < 16; ++iter) {
-      const std::array<double, 2> counts = MeasureOutputs(p, d.in, d.which);
-      std::array<double, 2> rate{}, error{};
-      double worst = 0;
-      for (int side = 0; side < 2; ++side) {
-        rate[side] = counts[side] / tick_s;
-        error[side] = wanted[side] - rate[side];
-        if (wanted[side] > 0) worst = std::max(worst, std::abs(error[side]));
-      }
-      if (worst * p.wheel_gain < 0.004) break;  // within 4 mm/s
-      for (int side = 0; side < 2; ++side) {
-        if (wanted[side] <= 0) continue;  // silent: any strong inhibition does
-        double& w = (*d.w)[side];
-        if (iter > 0 && std::abs(rate[side] - last_rate[side]) > 1.0) {
-          const double secant = (w - last_w[side]) / (rate[side] - last_rate[side]);
-          if (secant > 0) slope[side] = std::clamp(secant, 0.5 * slope[side], 4.0 * slope[side]);
-        }
-        last_w[side] = w;
-        last_rate[side] = rate[side];
-        (error[side] > 0 ? below : above)[side] = std::pair{w, rate[side]};
-        if (below[side] && above[side]) {
-          const auto [w0, r0] = *below[side];
-          const auto [w1, r1] = *above[side];
-          w = w0 + std::clamp((wanted[side] - r0) / (r1 - r0), 0.1, 0.9) * (w1 - w0);
-        } else {
-          w += slope[side] * error[side];
-        }
-      }
-    }
-  }
+  for (const Driver& d : drivers) FitDriver(&p, d.w, *d.speed, d.in, d.which);
 
   // Then correct tau (the rotation ramps up and down with S's rate) and K's period from the
   // steps the network actually makes.
