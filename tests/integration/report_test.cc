@@ -14,6 +14,7 @@
 #include "app/campaign/measures.h"
 #include "app/campaign/records.h"
 #include "app/report/plots.h"
+#include "core/metrics.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage::campaign {
@@ -58,7 +59,8 @@ TEST(IntegrationReport, SummaryAndReportGiveTheSameDiversityAndRiseTime) {
       << ReadFile(dir.path() + "/run.log");
 
   const Json summary = Json::parse(ReadFile(run_dir + "/summary.json"));
-  const RunMetrics m = AnalyseRun(ReadRunRecord(run_dir + "/run.pb"));
+  const RunRecord record = ReadRunRecord(run_dir + "/run.pb");
+  const RunMetrics m = AnalyseRun(record);
   ASSERT_EQ(summary.at("cycles_completed"), kCycles);
   ASSERT_TRUE(m.has_telemetry) << "the agents' thresholds were recorded";
   ASSERT_EQ(summary.at("files").at("cycles"), "cycles.jsonl");
@@ -73,8 +75,16 @@ TEST(IntegrationReport, SummaryAndReportGiveTheSameDiversityAndRiseTime) {
   EXPECT_EQ(summary.at("diversity").at("caste_rise_time_cycles"), m.caste_diversity_rise);
   EXPECT_EQ(summary.at("solution"), m.solution_string);
   ASSERT_FALSE(m.specialisation.empty());
-  EXPECT_EQ(summary.at("specialisation").at("latest").get<double>(), m.specialisation.back());
-  EXPECT_EQ(lines.back().at("specialisation").get<double>(), m.specialisation.back());
+  // The supervisor's live S is the in-window figure (the last window against its own solution);
+  // the report's S(w) is measured before the held-out window (docs/model.md). Over 20 cycles
+  // both take the solution from the last 10.
+  const size_t n = record.cycles.size();
+  const std::vector<double> in_window = metrics::SpecialisationIndex(
+      record.cycles, metrics::SolutionAt(record.cycles, 3, n), metrics::SolutionWindow(n));
+  ASSERT_FALSE(in_window.empty());
+  EXPECT_EQ(summary.at("specialisation").at("latest").get<double>(), in_window.back());
+  EXPECT_EQ(lines.back().at("specialisation").get<double>(), in_window.back());
+  EXPECT_EQ(m.specialisation.size(), n - 2 * static_cast<size_t>(m.window) + 1);
   EXPECT_EQ(lines.back().at("solution"), m.solution_string);
   EXPECT_EQ(summary.at("social_entropy_bits").get<double>(), m.solution_entropy);
 
