@@ -399,7 +399,7 @@ std::string FolderLockPrefix(const std::string& out_dir) {
 
 int RunCampaign(const Campaign& campaign, const RunnerOptions& options) {
   std::error_code ec;
-  fs::create_directories(fs::path(options.out_dir) / "runs", ec);
+  if (!options.dry_run) fs::create_directories(fs::path(options.out_dir) / "runs", ec);
   if (ec) {
     spdlog::error("cannot create {}/runs: {}", options.out_dir, ec.message());
     return kExitFailure;

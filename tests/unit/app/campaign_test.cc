@@ -257,20 +257,52 @@ TEST(Campaign, LtmReadingAxisOnlyWhereAlphaIsBelowOne) {
   }
 }
 
+TEST(Campaign, DryRunCountsRunsAndRwAndStartsNothing) {
+  ScratchDir dir("campaign-dry");
+  WriteArena(dir.path(), "T1.textproto", "T1");
+  const std::string spec = dir.path() + "/spec.textproto";
+  WriteFile(spec, "arena: \"T1\"\nrobots: [3, 4]\nsequence: \"B-Y-R-V\"\nalpha: 1\nseed: 1\n");
+  CommandEnv env;
+  env.data_dir = dir.path();
+  env.exe = "/bin/false";  // never started
+  const std::string out = dir.path() + "/out";
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(Command({"campaign", spec, "--out", out, "--dry-run", "--cycles", "3"}, env), 0);
+  EXPECT_EQ(Command({"campaign", spec, "--out", out, "--dry-run", "--cycles", "0"}, env),
+            kExitBadInput);
+  std::string log = ::testing::internal::GetCapturedStderr();
+  log += ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(log.find("dry run: 2 runs of 6 Rw in all; 2 runs of 6 Rw to run"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("--cycles"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out)) << "a dry run writes nothing";
+  // --cycles sets every run's length and its experiment's.
+  Campaign c = LoadCampaign(spec, dir.path());
+  OverrideCycles(3, &c);
+  for (const campaign::Run& r : c.runs) {
+    EXPECT_EQ(r.cycles, 3);
+    EXPECT_EQ(r.experiment.cycles(), 3);
+  }
+}
+
 TEST(Campaign, TheShippedSpecsLoad) {
   // configs/ is laid out as the data folder (share/bioforage): campaigns/, arenas/.
   const std::string data = bioforage::testing::SourceDir() + "/configs";
   const Campaign paper = LoadCampaign(data + "/campaigns/paper.textproto", data);
-  // 6 arenas x 2 group sizes x 5 sequences x 2 alphas x 10 seeds.
-  ASSERT_EQ(paper.runs.size(), 1200u);
+  // 6 arenas x 2 group sizes x 5 sequences x (alpha 1 + alpha 0.5 in two LTM readings) x 10
+  // seeds, 300 Rw each.
+  ASSERT_EQ(paper.runs.size(), 1800u);
   EXPECT_EQ(paper.runs.front().id, "A1-r3-BYRV-a1.0-s1");
-  EXPECT_EQ(paper.runs.back().id, "A6-r4-BYVR-a0.5-s10");
-  EXPECT_EQ(paper.runs.front().cycles, 150);
+  EXPECT_EQ(paper.runs.back().id, "A6-r4-BYVR-a0.5-s10-ramp");
+  EXPECT_EQ(paper.runs.front().cycles, 300);
   std::map<std::string, int> classes;
   for (const campaign::Run& r : paper.runs) classes[r.arena_class]++;
-  EXPECT_EQ(classes["asymmetric"], 400);
-  EXPECT_EQ(classes["competitive"], 400);
-  EXPECT_EQ(classes["symmetric"], 400);
+  EXPECT_EQ(classes["asymmetric"], 600);
+  EXPECT_EQ(classes["competitive"], 600);
+  EXPECT_EQ(classes["symmetric"], 600);
+  const Campaign results = LoadCampaign(data + "/campaigns/results.textproto", data);
+  EXPECT_EQ(results.runs.size(), 36u);  // 6 arenas x 2 group sizes x 3 memories, one seed
   const Campaign smoke = LoadCampaign(data + "/campaigns/smoke.textproto", data);
   EXPECT_EQ(smoke.runs.size(), 8u);
   const Campaign faults = LoadCampaign(data + "/campaigns/faults.textproto", data);
