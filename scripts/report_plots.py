@@ -113,7 +113,7 @@ def fig3(data, out_dir):
 
 def curve_grid(data, out_dir, file_name, alphas, x_key, mean_key, sem_key, ylabel, title,
                ylim=None, dashed=None):
-    """dashed: (mean_key, sem_key, label) of a second curve per memory, drawn dashed."""
+    """dashed: (mean_key, sem_key, name) of a second curve per memory, drawn dashed."""
     classes = data["classes"]
     robots = data["robots"]
     fig, axes = plt.subplots(len(classes), len(robots), figsize=(4.5 * len(robots),
@@ -139,8 +139,7 @@ def curve_grid(data, out_dir, file_name, alphas, x_key, mean_key, sem_key, ylabe
                                   dtype=float)
                     s2 = np.array([0.0 if v is None else v for v in g[0][dashed[1]]],
                                   dtype=float)
-                    ax.plot(x, m2, linestyle="--", color=colour,
-                            label="%s, %s" % (memory_label(a), dashed[2]))
+                    ax.plot(x, m2, linestyle="--", color=colour)  # the title names it
                     ax.fill_between(x, m2 - s2, m2 + s2, alpha=0.12, color=colour)
                 drawn = True
             if not drawn:

@@ -233,7 +233,9 @@ std::string RunMarkdown(const RunInput& in, const std::vector<std::string>& pict
        << "** over the last " << m.window << " cycles (a robot keeps a colour it retrieved in at "
        << "least 20 % of them)";
     if (!m.specialisation.empty()) {
-      md << "; specialisation S(w) at the end = " << Num(m.specialisation.back(), 2);
+      md << "; specialisation S(w) of the " << m.window << " cycles before them = "
+         << Num(m.specialisation.back(), 2) << " by whole cycles, "
+         << Num(m.specialisation_retrievals.back(), 2) << " by single retrievals";
     }
     md << ".\n\n";
   }
