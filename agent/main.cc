@@ -73,7 +73,8 @@ class AgentNode {
     // Hello: the world waits for every agent before tick 0.
     convert::Write(commands_, MotorCommandMsg{step_.id(), -1, WheelSpeeds{}});
     const auto& t = cfg_.timing();
-    PeerWatch world(t.startup_timeout_s(), t.peer_timeout_s(), NowSeconds());
+    PeerWatch world(t.startup_timeout_s(), t.peer_timeout_s(), NowSeconds(), t.lost_wait_s());
+    SleepWatch clock(NowSeconds());
     WaitingNotice waiting("world", participant_.domain(), net_);
     bool unanswered = false;  // a frame has come that is not answered yet
     double rw_wait_since = 0;
@@ -87,23 +88,31 @@ class AgentNode {
         const stats::ScopedStage timed(stats::Stage::kWaitDds);
         waitset_.Wait(std::chrono::milliseconds(unanswered ? 50 : 100));
       }
-      std::optional<SensorFrameMsg> frame;
+      bool frame = false;
       {
         const stats::ScopedStage timed(stats::Stage::kTake);
         DrainRewards();
         frame = TakeNewestFrame();
       }
       const double now = NowSeconds();
+      const double slept = clock.Look(now);
+      world.Excuse(slept);  // its own sleep is not the world's silence
+      rw_wait_since += slept;
       if (const int refused = CheckClaim(now, false); refused >= 0) return refused;
       if (frame) {
-        world.Heard(now);
+        if (world.Heard(now)) spdlog::warn("the world is back (tick {})", frame->data.tick);
         ++frames_seen_;
-        step_.OnFrame(*frame);
+        step_.OnFrame(frame_);
         if (step_.rejoined()) LogRejoin();
         unanswered = true;
         rw_wait_since = now;
       } else if (!unanswered) {
         if (!world.heard()) waiting.Poll(now);
+        if (world.TakeLost(now)) {
+          spdlog::warn(
+              "no sensor frame for {:.0f} s; the world is lost, waiting up to {:.0f} s more",
+              world.silent_s(now), t.lost_wait_s());
+        }
         if (!world.Gone(now)) continue;
         SaveState();
         if (!world.heard()) {
@@ -116,7 +125,7 @@ class AgentNode {
       LearnArrived();
       if (!step_.CaughtUp()) {
         // Waiting for a late Rw; a newer frame (the world went on without this agent) ends it.
-        if (now - rw_wait_since <= t.peer_timeout_s()) continue;
+        if (now - rw_wait_since <= t.peer_timeout_s() + t.lost_wait_s()) continue;
         spdlog::error("Rw {} announced but never received; exiting", step_.learned_cycle() + 1);
         return kExitFailure;
       }
@@ -223,14 +232,18 @@ class AgentNode {
   }
 
   // The newest of this robot's frames that arrived and are to be acted on, if any.
-  std::optional<SensorFrameMsg> TakeNewestFrame() {
-    std::optional<SensorFrameMsg> frame;
+  // The newest acceptable frame into frame_ (true if one came). Samples are converted into
+  // buffers kept across ticks (taken_, frame_), so a tick allocates nothing.
+  bool TakeNewestFrame() {
+    bool got = false;
     frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
       if (f == nullptr) return;
-      SensorFrameMsg m = convert::FromSample(*f);
-      if (step_.Accepts(m) && (!frame || m.data.tick >= frame->data.tick)) frame = std::move(m);
+      convert::FromSample(*f, &taken_);
+      if (!step_.Accepts(taken_) || (got && taken_.data.tick < frame_.data.tick)) return;
+      std::swap(frame_, taken_);
+      got = true;
     });
-    return frame;
+    return got;
   }
 
   // Learns every announced Rw that has arrived, in order.
@@ -264,6 +277,8 @@ class AgentNode {
   std::string state_path_;
   std::string stats_path_;
   long long frames_seen_ = 0;
+  SensorFrameMsg frame_;  // the newest frame taken (TakeNewestFrame)
+  SensorFrameMsg taken_;  // a sample being converted
   ClaimWatch claim_;
   ClaimWatch::Verdict claim_verdict_ = ClaimWatch::Verdict::kFree;
   double claim_checked_ = -1e9;
