@@ -81,7 +81,9 @@ ClaimWatch::Verdict ClaimWatch::Check(const std::vector<std::string>& all, doubl
   std::vector<std::string> others;
   for (const std::string& text : all) {
     const std::optional<AgentClaim> c = AgentClaim::Parse(text);
-    if (c && !(gone && gone(*c))) others.push_back(text);
+    // Only a claim on this robot matters; `gone` (a /proc read) is asked of those alone, not of
+    // every agent of the run (64 agents x 63 others x 4 checks a second).
+    if (c && c->id == mine_.id && !(gone && gone(*c))) others.push_back(text);
   }
   for (const AgentClaim& c : Refused(mine_, others)) {
     bool known = false;
