@@ -74,31 +74,43 @@ ChildOptions LoggedTo(const std::string& log) {
   return options;
 }
 
-// 1. The round trip: bench_pingpong pong and ping on `domain`.
-json MeasureRoundTrip(const BenchFlags& f, int domain, const std::string& dir) {
-  const std::string exe = ExecutableDir() + "/bench_pingpong";
-  const std::string d = std::to_string(domain);
-  Child pong = Child::Spawn({exe, "pong", "--domain", d}, LoggedTo(dir + "/pong.log"));
-  Child ping = Child::Spawn({exe, "ping", "--domain", d, "--count", std::to_string(f.rtt_count)},
-                            LoggedTo(dir + "/ping.log"));
-  if (!ping.Wait(seconds(120)) || ping.exit_code() != kExitOk) {
-    throw std::runtime_error("bench: bench_pingpong failed; see " + dir + "/ping.log");
-  }
-  pong.Wait(seconds(5));
-  const std::string text = ReadText(dir + "/ping.log");
+// The figures of a bench_pingpong ping's log ("rtt_us MEDIAN p10 P10 p90 P90 n N bytes B").
+json ReadRoundTrip(const std::string& log) {
+  const std::string text = ReadText(log);
   const size_t at = text.find("rtt_us ");
   double median = 0, p10 = 0, p90 = 0;
   size_t n = 0, bytes = 0;
   if (at == std::string::npos ||
       std::sscanf(text.c_str() + at, "rtt_us %lf p10 %lf p90 %lf n %zu bytes %zu", &median, &p10,
                   &p90, &n, &bytes) != 5) {
-    throw std::runtime_error("bench: no round trip in " + dir + "/ping.log");
+    throw std::runtime_error("bench: no round trip in " + log);
   }
   return {{"median_us", median},
           {"p10_us", p10},
           {"p90_us", p90},
           {"count", n},
           {"frame_bytes", bytes}};
+}
+
+// 1. The round trip: bench_pingpong pong(s) and ping on `domain`; with `agents` > 1, the DDS
+// floor of a tick of that team (ping writes every robot's frame and waits for every pong).
+json MeasureRoundTrip(int count, int domain, const std::string& dir, int agents = 1) {
+  const std::string exe = ExecutableDir() + "/bench_pingpong";
+  const std::string d = std::to_string(domain);
+  const std::string tag = agents > 1 ? "-" + std::to_string(agents) : "";
+  std::vector<Child> pongs;
+  for (int i = 0; i < agents; ++i) {
+    pongs.push_back(Child::Spawn({exe, "pong", "--domain", d, "--id", std::to_string(i)},
+                                 LoggedTo(dir + "/pong" + tag + ".log")));
+  }
+  Child ping = Child::Spawn({exe, "ping", "--domain", d, "--count", std::to_string(count),
+                             "--agents", std::to_string(agents)},
+                            LoggedTo(dir + "/ping" + tag + ".log"));
+  if (!ping.Wait(seconds(120)) || ping.exit_code() != kExitOk) {
+    throw std::runtime_error("bench: bench_pingpong failed; see " + dir + "/ping" + tag + ".log");
+  }
+  for (Child& p : pongs) p.Wait(seconds(5));
+  return ReadRoundTrip(dir + "/ping" + tag + ".log");
 }
 
 // Starts `bioforage run --stats` of `config` into `out` on `domain` (`cycles` > 0 overrides the
@@ -242,14 +254,22 @@ void PrintTable(const json& result) {
       "(p10 %.1f, p90 %.1f; %d trips)\n\n",
       rtt.at("frame_bytes").get<int>(), rtt.at("median_us").get<double>(),
       rtt.at("p10_us").get<double>(), rtt.at("p90_us").get<double>(), rtt.at("count").get<int>());
-  std::printf("%6s %9s %9s %7s %9s %9s %7s\n", "robots", "ticks/s", "us/tick", "x RTT", "x realtm",
-              "startup s", "dds");
+  std::printf("%6s %9s %9s %7s %9s %9s %7s %9s %7s\n", "robots", "ticks/s", "us/tick", "x RTT",
+              "x realtm", "startup s", "dds", "floor us", "x floor");
   for (const json& t : result.at("teams")) {
-    std::printf("%6d %9.0f %9.0f %7.1f %9.1f %9.2f %7s\n", t.at("robots").get<int>(),
+    std::printf("%6d %9.0f %9.0f %7.1f %9.1f %9.2f %7s", t.at("robots").get<int>(),
                 t.at("ticks_per_s").get<double>(), t.at("tick_us").get<double>(),
                 t.at("ratio_to_rtt").get<double>(), t.at("realtime_factor").get<double>(),
                 t.at("startup_s").get<double>(), t.value("secure", false) ? "secure" : "plain");
+    if (t.contains("floor_us")) {
+      std::printf(" %9.0f %7.1f", t.at("floor_us").get<double>(),
+                  t.at("ratio_to_floor").get<double>());
+    }
+    std::printf("\n");
   }
+  std::printf(
+      "(floor: the DDS-only tick of that team, bench_pingpong --agents N: every robot's frame "
+      "out, every agent's command back, no physics, camera or brain)\n");
   std::printf("\nStages, us per tick (world: the whole team; agent: one agent, the mean)\n");
   for (const json& t : result.at("teams")) {
     std::printf("%3d robots%s  world:", t.at("robots").get<int>(),
@@ -347,7 +367,7 @@ int Bench(BenchFlags f) {
   const DomainLock domains = DomainLock::TakeConsecutive(std::max(2, 1 + f.jobs), 1, 99);
   const double t0 = NowSeconds();
   json result;
-  result["rtt"] = MeasureRoundTrip(f, domains.first(), f.out);
+  result["rtt"] = MeasureRoundTrip(f.rtt_count, domains.first(), f.out);
   const double rtt_us = result["rtt"]["median_us"];
   result["rtt_us"] = rtt_us;
   result["teams"] = json::array();
@@ -355,7 +375,13 @@ int Bench(BenchFlags f) {
   for (int n : f.teams) {
     if (StopRequested()) return ExitCodeForSignal(StopSignal());
     spdlog::info("bench: {} robots", n);
-    result["teams"].push_back(RunTeam(n, f, domains.first() + 1, f.out, rtt_us));
+    json team = RunTeam(n, f, domains.first() + 1, f.out, rtt_us);
+    // The floor of this team's tick: DDS alone, n pongs (500 ticks after 200 warm-up).
+    const double floor_us =
+        MeasureRoundTrip(500, domains.first(), f.out, n).at("median_us").get<double>();
+    team["floor_us"] = floor_us;
+    team["ratio_to_floor"] = team.at("tick_us").get<double>() / std::max(1e-9, floor_us);
+    result["teams"].push_back(team);
     if (certs.empty() || StopRequested()) continue;
     spdlog::info("bench: {} robots, DDS Security", n);
     result["teams"].push_back(RunTeam(n, f, domains.first() + 1, f.out, rtt_us, certs));
