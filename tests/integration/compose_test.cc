@@ -47,11 +47,11 @@ TEST(IntegrationCompose, DemoRunsKillsAndRejoinsAgent2) {
     GTEST_SKIP() << "a Docker engine cannot be started here:\n" << text;
   }
   ASSERT_EQ(rc, 0) << text;
-  EXPECT_NE(text.find("docker-compose kill agent-2"), std::string::npos) << text;
+  EXPECT_NE(text.find("docker kill agent-2"), std::string::npos) << text;
   EXPECT_TRUE(text.find("agent 2 is gone") != std::string::npos ||
               text.find("agent 2 silent") != std::string::npos)
       << text;
-  EXPECT_NE(text.find("docker-compose start agent-2"), std::string::npos) << text;
+  EXPECT_NE(text.find("docker start agent-2"), std::string::npos) << text;
   // Joined again mid-run (the first join of each agent is at tick -1, before the start).
   EXPECT_TRUE(std::regex_search(text, std::regex("agent 2 (joined|is back) at tick [1-9]")))
       << text;
