@@ -100,7 +100,7 @@ class AgentNode {
       rw_wait_since += slept;
       if (const int refused = CheckClaim(now, false); refused >= 0) return refused;
       if (frame) {
-        if (world.Heard(now)) spdlog::warn("the world is back (tick {})", frame->data.tick);
+        if (world.Heard(now)) spdlog::warn("the world is back (tick {})", frame_.data.tick);
         ++frames_seen_;
         step_.OnFrame(frame_);
         if (step_.rejoined()) LogRejoin();
