@@ -271,7 +271,10 @@ std::string KillAgentOf(const Fault& f, int index, const Run& run, const SpecLoc
 config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, const Run& run,
                                  const Variant* variant) {
   config::Experiment e = arena.config;
-  if (variant != nullptr) e.mutable_brain()->MergeFrom(variant->brain());
+  if (variant != nullptr) {
+    e.mutable_brain()->MergeFrom(variant->brain());
+    e.mutable_retrieval()->MergeFrom(variant->retrieval());
+  }
   e.set_robots(run.robots);
   e.set_sequence(run.sequence);
   e.mutable_brain()->set_alpha(run.alpha);

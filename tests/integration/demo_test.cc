@@ -1,7 +1,6 @@
-// The demo's promise: a run with --until-stable ends "stable" before its cap, its closing summary
-// names a solution in the paper's notation, and summary.json and the record say when that
-// solution emerged. One real run (about 35 Rw cycles, seconds here), under the retrieval rule
-// before issue 11 (see below).
+// The demo's promise: the embedded default, run with --until-stable, ends "stable" before its
+// cap, its closing summary names a solution in the paper's notation, and summary.json and the
+// record say when that solution emerged. One real run (about 35 Rw cycles, seconds here).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -24,19 +23,10 @@ TEST(DemoTest, UntilStableEndsStableBeforeTheCapWithTheSolutionAndItsEmergence) 
   t::ScratchDir dir("demo");
   const std::string out = dir.path() + "/run";
   const std::string log = dir.path() + "/launcher.log";
-  // The embedded default with the retrieval rule before issue 11 (specialists wait on their
-  // targets: one robot per colour, stable within about 35 cycles). Under the default rule the
-  // robots share targets in pairs and the windowed solution keeps changing (seed 1: not stable
-  // for 10 Rw within 150), so the cap would end the run; this test is about --until-stable.
-  const std::string config = dir.path() + "/ondisc.textproto";
-  t::WriteFile(config, t::ReplaceOnce(t::ReadFile(t::SourceDir() + "/configs/default.textproto"),
-                                      "retrieval { rule: RETRIEVAL_ENTER search_forward_m: 0.3 }",
-                                      "retrieval { rule: RETRIEVAL_ON_DISC search_forward_m: 0 }"));
-  const int code =
-      t::RunCommand(t::BinDir() + "/bioforage run --config " + config + " --until-stable " +
-                        std::to_string(kWindow) + " --cycles " + std::to_string(kCap) + " --out " +
-                        out + " --domain " + std::to_string(t::UniqueDomain()),
-                    log, 400);
+  const int code = t::RunCommand(
+      t::BinDir() + "/bioforage run --until-stable " + std::to_string(kWindow) + " --cycles " +
+          std::to_string(kCap) + " --out " + out + " --domain " + std::to_string(t::UniqueDomain()),
+      log, 400);
   const std::string printed = t::ReadFile(log);
   ASSERT_EQ(code, kExitOk) << printed;
 

@@ -1,14 +1,9 @@
-// Labour division begins over DDS under the default model (retrieval by entering the disc,
-// robots that keep foraging between activations): in the default arena, four robots, two seeds
-// of 25 Rw cycles each. What holds across seeds (not one seed's exact partition): every colour
-// still attracts some robot, every robot still keeps some colour, the robots have already
-// dropped colours they do not win (below I_ina = 14), and every Rw time is a real foraging time
-// (the sequence is not retrieved by robots standing on their targets). The full-length figures
-// (150 Rw, the late Rw time against the early one) are in docs/model.md, "Retrieval".
+// Labour division emerges over DDS: in the default arena, four robots after 150 Rw cycles each
+// keep exactly one colour above I_ina = 14 (their own targets) and the four share out the
+// targets; the run's summary says so in the paper's notation.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <future>
+#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -21,61 +16,53 @@ namespace {
 
 using testing::ReadFile;
 
-constexpr int kCycles = 25;
-
-struct SeedRun {
-  int rc = -1;
-  std::string out, log;
-};
-
-SeedRun Start(const testing::ScratchDir& dir, int seed) {
-  SeedRun r;
-  r.out = dir.path() + "/seed" + std::to_string(seed);
-  r.log = r.out + ".log";
-  // One deadline under the ctest timeout (600 s); a run takes about 15 s here.
-  r.rc = testing::RunCommand(testing::BinDir() + "/bioforage run --robots 4 --cycles " +
-                                 std::to_string(kCycles) + " --seed " + std::to_string(seed) +
-                                 " --max-sim-time 5000 --quiet --no-pictures --out " + r.out +
-                                 " --domain " + std::to_string(testing::UniqueDomain()),
-                             r.log, 250);
-  return r;
-}
-
-TEST(IntegrationLearningTest, FourRobotsBeginToShareOutTheTargetsAndKeepForaging) {
+TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
   testing::ScratchDir dir("learn");
-  // The two seeds at once, each on its own domain (two cores).
-  auto second = std::async(std::launch::async, [&] { return Start(dir, 2); });
-  std::vector<SeedRun> runs = {Start(dir, 1), second.get()};
-  for (const SeedRun& run : runs) {
-    ASSERT_EQ(run.rc, 0) << ReadFile(run.log);
-    const nlohmann::json summary = testing::ReadJson(run.out + "/summary.json");
-    EXPECT_EQ(summary.at("cycles_completed"), kCycles) << run.out;
-    ASSERT_EQ(summary.at("robots").size(), 4u) << summary.dump(2);
-    std::set<std::string> kept;
-    int dropped = 0;
-    for (const nlohmann::json& robot : summary.at("robots")) {
-      const nlohmann::json& thresholds = robot.at("thresholds");
-      EXPECT_EQ(thresholds.size(), 4u) << robot.dump(2);
-      int above = 0;
-      for (const auto& [colour, value] : thresholds.items()) {
-        if (value.get<double>() >= 14.0) {
-          ++above;
-          kept.insert(colour);
-        } else {
-          ++dropped;
-        }
+  const std::string out = dir.path() + "/out";
+  const std::string log = dir.path() + "/launcher.log";
+  // One deadline under the ctest timeout (600 s); the run takes about 15 s here.
+  ASSERT_EQ(testing::RunCommand(testing::BinDir() +
+                                    "/bioforage run --robots 4 --cycles 150 "
+                                    "--seed 1 --max-sim-time 20000 --quiet --out " +
+                                    out + " --domain " + std::to_string(testing::UniqueDomain()),
+                                log, 500),
+            0)
+      << ReadFile(log);
+  const nlohmann::json summary = testing::ReadJson(out + "/summary.json");
+  // Each robot's thresholds: exactly one colour above 14, and no colour kept twice.
+  std::set<std::string> kept;
+  ASSERT_EQ(summary.at("robots").size(), 4u) << summary.dump(2);
+  for (const nlohmann::json& robot : summary.at("robots")) {
+    const nlohmann::json& thresholds = robot.at("thresholds");
+    EXPECT_EQ(thresholds.size(), 4u) << robot.dump(2);
+    int above = 0;
+    for (const auto& [colour, value] : thresholds.items()) {
+      if (value.get<double>() > 14.0) {
+        ++above;
+        EXPECT_TRUE(kept.insert(colour).second) << "two robots keep " << colour << "\n"
+                                                << summary.at("robots").dump(2);
       }
-      EXPECT_GE(above, 1) << run.out << ": " << robot.dump(2);
     }
-    EXPECT_EQ(kept.size(), 4u) << run.out << ": " << summary.at("robots").dump(2);
-    EXPECT_GE(dropped, 2) << run.out << ": " << summary.at("robots").dump(2);
-    std::vector<double> rw_times;
-    ReadRecord(run.out + "/run.pb", [&](const record::RecordEntry& e) {
-      if (e.has_cycle()) rw_times.push_back(e.cycle().rw_time_s());
-    });
-    ASSERT_EQ(rw_times.size(), static_cast<size_t>(kCycles));
-    EXPECT_GT(*std::min_element(rw_times.begin(), rw_times.end()), 2.0) << run.out;
+    EXPECT_EQ(above, 1) << robot.dump(2);
   }
+  EXPECT_EQ(kept.size(), 4u);
+  // The solution: four robots with one colour each.
+  EXPECT_TRUE(std::regex_match(summary.at("solution").get<std::string>(),
+                               std::regex("R_[BYRV] - R_[BYRV] - R_[BYRV] - R_[BYRV]")))
+      << summary.at("solution");
+  EXPECT_EQ(summary.at("cycles_completed"), 150);
+  // Learning made the group faster: the last ten Rw times are shorter than the first ten.
+  std::vector<double> rw_times;
+  ReadRecord(out + "/run.pb", [&](const record::RecordEntry& e) {
+    if (e.has_cycle()) rw_times.push_back(e.cycle().rw_time_s());
+  });
+  ASSERT_EQ(rw_times.size(), 150u);
+  double first = 0, last = 0;
+  for (int i = 0; i < 10; ++i) {
+    first += rw_times[i];
+    last += rw_times[140 + i];
+  }
+  EXPECT_LT(last, first / 2) << "first ten Rw " << first << " s, last ten " << last << " s";
 }
 
 }  // namespace

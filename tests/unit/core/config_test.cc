@@ -144,12 +144,12 @@ TEST(ConfigTest, Retrieval) {
   ExpectError(BasePlus("retrieval {\n  search_forward_m: -0.1\n}\n"), 5,
               "retrieval.search_forward_m must be in [0, 10] m, got -0.1");
   const config::Experiment e = ParseExperiment(kBase, "my.textproto");
-  EXPECT_EQ(e.retrieval().rule(), config::Retrieval::RETRIEVAL_ENTER);
-  EXPECT_DOUBLE_EQ(e.retrieval().search_forward_m(), 0.3);
-  EXPECT_EQ(ParseExperiment(BasePlus("retrieval { rule: RETRIEVAL_ON_DISC }\n"), "my.textproto")
+  EXPECT_EQ(e.retrieval().rule(), config::Retrieval::RETRIEVAL_ON_DISC);
+  EXPECT_DOUBLE_EQ(e.retrieval().search_forward_m(), 0.0);
+  EXPECT_EQ(ParseExperiment(BasePlus("retrieval { rule: RETRIEVAL_ENTER }\n"), "my.textproto")
                 .retrieval()
                 .rule(),
-            config::Retrieval::RETRIEVAL_ON_DISC);
+            config::Retrieval::RETRIEVAL_ENTER);
 }
 
 TEST(ConfigTest, UntilStableIsOffByDefault) {

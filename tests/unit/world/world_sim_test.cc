@@ -540,10 +540,11 @@ TEST(WorldSimTest, ARobotTakenOutOfTheArenaIsNeitherSeenNorHitNorOnATarget) {
   EXPECT_EQ(sim.RobotsOnActiveTarget(), (std::vector<int>{1}));
 }
 
-// The default rule (RETRIEVAL_ENTER): robot 1 stands on the disc when it becomes active; it
-// retrieves it only after leaving it and coming back, and again only after leaving it again.
+// The enter rule (RETRIEVAL_ENTER, the travel reading): robot 1 stands on the disc when it
+// becomes active; it retrieves it only after leaving it and coming back, and again only after
+// leaving it again.
 TEST(WorldSimTest, UnderTheEnterRuleARobotOnTheDiscMustLeaveAndComeBack) {
-  WorldSim sim(Arena({{-1.0, 0.7, 0.0}, {0.0, 0.0, 0.0}}, "",
+  WorldSim sim(Arena({{-1.0, 0.7, 0.0}, {0.0, 0.0, 0.0}}, "retrieval { rule: RETRIEVAL_ENTER }\n",
                      "target { colour: BLUE position { x: 0.0 y: 0.0 } radius_m: 0.1 }\n"));
   sim.SetActiveTarget(0);
   EXPECT_TRUE(sim.RobotsOnActiveTarget().empty());
