@@ -309,6 +309,12 @@ TEST(Campaign, TheShippedSpecsLoad) {
   EXPECT_EQ(faults.runs.size(), 96u);  // 2 group sizes x 2 alphas x 3 variants x 2 faults x 4 seeds
   EXPECT_EQ(faults.runs[4].id, "A1-r3-BYRV-a1.0-s1-kill2");
   EXPECT_EQ(faults.runs[4].kill_agent, "2@40");
+  // The plateau campaign runs the travel reading of retrieval, a variant of the default rule.
+  const Campaign plateau = LoadCampaign(data + "/campaigns/plateau.textproto", data);
+  ASSERT_EQ(plateau.runs.size(), 15u);  // 3 group sizes x 5 seeds, one variant
+  EXPECT_EQ(plateau.runs[0].id, "A1-r3-BYRV-a1.0-s1-travel");
+  EXPECT_EQ(plateau.runs[0].experiment.retrieval().rule(), config::Retrieval::RETRIEVAL_ENTER);
+  EXPECT_DOUBLE_EQ(plateau.runs[0].experiment.retrieval().search_forward_m(), 0.3);
 }
 
 TEST(Campaign, RunIdAndAlphaFormat) {
