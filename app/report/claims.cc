@@ -150,8 +150,7 @@ void Solution3(ClaimContext& x, const std::string& id, const std::string& arena,
                        PartitionString(want) + " (any robot ids, any sequence)",
                    "agrees if it is the most frequent solution and >= 50 % of the runs, partly "
                    "at >= 20 %, no below");
-  const Runs runs =
-      x.Where([&](const RunMetrics& m) { return IsStm(m) && m.robots == 3 && m.arena == arena; });
+  const Runs runs = x.StmRuns(3, arena);
   std::map<Partition, int> counts;
   for (const RunMetrics* m : runs) counts[Canonical(m->solution)]++;
   const int k = counts.count(want) ? counts[want] : 0;
@@ -183,15 +182,14 @@ void CompetitiveShared(ClaimContext& x) {
   int good = 0, any = 0, tested = 0;
   for (const std::string& arena : x.ax.arenas) {
     if (x.ax.arena_class.at(arena) != "competitive") continue;
-    const Runs runs =
-        x.Where([&](const RunMetrics& m) { return IsStm(m) && m.robots == 3 && m.arena == arena; });
+    const Runs runs = x.StmRuns(3, arena);
     if (runs.empty()) continue;
     int k = 0;
     for (const RunMetrics* m : runs) k += HasShared(m->solution);
     ++tested;
     good += 2 * k >= static_cast<int>(runs.size());
     any += k > 0;
-    c.figure += (c.figure.empty() ? "" : "; ") + arena + ": " + Share(k, runs.size());
+    ClaimContext::AddToFigure(c, arena + ": " + Share(k, runs.size()));
     c.values[arena] = {{"runs", runs.size()}, {"shared", k}};
   }
   if (tested == 0) c.figure = "no three-robot STM runs in a competitive arena";
@@ -234,9 +232,9 @@ void CompetitiveSequence(ClaimContext& x) {
     if (x.ax.arena_class.at(arena) != "competitive" && arena != "A1") continue;
     const size_t n = modes(arena).size();
     if (n == 0) continue;
-    c.figure += (c.figure.empty() ? "" : "; ") + arena + ": " + std::to_string(n) +
-                " distinct solution" + (n == 1 ? "" : "s") + " over " +
-                std::to_string(sequences.size()) + " sequences";
+    ClaimContext::AddToFigure(c, arena + ": " + std::to_string(n) + " distinct solution" +
+                                     (n == 1 ? "" : "s") + " over " +
+                                     std::to_string(sequences.size()) + " sequences");
     c.values[arena] = n;
     if (arena != "A1") {
       ++competitive;

@@ -19,21 +19,31 @@ using Json = nlohmann::ordered_json;
 using Runs = std::vector<const RunMetrics*>;
 
 // The runs, their axes and the claims so far.
+bool IsStm(const RunMetrics& m);
+
 struct ClaimContext {
   explicit ClaimContext(const ReportInput& input) : in(input), ax(MakeAxes(input)) {}
   Runs Where(const std::function<bool(const RunMetrics&)>& pred) const { return Select(in, pred); }
+  // The STM runs (alpha = 1) of one group size in one arena.
+  Runs StmRuns(int robots, const std::string& arena) const {
+    return Where(
+        [&](const RunMetrics& m) { return IsStm(m) && m.robots == robots && m.arena == arena; });
+  }
   // A new claim, not tested until its figure and verdict are filled in.
   Claim& Add(std::string id, std::string paper, std::string criterion, std::string rule) {
     claims.push_back({std::move(id), std::move(paper), std::move(criterion), std::move(rule), "",
                       Verdict::kNotTested, Json::object()});
     return claims.back();
   }
+  // Appends one part to a claim's figure, "; " between parts.
+  static void AddToFigure(Claim& c, const std::string& part) {
+    c.figure += (c.figure.empty() ? "" : "; ") + part;
+  }
   const ReportInput& in;
   const Axes ax;
   std::vector<Claim> claims;
 };
 
-bool IsStm(const RunMetrics& m);
 // "k/n (p %)", "no runs" for n = 0.
 std::string Share(int k, size_t n);
 double Median(const std::vector<double>& v);

@@ -134,7 +134,7 @@ void ConvergenceOrder(ClaimContext& x, bool asymmetric_fastest) {
       if (k != cls && (asymmetric_fastest ? v <= median[cls] : v >= median[cls])) ok = false;
     }
     holds += ok;
-    c.figure += (c.figure.empty() ? "" : "; ") + std::to_string(robots) + " robots: " + line;
+    ClaimContext::AddToFigure(c, std::to_string(robots) + " robots: " + line);
   }
   if (c.figure.empty()) c.figure = "fewer than two arena classes with STM runs";
   c.verdict = AllSomeNone(holds, tested);
@@ -189,8 +189,7 @@ void SpaceAndRwFall(ClaimContext& x) {
       const double rw = Mean(Values(
           runs, [](const RunMetrics& m) { return Improvement(m.rw_time_first, m.rw_time_last); }));
       const std::string g = ClassLabel(cls) + " " + std::to_string(robots);
-      c.figure += (c.figure.empty() ? "" : "; ") + g + ": space " + Num(space, 0) + " %, Rw " +
-                  Num(rw, 0) + " %";
+      ClaimContext::AddToFigure(c, g + ": space " + Num(space, 0) + " %, Rw " + Num(rw, 0) + " %");
       c.values[g] = {{"space", space}, {"rw_time", rw}};
       ++tested;
       holds += space > 0 && rw > 0;
@@ -224,8 +223,9 @@ void Fig3Order(ClaimContext& x) {
     const double a = v["asymmetric"], k = v["competitive"], s = v["symmetric"];
     full += a > k && k > s;
     some += (a > k && a > s) || (s < a && s < k);
-    c.figure += (c.figure.empty() ? "" : "; ") + std::to_string(robots) + " robots: asymmetric " +
-                Num(a, 0) + " %, competitive " + Num(k, 0) + " %, symmetric " + Num(s, 0) + " %";
+    ClaimContext::AddToFigure(c, std::to_string(robots) + " robots: asymmetric " + Num(a, 0) +
+                                     " %, competitive " + Num(k, 0) + " %, symmetric " + Num(s, 0) +
+                                     " %");
     c.values[std::to_string(robots)] = {{"asymmetric", a}, {"competitive", k}, {"symmetric", s}};
   }
   if (tested == 0) {
@@ -268,8 +268,8 @@ void LtmDiversity(ClaimContext& x, const Memory& mem) {
     ++tested;
     full += sooner && higher;
     some += sooner || higher;
-    c.figure += (c.figure.empty() ? "" : "; ") + std::to_string(robots) + " robots: rise " +
-                Num(rs, 1) + " → " + Num(rl, 1) + ", final D " + Num(ds, 3) + " → " + Num(dl, 3);
+    ClaimContext::AddToFigure(c, std::to_string(robots) + " robots: rise " + Num(rs, 1) + " → " +
+                                     Num(rl, 1) + ", final D " + Num(ds, 3) + " → " + Num(dl, 3));
     c.values[std::to_string(robots)] = {
         {"stm_rise", rs}, {"ltm_rise", rl}, {"stm_final_d", ds}, {"ltm_final_d", dl}};
   }
@@ -291,8 +291,7 @@ void Plateau(ClaimContext& x) {
   for (const std::string& arena : x.ax.arenas) {
     std::vector<std::pair<int, double>> plateau;
     for (int robots : x.ax.robots) {
-      const Runs runs = x.Where(
-          [&](const RunMetrics& m) { return IsStm(m) && m.robots == robots && m.arena == arena; });
+      const Runs runs = x.StmRuns(robots, arena);
       if (runs.empty()) continue;
       plateau.emplace_back(
           robots, Median(Values(runs, [](const RunMetrics& m) { return m.rw_time_last; })));
@@ -310,7 +309,7 @@ void Plateau(ClaimContext& x) {
     }
     full += falling && positive;
     falls += falling;
-    c.figure += (c.figure.empty() ? "" : "; ") + arena + ": " + line;
+    ClaimContext::AddToFigure(c, arena + ": " + line);
   }
   if (tested == 0) {
     c.figure = "no arena with two group sizes";
