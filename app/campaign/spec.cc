@@ -113,6 +113,13 @@ void CheckSetsAndScalars(const Spec& spec, const SpecLocator& at) {
   if (spec.record_pose_every() < 0) {
     at.Fail("record_pose_every", 0, "record_pose_every must be >= 0 (0 keeps the arena's)");
   }
+  if (spec.sequence_per_seed() && spec.seed_size() < spec.sequence_size()) {
+    at.Fail("sequence_per_seed", 0,
+            "sequence_per_seed pairs the i-th seed with sequence i mod " +
+                std::to_string(spec.sequence_size()) + ", so it needs at least " +
+                std::to_string(spec.sequence_size()) + " seeds, got " +
+                std::to_string(spec.seed_size()));
+  }
 }
 
 // Group sizes >= 1, alphas in [0, 1], seeds: none listed twice.
@@ -382,13 +389,15 @@ void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLoca
   const Spec& spec = campaign->spec;
   Combination c;
   for (c.robots = 0; c.robots < spec.robots_size(); ++c.robots) {
-    for (const auto& sequence : sequences) {
+    for (size_t s = 0; s < sequences.size(); ++s) {
       for (c.alpha = 0; c.alpha < spec.alpha_size(); ++c.alpha) {
         for (int ltm : LtmModes(spec, spec.alpha(c.alpha))) {
           c.ltm_mode = ltm;
           for (const AxisValue& axis : AxisValues(spec)) {
             for (c.seed = 0; c.seed < spec.seed_size(); ++c.seed) {
-              campaign->runs.push_back(MakeRun(arena, sequence, c, axis, at, campaign, ids));
+              // The paired design: seed i runs sequence i mod S only.
+              if (spec.sequence_per_seed() && c.seed % sequences.size() != s) continue;
+              campaign->runs.push_back(MakeRun(arena, sequences[s], c, axis, at, campaign, ids));
             }
           }
         }

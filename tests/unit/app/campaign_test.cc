@@ -257,6 +257,35 @@ TEST(Campaign, LtmReadingAxisOnlyWhereAlphaIsBelowOne) {
   }
 }
 
+TEST(Campaign, PairedDesignRunsEachSeedWithOneSequence) {
+  ScratchDir dir("campaign-paired");
+  WriteArena(dir.path(), "T1.textproto", "T1");
+  const std::string base =
+      "arena: \"T1\"\nrobots: 3\nsequence: [\"B-Y-R-V\", \"B-V-Y-R\"]\nalpha: 1\n";
+  // Crossed (the default): 2 sequences x 4 seeds.
+  EXPECT_EQ(ParseCampaign(base + "seed: [1, 2, 3, 4]\n", "spec.textproto", dir.path(), dir.path())
+                .runs.size(),
+            8u);
+  // Paired: seed i (0-based) with sequence i mod 2.
+  const Campaign c = ParseCampaign(base + "seed: [1, 2, 3, 4]\nsequence_per_seed: true\n",
+                                   "spec.textproto", dir.path(), dir.path());
+  std::vector<std::string> ids;
+  for (const campaign::Run& r : c.runs) ids.push_back(r.id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"T1-r3-BYRV-a1.0-s1", "T1-r3-BYRV-a1.0-s3",
+                                           "T1-r3-BVYR-a1.0-s2", "T1-r3-BVYR-a1.0-s4"}));
+  EXPECT_EQ(c.runs[2].experiment.seed(), 2u);
+  try {
+    ParseCampaign(base + "seed: 1\nsequence_per_seed: true\n", "spec.textproto", dir.path(),
+                  dir.path());
+    ADD_FAILURE() << "accepted one seed for two sequences";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("spec.textproto:6: sequence_per_seed pairs the i-th seed "
+                                         "with sequence i mod 2, so it needs at least 2 seeds"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Campaign, DryRunCountsRunsAndRwAndStartsNothing) {
   ScratchDir dir("campaign-dry");
   WriteArena(dir.path(), "T1.textproto", "T1");
@@ -290,17 +319,22 @@ TEST(Campaign, TheShippedSpecsLoad) {
   // configs/ is laid out as the data folder (share/bioforage): campaigns/, arenas/.
   const std::string data = bioforage::testing::SourceDir() + "/configs";
   const Campaign paper = LoadCampaign(data + "/campaigns/paper.textproto", data);
-  // 6 arenas x 2 group sizes x 5 sequences x (alpha 1 + alpha 0.5 in two LTM readings) x 10
-  // seeds, 300 Rw each.
-  ASSERT_EQ(paper.runs.size(), 1800u);
+  // 6 arenas x 2 group sizes x 10 (seed, sequence) pairs x (alpha 1 + alpha 0.5 in two LTM
+  // readings), 300 Rw each.
+  ASSERT_EQ(paper.runs.size(), 360u);
   EXPECT_EQ(paper.runs.front().id, "A1-r3-BYRV-a1.0-s1");
+  EXPECT_EQ(paper.runs[1].id, "A1-r3-BYRV-a1.0-s6");
   EXPECT_EQ(paper.runs.back().id, "A6-r4-BYVR-a0.5-s10-ramp");
   EXPECT_EQ(paper.runs.front().cycles, 300);
   std::map<std::string, int> classes;
   for (const campaign::Run& r : paper.runs) classes[r.arena_class]++;
-  EXPECT_EQ(classes["asymmetric"], 600);
-  EXPECT_EQ(classes["competitive"], 600);
-  EXPECT_EQ(classes["symmetric"], 600);
+  EXPECT_EQ(classes["asymmetric"], 120);
+  EXPECT_EQ(classes["competitive"], 120);
+  EXPECT_EQ(classes["symmetric"], 120);
+  // The same crossed: every sequence from every seed.
+  const Campaign crossed = LoadCampaign(data + "/campaigns/paper-crossed.textproto", data);
+  EXPECT_EQ(crossed.runs.size(), 1800u);
+  EXPECT_EQ(crossed.runs.back().id, "A6-r4-BYVR-a0.5-s10-ramp");
   const Campaign results = LoadCampaign(data + "/campaigns/results.textproto", data);
   EXPECT_EQ(results.runs.size(), 36u);  // 6 arenas x 2 group sizes x 3 memories, one seed
   const Campaign smoke = LoadCampaign(data + "/campaigns/smoke.textproto", data);
@@ -309,12 +343,12 @@ TEST(Campaign, TheShippedSpecsLoad) {
   EXPECT_EQ(faults.runs.size(), 96u);  // 2 group sizes x 2 alphas x 3 variants x 2 faults x 4 seeds
   EXPECT_EQ(faults.runs[4].id, "A1-r3-BYRV-a1.0-s1-kill2");
   EXPECT_EQ(faults.runs[4].kill_agent, "2@40");
-  // The plateau campaign runs the travel reading of retrieval, a variant of the default rule.
+  // The plateau campaign runs the default retrieval: on the disc, the search on the spot.
   const Campaign plateau = LoadCampaign(data + "/campaigns/plateau.textproto", data);
-  ASSERT_EQ(plateau.runs.size(), 15u);  // 3 group sizes x 5 seeds, one variant
-  EXPECT_EQ(plateau.runs[0].id, "A1-r3-BYRV-a1.0-s1-travel");
-  EXPECT_EQ(plateau.runs[0].experiment.retrieval().rule(), config::Retrieval::RETRIEVAL_ENTER);
-  EXPECT_DOUBLE_EQ(plateau.runs[0].experiment.retrieval().search_forward_m(), 0.3);
+  ASSERT_EQ(plateau.runs.size(), 15u);  // 3 group sizes x 5 seeds
+  EXPECT_EQ(plateau.runs[0].id, "A1-r3-BYRV-a1.0-s1");
+  EXPECT_EQ(plateau.runs[0].experiment.retrieval().rule(), config::Retrieval::RETRIEVAL_ON_DISC);
+  EXPECT_DOUBLE_EQ(plateau.runs[0].experiment.retrieval().search_forward_m(), 0.0);
 }
 
 TEST(Campaign, RunIdAndAlphaFormat) {
