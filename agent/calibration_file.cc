@@ -125,11 +125,7 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
   }
   p.i_ina = b.i_ina();
   p.vth_reference = b.vth_initial();
-  // The leave move, for a search on the spot under the enter rule (docs/model.md, "Retrieval").
-  if (config.retrieval().rule() == config::Retrieval::RETRIEVAL_ENTER &&
-      config.retrieval().search_forward_m() == 0) {
-    p.leave_m = ForagingParams::kLeaveMoveM;
-  }
+  p.leave_m = config.retrieval().leave_m();  // the leave move (docs/model.md, "Retrieval")
   *key = {p.dt_ms,
           p.steps_per_tick,
           p.i_ina,

@@ -24,7 +24,7 @@ struct CalibrationKey {
   double i_ina = 0, vth_reference = 0;
   double forward_mps = 0, turn_mps = 0, search_turn_deg = 0, wheel_base_m = 0;
   double search_forward_m = 0;  // config.retrieval.search_forward_m
-  double leave_m = 0;           // ForagingParams::leave_m (from config.retrieval.rule)
+  double leave_m = 0;           // ForagingParams::leave_m (config.retrieval.leave_m)
   std::string ToText() const;   // one line, exact
 };
 

@@ -10,6 +10,9 @@
 #ifndef BIOFORAGE_AGENT_IZHIKEVICH_H_
 #define BIOFORAGE_AGENT_IZHIKEVICH_H_
 
+#include <algorithm>
+#include <type_traits>
+
 namespace bioforage::agent {
 
 struct IzhikevichParams {
@@ -18,6 +21,13 @@ struct IzhikevichParams {
   double c = -55.0;      // mV, reset potential
   double d = 6.0;        // mV/ms, recovery jump after a spike
   double v_peak = 30.0;  // mV, spike cut-off (the paper prints 0.03; read as 30 mV)
+  // mV: v is kept at or above this after each half step. Not in the paper: a guard of the
+  // integration. Below -112.5 mV a half step of 0.5 ms overshoots (|0.5 (0.08 v + 5)| > 2), and
+  // a neuron whose u has grown large (it fired at every step under a strong input) can then be
+  // thrown from the reset c below that and on past v_peak within one step, and so "fire" at
+  // every step forever, whatever its input (docs/model.md, "The neuron"). The input floor keeps
+  // an inhibited neuron at rest at about -103 mV, above this guard, so it never acts otherwise.
+  double v_min = -110.0;
 };
 
 // The resting state for zero input: the stable fixed point of eq. (1) with I = 0,
@@ -35,11 +45,21 @@ double SaddleNodeCurrent(const IzhikevichParams& p);
 // Izhikevich's reference code: v twice by dt / 2 "for numerical stability", then u. For one
 // neuron (double) or, element-wise, a population (Eigen arrays): the same operations in the
 // same order, so both give the same numbers.
+// Each half step is followed by the guard v >= p.v_min.
 template <class V, class U, class I>
 void IntegrateSubthreshold(V& v, U& u, const I& input, double dt_ms, const IzhikevichParams& p) {
   const double h = 0.5 * dt_ms;
+  auto guard = [&p](V& x) {
+    if constexpr (std::is_arithmetic_v<V>) {
+      x = std::max(x, p.v_min);
+    } else {
+      x = x.max(p.v_min);
+    }
+  };
   v += h * (0.04 * v * v + 5.0 * v + 140.0 - u + input);
+  guard(v);
   v += h * (0.04 * v * v + 5.0 * v + 140.0 - u + input);
+  guard(v);
   u += dt_ms * p.a * (p.b * v - u);
 }
 

@@ -156,7 +156,7 @@ struct ForagingParams {
   double w_d_io = 80.0, tau_d_io = 20.0;          // D_x -> IO_x
   double w_c_io = 120.0, tau_c_io = 20.0;         // C_x -> IO_x
   double w_io_iv = -150.0, tau_io_iv = 50.0;      // IO_y -> IV_x (obstacles first)
-  double w_ioc_ios = -150.0, tau_ioc_ios = 50.0;  // IO_C -> IO_L, IO_R (ahead first: backs off)
+  double w_ioc_ios = -400.0, tau_ioc_ios = 50.0;  // IO_C -> IO_L, IO_R (ahead first: backs off)
 
   // The search pair: the clock K fires once per search step; each K spike opens the K -> S
   // synapse, which holds S firing for the step's rotation.
@@ -166,13 +166,12 @@ struct ForagingParams {
   double search_forward_m = 0.0;
   double f_bias = 100.0;  // F fires tonically unless inhibited (by S, IV_x, IO_x)
   double w_inhibit_f = -800.0, tau_s_f = 30.0, tau_inhibit_f = 150.0;
-  // The leave move (under retrieval.rule RETRIEVAL_ENTER): after a retrieval of its own (a target
-  // neuron T spikes), the robot drives forward about this far (m; 0: none) before it searches,
-  // so that it is off the disc when it becomes active again. Each T opens a T -> F synapse
+  // The leave move (retrieval.leave_m, 0.4 by default): after a
+  // retrieval of its own (a target neuron T spikes), the robot drives forward about this far (m;
+  // 0: none) before it searches, so that it is off the disc when it becomes active again. Each T opens a T -> F synapse
   // (w_t_f, tau_t_f derived) that holds F firing; F holds S (the search rotation) off meanwhile.
   // F is silent without it when search_forward_m is 0.
   double leave_m = 0.0;
-  static constexpr double kLeaveMoveM = 0.4;  // leave_m under RETRIEVAL_ENTER, m
   double w_t_f = 600.0, tau_t_f = 0.0;
   double leave_delay_ms = 600.0;  // IV_x's inhibition of F after the target vanished, about
   bool f_tonic = false;           // F fires tonically even without search_forward_m (calibration)

@@ -302,6 +302,10 @@ void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
     at.Fail({"retrieval", "search_forward_m"},
             "retrieval.search_forward_m must be in [0, 10] m, got " + Num(forward));
   }
+  const double leave = e.retrieval().leave_m();
+  if (!(leave >= 0 && leave <= 10)) {
+    at.Fail({"retrieval", "leave_m"}, "retrieval.leave_m must be in [0, 10] m, got " + Num(leave));
+  }
 
   // Timing.
   const config::Timing& tm = e.timing();

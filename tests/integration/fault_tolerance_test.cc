@@ -1,11 +1,11 @@
 // The loss of a specialist (issue 14), as the shipped configs run it: with the hunger mechanism
-// (configs/fault-tolerance.textproto) four robots in A1 lose robot 2 after Rw 40 and still
-// complete 80 cycles; the same experiment without the mechanism (hunger_after_s 0) cannot
-// recover and the supervisor's stall detector ends the run by itself, "stalled", exit 3, naming
-// the colour no live robot is attracted to. That config keeps the retrieval rule before issue 11
-// (specialists wait on their targets, so each colour has one robot); under the default rule
-// robot 2 and its partner share their colours and the loss of robot 2 orphans none
-// (docs/model.md, "Retrieval"). Each run on its own domain; deadlines below the ctest timeout.
+// (configs/fault-tolerance.textproto) four robots in A1 lose robot 1, the red specialist, after
+// Rw 40 and still complete 80 cycles; the same experiment without the mechanism (hunger_after_s
+// 0) cannot recover and the supervisor's stall detector ends the run by itself, "stalled", exit
+// 3, naming the colour no live robot is attracted to. That config keeps the retrieval rule before
+// issue 11 (no leave move: specialists wait on their targets). Robot 1's colour is held by it
+// alone at Rw 40 (robot 2's violet is still above I_ina for the blue specialist, so its loss
+// orphans none; docs/results.md, "Fault tolerance"). Each run on its own domain; deadlines below the ctest timeout.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -33,11 +33,11 @@ int RunFault(const std::string& args, const std::string& out, double timeout_s) 
                     out + ".log", timeout_s);
 }
 
-TEST(FaultToleranceTest, WithHungerTheColonyCompletesItsCyclesAfterLosingAgentTwo) {
+TEST(FaultToleranceTest, WithHungerTheColonyCompletesItsCyclesAfterLosingItsRedSpecialist) {
   ScratchDir dir("faulttol");
   const std::string out = dir.path() + "/hunger";
   const int rc = RunFault("--config " + SourceDir() +
-                              "/configs/fault-tolerance.textproto --kill-agent 2@40 --cycles 80",
+                              "/configs/fault-tolerance.textproto --kill-agent 1@40 --cycles 80",
                           out, 280);
   ASSERT_EQ(rc, kExitOk) << ReadFile(out + ".log");
   const auto summary = ReadJson(out + "/summary.json");
@@ -55,7 +55,7 @@ TEST(FaultToleranceTest, WithoutItTheStallDetectorEndsTheRunNamingTheOrphanedCol
   config.replace(config.find(hunger), hunger.size(), "hunger_after_s: 0");
   testing::WriteFile(dir.path() + "/nohunger.textproto", config);
   const int rc = RunFault(
-      "--config " + dir.path() + "/nohunger.textproto --kill-agent 2@40 --cycles 80", out, 280);
+      "--config " + dir.path() + "/nohunger.textproto --kill-agent 1@40 --cycles 80", out, 280);
   const std::string log = ReadFile(out + ".log");
   ASSERT_EQ(rc, kExitStalled) << log;
   const auto summary = ReadJson(out + "/summary.json");
@@ -67,7 +67,7 @@ TEST(FaultToleranceTest, WithoutItTheStallDetectorEndsTheRunNamingTheOrphanedCol
   const auto stall = ReadJson(out + "/stall.json");
   ASSERT_FALSE(stall["unattracted"].empty()) << stall.dump(1);
   EXPECT_EQ(stall["last_rw_cycle"], summary["cycles_completed"]);
-  EXPECT_EQ(stall["live_robots"], (nlohmann::json{0, 1, 3}));
+  EXPECT_EQ(stall["live_robots"], (nlohmann::json{0, 2, 3}));
   EXPECT_NE(log.find("no live robot is attracted to"), std::string::npos) << log;
 }
 

@@ -1,8 +1,10 @@
 // Labour division emerges over DDS: in the default arena, four robots after 150 Rw cycles each
 // keep exactly one colour above I_ina = 14 (their own targets) and the four share out the
-// targets; the run's summary says so in the paper's notation.
+// targets; the run's summary says so in the paper's notation; and the Rw time falls to a
+// plateau of a few seconds (the robots forage between activations).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <regex>
 #include <set>
 #include <string>
@@ -51,18 +53,22 @@ TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
                                std::regex("R_[BYRV] - R_[BYRV] - R_[BYRV] - R_[BYRV]")))
       << summary.at("solution");
   EXPECT_EQ(summary.at("cycles_completed"), 150);
-  // Learning made the group faster: the last ten Rw times are shorter than the first ten.
+  // Learning made the group faster, and the late Rw time is still a foraging time (each
+  // specialist leaves its target after a retrieval and comes back to it): the median of the last
+  // 30 Rw times is above 2 s and below the median of the first 10 (issue 11).
   std::vector<double> rw_times;
   ReadRecord(out + "/run.pb", [&](const record::RecordEntry& e) {
     if (e.has_cycle()) rw_times.push_back(e.cycle().rw_time_s());
   });
   ASSERT_EQ(rw_times.size(), 150u);
-  double first = 0, last = 0;
-  for (int i = 0; i < 10; ++i) {
-    first += rw_times[i];
-    last += rw_times[140 + i];
-  }
-  EXPECT_LT(last, first / 2) << "first ten Rw " << first << " s, last ten " << last << " s";
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  const double first = median({rw_times.begin(), rw_times.begin() + 10});
+  const double last = median({rw_times.end() - 30, rw_times.end()});
+  EXPECT_GT(last, 2.0) << "first ten " << first << " s, last 30 " << last << " s (medians)";
+  EXPECT_LT(last, first) << "first ten " << first << " s, last 30 " << last << " s (medians)";
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "agent/adaptation.h"
 #include "agent/brain.h"
+#include "agent/network.h"
 #include "core/colours.h"
 #include "core/config.h"
 
@@ -213,13 +214,16 @@ TEST(ClosedLoopTest, FindsATargetBehindBySearching) {
   EXPECT_TRUE(brain.adaptation().stm()[1]);
 }
 
-// The search on the spot as the paper reads (retrieval.search_forward_m 0; the default's forward
-// move after each step is agent_network_test's SearchWithForwardMovesRotatesThenAdvances), under
-// the rule RETRIEVAL_ON_DISC, which has no leave move after a retrieval.
+// The search on the spot as the paper reads (retrieval.search_forward_m 0, the default; the
+// travel reading's forward move after each step is agent_network_test's
+// SearchWithForwardMovesRotatesThenAdvances), under the rule RETRIEVAL_ON_DISC, without the
+// default's leave move after a retrieval (leave_m 0), so that any move is an approach; the
+// tests of the leave move set it.
 config::Experiment OnTheSpot() {
   config::Experiment cfg = DefaultExperiment();
   cfg.mutable_retrieval()->set_search_forward_m(0);
   cfg.mutable_retrieval()->set_rule(config::Retrieval::RETRIEVAL_ON_DISC);
+  cfg.mutable_retrieval()->set_leave_m(0);
   return cfg;
 }
 
@@ -338,6 +342,78 @@ TEST(ClosedLoopTest, SameInputsSameTrajectory) {
     ASSERT_EQ(ra.pose.x, rb.pose.x);
     ASSERT_EQ(ra.pose.theta, rb.pose.theta);
   }
+}
+
+// The leave move (retrieval.leave_m, docs/model.md "Retrieval"): after a retrieval of its own
+// the robot drives off the disc, about leave_m, then searches on the spot again.
+TEST(ClosedLoopTest, TheLeaveMoveTakesItOffTheDiscThenItSearchesOnTheSpot) {
+  config::Experiment cfg = OnTheSpot();
+  cfg.mutable_retrieval()->set_leave_m(0.4);
+  Brain brain(cfg, 0);
+  SimRobot robot(cfg);
+  robot.pose = {-1.137, -0.658, -0.342};
+  robot.target = Disc{-1.1975, -0.7119, 0.15, config::BLUE};
+  ASSERT_GE(RunUntilReached(&brain, &robot, 600), 0);
+  robot.target.reset();  // retrieved: the next target is elsewhere, out of sight
+  robot.travelled = 0;
+  for (int i = 0; i < 60; ++i) robot.Move(brain.Step(robot.Sense()));
+  EXPECT_GT(robot.travelled, 0.4);  // off the disc (radius 0.15) and on
+  EXPECT_LT(robot.travelled, 1.0);
+  const double theta = robot.pose.theta;
+  robot.travelled = 0;
+  for (int i = 0; i < 340; ++i) robot.Move(brain.Step(robot.Sense()));
+  EXPECT_LT(robot.travelled, 0.3);               // on the spot
+  EXPECT_LT(robot.pose.theta, theta - 2 * kPi);  // a full turn, clockwise, in 45 deg steps
+}
+
+// A leave move that ends against a wall gives way to the back-off: the forward neuron F, driven
+// hard by the target neuron just before, falls silent once the contact ahead inhibits it (before
+// the guard IzhikevichParams::v_min it could fire at every step for good and push the robot
+// into the wall: the stalls of issue 11).
+TEST(ClosedLoopTest, ALeaveMoveIntoAWallEndsInABackOff) {
+  config::Experiment cfg = OnTheSpot();
+  cfg.mutable_retrieval()->set_leave_m(0.4);
+  Brain brain(cfg, 0);
+  const ForagingNetwork& n = brain.network();
+  double right = 0;
+  for (int i = 0; i < 160; ++i) {
+    SensorData f;
+    f.range_m = {0.6f, 0.6f, 0.6f};
+    if (i >= 5 && i < 8) f.ground_colour = config::BLUE;
+    if (i >= 25) {
+      f.range_m = {0, 0, 0};
+      f.contact = {false, true, false};
+    }
+    const WheelSpeeds w = brain.Step(f);
+    if (i >= 45) {
+      EXPECT_EQ(n.last_tick_spikes(n.f()), 0u) << "tick " << i;
+      right += w.right;
+    }
+  }
+  EXPECT_LT(right / 115, -0.1);  // backing off (turning right)
+}
+
+// Flush against a wall it faces (all three contacts, every range 0): the contact ahead wins over
+// the side ones (IO_C inhibits IO_L and IO_R, w_ioc_ios), so the robot backs off instead of
+// pivoting into the wall on one wheel, which a box against a wall cannot do.
+TEST(ClosedLoopTest, FlushAgainstAWallItBacksOff) {
+  Brain brain(OnTheSpot(), 0);
+  const ForagingNetwork& n = brain.network();
+  SensorData f;
+  f.range_m = {0, 0, 0};
+  f.contact = {true, true, true};
+  double left = 0, right = 0;
+  for (int i = 0; i < 60; ++i) {
+    const WheelSpeeds w = brain.Step(f);
+    if (i < 10) continue;
+    EXPECT_EQ(n.last_tick_spikes(n.io(0)), 0u) << "tick " << i;
+    EXPECT_EQ(n.last_tick_spikes(n.io(2)), 0u) << "tick " << i;
+    EXPECT_GT(n.last_tick_spikes(n.io(1)), 0u) << "tick " << i;
+    left += w.left / 50;
+    right += w.right / 50;
+  }
+  EXPECT_LT(right, -0.15);
+  EXPECT_LT(left, 0.0);
 }
 
 }  // namespace

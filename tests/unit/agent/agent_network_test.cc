@@ -172,7 +172,7 @@ TEST(NetworkTest, SearchWithForwardMovesRotatesThenAdvances) {
   EXPECT_EQ(still.f(), -1);
 }
 
-// leave_m > 0 (retrieval.rule RETRIEVAL_ENTER): after a retrieval of its own the robot drives
+// leave_m > 0 (retrieval.leave_m, the default): after a retrieval of its own the robot drives
 // forward about leave_m, off the disc, and then searches on the spot; without a retrieval F is
 // silent and the search has no forward move.
 TEST(NetworkTest, AfterARetrievalTheRobotLeavesThenSearchesOnTheSpot) {

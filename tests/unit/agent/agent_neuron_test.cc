@@ -151,5 +151,37 @@ TEST(NeuronTest, CountSpikesHelperAgreesWithStepping) {
   EXPECT_EQ(CountSpikes({}, 20.0, 1.0, 3000.0), 0);
 }
 
+TEST(NeuronTest, StopsFiringWhenAStrongDriveEnds) {
+  // A strong drive makes the neuron fire at nearly every step and u grow large (about 280 in
+  // the leave move's forward neuron F, input 400). Without the guard v >= v_min, the half steps
+  // then threw v from the reset c = -55 to about -225 and on past v_peak in one step, so the
+  // neuron "fired" at every step forever at the floor input -40 (a robot pushed into a wall for
+  // good, issue 11).
+  IzhikevichNeuron n;
+  n.set_state(-55.0, 286.7);
+  int late = 0;
+  for (int i = 0; i < 1000; ++i) {
+    if (n.Step(-40.0, 1.0) && i >= 500) ++late;
+  }
+  EXPECT_EQ(late, 0);
+  EXPECT_NEAR(n.v(), -103.3, 0.1);  // at rest at the floor input
+  // The guard holds v at v_min, and never acts on a neuron at rest at the floor.
+  n.set_state(-55.0, 286.7);
+  n.Step(-40.0, 1.0);
+  EXPECT_EQ(n.v(), IzhikevichParams{}.v_min);
+  IzhikevichNeuron rest;
+  rest.set_state(-103.3, 10.3);
+  rest.Step(-40.0, 1.0);
+  EXPECT_GT(rest.v(), -104.0);
+  // From a strong drive to the floor: F's history.
+  IzhikevichNeuron f;
+  for (int i = 0; i < 300; ++i) f.Step(400.0, 1.0);
+  int after = 0;
+  for (int i = 0; i < 1000; ++i) {
+    if (f.Step(-40.0, 1.0) && i >= 200) ++after;
+  }
+  EXPECT_EQ(after, 0);
+}
+
 }  // namespace
 }  // namespace bioforage::agent

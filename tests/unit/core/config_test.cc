@@ -143,9 +143,12 @@ TEST(ConfigTest, HungerAndStallTime) {
 TEST(ConfigTest, Retrieval) {
   ExpectError(BasePlus("retrieval {\n  search_forward_m: -0.1\n}\n"), 5,
               "retrieval.search_forward_m must be in [0, 10] m, got -0.1");
+  ExpectError(BasePlus("retrieval {\n  leave_m: 11\n}\n"), 5,
+              "retrieval.leave_m must be in [0, 10] m, got 11");
   const config::Experiment e = ParseExperiment(kBase, "my.textproto");
   EXPECT_EQ(e.retrieval().rule(), config::Retrieval::RETRIEVAL_ON_DISC);
   EXPECT_DOUBLE_EQ(e.retrieval().search_forward_m(), 0.0);
+  EXPECT_DOUBLE_EQ(e.retrieval().leave_m(), 0.4);
   EXPECT_EQ(ParseExperiment(BasePlus("retrieval { rule: RETRIEVAL_ENTER }\n"), "my.textproto")
                 .retrieval()
                 .rule(),
