@@ -382,4 +382,31 @@ double SocialEntropy(const Solution& solution) {
   return h;
 }
 
+double Quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::nan("");
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+void RwTimeMedians::Add(double rw_time_s) {
+  if (first_.size() < first_n_) first_.push_back(rw_time_s);
+  last_.push_back(rw_time_s);
+  if (last_.size() > last_n_) last_.pop_front();
+}
+
+namespace {
+template <class C>
+std::optional<double> MedianOf(const C& values) {
+  if (values.empty()) return std::nullopt;
+  std::vector<double> sorted(values.begin(), values.end());
+  std::sort(sorted.begin(), sorted.end());
+  return Quantile(sorted, 0.5);
+}
+}  // namespace
+
+std::optional<double> RwTimeMedians::first() const { return MedianOf(first_); }
+std::optional<double> RwTimeMedians::last() const { return MedianOf(last_); }
+
 }  // namespace bioforage::metrics

@@ -264,6 +264,28 @@ bool IsSuccess(RunStatus status);
 // same colour set (robots with identical sets are one caste).
 double SocialEntropy(const Solution& solution);
 
+// Linear interpolation between order statistics (numpy's default); NaN if `sorted` is empty.
+double Quantile(const std::vector<double>& sorted, double q);
+
+// The Rw time at a run's start and on its plateau, as issue 11 states its criterion: the median
+// of the first `first` Rw times and that of the last `last` ones (10 and 30), in constant
+// memory. The summary's "rw_time"; the report's late Rw time is a mean over the last cycles.
+class RwTimeMedians {
+ public:
+  explicit RwTimeMedians(size_t first = 10, size_t last = 30) : first_n_(first), last_n_(last) {}
+  void Add(double rw_time_s);
+  // nullopt before the first Rw; over fewer Rw times while there are fewer.
+  std::optional<double> first() const;
+  std::optional<double> last() const;
+  size_t first_n() const { return first_n_; }
+  size_t last_n() const { return last_n_; }
+
+ private:
+  size_t first_n_, last_n_;
+  std::vector<double> first_;
+  std::deque<double> last_;
+};
+
 }  // namespace bioforage::metrics
 
 #endif  // BIOFORAGE_METRICS_H_

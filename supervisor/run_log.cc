@@ -201,6 +201,7 @@ void RunLog::OnRw(const RwEvent& e) {
   const metrics::CycleRecord record = ToCycleRecord(e);
   window_.Add(record);
   stability_.Add(record);
+  rw_times_.Add(e.rw_time_s);
   const metrics::Solution solution = window_.solution();
   PendingCycle p;
   p.cycle = e.cycle;
@@ -400,6 +401,12 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
                       {"solution", j["stable"]["solution"]},
                       {"stable_window", stability_.window()}};
   }
+  // The Rw time at the start and on the plateau: the medians of the first 10 and of the last 30
+  // Rw times (null before the first Rw).
+  j["rw_time"] = {{"first_cycles", rw_times_.first_n()},
+                  {"first_median_s", OrNull(rw_times_.first())},
+                  {"last_cycles", rw_times_.last_n()},
+                  {"last_median_s", OrNull(rw_times_.last())}};
   j["i_ina"] = config_.brain().i_ina();
   // S(w) of the last window against the solution: the last value of the report's series.
   j["specialisation"] = {{"window", metrics::SolutionWindow(window_.cycles().size())},

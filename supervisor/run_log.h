@@ -135,6 +135,7 @@ class RunLog {
   std::unique_ptr<RecordWriter> record_;
   int cycles_completed_ = 0;
   metrics::CycleWindow window_;          // the last kSolutionWindow cycles: solution, S(w)
+  metrics::RwTimeMedians rw_times_;      // the first 10 and the last 30 Rw times: their medians
   metrics::StableSolution stability_;    // the --until-stable rule, as the sequencer applies it
   metrics::DiversityTracker diversity_;  // D(k) up to the last line written
   double diversity_start_ = 0.0;         // D(0)

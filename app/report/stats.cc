@@ -4,18 +4,11 @@
 #include <cmath>
 
 #include "app/campaign/format.h"
+#include "core/metrics.h"
 
 namespace bioforage::report {
 
 using campaign::Num;
-
-double Quantile(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return std::nan("");
-  const double pos = q * static_cast<double>(sorted.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
-}
 
 Stat Describe(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
@@ -32,9 +25,9 @@ Stat Describe(std::vector<double> v) {
     for (double x : v) ss += (x - s.mean) * (x - s.mean);
     s.sem = std::sqrt(ss / static_cast<double>(v.size() - 1)) / std::sqrt(double(v.size()));
   }
-  s.median = Quantile(v, 0.5);
-  s.q1 = Quantile(v, 0.25);
-  s.q3 = Quantile(v, 0.75);
+  s.median = metrics::Quantile(v, 0.5);
+  s.q1 = metrics::Quantile(v, 0.25);
+  s.q3 = metrics::Quantile(v, 0.75);
   s.min = v.front();
   s.max = v.back();
   return s;

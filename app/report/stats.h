@@ -22,8 +22,6 @@ struct Stat {
   double max;
 };
 
-// Linear interpolation between order statistics (numpy's default); NaN if `sorted` is empty.
-double Quantile(const std::vector<double>& sorted, double q);
 // The finite values of v described (NaN fields for none).
 Stat Describe(std::vector<double> v);
 

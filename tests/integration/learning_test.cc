@@ -54,21 +54,24 @@ TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
       << summary.at("solution");
   EXPECT_EQ(summary.at("cycles_completed"), 150);
   // Learning made the group faster, and the late Rw time is still a foraging time (each
-  // specialist leaves its target after a retrieval and comes back to it): the median of the last
-  // 30 Rw times is above 2 s and below the median of the first 10 (issue 11).
+  // specialist leaves its target after a retrieval and comes back to it): in summary.json the
+  // median of the last 30 Rw times is above 2 s and below the median of the first 10 (issue 11).
+  const nlohmann::json& rw = summary.at("rw_time");
+  EXPECT_EQ(rw.at("first_cycles"), 10);
+  EXPECT_EQ(rw.at("last_cycles"), 30);
+  const double first = rw.at("first_median_s").get<double>();
+  const double last = rw.at("last_median_s").get<double>();
+  EXPECT_GT(last, 2.0) << rw.dump();
+  EXPECT_LT(last, first) << rw.dump();
+  // The same from the record's Rw times: the last 30 of 150.
   std::vector<double> rw_times;
   ReadRecord(out + "/run.pb", [&](const record::RecordEntry& e) {
     if (e.has_cycle()) rw_times.push_back(e.cycle().rw_time_s());
   });
   ASSERT_EQ(rw_times.size(), 150u);
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
-  const double first = median({rw_times.begin(), rw_times.begin() + 10});
-  const double last = median({rw_times.end() - 30, rw_times.end()});
-  EXPECT_GT(last, 2.0) << "first ten " << first << " s, last 30 " << last << " s (medians)";
-  EXPECT_LT(last, first) << "first ten " << first << " s, last 30 " << last << " s (medians)";
+  std::vector<double> late(rw_times.end() - 30, rw_times.end());
+  std::sort(late.begin(), late.end());
+  EXPECT_DOUBLE_EQ(last, 0.5 * (late[14] + late[15]));
 }
 
 }  // namespace

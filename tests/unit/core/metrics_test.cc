@@ -405,5 +405,30 @@ TEST(RiseTracker, MatchesRiseTimeOfTheSeriesSoFar) {
   EXPECT_EQ(flat.rise(), -1);
 }
 
+TEST(RwTimeMedians, FirstTenAndLastThirty) {
+  RwTimeMedians m;
+  EXPECT_FALSE(m.first().has_value());
+  EXPECT_FALSE(m.last().has_value());
+  m.Add(5.0);
+  EXPECT_EQ(m.first(), 5.0);
+  EXPECT_EQ(m.last(), 5.0);
+  // Rw k takes k s, k = 1..150: the first ten 1..10 (median 5.5), the last 30 121..150 (135.5).
+  RwTimeMedians run;
+  for (int k = 1; k <= 150; ++k) run.Add(k);
+  EXPECT_DOUBLE_EQ(*run.first(), 5.5);
+  EXPECT_DOUBLE_EQ(*run.last(), 135.5);
+  // An odd count: the middle value.
+  RwTimeMedians odd(3, 3);
+  for (double t : {9.0, 1.0, 4.0, 7.0}) odd.Add(t);
+  EXPECT_DOUBLE_EQ(*odd.first(), 4.0);  // 9, 1, 4
+  EXPECT_DOUBLE_EQ(*odd.last(), 4.0);   // 1, 4, 7
+}
+
+TEST(Quantile, InterpolatesBetweenOrderStatistics) {
+  EXPECT_TRUE(std::isnan(Quantile({}, 0.5)));
+  EXPECT_DOUBLE_EQ(Quantile({1, 2, 3, 4}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(Quantile({1, 2, 3, 4}, 0.25), 1.75);
+}
+
 }  // namespace
 }  // namespace bioforage::metrics
