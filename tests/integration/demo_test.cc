@@ -1,6 +1,6 @@
 // The demo's promise: the embedded default, run with --until-stable, ends "stable" before its
 // cap, its closing summary names a solution in the paper's notation, and summary.json and the
-// record say when that solution emerged. One real run (about 35 Rw cycles, seconds here).
+// record say when that solution emerged. One real run (about 96 Rw cycles, half a minute here).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -16,8 +16,8 @@ namespace {
 
 namespace t = bioforage::testing;
 
-constexpr int kWindow = 10;
-constexpr int kCap = 80;
+constexpr int kWindow = 20;
+constexpr int kCap = 150;
 
 TEST(DemoTest, UntilStableEndsStableBeforeTheCapWithTheSolutionAndItsEmergence) {
   t::ScratchDir dir("demo");
