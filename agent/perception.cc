@@ -112,7 +112,7 @@ void Perception::Process(const SensorData& frame, Percept* out) {
     mask.create(h, w, CV_8U);
     const uint32_t bit = uint32_t{1} << i;
     if ((seen & bit) == 0) {
-      mask.setTo(0);
+      std::fill_n(mask.ptr<uint8_t>(0), pixels, uint8_t{0});  // (setTo allocates a scratch)
       continue;
     }
     for (int y = 0; y < h; ++y) {
@@ -121,12 +121,11 @@ void Perception::Process(const SensorData& frame, Percept* out) {
       for (int x = 0; x < w; ++x) m[x] = (b[x] & bit) ? 255 : 0;
     }
     // Blobs: 8-connected components; those below min_blob_px are noise and are erased.
-    const int labels =
-        cv::connectedComponentsWithStats(mask, labels_, stats_, centroids_, 8, CV_32S);
+    const int labels = LabelBlobs(mask);
     int kept = 0;
     bool erase = false;
-    for (int l = 1; l < labels; ++l) {
-      if (stats_.at<int>(l, cv::CC_STAT_AREA) >= p_.min_blob_px) {
+    for (int l = 1; l <= labels; ++l) {
+      if (areas_[l - 1] >= p_.min_blob_px) {
         ++kept;
       } else {
         erase = true;
@@ -146,13 +145,48 @@ void Perception::Process(const SensorData& frame, Percept* out) {
   }
 }
 
-void Perception::EraseSmallBlobs(cv::Mat& mask) {
-  for (int y = 0; y < mask.rows; ++y) {
-    const int* lab = labels_.ptr<int>(y);
-    uint8_t* m = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < mask.cols; ++x) {
-      if (m[x] && stats_.at<int>(lab[x], cv::CC_STAT_AREA) < p_.min_blob_px) m[x] = 0;
+int Perception::LabelBlobs(const cv::Mat& mask) {
+  const int w = mask.cols, h = mask.rows;
+  const size_t pixels = static_cast<size_t>(w) * h;
+  if (labels_.size() != pixels) {  // sized once per frame size: no allocation per frame
+    labels_.resize(pixels);
+    areas_.reserve(pixels);
+    stack_.reserve(pixels);
+  }
+  std::fill(labels_.begin(), labels_.end(), 0);
+  areas_.clear();
+  const uint8_t* m = mask.ptr<uint8_t>(0);  // continuous: made by Mat::create
+  for (size_t start = 0; start < pixels; ++start) {
+    if (m[start] == 0 || labels_[start] != 0) continue;
+    const int label = static_cast<int>(areas_.size()) + 1;
+    int area = 0;
+    labels_[start] = label;
+    stack_.clear();
+    stack_.push_back(static_cast<int>(start));
+    while (!stack_.empty()) {  // each pixel is labelled when pushed, so pushed once
+      const int k = stack_.back();
+      stack_.pop_back();
+      ++area;
+      const int x = k % w, y = k / w;
+      for (int ny = std::max(y - 1, 0); ny <= std::min(y + 1, h - 1); ++ny) {
+        for (int nx = std::max(x - 1, 0); nx <= std::min(x + 1, w - 1); ++nx) {
+          const int nk = ny * w + nx;
+          if (m[nk] != 0 && labels_[nk] == 0) {
+            labels_[nk] = label;
+            stack_.push_back(nk);
+          }
+        }
+      }
     }
+    areas_.push_back(area);
+  }
+  return static_cast<int>(areas_.size());
+}
+
+void Perception::EraseSmallBlobs(cv::Mat& mask) {
+  uint8_t* m = mask.ptr<uint8_t>(0);
+  for (size_t k = 0; k < labels_.size(); ++k) {
+    if (m[k] != 0 && areas_[labels_[k] - 1] < p_.min_blob_px) m[k] = 0;
   }
 }
 

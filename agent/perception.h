@@ -67,6 +67,10 @@ class Perception {
   static constexpr int kLutSize = 1024;  // a power of two
   uint32_t MatchBits(uint32_t rgb);
   uint32_t Classify(uint32_t rgb) const;
+  // The 8-connected components of `mask`'s non-zero pixels (what cv::connectedComponents
+  // finds, without its per-call allocations): labels_ (0 background, l > 0 the component) and
+  // areas_[l - 1] (its pixels); returns the number of components.
+  int LabelBlobs(const cv::Mat& mask);
   void EraseSmallBlobs(cv::Mat& mask);
 
   std::vector<int> colours_;
@@ -77,7 +81,9 @@ class Perception {
   int lut_used_ = 0;
   std::vector<uint32_t> bits_;  // per pixel of the last frame: its match bits
   std::vector<cv::Mat> masks_;
-  cv::Mat labels_, stats_, centroids_;
+  std::vector<int> labels_;  // LabelBlobs: per pixel, its component (0: none)
+  std::vector<int> areas_;   // per component, its pixels
+  std::vector<int> stack_;   // the flood fill's pixels to visit
 };
 
 }  // namespace bioforage::agent

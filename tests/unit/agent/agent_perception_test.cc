@@ -259,5 +259,43 @@ TEST(PerceptionTest, LookupTableMatchesWholeImageHsv) {
   }
 }
 
+// The blobs are OpenCV's 8-connected components: on random scatters of one colour the blob count
+// and the mask left after the small blobs are erased are those cv::connectedComponentsWithStats
+// gives.
+TEST(PerceptionTest, BlobsAreOpenCvsEightConnectedComponents) {
+  PerceptionParams params;
+  params.min_blob_px = 3;
+  Perception p({config::GREEN}, params);
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 40; ++trial) {
+    SensorData f = Scene();
+    const int density = 5 + trial % 40;  // percent of the pixels
+    cv::Mat want(kH, kW, CV_8U, cv::Scalar(0));
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        if (static_cast<int>(rng() % 100) >= density) continue;
+        Paint(&f, x, x + 1, y, y + 1, Info(config::GREEN).rgb);
+        want.at<uint8_t>(y, x) = 255;
+      }
+    }
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(want, labels, stats, centroids, 8, CV_32S);
+    int kept = 0;
+    for (int l = 1; l < n; ++l) kept += stats.at<int>(l, cv::CC_STAT_AREA) >= params.min_blob_px;
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        const int l = labels.at<int>(y, x);
+        if (l > 0 && stats.at<int>(l, cv::CC_STAT_AREA) < params.min_blob_px) {
+          want.at<uint8_t>(y, x) = 0;
+        }
+      }
+    }
+    Percept out;
+    p.Process(f, &out);
+    EXPECT_EQ(out.blobs[0], kept) << "trial " << trial;
+    EXPECT_EQ(cv::countNonZero(want != p.mask(0)), 0) << "trial " << trial;
+  }
+}
+
 }  // namespace
 }  // namespace bioforage::agent
