@@ -149,7 +149,8 @@ class WorldNode {
       convert::Write(*frames_[r], r, step_.cycle(), finished, step_.frames()[r]);
     }
     if (finished) return;
-    convert::Write(states_, step_.State());
+    step_.State(&state_);
+    convert::Write(states_, state_);
     for (const TargetContactMsg& c : step_.Contacts()) convert::Write(contacts_, c);
   }
 
@@ -181,6 +182,7 @@ class WorldNode {
   topics::Subscription<topics::TargetStateTopic> targets_;
   topics::Publication<topics::TargetContactTopic> contacts_;
   topics::Publication<topics::WorldStateTopic> states_;
+  WorldStateMsg state_;  // kept: written every tick without allocating
   dds::WaitSet waitset_;
   SleepWatch clock_{NowSeconds()};  // after the participant: its start-up is no sleep
 };

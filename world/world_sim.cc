@@ -460,11 +460,16 @@ void WorldSim::Sense(int robot, SensorData* out) const {
     impl_->Ranges(robot, out);
   }
   out->contact = impl_->robots[robot].contact;
-  // Only the robot that retrieves the target has it under its target sensor.
-  const std::vector<int> retrievers = impl_->Retrievers();
-  out->ground_colour = !retrievers.empty() && retrievers.front() == robot
-                           ? static_cast<int>(impl_->config.target(impl_->active_target).colour())
-                           : 0;
+  // Only the robot that retrieves the target has it under its target sensor. A robot off the
+  // disc is none of the retrievers: they are not listed for it (no allocation per robot).
+  double dist = 0;
+  bool retrieves = false;
+  if (impl_->Inside(robot, &dist)) {
+    const std::vector<int> retrievers = impl_->Retrievers();
+    retrieves = !retrievers.empty() && retrievers.front() == robot;
+  }
+  out->ground_colour =
+      retrieves ? static_cast<int>(impl_->config.target(impl_->active_target).colour()) : 0;
 }
 
 std::array<bool, 3> WorldSim::contacts(int robot) const {

@@ -155,14 +155,19 @@ void WorldStep::Sense() {
 
 WorldStateMsg WorldStep::State() const {
   WorldStateMsg ws;
-  ws.tick = sim_.tick();
-  ws.sim_time = sim_.sim_time();
-  ws.active_target = sim_.active_target();
-  for (int r = 0; r < cfg_.robots(); ++r) {
-    ws.robots.push_back(RobotStateMsg{r, sim_.pose(r), sim_.travelled(r), lockstep_.live(r)});
-  }
-  ws.on_target = on_target_;
+  State(&ws);
   return ws;
+}
+
+void WorldStep::State(WorldStateMsg* out) const {
+  out->tick = sim_.tick();
+  out->sim_time = sim_.sim_time();
+  out->active_target = sim_.active_target();
+  out->robots.resize(cfg_.robots());
+  for (int r = 0; r < cfg_.robots(); ++r) {
+    out->robots[r] = RobotStateMsg{r, sim_.pose(r), sim_.travelled(r), lockstep_.live(r)};
+  }
+  out->on_target.assign(on_target_.begin(), on_target_.end());
 }
 
 std::vector<TargetContactMsg> WorldStep::Contacts() const {

@@ -67,6 +67,8 @@ class WorldStep {
   void Sense();
   const std::vector<SensorData>& frames() const { return frames_; }
   WorldStateMsg State() const;
+  // The same into `out`, reusing its vectors (no allocation per tick for a kept message).
+  void State(WorldStateMsg* out) const;
   std::vector<TargetContactMsg> Contacts() const;
   void BeginTick(double now_s);
   // Writes every frame as DIR/robot<N>-tick<K>.png (nothing if dir is empty).
