@@ -106,13 +106,21 @@ uint32_t Crc32(const void* data, size_t size) {
 }
 
 std::string FrameEntry(const record::RecordEntry& entry) {
-  std::string payload;
-  if (!entry.SerializeToString(&payload)) throw std::runtime_error("cannot encode a record entry");
-  std::string frame(kRecordFrameHeader, '\0');
-  std::memcpy(frame.data(), kRecordMagic, 4);
-  PutU32(static_cast<uint32_t>(payload.size()), frame.data() + 4);
-  PutU32(Crc32(payload.data(), payload.size()), frame.data() + 8);
-  return frame + payload;
+  std::string frame;
+  FrameEntry(entry, &frame);
+  return frame;
+}
+
+void FrameEntry(const record::RecordEntry& entry, std::string* out) {
+  const size_t size = entry.ByteSizeLong();
+  out->resize(kRecordFrameHeader + size);
+  char* payload = out->data() + kRecordFrameHeader;
+  if (!entry.SerializeToArray(payload, static_cast<int>(size))) {
+    throw std::runtime_error("cannot encode a record entry");
+  }
+  std::memcpy(out->data(), kRecordMagic, 4);
+  PutU32(static_cast<uint32_t>(size), out->data() + 4);
+  PutU32(Crc32(payload, size), out->data() + 8);
 }
 
 RecordWriter::RecordWriter(const std::string& path, Mode mode) : path_(path) {
@@ -131,7 +139,8 @@ RecordWriter::~RecordWriter() {
 }
 
 void RecordWriter::Write(const record::RecordEntry& entry) {
-  const std::string bytes = FrameEntry(entry);
+  FrameEntry(entry, &frame_);
+  const std::string& bytes = frame_;
   // One write(2) per entry (O_APPEND): a reader, or a crash, sees whole entries but the last.
   const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
   if (n != static_cast<ssize_t>(bytes.size())) {

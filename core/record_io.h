@@ -28,6 +28,8 @@ inline constexpr uint32_t kRecordMaxEntry = 64u << 20;
 uint32_t Crc32(const void* data, size_t size);
 // One entry as it goes into the file: its frame header and its bytes.
 std::string FrameEntry(const record::RecordEntry& entry);
+// The same into `out` (resized; a kept string is reused without allocating once large enough).
+void FrameEntry(const record::RecordEntry& entry, std::string* out);
 
 class RecordWriter {
  public:
@@ -44,6 +46,7 @@ class RecordWriter {
  private:
   std::string path_;
   int fd_ = -1;
+  std::string frame_;  // the last entry's frame, kept: a write allocates nothing
 };
 
 // What ReadRecord read.

@@ -141,8 +141,9 @@ void RunLog::OnTick(int64_t tick, double sim_time, int active_target, int cycle,
                     const std::vector<RobotTick>& robots, bool force_pose) {
   last_robots_ = robots;
   if (replaying_ || (!force_pose && tick % config_.timing().record_pose_every() != 0)) return;
-  record::RecordEntry entry;
-  record::Poses* poses = entry.mutable_poses();
+  // The kept entry: Clear() keeps the robots' messages for the next tick's add_robot().
+  record::Poses* poses = pose_entry_.mutable_poses();
+  poses->Clear();
   poses->set_tick(tick);
   poses->set_sim_time(sim_time);
   poses->set_active_target(active_target);
@@ -156,7 +157,7 @@ void RunLog::OnTick(int64_t tick, double sim_time, int active_target, int cycle,
     p->set_travelled_m(robots[r].travelled_m);
     p->set_alive(robots[r].alive);
   }
-  record_->Write(entry);
+  record_->Write(pose_entry_);
 }
 
 void RunLog::OnRetrieval(const RetrievalEvent& e) {

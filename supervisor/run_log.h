@@ -133,6 +133,7 @@ class RunLog {
   std::FILE* events_ = nullptr;
   std::FILE* cycles_ = nullptr;
   std::unique_ptr<RecordWriter> record_;
+  record::RecordEntry pose_entry_;  // OnTick's entry, kept (no allocation per recorded tick)
   int cycles_completed_ = 0;
   metrics::CycleWindow window_;          // the last kSolutionWindow cycles: solution, S(w)
   metrics::StableSolution stability_;    // the --until-stable rule, as the sequencer applies it

@@ -93,8 +93,10 @@ void SupervisorStep::OnWorldTick(const WorldStateMsg& s, Outputs& out) {
   }
   last_tick_ = s.tick;
   last_sim_time_ = s.sim_time;
-  std::vector<double> travelled(cfg_.robots(), 0.0);
-  std::vector<RobotTick> robots(cfg_.robots());
+  std::vector<double>& travelled = travelled_;
+  std::vector<RobotTick>& robots = robots_;
+  travelled.assign(cfg_.robots(), 0.0);
+  robots.assign(cfg_.robots(), RobotTick{});
   for (const RobotStateMsg& r : s.robots) {
     if (r.robot < 0 || r.robot >= cfg_.robots()) continue;
     travelled[r.robot] = r.travelled_m;

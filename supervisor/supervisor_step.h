@@ -82,6 +82,8 @@ class SupervisorStep {
 
   std::string out_dir_;
   std::vector<bool> alive_;
+  std::vector<double> travelled_;  // OnWorldTick's per-robot scratch, kept (no allocation per tick)
+  std::vector<RobotTick> robots_;
   int64_t last_tick_ = -1;
   double last_sim_time_ = 0.0;
   double last_rw_sim_time_ = 0.0;
