@@ -20,6 +20,7 @@ target_compile_options(bioforage PRIVATE ${BIOFORAGE_WARNINGS})
 # The bare DDS round trip of a tick (ping/pong over our topics), the floor `bioforage bench`
 # measures first; built and installed with it.
 add_executable(bench_pingpong bench_pingpong.cc)
-target_link_libraries(bench_pingpong PRIVATE bioforage_transport bioforage_process)
+target_link_libraries(bench_pingpong PRIVATE bioforage_transport bioforage_process
+                      bioforage_bench_idl)  # the fixed-size frame of the shm trial
 target_compile_options(bench_pingpong PRIVATE ${BIOFORAGE_WARNINGS})
 add_dependencies(bioforage bench_pingpong)

@@ -20,15 +20,10 @@
 extern char** environ;
 
 namespace bioforage {
-namespace {
 
-std::string Errno() { return std::strerror(errno); }
-
-// args[0] itself if it names a path, else the first executable of that name in PATH.
-std::string ResolveProgram(const std::string& name) {
-  if (name.find('/') != std::string::npos) return name;
+std::optional<std::string> FindProgram(const std::string& name) {
   const char* path = std::getenv("PATH");
-  std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
+  const std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
   size_t begin = 0;
   while (begin <= dirs.size()) {
     size_t end = dirs.find(':', begin);
@@ -38,7 +33,17 @@ std::string ResolveProgram(const std::string& name) {
     if (::access(candidate.c_str(), X_OK) == 0) return candidate;
     begin = end + 1;
   }
-  return name;  // exec fails with ENOENT and Spawn says so
+  return std::nullopt;
+}
+
+namespace {
+
+std::string Errno() { return std::strerror(errno); }
+
+// args[0] itself if it names a path, else the first executable of that name in PATH.
+std::string ResolveProgram(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  return FindProgram(name).value_or(name);  // if none, exec fails with ENOENT and Spawn says so
 }
 
 // This process's environment with `extra` set over it.

@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <deque>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +28,9 @@ namespace bioforage {
 int ExitCodeFromStatus(int wait_status);
 // "exit 1", "killed by signal 9", "killed by signal 11 (core dumped)".
 std::string DescribeStatus(int wait_status);
+
+// The first executable called `name` in PATH ("/usr/bin:/bin" if PATH is unset), or nothing.
+std::optional<std::string> FindProgram(const std::string& name);
 
 struct ChildOptions {
   std::string log;            // stdout and stderr go here; empty: inherited from this process

@@ -20,3 +20,8 @@ target_link_libraries(bioforage_transport PUBLIC bioforage_core CycloneDDS::ddsc
                       OpenSSL::Crypto ${CMAKE_DL_LIBS}
                       PRIVATE spdlog::spdlog)
 target_compile_options(bioforage_transport PRIVATE ${BIOFORAGE_WARNINGS})
+
+# bench_pingpong's fixed-size frame (idl/bioforage_bench.idl, the shared-memory trial): not part
+# of the contract; only bench_pingpong links it, with transport/bench_topics.h.
+idlc_generate(TARGET bioforage_bench_idl FILES ${PROJECT_SOURCE_DIR}/idl/bioforage_bench.idl
+              DEFAULT_EXTENSIBILITY final)

@@ -68,8 +68,9 @@ Qos::Qos(const QosSpec& spec) : qos_(dds_create_qos()) {
   }
 }
 
-Participant::DomainUse::DomainUse(dds_domainid_t domain, const NetworkOptions& network)
+Participant::DomainUse::DomainUse(dds_domainid_t domain, const ParticipantOptions& options)
     : domain_(domain) {
+  const NetworkOptions& network = options.network;
   InstallCycloneLogSummary();
   const char* uri = std::getenv("CYCLONEDDS_URI");
   if (uri != nullptr && *uri != '\0') {
@@ -82,7 +83,8 @@ Participant::DomainUse::DomainUse(dds_domainid_t domain, const NetworkOptions& n
   std::lock_guard<std::mutex> lock(reg.mu);
   auto it = reg.domains.find(domain);
   if (it == reg.domains.end()) {
-    const std::string xml = NetworkConfigXml(LoopbackConfigXml(), network);
+    std::string xml = NetworkConfigXml(LoopbackConfigXml(), network);
+    if (options.shared_memory) xml = SharedMemoryConfigXml(xml);
     spdlog::log(network.empty() ? spdlog::level::debug : spdlog::level::info, "DDS domain {}: {}",
                 domain, DescribeNetwork(network));
     const dds_entity_t d = dds_create_domain(domain, xml.c_str());
@@ -136,7 +138,7 @@ dds_entity_t CreateParticipant(dds_domainid_t domain, const ParticipantOptions& 
 
 Participant::Participant(dds_domainid_t domain, const ParticipantOptions& options)
     : domain_(domain),
-      domain_use_(domain, options.network),
+      domain_use_(domain, options),
       participant_(CreateParticipant(domain, options)) {}
 
 Entity MakePublisher(const Participant& participant, const std::string& partition) {

@@ -4,6 +4,7 @@
 #define BIOFORAGE_DDS_H_
 
 #include <dds/dds.h>
+#include <dds/ddsc/dds_loan_api.h>
 
 #include <chrono>
 #include <optional>
@@ -97,6 +98,10 @@ struct ParticipantOptions {
   std::string user_data;
   // DDS Security (transport/security.h): the credentials of one identity; none by default.
   SecurityOptions security;
+  // Cyclone's shared-memory transport (iceoryx) between the participants of this host
+  // (SharedMemoryConfigXml); iceoryx's daemon iox-roudi must run. Off by default; only
+  // bench_pingpong --shm turns it on (docs/performance.md, section 3).
+  bool shared_memory = false;
 };
 
 // Options with the network and security parts set (the mains' one-liner).
@@ -109,7 +114,8 @@ inline ParticipantOptions OnNetwork(NetworkOptions network, SecurityOptions secu
 
 // A domain participant on `domain`. Unless CYCLONEDDS_URI is set, the domain is first created
 // with LoopbackConfigXml(), or with NetworkConfigXml(LoopbackConfigXml(), options.network) when
-// the options name peers or an interface, so nothing leaves loopback by default. The first
+// the options name peers or an interface, so nothing leaves loopback by default (and with
+// SharedMemoryConfigXml over it when options.shared_memory). The first
 // participant of a process on a domain logs which interface and peers it uses (at info when
 // options name peers or an interface, at debug otherwise). Cyclone's own log goes
 // through a sink that summarises repeated warnings (transport/cyclone_log.h). With
@@ -128,7 +134,7 @@ class Participant {
   // is shared by the participants of this process and deleted when the last one goes.
   class DomainUse {
    public:
-    DomainUse(dds_domainid_t domain, const NetworkOptions& network);
+    DomainUse(dds_domainid_t domain, const ParticipantOptions& options);
     ~DomainUse();
     DomainUse(const DomainUse&) = delete;
     DomainUse& operator=(const DomainUse&) = delete;
@@ -176,6 +182,14 @@ class Writer {
   }
   void Write(const T& sample) const {
     Check(dds_write(writer_.handle(), &sample), "write", topic_name_);
+  }
+  // A sample lent by Cyclone in shared memory, to fill and pass to Write (which hands it to the
+  // readers on this host without a copy), or nullptr where Cyclone lends none: shared memory
+  // off (ParticipantOptions::shared_memory) or a type not of fixed size.
+  T* Loan() const {
+    void* sample = nullptr;
+    if (dds_loan_sample(writer_.handle(), &sample) != DDS_RETCODE_OK) return nullptr;
+    return static_cast<T*>(sample);
   }
   // Number of readers currently matched.
   uint32_t MatchedReaders() const {

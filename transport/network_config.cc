@@ -73,6 +73,18 @@ std::string NetworkConfigXml(const std::string& shipped, const NetworkOptions& n
   return ReplaceBlock(ReplaceBlock(shipped, "Interfaces", interfaces), "Peers", peers);
 }
 
+std::string SharedMemoryConfigXml(const std::string& xml) {
+  const size_t end = xml.rfind("</Domain>");
+  if (end == std::string::npos || xml.find("<SharedMemory>") != std::string::npos) {
+    throw std::invalid_argument(
+        "shared-memory config: the Cyclone config has no </Domain> or has a <SharedMemory> block");
+  }
+  return xml.substr(0, end) +
+         "  <SharedMemory>\n      <Enable>true</Enable>\n      <LogLevel>warn</LogLevel>\n    "
+         "</SharedMemory>\n  " +
+         xml.substr(end);
+}
+
 std::string DescribeNetwork(const NetworkOptions& net) {
   if (net.empty()) return "interface lo, peers 127.0.0.1";
   std::string out = "interface " + (net.interface.empty() ? "chosen by Cyclone" : net.interface);

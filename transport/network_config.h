@@ -25,6 +25,13 @@ std::vector<std::string> EffectivePeers(const NetworkOptions& net);
 // lacks either block or a value holds a character that cannot stand in an XML attribute.
 std::string NetworkConfigXml(const std::string& shipped, const NetworkOptions& net);
 
+// `xml` with Cyclone's shared memory (iceoryx) enabled: a <SharedMemory> block (Enable true,
+// LogLevel warn) before its </Domain>. Cyclone 0.10.2 then carries a sample between two
+// processes of this host through iceoryx when its writer's and reader's QoS allow it (keep-last
+// history, volatile or transient-local durability, automatic liveliness); iox-roudi must run.
+// Throws std::invalid_argument when `xml` has no </Domain> or has a <SharedMemory> block.
+std::string SharedMemoryConfigXml(const std::string& xml);
+
 // One line for the log: "interface eth0, peers 10.1.0.2, 10.1.0.1" ("interface lo, peers
 // 127.0.0.1" for the shipped config).
 std::string DescribeNetwork(const NetworkOptions& net);

@@ -57,5 +57,20 @@ TEST(NetworkConfigTest, RejectsValuesThatWouldBreakTheXmlAndAConfigWithoutTheBlo
   EXPECT_THROW(NetworkConfigXml("<CycloneDDS/>", {{"10.0.0.1"}, "", ""}), std::invalid_argument);
 }
 
+TEST(NetworkConfigTest, SharedMemoryAddsTheBlockInsideTheDomainAndKeepsTheRest) {
+  const std::string& shipped = LoopbackConfigXml();
+  const std::string xml = SharedMemoryConfigXml(shipped);
+  const size_t block = xml.find("<SharedMemory>\n      <Enable>true</Enable>");
+  ASSERT_NE(block, std::string::npos) << xml;
+  EXPECT_LT(block, xml.rfind("</Domain>"));
+  EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos) << xml;
+  const std::string tail = shipped.substr(shipped.rfind("</Domain>"));
+  EXPECT_EQ(xml.substr(xml.size() - tail.size()), tail);
+  const size_t end = shipped.rfind("</Domain>");  // all before the shipped </Domain> is kept
+  EXPECT_EQ(xml.substr(0, end), shipped.substr(0, end));
+  EXPECT_THROW(SharedMemoryConfigXml("<CycloneDDS/>"), std::invalid_argument);
+  EXPECT_THROW(SharedMemoryConfigXml(xml), std::invalid_argument);  // not twice
+}
+
 }  // namespace
 }  // namespace bioforage::dds
