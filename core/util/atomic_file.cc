@@ -62,8 +62,8 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
   tmp.Write(text);
   tmp.RenameTo(path);
   // The rename itself survives a crash once the folder is synced (best effort).
-  std::string dir = std::filesystem::path(path).parent_path().string();
-  if (dir.empty()) dir = ".";
+  const std::string parent = std::filesystem::path(path).parent_path().string();
+  const std::string dir = parent.empty() ? std::string(".") : parent;
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {
     ::fsync(dfd);

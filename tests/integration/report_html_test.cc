@@ -249,7 +249,7 @@ TEST_F(ReportHtmlTest, HeadlessChromiumRendersTheRunPage) {
   cv::cvtColor(img, hsv, cv::COLOR_BGR2HSV);
   std::vector<cv::Mat> channels;
   cv::split(hsv, channels);
-  const int saturated = cv::countNonZero(channels[1] > 120 & channels[2] > 80);
+  const int saturated = cv::countNonZero((channels[1] > 120) & (channels[2] > 80));
   EXPECT_GT(saturated, 5000) << "no image content in the screenshot " << shot;
   EXPECT_TRUE(ConsoleErrors(ReadFile(browser_log)).empty())
       << ConsoleErrors(ReadFile(browser_log)).front();

@@ -222,7 +222,9 @@ TEST(BadInputCatalogueTest, EveryBadCampaignSpecNamesItsLine) {
       campaign::ParseCampaign(row.text, "c.textproto", ".", testing::DataDir());
       ADD_FAILURE() << "accepted:\n" << row.text;
     } catch (const ConfigError& e) {
-      if (row.line > 0) EXPECT_EQ(e.line(), row.line) << e.what();
+      if (row.line > 0) {
+        EXPECT_EQ(e.line(), row.line) << e.what();
+      }
       EXPECT_NE(std::string(e.what()).find(row.message), std::string::npos)
           << e.what() << "\nwanted " << row.message;
     }

@@ -150,7 +150,9 @@ TEST_F(WorldRenderTest, ACycleDrawnFromItsOwnPosesIsTheSamePicture) {
   EXPECT_TRUE(viz::LoadDrawnRecord(*record_, viz::CycleRange{1, 0}).poses.empty());
   for (int k = 1; k <= cycles.available; ++k) {
     const viz::DrawnRecord one = viz::LoadDrawnRecord(*record_, viz::CycleRange{k, k});
-    if (k == 1) EXPECT_LT(one.poses.size(), all.poses.size()) << "cycle 2's are left out";
+    if (k == 1) {
+      EXPECT_LT(one.poses.size(), all.poses.size()) << "cycle 2's are left out";
+    }
     const cv::Mat a = viz::DrawCycleEnd(all, cycles, k), b = viz::DrawCycleEnd(one, cycles, k);
     ASSERT_FALSE(a.empty());
     ASSERT_EQ(a.size(), b.size());

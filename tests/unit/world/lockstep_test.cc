@@ -189,11 +189,15 @@ TEST(LockstepTest, BadSampleCatalogue) {
   for (const Row& row : rows) {
     Lockstep l = Joined(2);
     l.BeginTick(5, 0.0);
-    if (row.answered) ASSERT_EQ(l.OnCommand(0, 5, 100, {0.1, 0.1}, 0.0), R::kAccepted);
+    if (row.answered) {
+      ASSERT_EQ(l.OnCommand(0, 5, 100, {0.1, 0.1}, 0.0), R::kAccepted);
+    }
     const int64_t dropped = l.dropped();
     EXPECT_EQ(l.OnCommand(row.robot, row.tick, row.writer, row.speeds, 0.0), row.want) << row.name;
     EXPECT_EQ(l.dropped(), dropped + (row.want == R::kAccepted ? 0 : 1)) << row.name;
-    if (row.answered) EXPECT_DOUBLE_EQ(l.command(0).left, 0.1) << row.name;  // the first holds
+    if (row.answered) {
+      EXPECT_DOUBLE_EQ(l.command(0).left, 0.1) << row.name;  // the first holds
+    }
   }
   // A huge command is accepted by the lockstep, then clamped to the top speed by the world.
   world::WorldSim sim(DefaultExperiment());
