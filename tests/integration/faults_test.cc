@@ -97,10 +97,11 @@ TEST(IntegrationFaultsTest, AKilledWorldRestartedGoesOnFromItsCheckpoint) {
 
 TEST(IntegrationFaultsTest, APausedAgentIsDroppedAndRejoinsWhenContinued) {
   // Paused longer than agent_timeout_s (3 s): the world drops it, then takes it back (enough
-  // cycles that the run, faster without it, is not over before it is found again).
+  // cycles that the run, faster without it, is not over before it is found again: 9 cycles took
+  // 4.3 s on a quiet machine, about the 4 s pause and the rejoin).
   const FaultRun r =
-      RunWithFaults("--robots 3 --cycles 9 --seed 7", "pause agent-2 @cycle 1 for 4s");
-  ExpectContinuous(r, 9);
+      RunWithFaults("--robots 3 --cycles 30 --seed 7", "pause agent-2 @cycle 1 for 4s");
+  ExpectContinuous(r, 30);
   ExpectFaults(r, {"pause:agent-2", "continue:agent-2"});
   size_t dropped = r.world_log.find("agent 2 silent");
   if (dropped == std::string::npos) dropped = r.world_log.find("agent 2 is gone");
