@@ -133,6 +133,7 @@ class RunLog {
   std::FILE* events_ = nullptr;
   std::FILE* cycles_ = nullptr;
   std::unique_ptr<RecordWriter> record_;
+  record::RecordEntry pose_entry_;  // OnTick's entry, kept (no allocation per recorded tick)
   int cycles_completed_ = 0;
   metrics::CycleWindow window_;          // the last kSolutionWindow cycles: solution, S(w)
   metrics::RwTimeMedians rw_times_;      // the first 10 and the last 30 Rw times: their medians
