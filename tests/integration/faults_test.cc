@@ -96,12 +96,14 @@ TEST(IntegrationFaultsTest, AKilledWorldRestartedGoesOnFromItsCheckpoint) {
 }
 
 TEST(IntegrationFaultsTest, APausedAgentIsDroppedAndRejoinsWhenContinued) {
-  // Paused longer than agent_timeout_s (3 s): the world drops it, then takes it back (enough
-  // cycles that the run, faster without it, is not over before it is found again: 9 cycles took
-  // 4.3 s on a quiet machine, about the 4 s pause and the rejoin).
+  // Paused longer than agent_timeout_s (3 s): the world drops it, then takes it back. Paced to
+  // the wall clock (--realtime), so the run's length does not depend on the machine's speed: the
+  // two cycles after the pause last tens of seconds of wall time (a Rw is about 20 s of simulated
+  // time before the robots specialise), against the 4 s pause and the rejoin. As fast as the
+  // processes go, a quiet machine ran 9 cycles in 4.3 s and ended before the rejoin.
   const FaultRun r =
-      RunWithFaults("--robots 3 --cycles 30 --seed 7", "pause agent-2 @cycle 1 for 4s");
-  ExpectContinuous(r, 30);
+      RunWithFaults("--robots 3 --cycles 3 --seed 7 --realtime", "pause agent-2 @cycle 1 for 4s");
+  ExpectContinuous(r, 3);
   ExpectFaults(r, {"pause:agent-2", "continue:agent-2"});
   size_t dropped = r.world_log.find("agent 2 silent");
   if (dropped == std::string::npos) dropped = r.world_log.find("agent 2 is gone");
