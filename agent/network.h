@@ -166,9 +166,9 @@ struct ForagingParams {
   double search_forward_m = 0.0;
   double f_bias = 100.0;  // F fires tonically unless inhibited (by S, IV_x, IO_x)
   double w_inhibit_f = -800.0, tau_s_f = 30.0, tau_inhibit_f = 150.0;
-  // The leave move (retrieval.leave_m, 0.4 by default): after a
-  // retrieval of its own (a target neuron T spikes), the robot drives forward about this far (m;
-  // 0: none) before it searches, so that it is off the disc when it becomes active again. Each T opens a T -> F synapse
+  // The leave move (retrieval.leave_m, 0.4 by default): after a retrieval of its own (a target
+  // neuron T spikes), the robot drives forward about this far (m; 0: none) before it searches,
+  // so that it is off the disc when it becomes active again. Each T opens a T -> F synapse
   // (w_t_f, tau_t_f derived) that holds F firing; F holds S (the search rotation) off meanwhile.
   // F is silent without it when search_forward_m is 0.
   double leave_m = 0.0;

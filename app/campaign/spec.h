@@ -41,7 +41,8 @@ struct Campaign {
   std::string spec_file;
   Spec spec;
   // arena x robots x sequence x alpha (x LTM reading for alpha < 1) x variant x fault x seed,
-  // seed varying fastest
+  // seed varying fastest; with Spec.sequence_per_seed only the seeds i with i mod S equal to the
+  // sequence's index (the paired design)
   std::vector<Run> runs;
 };
 
