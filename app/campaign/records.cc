@@ -10,6 +10,7 @@
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/record_io.h"
+#include "core/util/atomic_file.h"
 
 namespace bioforage::campaign {
 namespace {
@@ -106,6 +107,22 @@ RunRecord ReadRunRecord(const std::string& path) {
   rec.truncated = !whole;
   Arrange(raw, &rec);
   return rec;
+}
+
+bool CompactRecord(const std::string& path) {
+  std::string kept;
+  bool dropped = false;
+  const bool whole = ReadRecord(path, [&](const record::RecordEntry& entry) {
+    const auto kind = entry.entry_case();
+    if (kind == record::RecordEntry::kPoses || kind == record::RecordEntry::kRetrieval) {
+      dropped = true;
+    } else {
+      kept += FrameEntry(entry);
+    }
+  });
+  if (!whole) throw std::runtime_error(path + ": a truncated record is not compacted");
+  if (dropped) WriteFileAtomically(path, kept);
+  return dropped;
 }
 
 bool IsComplete(const RunRecord& record) {

@@ -1,5 +1,5 @@
-// What the report and the resume logic read from a run's binary record (run.pb), and whether a
-// run folder holds a complete run.
+// What the report and the resume logic read from a run's binary record (run.pb), whether a run
+// folder holds a complete run, and the record compacted to what they read.
 #ifndef BIOFORAGE_APP_CAMPAIGN_RECORDS_H_
 #define BIOFORAGE_APP_CAMPAIGN_RECORDS_H_
 
@@ -41,6 +41,12 @@ RunRecord ReadRunRecord(const std::string& path);
 
 // True if the record has its End with every cycle asked for, or was ended by max_sim_time_s.
 bool IsComplete(const RunRecord& record);
+
+// Rewrites the complete record at `path` without its pose and retrieval entries (what
+// Spec.compact_records drops; everything ReadRunRecord reads stays, in order), through a temporary
+// file renamed over it. Returns false, leaving the file alone, if it has no such entries already.
+// Throws std::runtime_error if it cannot be read or written.
+bool CompactRecord(const std::string& path);
 
 enum class RunState {
   kMissing,   // no run.pb (never started)

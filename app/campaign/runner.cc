@@ -177,6 +177,17 @@ class Runner {
     return kExitOk;
   }
 
+  // Spec.compact_records: a complete run's record without its poses and retrievals (a failure
+  // to rewrite it leaves the full record, which reads the same).
+  void CompactIfAsked(const std::string& run_dir) const {
+    if (!campaign_.spec.compact_records()) return;
+    try {
+      CompactRecord((fs::path(run_dir) / "run.pb").string());
+    } catch (const std::exception& e) {
+      spdlog::warn("{}", e.what());
+    }
+  }
+
   // One row per run of the shard: complete ones keep what an earlier session measured.
   void LoadRows() {
     const std::vector<size_t> indices = ShardIndices(campaign_.runs.size(), o_.shard);
@@ -194,6 +205,7 @@ class Runner {
           row.start_unix_s = CsvNumber(it->second, "start_unix_s", 0);
           row.end_unix_s = CsvNumber(it->second, "end_unix_s", 0);
         }
+        CompactIfAsked(run_dir);
         LoadRowRecord(run_dir, &row);
         if (row.has_metrics && row.metrics.cycles < row.run->cycles) {
           row.status = row.stalled ? RunStatus::kStalled : RunStatus::kMaxSimTime;
@@ -296,6 +308,7 @@ class Runner {
          ((row.exit_code == kExitMaxSimTime || row.exit_code == kExitStalled) && by_time));
     const RunStatus early = row.stalled ? RunStatus::kStalled : RunStatus::kMaxSimTime;
     row.status = ok ? (by_time ? early : RunStatus::kOk) : RunStatus::kFailed;
+    if (ok) CompactIfAsked(run_dir);
     if (!ok) any_failed_ = true;
     slot.child = Child();  // reaps it and whatever is left of its group
     --running_;
