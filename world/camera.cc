@@ -9,13 +9,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/colours.h"
+#include "world/raster.h"
 
 namespace bioforage::world {
 namespace {
 
 constexpr double kNearM = 0.02;    // near clipping plane, m in front of the camera
 constexpr double kGuardPx = 2.0;   // polygons are clipped this far outside the image
-constexpr int kShift = 4;          // fixed-point fraction bits handed to OpenCV
+constexpr int kShift = 4;          // fixed-point fraction bits of the projected vertices
 constexpr int kDiscVertices = 32;  // a target disc is drawn as this regular polygon
 constexpr int kMaxPoly = 48;       // vertices of a polygon after clipping (4 + 5 or 32 + 5)
 
@@ -141,8 +142,8 @@ namespace {
 // polygon thinner than a pixel still covers the pixels it passes through.
 class Painter {
  public:
-  Painter(cv::Mat* img, double fx, double cx, double cy)
-      : img_(img), fx_(fx), cx_(cx), cy_(cy), w_(img->cols), h_(img->rows) {}
+  Painter(uint8_t* rgb, int width, int height, double fx, double cx, double cy)
+      : raster_(rgb, width, height), fx_(fx), cx_(cx), cy_(cy), w_(width), h_(height) {}
 
   void Fill(const Poly& poly, const std::array<uint8_t, 3>& rgb, bool outline) {
     Poly a, b;
@@ -156,26 +157,23 @@ class Painter {
     if (b.n < 3) return;
     ClipPlane(b, 0, -fx_, h_ - cy_ + kGuardPx, 0, &a);  // bottom edge
     if (a.n < 3) return;
-    std::array<cv::Point, kMaxPoly> pts;
+    std::array<FixedPoint, kMaxPoly> pts;
     constexpr double kScale = 1 << kShift;
     for (int i = 0; i < a.n; ++i) {
       const double u = cx_ + fx_ * a.v[i].x / a.v[i].z;
       const double v = cy_ + fx_ * a.v[i].y / a.v[i].z;
-      // OpenCV puts pixel centres at integer coordinates; ours are at i + 0.5.
-      pts[i] = cv::Point(static_cast<int>(std::lround((u - 0.5) * kScale)),
-                         static_cast<int>(std::lround((v - 0.5) * kScale)));
+      // The raster (as OpenCV) puts pixel centres at integer coordinates; ours are at i + 0.5.
+      pts[i] = {static_cast<int>(std::lround((u - 0.5) * kScale)),
+                static_cast<int>(std::lround((v - 0.5) * kScale))};
     }
-    const cv::Scalar colour(rgb[0], rgb[1], rgb[2]);
-    cv::fillConvexPoly(*img_, pts.data(), a.n, colour, cv::LINE_8, kShift);
-    if (outline) {
-      const cv::Point* p = pts.data();
-      const int n = a.n;
-      cv::polylines(*img_, &p, &n, 1, true, colour, 1, cv::LINE_8, kShift);
-    }
+    // Pixel for pixel cv::fillConvexPoly and cv::polylines (LINE_8, kShift), without their
+    // allocations. The outline repaints the edges the fill drew first, as OpenCV does.
+    raster_.FillConvex(pts.data(), a.n, kShift, rgb);
+    if (outline) raster_.Outline(pts.data(), a.n, kShift, rgb);
   }
 
  private:
-  cv::Mat* img_;
+  RgbRaster raster_;
   double fx_, cx_, cy_;
   int w_, h_;
 };
@@ -184,14 +182,12 @@ class Painter {
 
 void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target,
                     uint8_t* rgb) const {
-  cv::Mat img(height_, width_, CV_8UC3, rgb);
   const Pose2 me = (self >= 0 && self < static_cast<int>(poses.size())) ? poses[self] : Pose2{};
   const Frame fr = MakeFrame(me);
 
   // Sky above the horizon, floor below: rows whose centre looks above the horizontal.
   const double horizon = cy_ - fx_ * std::tan(tilt_rad_);
   const int sky_rows = std::clamp(static_cast<int>(std::ceil(horizon - 0.5)), 0, height_);
-  // (A plain loop: cv::Mat::setTo allocates a scratch buffer on each call.)
   const auto paint_rows = [&](int r0, int r1, const std::array<uint8_t, 3>& c) {
     for (uint8_t *p = rgb + 3 * r0 * width_, *end = rgb + 3 * r1 * width_; p < end; p += 3) {
       p[0] = c[0];
@@ -202,7 +198,7 @@ void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target
   paint_rows(0, sky_rows, kSkyRgb);
   paint_rows(sky_rows, height_, kFloorRgb);
 
-  Painter painter(&img, fx_, cx_, cy_);
+  Painter painter(rgb, width_, height_, fx_, cx_, cy_);
   Poly poly;
 
   // Walls: the inner faces of a convex arena seen from inside never hide one another, and they

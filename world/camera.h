@@ -1,6 +1,7 @@
 // The robot's forward camera: a pinhole camera on the robot's front edge, rendered by projecting
-// the few shapes of the scene (walls, other robots, the active target's disc) with OpenCV's
-// polygon filling. No ray is cast per pixel. See docs/world.md for the model.
+// the few shapes of the scene (walls, other robots, the active target's disc) and filling them
+// (world/raster.h: OpenCV's polygon filling, pixel for pixel, without its allocations). No ray is
+// cast per pixel. See docs/world.md for the model.
 #ifndef BIOFORAGE_WORLD_CAMERA_H_
 #define BIOFORAGE_WORLD_CAMERA_H_
 

@@ -1,13 +1,18 @@
 // The world's state for the supervisor goes into a message the node keeps: filling it again
-// allocates nothing. (The camera still allocates inside OpenCV: cv::fillConvexPoly and
-// cv::polylines copy their points into a std::vector<Point2l> even in their pointer overloads;
-// docs/performance.md, section 4.) This binary counts every malloc / calloc / realloc
-// (tests/util/count_allocations.h).
+// allocates nothing. The camera renders a frame without allocating: its polygons are filled by
+// world/raster.h, not by OpenCV's cv::fillConvexPoly and cv::polylines, which copy their points
+// into a std::vector<Point2l> on every call (docs/performance.md, section 4). This binary counts
+// every malloc / calloc / realloc (tests/util/count_allocations.h).
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <vector>
+
+#include "core/colours.h"
 #include "core/config.h"
 #include "tests/unit/world/two_robots.h"
 #include "tests/util/count_allocations.h"
+#include "world/camera.h"
 #include "world/world_step.h"
 
 namespace bioforage::world {
@@ -36,6 +41,29 @@ TEST(WorldStepAllocationTest, StateIntoAKeptMessageAllocatesNothing) {
   const WorldStateMsg fresh = w.State();
   EXPECT_EQ(fresh.robots.size(), kept.robots.size());
   EXPECT_EQ(fresh.robots[1].pose.x, kept.robots[1].pose.x);
+}
+
+TEST(WorldStepAllocationTest, CameraRendersWithoutAllocating) {
+  const config::Experiment cfg = TwoRobots();
+  const Camera camera(cfg);
+  // Robot 0 looks along +x at robot 2 and, beyond it, robot 1 on the blue disc (active target
+  // 0): walls, robots and the disc (filled and outlined) are all drawn.
+  const std::vector<Pose2> poses = {{-1.0, 0.0, 0.0}, {0.55, 0.3, 1.0}, {-0.2, -0.15, 0.5}};
+  std::vector<uint8_t> rgb(static_cast<size_t>(camera.width()) * camera.height() * 3);
+  camera.Render(poses, 0, 0, rgb.data());  // warm-up
+  const long before = Allocations();
+  for (int i = 0; i < 20; ++i) camera.Render(poses, i % 3, 0, rgb.data());
+  EXPECT_EQ(Allocations() - before, 0);
+  camera.Render(poses, 0, 0, rgb.data());
+  const auto shows = [&](const std::array<uint8_t, 3>& c) {
+    for (size_t i = 0; i < rgb.size(); i += 3) {
+      if (rgb[i] == c[0] && rgb[i + 1] == c[1] && rgb[i + 2] == c[2]) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(shows(kWallRgb));
+  EXPECT_TRUE(shows(kRobotRgb));
+  EXPECT_TRUE(shows(Info(config::BLUE).rgb));
 }
 
 }  // namespace
