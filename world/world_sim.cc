@@ -187,12 +187,13 @@ struct WorldSim::Impl {
     retrieval.Activate(OnDisc());
   }
 
-  // Whether each robot's centre is on the active disc now.
-  std::vector<bool> OnDisc() const {
-    std::vector<bool> on(robots.size(), false);
+  // Whether each robot's centre is on the active disc now (into a kept vector: no allocation
+  // per tick).
+  const std::vector<bool>& OnDisc() {
+    on_disc.resize(robots.size());
     double d = 0;
-    for (size_t i = 0; i < robots.size(); ++i) on[i] = Inside(static_cast<int>(i), &d);
-    return on;
+    for (size_t i = 0; i < robots.size(); ++i) on_disc[i] = Inside(static_cast<int>(i), &d);
+    return on_disc;
   }
 
   // ORs into each robot's contact flags the manifold points touching it, classified by the
@@ -313,6 +314,7 @@ struct WorldSim::Impl {
   config::Experiment config;
   world::Camera camera;
   RetrievalRule retrieval;
+  std::vector<bool> on_disc;  // OnDisc()'s
   double half_length = 0, half_width = 0, dt = 0;
   int64_t tick = 0;
   int active_target = -1;

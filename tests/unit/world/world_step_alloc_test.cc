@@ -13,6 +13,7 @@
 #include "tests/unit/world/two_robots.h"
 #include "tests/util/count_allocations.h"
 #include "world/camera.h"
+#include "world/world_sim.h"
 #include "world/world_step.h"
 
 namespace bioforage::world {
@@ -41,6 +42,19 @@ TEST(WorldStepAllocationTest, StateIntoAKeptMessageAllocatesNothing) {
   const WorldStateMsg fresh = w.State();
   EXPECT_EQ(fresh.robots.size(), kept.robots.size());
   EXPECT_EQ(fresh.robots[1].pose.x, kept.robots[1].pose.x);
+}
+
+// A physics step (Bullet, the contacts, who is on the active disc) allocates nothing once the
+// world is running; robot 1 stands on the active disc, robot 0 drives.
+TEST(WorldStepAllocationTest, APhysicsStepAllocatesNothing) {
+  const config::Experiment cfg = TwoRobots();
+  WorldSim sim(cfg);
+  sim.SetActiveTarget(0);
+  sim.SetCommand(0, WheelSpeeds{0.1, 0.12});
+  for (int i = 0; i < 5; ++i) sim.Step();  // warm-up: Bullet sizes its pools
+  const long before = Allocations();
+  for (int i = 0; i < 50; ++i) sim.Step();
+  EXPECT_EQ(Allocations() - before, 0);
 }
 
 TEST(WorldStepAllocationTest, CameraRendersWithoutAllocating) {
