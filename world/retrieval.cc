@@ -30,10 +30,8 @@ bool RetrievalRule::armed(int robot) const {
 }
 
 std::vector<int> RetrievalRule::Retrievers(std::vector<OnDisc> on_disc) const {
-  std::erase_if(on_disc, [&](const OnDisc& o) { return !o.able || !armed(o.robot); });
-  std::sort(on_disc.begin(), on_disc.end(), [](const OnDisc& a, const OnDisc& b) {
-    return a.distance_m != b.distance_m ? a.distance_m < b.distance_m : a.robot < b.robot;
-  });
+  std::erase_if(on_disc, [&](const OnDisc& o) { return !Allows(o); });
+  std::sort(on_disc.begin(), on_disc.end(), &RetrievalRule::Precedes);
   std::vector<int> ids;
   ids.reserve(on_disc.size());
   for (const OnDisc& o : on_disc) ids.push_back(o.robot);

@@ -45,6 +45,13 @@ class RetrievalRule {
   // Whether the rule lets `robot` retrieve the active target if it is on its disc.
   bool armed(int robot) const;
 
+  // Whether the rule lets robot o.robot, on the disc, retrieve the target: able and armed.
+  bool Allows(const OnDisc& o) const { return o.able && armed(o.robot); }
+  // The retrieval order of two robots the rule allows: nearer the centre first, ties by lower id.
+  static bool Precedes(const OnDisc& a, const OnDisc& b) {
+    return a.distance_m != b.distance_m ? a.distance_m < b.distance_m : a.robot < b.robot;
+  }
+
   // Of the robots on the disc, those that may retrieve the target, nearest first (ties by lower
   // id): the first retrieves it.
   std::vector<int> Retrievers(std::vector<OnDisc> on_disc) const;

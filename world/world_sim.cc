@@ -152,7 +152,7 @@ struct WorldSim::Impl {
   void Step() {
     // The robot that retrieved the target at the last tick (if it is still active: a sequence
     // may activate the same target again) must leave it before it retrieves it again.
-    if (const std::vector<int> r = Retrievers(); !r.empty()) retrieval.Retrieved(r.front());
+    if (const int r = FirstRetriever(); r >= 0) retrieval.Retrieved(r);
     const config::Robot& rc = config.robot();
     const double max_dv = rc.max_wheel_accel_mps2() * dt;
     for (Robot& r : robots) r.contact = {false, false, false};
@@ -309,6 +309,20 @@ struct WorldSim::Impl {
     return retrieval.Retrievers(std::move(on));
   }
 
+  // The first of Retrievers(), -1 if none: the robot that retrieves the active target now,
+  // found without listing the others (no allocation per tick).
+  int FirstRetriever() const {
+    RetrievalRule::OnDisc best{-1, 0, false};
+    double d = 0;
+    for (size_t i = 0; i < robots.size(); ++i) {
+      const int r = static_cast<int>(i);
+      if (!Inside(r, &d)) continue;
+      const RetrievalRule::OnDisc on{r, d, robots[i].enabled};
+      if (retrieval.Allows(on) && (best.robot < 0 || RetrievalRule::Precedes(on, best))) best = on;
+    }
+    return best.robot;
+  }
+
   bool Valid(int robot) const { return robot >= 0 && robot < static_cast<int>(robots.size()); }
 
   config::Experiment config;
@@ -462,14 +476,9 @@ void WorldSim::Sense(int robot, SensorData* out) const {
     impl_->Ranges(robot, out);
   }
   out->contact = impl_->robots[robot].contact;
-  // Only the robot that retrieves the target has it under its target sensor. A robot off the
-  // disc is none of the retrievers: they are not listed for it (no allocation per robot).
+  // Only the robot that retrieves the target has it under its target sensor.
   double dist = 0;
-  bool retrieves = false;
-  if (impl_->Inside(robot, &dist)) {
-    const std::vector<int> retrievers = impl_->Retrievers();
-    retrieves = !retrievers.empty() && retrievers.front() == robot;
-  }
+  const bool retrieves = impl_->Inside(robot, &dist) && impl_->FirstRetriever() == robot;
   out->ground_colour =
       retrieves ? static_cast<int>(impl_->config.target(impl_->active_target).colour()) : 0;
 }
