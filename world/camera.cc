@@ -138,14 +138,15 @@ bool Camera::Project(const Pose2& robot, double x, double y, double z, double* u
 namespace {
 
 // Clips a camera-space polygon to the view frustum (near plane and the four image edges plus a
-// guard band), projects it and fills it; with `outline`, also draws its boundary so that a
-// polygon thinner than a pixel still covers the pixels it passes through.
+// guard band), projects it and fills it, its boundary included (RgbRaster::FillConvex draws the
+// edges first, as OpenCV's fillConvexPoly does), so that a polygon thinner than a pixel still
+// covers the pixels it passes through.
 class Painter {
  public:
   Painter(uint8_t* rgb, int width, int height, double fx, double cx, double cy)
       : raster_(rgb, width, height), fx_(fx), cx_(cx), cy_(cy), w_(width), h_(height) {}
 
-  void Fill(const Poly& poly, const std::array<uint8_t, 3>& rgb, bool outline) {
+  void Fill(const Poly& poly, const std::array<uint8_t, 3>& rgb) {
     Poly a, b;
     ClipPlane(poly, 0, 0, 1, -kNearM, &a);
     if (a.n < 3) return;
@@ -166,10 +167,10 @@ class Painter {
       pts[i] = {static_cast<int>(std::lround((u - 0.5) * kScale)),
                 static_cast<int>(std::lround((v - 0.5) * kScale))};
     }
-    // Pixel for pixel cv::fillConvexPoly and cv::polylines (LINE_8, kShift), without their
-    // allocations. The outline repaints the edges the fill drew first, as OpenCV does.
+    // Pixel for pixel cv::fillConvexPoly (LINE_8, kShift), without its allocations. (The disc
+    // was also outlined with cv::polylines once: the same edges the fill draws, in the same
+    // colour, so that second pass changed no pixel.)
     raster_.FillConvex(pts.data(), a.n, kShift, rgb);
-    if (outline) raster_.Outline(pts.data(), a.n, kShift, rgb);
   }
 
  private:
@@ -209,7 +210,7 @@ void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target
     poly.v[1] = fr.ToCam({w.x1, w.y1, 0.0});
     poly.v[2] = fr.ToCam({w.x1, w.y1, wall_height_});
     poly.v[3] = fr.ToCam({w.x0, w.y0, wall_height_});
-    painter.Fill(poly, kWallRgb, false);
+    painter.Fill(poly, kWallRgb);
   }
 
   // Other robots far to near, with the active target's disc (on the floor) drawn after the
@@ -247,7 +248,7 @@ void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target
       const double a = 2.0 * std::numbers::pi * k / kDiscVertices;
       poly.v[k] = fr.ToCam({disc->x + disc->r * std::cos(a), disc->y + disc->r * std::sin(a), 0.0});
     }
-    painter.Fill(poly, disc->rgb, true);
+    painter.Fill(poly, disc->rgb);
     disc_drawn = true;
   };
 
@@ -279,12 +280,12 @@ void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target
       poly.v[1] = lo[k1];
       poly.v[2] = hi[k1];
       poly.v[3] = hi[k];
-      painter.Fill(poly, kRobotRgb, false);
+      painter.Fill(poly, kRobotRgb);
     }
     if (fr.c.z > robot_height_) {
       poly.n = 4;
       for (int k = 0; k < 4; ++k) poly.v[k] = hi[k];
-      painter.Fill(poly, kRobotRgb, false);
+      painter.Fill(poly, kRobotRgb);
     }
   }
   if (!disc_drawn) draw_disc();

@@ -61,7 +61,7 @@ TEST(WorldStepAllocationTest, CameraRendersWithoutAllocating) {
   const config::Experiment cfg = TwoRobots();
   const Camera camera(cfg);
   // Robot 0 looks along +x at robot 2 and, beyond it, robot 1 on the blue disc (active target
-  // 0): walls, robots and the disc (filled and outlined) are all drawn.
+  // 0): walls, robots and the disc (filled, its boundary included) are all drawn.
   const std::vector<Pose2> poses = {{-1.0, 0.0, 0.0}, {0.55, 0.3, 1.0}, {-0.2, -0.15, 0.5}};
   std::vector<uint8_t> rgb(static_cast<size_t>(camera.width()) * camera.height() * 3);
   camera.Render(poses, 0, 0, rgb.data());  // warm-up
