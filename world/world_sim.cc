@@ -58,6 +58,9 @@ struct WorldSim::Impl {
     bool present = true;  // in the arena (its body in the Bullet world)
     double travelled = 0.0;
     std::array<bool, 3> contact{};
+    // Touching something behind (a contact beyond 135 deg of the heading) at the last substep:
+    // no sensor reports it; the drive loses its reverse part (see Step).
+    bool behind = false;
   };
 
   explicit Impl(const config::Experiment& cfg)
@@ -162,7 +165,11 @@ struct WorldSim::Impl {
         const WheelSpeeds want = r.enabled ? r.command : WheelSpeeds{};
         r.wheels.left += std::clamp(want.left - r.wheels.left, -max_dv, max_dv);
         r.wheels.right += std::clamp(want.right - r.wheels.right, -max_dv, max_dv);
-        const double v = 0.5 * (r.wheels.left + r.wheels.right);
+        // A body cannot be driven backward through what touches its rear: the wheels skid and
+        // only the turn is left (without this a robot backed flush against a wall stays pinned
+        // there, unable to turn about its centre; docs/world.md, "Robots").
+        double v = 0.5 * (r.wheels.left + r.wheels.right);
+        if (r.behind && v < 0) v = 0;
         const double w = (r.wheels.right - r.wheels.left) / rc.wheel_base_m();
         const double theta = poses[i].theta;
         r.body->setLinearVelocity(btVector3(v * std::cos(theta), v * std::sin(theta), 0));
@@ -173,6 +180,7 @@ struct WorldSim::Impl {
         const Pose2 p = BodyPose(*robots[i].body);
         robots[i].travelled += std::hypot(p.x - poses[i].x, p.y - poses[i].y);
         poses[i] = p;
+        robots[i].behind = false;
       }
       CollectContacts();
     }
@@ -199,8 +207,9 @@ struct WorldSim::Impl {
   // ORs into each robot's contact flags the manifold points touching it, classified by the
   // bearing, in the robot's frame, of the contact normal pointing from the robot toward what it
   // touches: within 45 deg of the heading -> C_C, 45 to 135 deg to the left -> C_L, to the right
-  // -> C_R, behind (beyond 135 deg) -> none. The normal, unlike the point, is unambiguous at the
-  // body's corners, where face-to-face contacts put their points.
+  // -> C_R, behind (beyond 135 deg) -> no sensor (Robot::behind, for the drive). The normal,
+  // unlike the point, is unambiguous at the body's corners, where face-to-face contacts put
+  // their points.
   void CollectContacts() {
     btDispatcher* d = world.getDispatcher();
     const int count = d->getNumManifolds();
@@ -232,6 +241,8 @@ struct WorldSim::Impl {
       flags[kLeft] = true;
     } else if (bearing < 0 && bearing >= -kSide) {
       flags[kRight] = true;
+    } else {
+      robots[robot].behind = true;
     }
   }
 
@@ -396,6 +407,7 @@ void WorldSim::SetPresent(int robot, bool present) {
   r.command = WheelSpeeds{};
   r.wheels = WheelSpeeds{};
   r.contact = {false, false, false};
+  r.behind = false;
   r.body->setLinearVelocity(btVector3(0, 0, 0));
   r.body->setAngularVelocity(btVector3(0, 0, 0));
   if (present) {

@@ -4,11 +4,14 @@
 // bioforage agent, it is that robot's agent and the world obeys its motor commands.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <chrono>
 #include <string>
 #include <vector>
 
 #include "core/config.h"
+#include "core/exit_codes.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage {
@@ -44,18 +47,24 @@ TEST(InteropTest, FastDdsReadsWorldStateRwTargetStateAndFrames) {
                                       "--arena-x", std::to_string(cfg.arena().width_m() / 2),
                                       "--arena-y", std::to_string(cfg.arena().height_m() / 2)}),
                     peer_log);
+  // A run far longer than the peer needs (a 3-cycle run lasts about a second here, less than
+  // Fast DDS's discovery may take on a loaded machine): the test interrupts it once the peer is
+  // done.
   const std::string run_log = dir.path() + "/run.log";
-  auto run = Start({BinDir() + "/bioforage", "run", "--robots", "3", "--cycles", "3", "--seed", "5",
-                    "--domain", std::to_string(domain), "--quiet", "--out", dir.path() + "/out"},
+  auto run = Start({BinDir() + "/bioforage", "run", "--robots", "3", "--cycles", "1000", "--seed",
+                    "5", "--max-sim-time", "1000000", "--domain", std::to_string(domain),
+                    "--quiet", "--out", dir.path() + "/out"},
                    run_log);
   ASSERT_TRUE(peer.Wait(seconds(200))) << "the peer did not finish\n" << ReadFile(peer_log);
+  ASSERT_TRUE(run.Running()) << "the run ended before the peer\n" << ReadFile(run_log);
+  run.Signal(SIGINT);
   EXPECT_EQ(peer.exit_code(), 0) << ReadFile(peer_log);
   const std::string log = ReadFile(peer_log);
   EXPECT_NE(log.find("image 64 x 32 (6144 bytes)"), std::string::npos) << log;
   EXPECT_NE(log.find("type bioforage::msg::WorldState"), std::string::npos) << log;
   EXPECT_NE(log.find("all bound to 127.0.0.1"), std::string::npos) << log;
-  ASSERT_TRUE(run.Wait(seconds(200))) << ReadFile(run_log);
-  EXPECT_EQ(run.exit_code(), 0) << ReadFile(run_log);
+  ASSERT_TRUE(run.Wait(seconds(60))) << ReadFile(run_log);
+  EXPECT_EQ(run.exit_code(), kExitSigint) << ReadFile(run_log);
 }
 
 TEST(InteropTest, WorldObeysAFastDdsAgentsMotorCommands) {

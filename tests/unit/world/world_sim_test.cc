@@ -186,6 +186,25 @@ TEST(WorldSimTest, ACollisionStopsTheRobotAtTheWall) {
   EXPECT_NEAR(sim.travelled(0), 0.35, 0.01);
 }
 
+// Backed flush against a wall (its rear face on the wall's inner face, x + 0.15 = 1.5), a robot
+// whose command reverses while it turns loses the reverse part: it turns out of the wall instead
+// of staying pinned (a turn about its centre would push a rear corner into the wall while its
+// velocity pushes it in). No sensor reports the contact behind.
+TEST(WorldSimTest, FlushAgainstAWallBehindAReversingTurnStillTurns) {
+  // The pose a stalled run of the paper campaign ended in (A1-r4-BYVR-a1.0-s10, robot 0 from
+  // tick 52160 on: x = 1.350, heading pi), pushed into the wall by its own reversing.
+  WorldSim sim(Arena({{1.0, -0.5, 180.0}}));
+  sim.Place(0, Pose2{1.5 - kLength / 2, -0.589, kPi}, WheelSpeeds{}, 0);
+  sim.SetCommand(0, {-0.05, -0.25});  // what a back-off asks for: reverse, turning clockwise
+  for (int i = 0; i < 40; ++i) sim.Step();
+  const Pose2 p = sim.pose(0);
+  EXPECT_GT(std::abs(std::remainder(p.theta - kPi, 2 * kPi)), 0.5) << p.theta;  // turned
+  const double extent = kLength / 2 * std::abs(std::cos(p.theta)) +
+                        kWidth / 2 * std::abs(std::sin(p.theta));
+  EXPECT_LT(p.x + extent, 1.5 + 0.005);  // and is still inside
+  EXPECT_EQ(sim.contacts(0), (std::array<bool, 3>{false, false, false}));
+}
+
 TEST(WorldSimTest, AFastRobotDoesNotPassThroughTheWall) {
   // 3 m/s is 3.75 cm per substep against a 5 cm wall.
   WorldSim sim(
