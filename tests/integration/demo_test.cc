@@ -1,6 +1,6 @@
 // The demo's promise: the embedded default, run with --until-stable, ends "stable" before its
 // cap, its closing summary names a solution in the paper's notation, and summary.json and the
-// record say when that solution emerged. One real run (about 96 Rw cycles, half a minute here).
+// record say when that solution emerged. One real run (60 Rw cycles, 20 s here).
 #include <gtest/gtest.h>
 
 #include <filesystem>
