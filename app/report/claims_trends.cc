@@ -285,8 +285,8 @@ void Plateau(ClaimContext& x) {
                    "the late Rw time (mean of the last min(w, cycles / 2) cycles) per group size",
                    "agrees if it falls with every added robot and stays above 2 s (a real "
                    "foraging time) in every such arena, partly if it falls but reaches 2 s or "
-                   "below, or falls in some arenas only, no if it never falls; not tested "
-                   "without two group sizes in one arena");
+                   "below, or falls with some added robots or in some arenas only, no if it "
+                   "never falls; not tested without two group sizes in one arena");
   int full = 0, falls = 0, tested = 0;
   for (const std::string& arena : x.ax.arenas) {
     std::vector<std::pair<int, double>> plateau;
@@ -298,17 +298,21 @@ void Plateau(ClaimContext& x) {
     }
     if (plateau.size() < 2) continue;
     ++tested;
-    bool falling = true, positive = true;
+    bool falling = true, fell = false, positive = true;
     std::string line;
     for (size_t i = 0; i < plateau.size(); ++i) {
-      if (i > 0 && !(plateau[i].second < plateau[i - 1].second)) falling = false;
+      if (i > 0) {
+        const bool falls_here = plateau[i].second < plateau[i - 1].second;
+        falling = falling && falls_here;
+        fell = fell || falls_here;
+      }
       if (!(plateau[i].second > 2.0)) positive = false;
       line += (i ? ", " : "") + std::to_string(plateau[i].first) + " robots " +
               Num(plateau[i].second, 1) + " s";
       c.values[arena][std::to_string(plateau[i].first)] = plateau[i].second;
     }
     full += falling && positive;
-    falls += falling;
+    falls += fell;
     ClaimContext::AddToFigure(c, arena + ": " + line);
   }
   if (tested == 0) {

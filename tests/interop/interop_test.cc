@@ -3,7 +3,6 @@
 // target state and one robot's frames of a `bioforage run`; and, in a run where one robot has no
 // bioforage agent, it is that robot's agent and the world obeys its motor commands.
 #include <gtest/gtest.h>
-
 #include <signal.h>
 
 #include <chrono>
@@ -52,8 +51,8 @@ TEST(InteropTest, FastDdsReadsWorldStateRwTargetStateAndFrames) {
   // done.
   const std::string run_log = dir.path() + "/run.log";
   auto run = Start({BinDir() + "/bioforage", "run", "--robots", "3", "--cycles", "1000", "--seed",
-                    "5", "--max-sim-time", "1000000", "--domain", std::to_string(domain),
-                    "--quiet", "--out", dir.path() + "/out"},
+                    "5", "--max-sim-time", "1000000", "--domain", std::to_string(domain), "--quiet",
+                    "--out", dir.path() + "/out"},
                    run_log);
   ASSERT_TRUE(peer.Wait(seconds(200))) << "the peer did not finish\n" << ReadFile(peer_log);
   ASSERT_TRUE(run.Running()) << "the run ended before the peer\n" << ReadFile(run_log);

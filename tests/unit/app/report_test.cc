@@ -4,6 +4,7 @@
 // No Python runs here (tests/integration/report_test.cc draws the plots).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -370,6 +371,25 @@ TEST_F(ReportTest, ClaimsAreComputedFromTheRuns) {
   EXPECT_EQ(js.at("format"), "bioforage-claims/1");
   EXPECT_EQ(js.at("claims").size(), claims.size());
   EXPECT_EQ(js.at("claims")[0].at("id"), claims[0].id);
+}
+
+// The plateau claim with three group sizes: falling from 3 to 4 robots (55 -> 40 s) but rising
+// from 4 to 5 (40 -> 50 s) is a fall with some added robots only: partly.
+TEST_F(ReportTest, APlateauThatFallsWithSomeAddedRobotsIsPartly) {
+  Synthetic four = FourRobots("A1", "asymmetric", 1.0);
+  four.rw_time = [](int) { return 40.0; };
+  WriteRun(d1_.path(), four);
+  Synthetic five = FourRobots("A1", "asymmetric", 1.0);
+  five.robots = 5;
+  five.rw_time = [](int) { return 50.0; };
+  five.thresholds = [](int) { return std::vector<std::vector<float>>(5, {22, 0, 0, 0}); };
+  WriteRun(d1_.path(), five);
+  const std::vector<Claim> claims = EvaluateClaims(CollectRuns({d1_.path(), d2_.path()}));
+  const auto it = std::find_if(claims.begin(), claims.end(),
+                               [](const Claim& c) { return c.id == "plateau_group_size"; });
+  ASSERT_NE(it, claims.end());
+  EXPECT_EQ(it->figure, "A1: 3 robots 55.0 s, 4 robots 40.0 s, 5 robots 50.0 s");
+  EXPECT_EQ(VerdictName(it->verdict), "partly");
 }
 
 // docs/results.md includes each generated table (the claims of the campaigns, the faults table,
