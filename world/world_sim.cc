@@ -308,15 +308,21 @@ struct WorldSim::Impl {
     return *dist < t.radius_m();
   }
 
+  // Calls f(OnDisc) for each robot whose centre is on the active disc, in id order.
+  template <typename F>
+  void ForEachOnDisc(F&& f) const {
+    double d = 0;
+    for (size_t i = 0; i < robots.size(); ++i) {
+      const int r = static_cast<int>(i);
+      if (Inside(r, &d)) f(RetrievalRule::OnDisc{r, d, robots[i].enabled});
+    }
+  }
+
   // The robots the retrieval rule lets retrieve the active target now, nearest first; a
   // disabled robot (its agent gone) retrieves nothing.
   std::vector<int> Retrievers() const {
     std::vector<RetrievalRule::OnDisc> on;
-    double d = 0;
-    for (size_t i = 0; i < robots.size(); ++i) {
-      const int r = static_cast<int>(i);
-      if (Inside(r, &d)) on.push_back({r, d, robots[i].enabled});
-    }
+    ForEachOnDisc([&on](const RetrievalRule::OnDisc& o) { on.push_back(o); });
     return retrieval.Retrievers(std::move(on));
   }
 
@@ -324,13 +330,9 @@ struct WorldSim::Impl {
   // found without listing the others (no allocation per tick).
   int FirstRetriever() const {
     RetrievalRule::OnDisc best{-1, 0, false};
-    double d = 0;
-    for (size_t i = 0; i < robots.size(); ++i) {
-      const int r = static_cast<int>(i);
-      if (!Inside(r, &d)) continue;
-      const RetrievalRule::OnDisc on{r, d, robots[i].enabled};
+    ForEachOnDisc([&](const RetrievalRule::OnDisc& on) {
       if (retrieval.Allows(on) && (best.robot < 0 || RetrievalRule::Precedes(on, best))) best = on;
-    }
+    });
     return best.robot;
   }
 

@@ -315,14 +315,19 @@ std::vector<Claim> EvaluateClaims(const ReportInput& input) {
 std::string ClaimsMarkdown(const std::vector<Claim>& claims, const ReportInput& input) {
   std::map<Verdict, int> count;
   for (const Claim& c : claims) count[c.verdict]++;
-  std::string md = "Claims computed from " + std::to_string(input.runs.size()) +
-                   " complete runs by `bioforage report` (app/report/claims.cc): " +
-                   std::to_string(count[Verdict::kAgrees]) + " agree, " +
-                   std::to_string(count[Verdict::kPartly]) + " partly, " +
-                   std::to_string(count[Verdict::kNo]) + " no, " +
-                   std::to_string(count[Verdict::kNotTested]) +
-                   " not tested. The final solution of a run is held out (its last W cycles) "
-                   "and S(w) is measured on the windows before it (docs/model.md).\n\n";
+  const std::string early =
+      input.stopped_by_time > 0
+          ? " (" + std::to_string(input.stopped_by_time) +
+                " of them ended by the stall detector or max_sim_time_s before all their "
+                "cycles; their completed cycles are used)"
+          : "";
+  std::string md =
+      "Claims computed from " + std::to_string(input.runs.size()) + " complete runs" + early +
+      " by `bioforage report` (app/report/claims.cc): " + std::to_string(count[Verdict::kAgrees]) +
+      " agree, " + std::to_string(count[Verdict::kPartly]) + " partly, " +
+      std::to_string(count[Verdict::kNo]) + " no, " + std::to_string(count[Verdict::kNotTested]) +
+      " not tested. The final solution of a run is held out (its last W cycles) "
+      "and S(w) is measured on the windows before it (docs/model.md).\n\n";
   MarkdownTable t({"The paper's claim", "Criterion", "Ours", "Verdict", "Rule"}, "-");
   for (const Claim& c : claims) {
     t.Row({c.paper, c.criterion, c.figure, "**" + VerdictName(c.verdict) + "**", c.rule});
@@ -334,6 +339,7 @@ std::string ClaimsJson(const std::vector<Claim>& claims, const ReportInput& inpu
   claims::Json js;
   js["format"] = "bioforage-claims/1";
   js["runs"] = input.runs.size();
+  js["ended_early"] = input.stopped_by_time;
   js["sources"] = input.sources;
   claims::Json list = claims::Json::array();
   for (const Claim& c : claims) {

@@ -428,6 +428,14 @@ TEST(Report, RunsEndedByMaxSimTimeAreKept) {
             std::string::npos)
       << md.substr(0, 400);
   EXPECT_NE(md.find("| A6-r4-BYRV-a1.0-s1 | 8 |"), std::string::npos);
+  // The claims table, copied into docs/results.md without the report, says so too.
+  const ReportInput input = CollectRuns({dir.path()});
+  const std::vector<Claim> claims = EvaluateClaims(input);
+  EXPECT_NE(ClaimsMarkdown(claims, input)
+                .find("from 1 complete runs (1 of them ended by the stall detector or "
+                      "max_sim_time_s before all their cycles; their completed cycles are used)"),
+            std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(ClaimsJson(claims, input)).at("ended_early"), 1);
 }
 
 TEST(Report, BadInputExitsTwo) {
