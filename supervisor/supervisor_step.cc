@@ -93,22 +93,21 @@ void SupervisorStep::OnWorldTick(const WorldStateMsg& s, Outputs& out) {
   }
   last_tick_ = s.tick;
   last_sim_time_ = s.sim_time;
-  std::vector<double>& travelled = travelled_;
-  std::vector<RobotTick>& robots = robots_;
-  travelled.assign(cfg_.robots(), 0.0);
-  robots.assign(cfg_.robots(), RobotTick{});
+  // Into kept vectors: no allocation per tick.
+  travelled_.assign(cfg_.robots(), 0.0);
+  robots_.assign(cfg_.robots(), RobotTick{});
   for (const RobotStateMsg& r : s.robots) {
     if (r.robot < 0 || r.robot >= cfg_.robots()) continue;
-    travelled[r.robot] = r.travelled_m;
-    robots[r.robot] = RobotTick{r.pose, r.travelled_m, r.alive};
+    travelled_[r.robot] = r.travelled_m;
+    robots_[r.robot] = RobotTick{r.pose, r.travelled_m, r.alive};
     if (alive_[r.robot] != r.alive) {
       alive_[r.robot] = r.alive;
       log_.OnLiveness(s.tick, r.robot, r.alive);
     }
   }
   const int active_before = sequencer_.active_target();
-  const Sequencer::Result result = sequencer_.Step(s.tick, s.sim_time, s.on_target, travelled);
-  log_.OnTick(s.tick, s.sim_time, active_before, sequencer_.cycles_completed(), robots,
+  const Sequencer::Result result = sequencer_.Step(s.tick, s.sim_time, s.on_target, travelled_);
+  log_.OnTick(s.tick, s.sim_time, active_before, sequencer_.cycles_completed(), robots_,
               result.retrieval.has_value());
   if (result.retrieval) log_.OnRetrieval(*result.retrieval);
   if (result.rw) {
