@@ -144,7 +144,7 @@ namespace {
 class Painter {
  public:
   Painter(uint8_t* rgb, int width, int height, double fx, double cx, double cy)
-      : raster_(rgb, width, height), fx_(fx), cx_(cx), cy_(cy), w_(width), h_(height) {}
+      : raster_(rgb, width, height), fx_(fx), cx_(cx), cy_(cy) {}
 
   void Fill(const Poly& poly, const std::array<uint8_t, 3>& rgb) {
     Poly a, b;
@@ -152,11 +152,11 @@ class Painter {
     if (a.n < 3) return;
     ClipPlane(a, fx_, 0, cx_ + kGuardPx, 0, &b);  // left edge: u >= -guard
     if (b.n < 3) return;
-    ClipPlane(b, -fx_, 0, w_ - cx_ + kGuardPx, 0, &a);  // right edge
+    ClipPlane(b, -fx_, 0, raster_.width() - cx_ + kGuardPx, 0, &a);  // right edge
     if (a.n < 3) return;
     ClipPlane(a, 0, fx_, cy_ + kGuardPx, 0, &b);  // top edge
     if (b.n < 3) return;
-    ClipPlane(b, 0, -fx_, h_ - cy_ + kGuardPx, 0, &a);  // bottom edge
+    ClipPlane(b, 0, -fx_, raster_.height() - cy_ + kGuardPx, 0, &a);  // bottom edge
     if (a.n < 3) return;
     std::array<FixedPoint, kMaxPoly> pts;
     constexpr double kScale = 1 << kShift;
@@ -176,7 +176,6 @@ class Painter {
  private:
   RgbRaster raster_;
   double fx_, cx_, cy_;
-  int w_, h_;
 };
 
 }  // namespace

@@ -29,6 +29,9 @@ class RgbRaster {
  public:
   RgbRaster(uint8_t* rgb, int width, int height) : rgb_(rgb), width_(width), height_(height) {}
 
+  int width() const { return width_; }
+  int height() const { return height_; }
+
   // Fills the convex polygon pts[0 .. n-1] (fixed point, `shift` fraction bits, 1 <= shift <=
   // 16), its edges included, in colour c; vertices may lie outside the image. As
   // cv::fillConvexPoly(img, pts, n, c, cv::LINE_8, shift).
