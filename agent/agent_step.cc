@@ -1,17 +1,17 @@
 #include "agent/agent_step.h"
 
-#include <spdlog/spdlog.h>
+#include <fmt/format.h>
 
-#include <exception>
-#include <filesystem>
-
-#include "core/config.h"
-#include "core/util/atomic_file.h"
+#include "agent/calibration.h"
 
 namespace bioforage::agent {
 
+AgentStep::AgentStep(const config::Experiment& config, int robot_id,
+                     const ForagingParams& calibrated)
+    : id_(robot_id), brain_(config, robot_id, calibrated) {}
+
 AgentStep::AgentStep(const config::Experiment& config, int robot_id)
-    : id_(robot_id), brain_(config, robot_id) {}
+    : AgentStep(config, robot_id, CalibratedParamsOf(config)) {}
 
 void AgentStep::OnReward(const RewardMsg& reward) {
   if (reward.cycle > learned_cycle_) pending_rewards_[reward.cycle] = reward.tick;
@@ -32,7 +32,7 @@ void AgentStep::OnFrame(const SensorFrameMsg& frame) {
   // A naive or restarted agent does not learn from rewards it did not live through.
   learned_cycle_ = frame.cycle;
   seen_frame_ = true;
-  spdlog::info("first frame at tick {} (cycle {})", frame.data.tick, frame.cycle);
+  notes_.Info(fmt::format("first frame at tick {} (cycle {})", frame.data.tick, frame.cycle));
 }
 
 std::optional<TelemetryMsg> AgentStep::LearnNext() {
@@ -62,20 +62,6 @@ void AgentStep::Resync() {
 MotorCommandMsg AgentStep::Act() {
   last_tick_ = frame_.data.tick;
   return MotorCommandMsg{id_, frame_.data.tick, brain_.Step(frame_.data)};
-}
-
-void AgentStep::SaveStateTo(const std::string& path) const {
-  try {
-    WriteFileAtomically(path, brain_.SaveState());
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());  // the run goes on; the state is saved again at the next Rw
-  }
-}
-
-bool AgentStep::LoadStateFrom(const std::string& path) {
-  if (!std::filesystem::exists(path)) return false;
-  brain_.LoadState(ReadFileOrThrow(path), path);
-  return true;
 }
 
 }  // namespace bioforage::agent

@@ -25,11 +25,14 @@
 #include "agent/brain.h"
 #include "core/messages.h"
 #include "core/proto/config.pb.h"
+#include "core/util/notes.h"
 
 namespace bioforage::agent {
 
 class AgentStep {
  public:
+  // `calibrated`: the network's parameters (agent/calibration.h), computed once by the caller.
+  AgentStep(const config::Experiment& config, int robot_id, const ForagingParams& calibrated);
   AgentStep(const config::Experiment& config, int robot_id);
 
   int id() const { return id_; }
@@ -60,12 +63,13 @@ class AgentStep {
   const SensorFrameMsg& frame() const { return frame_; }
   bool seen_frame() const { return seen_frame_; }
   int learned_cycle() const { return learned_cycle_; }
-  // The learned state (Brain::SaveState) in a file: written whole or not at all (through a
-  // temporary and a rename); read back if the file exists (returns false if it does not;
-  // throws std::runtime_error if it is bad).
-  void SaveStateTo(const std::string& path) const;
-  bool LoadStateFrom(const std::string& path);
+  // The learned state to save (Brain::SaveState), and one to resume from (Brain::LoadState:
+  // throws ConfigError naming `name` if it is bad). The caller keeps it in a file.
+  std::string SaveState() const { return brain_.SaveState(); }
+  void LoadState(const std::string& text, const std::string& name) { brain_.LoadState(text, name); }
   const Brain& brain() const { return brain_; }
+  // What the step had to say since the last call (core/util/notes.h).
+  Notes& notes() { return notes_; }
 
  private:
   // After a gap: see Rejoin above.
@@ -79,6 +83,7 @@ class AgentStep {
   int64_t last_tick_ = -1;
   int learned_cycle_ = 0;
   std::map<int, int64_t> pending_rewards_;  // Rw cycle -> tick
+  Notes notes_;
 };
 
 }  // namespace bioforage::agent

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "agent/adaptation.h"
-#include "agent/calibration_file.h"
+#include "agent/calibration.h"
 #include "agent/network.h"
 #include "agent/perception.h"
 #include "core/colours.h"
@@ -63,13 +63,13 @@ std::vector<int> ColoursOf(const config::Experiment& config) {
 }  // namespace
 
 struct Brain::Impl {
-  Impl(const config::Experiment& config, int robot_id)
+  Impl(const config::Experiment& config, int robot_id, const ForagingParams& params)
       : robot_id(robot_id),
         control_period_s(config.physics().control_period_s()),
         colours(ColoursOf(config)),
         perception(colours, PerceptionParams::FromConfig(config)),
         adaptation(static_cast<int>(colours.size()), AdaptationParams::FromConfig(config.brain())),
-        network(Letters(colours), NetworkParamsOf(config)) {
+        network(Letters(colours), params) {
     const config::Brain& b = config.brain();
     if (b.input_noise() > 0) {
       network.net().set_noise(
@@ -103,7 +103,10 @@ struct Brain::Impl {
 };
 
 Brain::Brain(const config::Experiment& config, int robot_id)
-    : impl_(std::make_unique<Impl>(config, robot_id)) {}
+    : Brain(config, robot_id, CalibratedParamsOf(config)) {}
+
+Brain::Brain(const config::Experiment& config, int robot_id, const ForagingParams& calibrated)
+    : impl_(std::make_unique<Impl>(config, robot_id, calibrated)) {}
 
 Brain::~Brain() = default;
 

@@ -15,6 +15,7 @@
 namespace bioforage::agent {
 
 class ForagingNetwork;
+struct ForagingParams;
 class ThresholdAdaptation;
 struct Percept;
 
@@ -32,6 +33,9 @@ struct Telemetry {
 class Brain {
  public:
   // The agent knows the target colours (from the config's targets), not their positions.
+  // `calibrated`: the network's parameters for this config (agent/calibration.h), computed once
+  // by the caller; without it they are CalibratedParamsOf(config).
+  Brain(const config::Experiment& config, int robot_id, const ForagingParams& calibrated);
   Brain(const config::Experiment& config, int robot_id);
   ~Brain();
   Brain(const Brain&) = delete;

@@ -6,10 +6,8 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -19,17 +17,6 @@ namespace bioforage::agent {
 namespace {
 
 constexpr const char* kHeader = "# bioforage network calibration 2 (agent/calibration_file.h)";
-
-std::string& FilePath() {
-  static std::string path;
-  return path;
-}
-
-std::string Hex(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%a", v);
-  return buf;
-}
 
 // Every field Calibrate derives or sets, by name.
 std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
@@ -68,7 +55,7 @@ std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
 
 std::string ToText(ForagingParams p, const CalibrationKey& key) {
   std::string out = std::string(kHeader) + "\nkey " + key.ToText() + "\n";
-  for (const auto& [name, v] : Fields(&p)) out += name + " " + Hex(*v) + "\n";
+  for (const auto& [name, v] : Fields(&p)) out += name + " " + HexFloat(*v) + "\n";
   return out;
 }
 
@@ -107,75 +94,20 @@ bool ReadFile(const std::string& path, std::string* text) {
   return true;
 }
 
-ForagingParams Calibrate(const ForagingParams& p, const CalibrationKey& key) {
-  return ForagingNetwork::Calibrate(p, key.forward_mps, key.turn_mps, key.search_turn_deg,
-                                    key.wheel_base_m, key.search_forward_m);
-}
-
-// The network's parameters before calibration, and what its calibration depends on.
-ForagingParams UncalibratedParamsOf(const config::Experiment& config, CalibrationKey* key) {
-  const config::Brain& b = config.brain();
-  ForagingParams p;
-  p.dt_ms = b.neuron_dt_ms();
-  if (!(p.dt_ms > 0)) throw std::invalid_argument("brain.neuron_dt_ms must be > 0");
-  const double period_ms = config.physics().control_period_s() * 1000.0;
-  p.steps_per_tick = static_cast<int>(std::lround(period_ms / p.dt_ms));
-  if (p.steps_per_tick < 1) {
-    throw std::invalid_argument("physics.control_period_s is shorter than brain.neuron_dt_ms");
-  }
-  p.i_ina = b.i_ina();
-  p.vth_reference = b.vth_initial();
-  p.leave_m = config.retrieval().leave_m();  // the leave move (docs/model.md, "Retrieval")
-  *key = {p.dt_ms,
-          p.steps_per_tick,
-          p.i_ina,
-          p.vth_reference,
-          b.forward_speed_mps(),
-          b.turn_speed_mps(),
-          b.search_turn_deg(),
-          config.robot().wheel_base_m(),
-          config.retrieval().search_forward_m(),
-          p.leave_m};
-  return p;
-}
-
 }  // namespace
 
-std::string CalibrationKey::ToText() const {
-  return Hex(dt_ms) + " " + std::to_string(steps_per_tick) + " " + Hex(i_ina) + " " +
-         Hex(vth_reference) + " " + Hex(forward_mps) + " " + Hex(turn_mps) + " " +
-         Hex(search_turn_deg) + " " + Hex(wheel_base_m) + " " + Hex(search_forward_m) + " " +
-         Hex(leave_m);
-}
-
-ForagingParams NetworkParamsOf(const config::Experiment& config) {
+ForagingParams CalibratedParamsFromFile(const config::Experiment& config, const std::string& path) {
+  if (path.empty()) return CalibratedParamsOf(config);
   CalibrationKey key;
   const ForagingParams p = UncalibratedParamsOf(config, &key);
-  // Calibration is deterministic; brains of one process with the same settings share it.
-  using Key =
-      std::tuple<double, int, double, double, double, double, double, double, double, double>;
-  const Key k{
-      key.dt_ms,    key.steps_per_tick,  key.i_ina,        key.vth_reference,    key.forward_mps,
-      key.turn_mps, key.search_turn_deg, key.wheel_base_m, key.search_forward_m, key.leave_m};
-  static std::mutex mutex;
-  static std::map<Key, ForagingParams> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(k);
-  if (it == cache.end()) it = cache.emplace(k, CalibrateShared(p, key)).first;
-  return it->second;
-}
-
-ForagingParams CalibrateShared(const ForagingParams& p, const CalibrationKey& key) {
-  const std::string& path = FilePath();
-  if (path.empty()) return Calibrate(p, key);
   std::string text;
   if (ReadFile(path, &text)) {
     ForagingParams q = p;
     if (FromText(text, key, &q)) return q;
     spdlog::warn("calibration file {} is for other settings or malformed; calibrating", path);
-    return Calibrate(p, key);
+    return CalibratedParamsOf(config);
   }
-  const ForagingParams q = Calibrate(p, key);
+  const ForagingParams q = CalibratedParamsOf(config);
   try {
     WriteFileAtomically(path, ToText(q, key));
   } catch (const std::exception& e) {
@@ -184,12 +116,10 @@ ForagingParams CalibrateShared(const ForagingParams& p, const CalibrationKey& ke
   return q;
 }
 
-void SetCalibrationFile(const std::string& path) { FilePath() = path; }
-
 void WriteCalibrationFile(const config::Experiment& config, const std::string& path) {
   CalibrationKey key;
-  const ForagingParams p = UncalibratedParamsOf(config, &key);
-  WriteFileAtomically(path, ToText(Calibrate(p, key), key));
+  UncalibratedParamsOf(config, &key);
+  WriteFileAtomically(path, ToText(CalibratedParamsOf(config), key));
 }
 
 }  // namespace bioforage::agent

@@ -21,6 +21,7 @@
 #include "agent/agent_claim.h"
 #include "agent/agent_step.h"
 #include "agent/calibration_file.h"
+#include "agent/state_file.h"
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
 #include "core/util/stage_stats.h"
@@ -38,10 +39,11 @@ namespace {
 class AgentNode {
  public:
   AgentNode(const config::Experiment& cfg, int id, int domain, std::string state_path,
-            const NetworkFlags& net, std::string stats_path, const SecureFlags& secure)
+            const std::string& calibration, const NetworkFlags& net, std::string stats_path,
+            const SecureFlags& secure)
       : cfg_(cfg),
         net_(net),
-        step_(cfg, id),
+        step_(cfg, id, CalibratedParamsFromFile(cfg, calibration)),
         state_path_(std::move(state_path)),
         stats_path_(std::move(stats_path)),
         // Past the DDS lease (3 s), so a killed agent's restart is not refused.
@@ -56,7 +58,7 @@ class AgentNode {
         waitset_(participant_) {
     waitset_.Attach(frames_);
     waitset_.Attach(rewards_);
-    if (!state_path_.empty() && step_.LoadStateFrom(state_path_)) {
+    if (!state_path_.empty() && LoadStateFile(step_, state_path_)) {
       spdlog::info("resumed learned state from {}", state_path_);
     }
     stats::Totals() = {};  // the brain's construction (calibration) is not a tick's cost
@@ -103,6 +105,7 @@ class AgentNode {
         if (world.Heard(now)) spdlog::warn("the world is back (tick {})", frame_.data.tick);
         ++frames_seen_;
         step_.OnFrame(frame_);
+        LogNotes(step_.notes());
         if (step_.rejoined()) LogRejoin();
         unanswered = true;
         rw_wait_since = now;
@@ -268,7 +271,7 @@ class AgentNode {
   }
 
   void SaveState() {
-    if (!state_path_.empty()) step_.SaveStateTo(state_path_);
+    if (!state_path_.empty()) SaveStateFile(step_, state_path_);
   }
 
   const config::Experiment& cfg_;
@@ -330,8 +333,7 @@ int main(int argc, char** argv) {
                        " for this config's " + std::to_string(cfg.robots()) + " robots");
     }
     SetupLogging("agent " + std::to_string(id), common.log_level);  // "agent 2: ..."
-    agent::SetCalibrationFile(calibration);
-    agent::AgentNode node(cfg, id, domain, state, net, stats_path, secure);
+    agent::AgentNode node(cfg, id, domain, state, calibration, net, stats_path, secure);
     return node.Run();
   });
 }

@@ -65,7 +65,6 @@ void SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms,
     Append(gate_jump_, jump);
     Append(gate_decay_, 0.0);
     Append(x_, 0.0);
-    Append(gate_open_, 0.0);
   }
   synapses_.push_back({pre, post, weight, tau_ms, jump});
   synapse_gate_.push_back(gate);
@@ -131,29 +130,58 @@ void SpikingNetwork::Reset() {
 
 void SpikingNetwork::Run(int steps, double dt_ms) {
   if (built_dt_ != dt_ms) Build(dt_ms);
+  // One pass per stage over plain arrays: the operations of the population form (Eigen's
+  // element-wise expressions and its column-major sparse product, which adds w * x column by
+  // column into the input) in the same order, so the same numbers, at a third of the cost of
+  // the expression-per-stage form (bench_micro BM_AgentNetworkStep).
   const int n = size();
+  const int gates = this->gates();
+  double* v = v_.data();
+  double* u = u_.data();
+  double* in = input_.data();
+  double* fired = fired_.data();
+  double* counts = counts_.data();
+  double* x = x_.data();
+  const double* bias = bias_.data();
+  const double* external = external_.data();
+  const double* decay = gate_decay_.data();
+  const double* jump = gate_jump_.data();
+  const int* outer = w_.outerIndexPtr();
+  const int* row = w_.innerIndexPtr();
+  const double* weight = w_.valuePtr();
+  const IzhikevichParams& p = params_;
   for (int step = 0; step < steps; ++step) {
     // 1. Input currents from the synapses' state at the start of the step.
-    input_ = bias_ + external_;
-    input_.noalias() += w_ * x_;
+    for (int i = 0; i < n; ++i) in[i] = bias[i] + external[i];
+    for (int g = 0; g < gates; ++g) {
+      const double xg = x[g];
+      for (int k = outer[g]; k < outer[g + 1]; ++k) in[row[k]] += weight[k] * xg;
+    }
     if (noise_ > 0) {
       for (int i = 0; i < n; ++i) {
-        if (noisy_[i]) input_[i] += noise_ * Gaussian();
+        if (noisy_[i]) in[i] += noise_ * Gaussian();
       }
     }
-    input_ = input_.cwiseMax(floor_);
-    // 2. Every neuron advances by dt (eqs. 1 and 2).
-    IntegrateSubthreshold(v_, u_, input_.array(), dt_ms, params_);
-    // fired is 1 or 0; the products by it below are exact, so each neuron and gate takes
-    // the very values of the branch "if fired: v <- c, u <- u + d, x <- x + jump (1 - x)".
-    fired_ = (v_ >= params_.v_peak).cast<double>();
-    v_ = v_ * (1.0 - fired_) + fired_ * params_.c;
-    u_ += fired_ * params_.d;
-    counts_ += fired_;
+    // 2. Every neuron advances by dt (eqs. 1 and 2); a spike resets it (v <- c, u <- u + d).
+    for (int i = 0; i < n; ++i) {
+      in[i] = std::max(in[i], floor_);
+      double vi = v[i], ui = u[i];
+      IntegrateSubthreshold(vi, ui, in[i], dt_ms, p);
+      const bool spiked = vi >= p.v_peak;
+      if (spiked) {
+        vi = p.c;
+        ui += p.d;
+        counts[i] += 1.0;
+      }
+      fired[i] = spiked ? 1.0 : 0.0;
+      v[i] = vi;
+      u[i] = ui;
+    }
     // 3. Synapses close with their time constant and open on a presynaptic spike.
-    for (int g = 0; g < gate_open_.size(); ++g) gate_open_[g] = fired_[gate_pre_[g]];
-    x_.array() *= gate_decay_;
-    x_.array() += gate_open_ * gate_jump_ * (1.0 - x_.array());
+    for (int g = 0; g < gates; ++g) {
+      x[g] *= decay[g];
+      if (fired[gate_pre_[g]] != 0.0) x[g] += jump[g] * (1.0 - x[g]);
+    }
   }
 }
 

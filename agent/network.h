@@ -104,7 +104,6 @@ class SpikingNetwork {
   std::vector<double> gate_tau_;
   Eigen::ArrayXd gate_decay_, gate_jump_;
   Eigen::VectorXd x_;
-  Eigen::ArrayXd gate_open_;  // 1 if the presynaptic neuron spiked at the last step, else 0
   Eigen::SparseMatrix<double, Eigen::ColMajor> w_;  // neurons x gates
   double built_dt_ = -1.0;                          // dt of W and the decays; -1: rebuild
   double floor_ = -40.0;

@@ -10,7 +10,8 @@ file(GLOB _cli_srcs CONFIGURE_DEPENDS cli/*.cc)
 list(FILTER _cli_srcs EXCLUDE REGEX ".*/main\\.cc$")
 add_library(bioforage_cli STATIC ${_cli_srcs})
 target_link_libraries(bioforage_cli PUBLIC bioforage_campaign bioforage_viz bioforage_transport
-                      bioforage_process bioforage_agent OpenSSL::Crypto)  # OpenSSL: certs
+                      bioforage_process bioforage_agent bioforage_world bioforage_supervisor
+                      OpenSSL::Crypto)  # OpenSSL: certs; world, supervisor: --executor inproc
 target_compile_options(bioforage_cli PRIVATE ${BIOFORAGE_WARNINGS})
 
 add_executable(bioforage cli/main.cc)

@@ -4,7 +4,14 @@
 #ifndef BIOFORAGE_PROCESS_LOG_H_
 #define BIOFORAGE_PROCESS_LOG_H_
 
+#include <memory>
 #include <string>
+
+#include "core/util/notes.h"
+
+namespace spdlog {
+class logger;
+}
 
 namespace bioforage {
 
@@ -12,6 +19,15 @@ namespace bioforage {
 // Throws UsageError for an unknown level. Messages are flushed at once (logs are read live and
 // survive a killed process). Calling it again replaces the logger.
 void SetupLogging(const std::string& name, const std::string& level);
+
+// A logger named `name` that appends to the file `path` in the same pattern, flushed at once (the
+// one-process executor gives each step the log file its process would have had). Throws
+// std::runtime_error (spdlog's) if the file cannot be opened.
+std::shared_ptr<spdlog::logger> FileLogger(const std::string& name, const std::string& path,
+                                           const std::string& level = "info");
+
+// Writes a step's notes (core/util/notes.h) to `logger` (the default logger if null).
+void LogNotes(Notes& notes, spdlog::logger* logger = nullptr);
 
 }  // namespace bioforage
 

@@ -11,9 +11,11 @@
 #include "core/util/peer_watch.h"
 #include "core/util/stage_stats.h"
 #include "process/flags.h"
+#include "process/log.h"
 #include "process/network_flags.h"
 #include "process/security_flags.h"
 #include "process/signals.h"
+#include "supervisor/run_log_outputs.h"
 #include "supervisor/supervisor_step.h"
 #include "transport/convert.h"
 
@@ -23,15 +25,16 @@ namespace {
 // How long the supervisor waits, after the final ack, for the telemetry of the last Rw.
 constexpr double kTelemetryWaitS = 3.0;
 
-class SupervisorNode : public SupervisorStep::Outputs {
+class SupervisorNode : public RunLogOutputs {
  public:
   SupervisorNode(const config::Experiment& cfg, int domain, const std::string& out,
                  const NetworkFlags& net, std::string stats_path, bool resume,
                  const SecureFlags& secure)
-      : cfg_(cfg),
+      : RunLogOutputs(out, cfg, domain, resume),
+        cfg_(cfg),
         net_(net),
         stats_path_(std::move(stats_path)),
-        step_(cfg, out, domain, resume),
+        step_(cfg, *this, this->resume()),
         participant_(domain,
                      dds::OnNetwork(net.resolved, {secure.dir, secure.IdentityOr("supervisor")})),
         states_(participant_),
@@ -41,6 +44,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
         waitset_(participant_) {
     waitset_.Attach(states_);
     waitset_.Attach(telemetry_);
+    LogNotes(step_.notes());
   }
 
   void Reward(const RewardMsg& rw) override { convert::Write(rewards_, rw); }
@@ -59,6 +63,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
       if (StopRequested()) {
         spdlog::info("stopped by signal {}", StopSignal());
         step_.Abort("interrupted", NowSeconds() - start);
+        LogNotes(step_.notes());
         return ExitCodeForSignal(StopSignal());
       }
       {
@@ -75,9 +80,10 @@ class SupervisorNode : public SupervisorStep::Outputs {
         if (s == nullptr) return;
         convert::FromSample(*s, &state_);  // reuses state_'s storage: no allocation per tick
         if (!step_.Accepts(state_)) return;
-        step_.OnWorldTick(state_, *this);
+        step_.OnWorldTick(state_);
         progressed = true;
       });
+      LogNotes(step_.notes());
       const double now = NowSeconds();
       if (progressed) {
         if (!world.heard()) start = now;
@@ -96,6 +102,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
       } else if (world.TakeLost(now)) {
         step_.OnWorldLost(world.silent_s(now));
       }
+      LogNotes(step_.notes());
     }
     // The final ack (finished) is out. Collect the telemetry of the last Rw from the live agents.
     const double wait_start = NowSeconds();
@@ -104,7 +111,9 @@ class SupervisorNode : public SupervisorStep::Outputs {
       DrainTelemetry();
     }
     stats::WriteStageStats(stats_path_, {{"node", "supervisor"}});
-    return step_.Finish(NowSeconds() - start);
+    const int code = step_.Finish(NowSeconds() - start);
+    LogNotes(step_.notes());
+    return code;
   }
 
  private:

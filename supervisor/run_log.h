@@ -22,32 +22,10 @@
 #include "core/proto/config.pb.h"
 #include "core/record_io.h"
 #include "core/types.h"
+#include "supervisor/run_record.h"
 #include "supervisor/sequencer.h"
 
 namespace bioforage::supervisor {
-
-struct RobotTick {
-  Pose2 pose;
-  double travelled_m = 0.0;
-  bool alive = false;
-};
-
-struct TelemetryEntry {
-  int robot = 0;
-  int cycle = 0;
-  std::vector<int> colours;
-  std::vector<float> thresholds;
-  std::vector<uint32_t> spikes;
-  std::vector<int> retrieved;
-};
-
-// What a restarted supervisor took up from the record its predecessor wrote (docs/faults.md).
-struct RunLogResume {
-  std::vector<RwEvent> cycles;                  // every Rw counted, in order
-  std::vector<RetrievalEvent> open_retrievals;  // of the cycle in progress
-  int64_t last_tick = -1;                       // the last tick the record holds
-  std::vector<RobotTick> last_robots;           // at that tick
-};
 
 struct RunLogOptions {
   // Wall-clock seconds between two rewrites of summary.json during the run (0: after every Rw).
@@ -91,9 +69,6 @@ class RunLog {
   // resumed, "lost:world", "rejoined:world", ...) and a Fault entry of the record.
   void OnFault(const std::string& action, const std::string& process, int cycle, int64_t tick,
                const std::string& detail);
-  void OnResumed(int cycle, int64_t tick, const std::string& detail) {
-    OnFault("resumed", "supervisor", cycle, tick, detail);
-  }
   // Resuming: what the record held.
   const RunLogResume& resume() const { return resume_; }
 

@@ -87,6 +87,7 @@ void RunLog::LoadRecord(const std::string& path) {
       &stats);
   replaying_ = false;
   resumed_ = true;
+  for (int r = 0; r < config_.robots(); ++r) resume_.telemetry_cycles.push_back(telemetry_cycle(r));
   last_line_cycle_ = LastLineCycle(out_dir_ + "/" + kCyclesFile);
   if (!whole) {
     spdlog::warn("resuming from {}: skipped {} bytes ({})", path, stats.bytes_skipped, stats.why);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -312,6 +313,15 @@ bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale) 
     return false;
   }
   return true;
+}
+
+void SaveCameraPngs(const std::vector<SensorData>& frames, const std::string& dir, int64_t tick) {
+  if (dir.empty()) return;
+  std::filesystem::create_directories(dir);
+  for (size_t r = 0; r < frames.size(); ++r) {
+    SaveCameraPng(frames[r],
+                  dir + "/robot" + std::to_string(r) + "-tick" + std::to_string(tick) + ".png");
+  }
 }
 
 }  // namespace bioforage::world

@@ -67,6 +67,9 @@ class Camera {
 // stderr, if the frame is empty or the file cannot be written; never throws.
 bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale = 1);
 
+// Every robot's frame of `tick` as DIR/robot<N>-tick<K>.png (nothing if dir is empty).
+void SaveCameraPngs(const std::vector<SensorData>& frames, const std::string& dir, int64_t tick);
+
 }  // namespace bioforage::world
 
 #endif  // BIOFORAGE_WORLD_CAMERA_H_

@@ -15,15 +15,16 @@
 
 #include <memory>
 #include <optional>
-#include <thread>
 
 #include "core/util/clock.h"
 #include "core/util/stage_stats.h"
 #include "process/flags.h"
+#include "process/log.h"
 #include "process/network_flags.h"
 #include "process/security_flags.h"
 #include "process/signals.h"
 #include "transport/convert.h"
+#include "world/camera.h"
 #include "world/checkpoint.h"
 #include "world/world_step.h"
 
@@ -82,6 +83,7 @@ class WorldNode {
       LookAtClock();
       Drain();
       s = step_.TryStart(NowSeconds());
+      LogNotes(step_.notes());
       if (s == WorldStep::Start::kNoSupervisor) return kExitFailure;
     }
     const double start = NowSeconds();
@@ -97,6 +99,7 @@ class WorldNode {
           return ExitCodeForSignal(StopSignal());
         }
         w = step_.Poll(NowSeconds());
+        LogNotes(step_.notes());
         if (w == WorldStep::Wait::kSupervisorGone) return kExitFailure;
         if (w == WorldStep::Wait::kWaiting) {
           const stats::ScopedStage timed(stats::Stage::kWaitDds);
@@ -111,16 +114,14 @@ class WorldNode {
         }
       }
       step_.ApplyAndStep();
-      if (opt_.realtime) {
-        const double due = start + step_.sim().sim_time();
-        std::this_thread::sleep_for(
-            std::chrono::duration<double>(std::max(0.0, due - NowSeconds())));
-      }
-      if (opt_.log_every > 0 && tick % opt_.log_every == 0) step_.LogProgress(tick);
+      if (opt_.realtime) SleepUntilSimTime(start, step_.sim().sim_time());
+      if (opt_.log_every > 0 && tick % opt_.log_every == 0) step_.NoteProgress(tick);
+      LogNotes(step_.notes());
     }
     Publish(/*finished=*/true);
     const double loop_s = NowSeconds() - start;
-    step_.LogFinished(loop_s);
+    step_.NoteFinished(loop_s);
+    LogNotes(step_.notes());
     stats::WriteStageStats(opt_.stats, {{"node", "world"},
                                         {"robots", cfg_.robots()},
                                         {"ticks", step_.tick()},
@@ -142,7 +143,7 @@ class WorldNode {
   void Publish(bool finished) {
     step_.Sense();
     if (opt_.camera_every > 0 && step_.tick() % opt_.camera_every == 0) {
-      step_.SaveFrames(opt_.camera_dir);
+      SaveCameraPngs(step_.frames(), opt_.camera_dir, step_.tick());
     }
     const stats::ScopedStage timed(stats::Stage::kPublish);
     for (int r = 0; r < cfg_.robots(); ++r) {

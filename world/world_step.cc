@@ -1,12 +1,10 @@
 #include "world/world_step.h"
 
-#include <spdlog/spdlog.h>
+#include <fmt/format.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <string>
 
-#include "world/camera.h"
 #include "world/checkpoint.h"
 
 namespace bioforage::world {
@@ -33,12 +31,12 @@ void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_
   switch (result) {
     case Lockstep::CommandResult::kJoined:
       if (left_at_[c.robot] >= 0) {
-        spdlog::info(
+        notes_.Info(fmt::format(
             "agent {} joined at tick {}: back after {} ticks away (since tick {}); its robot "
             "moves",
-            c.robot, lockstep_.tick(), lockstep_.tick() - left_at_[c.robot], left_at_[c.robot]);
+            c.robot, lockstep_.tick(), lockstep_.tick() - left_at_[c.robot], left_at_[c.robot]));
       } else {
-        spdlog::info("agent {} joined at tick {}", c.robot, lockstep_.tick());
+        notes_.Info(fmt::format("agent {} joined at tick {}", c.robot, lockstep_.tick()));
       }
       SetAlive(c.robot, true);
       break;
@@ -47,11 +45,11 @@ void WorldStep::OnCommand(const MotorCommandMsg& c, uint64_t writer, double now_
       break;
     default:
       if (++warnings_ <= 50) {
-        spdlog::info("dropped a command from robot {} for tick {} at tick {}: {}{}", c.robot,
-                     c.tick, lockstep_.tick(), ToString(result),
-                     result == Lockstep::CommandResult::kWrongPartition
-                         ? " (robot" + std::to_string(partition) + ")"
-                         : "");
+        notes_.Info(fmt::format("dropped a command from robot {} for tick {} at tick {}: {}{}",
+                                c.robot, c.tick, lockstep_.tick(), ToString(result),
+                                result == Lockstep::CommandResult::kWrongPartition
+                                    ? " (robot" + std::to_string(partition) + ")"
+                                    : ""));
       }
   }
 }
@@ -60,16 +58,16 @@ void WorldStep::OnAgentGone(int robot, uint64_t writer, bool disposed, int parti
                             double now_s) {
   if (now_s < grace_until_) {
     if (lockstep_.live(robot)) {
-      spdlog::info(
-          "agent {}: DDS says its writer is gone, but the world was the one asleep; "
-          "it stays live (grace until {:.1f} s from now)",
-          robot, grace_until_ - now_s);
+      notes_.Info(
+          fmt::format("agent {}: DDS says its writer is gone, but the world was the one asleep; "
+                      "it stays live (grace until {:.1f} s from now)",
+                      robot, grace_until_ - now_s));
     }
     return;
   }
   if (!lockstep_.OnAgentGone(robot, writer, partition)) return;
-  spdlog::info("agent {} is gone (DDS: {}) at tick {}; its robot stops", robot,
-               disposed ? "disposed" : "no writers", lockstep_.tick());
+  notes_.Info(fmt::format("agent {} is gone (DDS: {}) at tick {}; its robot stops", robot,
+                          disposed ? "disposed" : "no writers", lockstep_.tick()));
   left_at_[robot] = lockstep_.tick();
   SetAlive(robot, false);
 }
@@ -78,15 +76,15 @@ void WorldStep::OnAsleep(double slept_s, double now_s) {
   supervisor_.Excuse(slept_s);
   grace_until_ = now_s + kRejoinGraceS;
   lockstep_.RestartWait(grace_until_);
-  spdlog::warn(
+  notes_.Warn(fmt::format(
       "the world was asleep for {:.1f} s (stopped and continued) at tick {}; its peers get {:.0f} "
       "s to find it again before any silence counts",
-      slept_s, sim_.tick(), kRejoinGraceS);
+      slept_s, sim_.tick(), kRejoinGraceS));
 }
 
 void WorldStep::HeardSupervisor(double now_s) {
   if (supervisor_.Heard(now_s)) {
-    spdlog::warn("the supervisor is back at tick {}; the run goes on", sim_.tick());
+    notes_.Warn(fmt::format("the supervisor is back at tick {}; the run goes on", sim_.tick()));
   }
 }
 
@@ -128,17 +126,17 @@ WorldStep::Start WorldStep::TryStart(double now_s) {
     if (resumed_from_) {
       // The run's tick goes on: the supervisor has acknowledged ack_.tick already.
       sim_.SetTick(std::max<int64_t>(*resumed_from_, ack_.tick + 1));
-      spdlog::info("resumed at tick {} (cycle {}) from the checkpoint of tick {}", sim_.tick(),
-                   ack_.cycle, *resumed_from_);
+      notes_.Info(fmt::format("resumed at tick {} (cycle {}) from the checkpoint of tick {}",
+                              sim_.tick(), ack_.cycle, *resumed_from_));
     }
-    spdlog::info("starting with {} of {} agents after {:.2f} s", lockstep_.live_count(),
-                 cfg_.robots(), waited);
+    notes_.Info(fmt::format("starting with {} of {} agents after {:.2f} s", lockstep_.live_count(),
+                            cfg_.robots(), waited));
     sim_.SetActiveTarget(ack_.active_target);
     for (int r = 0; r < cfg_.robots(); ++r) SetAlive(r, lockstep_.live(r));
     return Start::kStarted;
   }
   if (!supervisor_.Gone(now_s)) return Start::kWaiting;
-  spdlog::error("no supervisor after {:.0f} s; exiting", waited);
+  notes_.Error(fmt::format("no supervisor after {:.0f} s; exiting", waited));
   return Start::kNoSupervisor;
 }
 
@@ -178,15 +176,6 @@ std::vector<TargetContactMsg> WorldStep::Contacts() const {
   return out;
 }
 
-void WorldStep::SaveFrames(const std::string& dir) const {
-  if (dir.empty()) return;
-  std::filesystem::create_directories(dir);
-  for (int r = 0; r < cfg_.robots(); ++r) {
-    SaveCameraPng(frames_[r], dir + "/robot" + std::to_string(r) + "-tick" +
-                                  std::to_string(sim_.tick()) + ".png");
-  }
-}
-
 void WorldStep::BeginTick(double now_s) {
   lockstep_.BeginTick(sim_.tick(), std::max(now_s, grace_until_));
   HeardSupervisor(now_s);  // the supervisor's silence counts from the start of each tick
@@ -195,22 +184,23 @@ void WorldStep::BeginTick(double now_s) {
 WorldStep::Wait WorldStep::Poll(double now_s) {
   if (lockstep_.Complete()) return Wait::kComplete;
   for (int r : lockstep_.ExpireSilent(now_s)) {
-    spdlog::info("agent {} silent for {:.1f} s at tick {}; its robot stops", r,
-                 cfg_.timing().agent_timeout_s(), sim_.tick());
+    notes_.Info(fmt::format("agent {} silent for {:.1f} s at tick {}; its robot stops", r,
+                            cfg_.timing().agent_timeout_s(), sim_.tick()));
     left_at_[r] = sim_.tick();
     SetAlive(r, false);
   }
   if (lockstep_.supervisor_acked()) {
     HeardSupervisor(now_s);
   } else if (supervisor_.Gone(now_s)) {
-    spdlog::error("the supervisor has not acknowledged tick {} for {:.0f} s; it is gone, exiting",
-                  sim_.tick(), supervisor_.silent_s(now_s));
+    notes_.Error(
+        fmt::format("the supervisor has not acknowledged tick {} for {:.0f} s; it is gone, exiting",
+                    sim_.tick(), supervisor_.silent_s(now_s)));
     return Wait::kSupervisorGone;
   } else if (supervisor_.TakeLost(now_s)) {
-    spdlog::warn(
+    notes_.Warn(fmt::format(
         "the supervisor has not acknowledged tick {} for {:.0f} s; it is lost, waiting up to "
         "{:.0f} s more for it (or a restarted one)",
-        sim_.tick(), supervisor_.silent_s(now_s), supervisor_.lost_wait_s());
+        sim_.tick(), supervisor_.silent_s(now_s), supervisor_.lost_wait_s()));
   }
   return lockstep_.Complete() ? Wait::kComplete : Wait::kWaiting;
 }
@@ -220,9 +210,9 @@ void WorldStep::ApplyAndStep() {
     if (lockstep_.live(r) && lockstep_.answered(r)) {
       const WheelSpeeds c = lockstep_.command(r);
       if (!sim_.SetCommand(r, c) && ++clamped_ <= 5) {
-        spdlog::info("clamped robot {}'s command ({:.3f}, {:.3f}) to the top speed at tick {}{}", r,
-                     c.left, c.right, sim_.tick(),
-                     clamped_ == 5 ? " (further clamps are only counted)" : "");
+        notes_.Info(fmt::format(
+            "clamped robot {}'s command ({:.3f}, {:.3f}) to the top speed at tick {}{}", r, c.left,
+            c.right, sim_.tick(), clamped_ == 5 ? " (further clamps are only counted)" : ""));
       }
     } else {
       sim_.SetCommand(r, WheelSpeeds{});  // a robot that did not answer holds still
@@ -232,16 +222,16 @@ void WorldStep::ApplyAndStep() {
   sim_.Step();
 }
 
-void WorldStep::LogProgress(int64_t tick) const {
-  spdlog::info("tick {}, sim {:.1f} s, cycle {}, {} agents live, {} dropped", tick, sim_.sim_time(),
-               cycle(), lockstep_.live_count(), lockstep_.dropped());
+void WorldStep::NoteProgress(int64_t tick) {
+  notes_.Info(fmt::format("tick {}, sim {:.1f} s, cycle {}, {} agents live, {} dropped", tick,
+                          sim_.sim_time(), cycle(), lockstep_.live_count(), lockstep_.dropped()));
 }
 
-void WorldStep::LogFinished(double wall_s) const {
-  spdlog::info(
+void WorldStep::NoteFinished(double wall_s) {
+  notes_.Info(fmt::format(
       "the supervisor reports the run finished at tick {} ({} Rw); {:.1f} ticks/s; {} commands "
       "clamped, {} samples dropped",
-      sim_.tick(), cycle(), sim_.tick() / std::max(1e-9, wall_s), clamped_, lockstep_.dropped());
+      sim_.tick(), cycle(), sim_.tick() / std::max(1e-9, wall_s), clamped_, lockstep_.dropped()));
 }
 
 }  // namespace bioforage::world

@@ -1,6 +1,7 @@
 // The world node's rules, without DDS: a WorldSim in lockstep with the agents and the supervisor.
-// world/main.cc feeds it what arrives (commands, agents gone, the supervisor's acks) and writes
-// out what it returns (frames, world state, contacts); everything here is plain data and time.
+// world/main.cc (or the one-process executor) feeds it what arrives (commands, agents gone, the
+// supervisor's acks) and writes out what it returns (frames, world state, contacts, checkpoints,
+// notes to log); everything here is plain data and time, and nothing here writes a file or a log.
 //
 // Rules:
 // - Start: once the supervisor is up and every agent has said hello, or join_wait_s after the
@@ -27,6 +28,7 @@
 #include "core/messages.h"
 #include "core/proto/config.pb.h"
 #include "core/proto/world_checkpoint.pb.h"
+#include "core/util/notes.h"
 #include "core/util/peer_watch.h"
 #include "world/lockstep.h"
 #include "world/world_sim.h"
@@ -71,8 +73,6 @@ class WorldStep {
   void State(WorldStateMsg* out) const;
   std::vector<TargetContactMsg> Contacts() const;
   void BeginTick(double now_s);
-  // Writes every frame as DIR/robot<N>-tick<K>.png (nothing if dir is empty).
-  void SaveFrames(const std::string& dir) const;
 
   enum class Wait { kWaiting, kComplete, kSupervisorGone };
   // Drops agents silent too long, and says whether the tick is complete.
@@ -81,9 +81,12 @@ class WorldStep {
   bool finished() const { return ack_.finished; }
   // Applies the tick's commands and the active target, and steps one control period.
   void ApplyAndStep();
-  // Log lines: progress after stepping `tick`, and the end of the run after wall_s of ticks.
-  void LogProgress(int64_t tick) const;
-  void LogFinished(double wall_s) const;
+  // Notes: progress after stepping `tick`, and the end of the run after wall_s of ticks.
+  void NoteProgress(int64_t tick);
+  void NoteFinished(double wall_s);
+  // What the step had to say since the last call (core/util/notes.h): who joined, left,
+  // was dropped or clamped; the supervisor lost or back.
+  Notes& notes() { return notes_; }
 
   int64_t tick() const { return sim_.tick(); }
   int cycle() const { return ack_.cycle; }  // Rw completed, as the supervisor last said
@@ -110,6 +113,7 @@ class WorldStep {
   std::vector<int64_t> left_at_;  // per robot: the tick its agent was last dropped, -1: never
   long long clamped_ = 0;
   double grace_until_ = -1e300;  // after a sleep: agents kept live until then
+  Notes notes_;
 };
 
 }  // namespace bioforage::world

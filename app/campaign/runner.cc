@@ -264,11 +264,13 @@ class Runner {
                                      " (arena " + run.arena_file + ")\n" +
                                      ExperimentToText(run.experiment));
       std::vector<std::string> args = {
-          o_.exe,     "run",
-          "--config", input,
-          "--out",    run_dir.string(),
-          "--domain", std::to_string(row.domain),
-          "--quiet",  "--no-pictures"};  // a campaign draws its own report
+          o_.exe,           "run",     "--config",     input, "--out",
+          run_dir.string(), "--quiet", "--no-pictures"};  // the campaign's report
+      if (campaign_.spec.executor() == "inproc") {
+        args.insert(args.end(), {"--executor", "inproc"});
+      } else {
+        args.insert(args.end(), {"--domain", std::to_string(row.domain)});
+      }
       if (!run.faults.empty()) {
         args.push_back("--faults");
         args.push_back(run.faults);

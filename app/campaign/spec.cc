@@ -245,6 +245,14 @@ void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
       at.Fail("fault", i, "fault \"" + f.name() + "\": give faults or kill_agent, not both");
     }
   }
+  if (spec.executor() != "dds" && spec.executor() != "inproc") {
+    at.Fail("executor", 0,
+            "executor must be \"dds\" or \"inproc\", got \"" + spec.executor() + "\"");
+  }
+  if (spec.executor() == "inproc" && spec.fault_size() > 0) {
+    at.Fail("executor", 0,
+            "executor \"inproc\" runs no processes, so a fault has none to kill: use \"dds\"");
+  }
 }
 
 // Fault.kill_agent for one run: "ID@K" as written, "random@K" with ID = seed mod robots; throws

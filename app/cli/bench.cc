@@ -2,10 +2,12 @@
 // measured in the same invocation (it prints figures and asserts nothing; docs/performance.md):
 //   1. the bare DDS round trip of a tick between two processes (bench_pingpong: our transport,
 //      config, topics, QoS and a frame of the camera's size);
-//   2. a lockstep `bioforage run --stats` per team (configs/bench/teamN.textproto): ticks/s, us
-//      per tick, ratio to the round trip, real-time factor, launch-to-first-tick, and each
-//      process's stage timings (OUT/stats/NAME.json, docs/outputs.md);
-//   3. two 4-robot runs at once (what --jobs 2 does), projected over the paper's campaign spec.
+//   2. a lockstep `bioforage run --stats` per team (configs/bench/teamN.textproto), over DDS and
+//      with the one-process executor (--executor inproc): ticks/s, us per tick, ratio to the
+//      round trip, real-time factor, launch-to-first-tick, and the stage timings
+//      (OUT/stats/NAME.json, docs/outputs.md);
+//   3. two 4-robot runs at once (what --jobs 2 does), with each executor, projected over the
+//      paper's campaign spec.
 //
 // Reads / writes nothing on DDS itself; its children do (see their headers).
 #include <spdlog/spdlog.h>
@@ -113,10 +115,15 @@ json MeasureRoundTrip(int count, int domain, const std::string& dir, int agents 
   return ReadRoundTrip(dir + "/ping" + tag + ".log");
 }
 
+// The executors a team runs with (bioforage run --executor).
+constexpr const char* kDds = "dds";
+constexpr const char* kInproc = "inproc";
+
 // Starts `bioforage run --stats` of `config` into `out` on `domain` (`cycles` > 0 overrides the
-// config's), with DDS Security if `secure_dir` (a `bioforage certs` folder) is not empty.
+// config's), with DDS Security if `secure_dir` (a `bioforage certs` folder) is not empty; with
+// `executor` inproc in one process (no domain).
 Child StartRun(const std::string& config, const std::string& out, int domain, int cycles,
-               const std::string& secure_dir = "") {
+               const std::string& secure_dir = "", const std::string& executor = kDds) {
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(out);
   std::vector<std::string> args = {ExecutableDir() + "/bioforage",
@@ -126,10 +133,13 @@ Child StartRun(const std::string& config, const std::string& out, int domain, in
                                    "--quiet",
                                    "--no-pictures",
                                    "--stats",
-                                   "--domain",
-                                   std::to_string(domain),
                                    "--out",
                                    out};
+  if (executor == kInproc) {
+    args.insert(args.end(), {"--executor", kInproc});
+  } else {
+    args.insert(args.end(), {"--domain", std::to_string(domain)});
+  }
   if (cycles > 0) args.insert(args.end(), {"--cycles", std::to_string(cycles)});
   if (!secure_dir.empty()) args.insert(args.end(), {"--secure", secure_dir});
   return Child::Spawn(args, LoggedTo(out + ".log"));
@@ -144,14 +154,21 @@ json StagesPerTick(const json& stats, double ticks) {
   return out;
 }
 
+// The agent's stages, timed in every agent (a one-process run adds up all of them).
+bool IsAgentStage(const std::string& name) { return name == "perception" || name == "network"; }
+
 // The figures of one finished run folder (world and agent stats, summary), launched at
-// launch_unix_s.
+// launch_unix_s: the world's OUT/stats/world.json and the agents' agent-N.json over DDS, or the
+// one-process run's inproc.json (its agent stages summed over the robots).
 json TeamFigures(const std::string& out, double launch_unix_s, double rtt_us) {
-  const json world = ReadJson(out + "/stats/world.json");
+  const bool inproc = std::filesystem::exists(out + "/stats/inproc.json");
+  const json world = ReadJson(out + (inproc ? "/stats/inproc.json" : "/stats/world.json"));
   const double ticks = world.at("ticks").get<double>();
   const double loop_s = world.at("loop_s").get<double>();
   const double tick_us = 1e6 * loop_s / std::max(1.0, ticks);
-  json team = {{"robots", world.at("robots")},
+  const int robots = world.at("robots").get<int>();
+  json team = {{"robots", robots},
+               {"executor", inproc ? kInproc : kDds},
                {"ticks", ticks},
                {"loop_s", loop_s},
                {"ticks_per_s", ticks / std::max(1e-9, loop_s)},
@@ -159,20 +176,32 @@ json TeamFigures(const std::string& out, double launch_unix_s, double rtt_us) {
                {"ratio_to_rtt", tick_us / std::max(1e-9, rtt_us)},
                {"realtime_factor", world.at("sim_time_s").get<double>() / std::max(1e-9, loop_s)},
                {"startup_s", world.at("first_tick_unix_s").get<double>() - launch_unix_s}};
+  json world_stages = json::object();
   json agent = json::object();
-  int agents = 0;
-  for (int r = 0; r < world.at("robots").get<int>(); ++r) {
-    const std::string path = out + "/stats/agent-" + std::to_string(r) + ".json";
-    if (!std::filesystem::exists(path)) continue;
-    const json a = ReadJson(path);
-    const json stages = StagesPerTick(a, a.at("frames").get<double>());
-    for (const auto& [name, us] : stages.items()) {
-      agent[name] = agent.value(name, 0.0) + us.get<double>();
+  if (inproc) {
+    for (const auto& [name, us] : StagesPerTick(world, ticks).items()) {
+      if (IsAgentStage(name)) {
+        agent[name] = us.get<double>() / std::max(1, robots);
+      } else {
+        world_stages[name] = us;
+      }
     }
-    ++agents;
+  } else {
+    world_stages = StagesPerTick(world, ticks);
+    int agents = 0;
+    for (int r = 0; r < robots; ++r) {
+      const std::string path = out + "/stats/agent-" + std::to_string(r) + ".json";
+      if (!std::filesystem::exists(path)) continue;
+      const json a = ReadJson(path);
+      const json stages = StagesPerTick(a, a.at("frames").get<double>());
+      for (const auto& [name, us] : stages.items()) {
+        agent[name] = agent.value(name, 0.0) + us.get<double>();
+      }
+      ++agents;
+    }
+    for (auto& [name, us] : agent.items()) us = us.get<double>() / std::max(1, agents);
   }
-  for (auto& [name, us] : agent.items()) us = us.get<double>() / std::max(1, agents);
-  team["stages"] = {{"world", StagesPerTick(world, ticks)}, {"agent_mean", agent}};
+  team["stages"] = {{"world", world_stages}, {"agent_mean", agent}};
   const std::string summary = out + "/summary.json";
   if (std::filesystem::exists(summary)) {
     team["cycles"] = ReadJson(summary).value("cycles_completed", 0);
@@ -183,14 +212,15 @@ json TeamFigures(const std::string& out, double launch_unix_s, double rtt_us) {
 // 2. One team: its run (secure with the credentials in secure_dir unless empty), waited for (at
 // most 4 minutes), and its figures.
 json RunTeam(int robots, const BenchFlags& f, int domain, const std::string& dir, double rtt_us,
-             const std::string& secure_dir = "") {
+             const std::string& secure_dir = "", const std::string& executor = kDds) {
   const std::string config = f.config_dir + "/team" + std::to_string(robots) + ".textproto";
   if (!std::filesystem::exists(config))
     throw UsageError("--teams " + std::to_string(robots) + ": no bench config " + config);
-  const std::string out =
-      dir + "/team" + std::to_string(robots) + (secure_dir.empty() ? "" : "-secure");
+  const std::string out = dir + "/team" + std::to_string(robots) +
+                          (secure_dir.empty() ? "" : "-secure") +
+                          (executor == kInproc ? "-inproc" : "");
   const double launch = stats::WallNow();
-  Child run = StartRun(config, out, domain, f.cycles, secure_dir);
+  Child run = StartRun(config, out, domain, f.cycles, secure_dir, executor);
   if (!run.Wait(seconds(240))) {
     run.Stop(seconds(5));
     throw std::runtime_error("bench: the " + std::to_string(robots) + "-robot run took over 4 " +
@@ -207,15 +237,17 @@ json RunTeam(int robots, const BenchFlags& f, int domain, const std::string& dir
   return team;
 }
 
-// 3. Two runs of the 4-robot config at once: wall seconds per Rw and start-up, as --jobs 2 sees
-// them; then the paper's campaign from its spec.
-json ProjectCampaign(const BenchFlags& f, int domain, const std::string& dir) {
+// 3. Two runs of the 4-robot config at once with `executor`: wall seconds per Rw and start-up,
+// as --jobs 2 sees them; then the paper's campaign from its spec.
+json ProjectCampaign(const BenchFlags& f, int domain, const std::string& dir,
+                     const std::string& executor) {
   const std::string config = f.config_dir + "/team4.textproto";
   std::vector<Child> runs;
   std::vector<double> launch;
+  const std::string prefix = dir + "/jobs-" + executor + "-";
   for (int j = 0; j < f.jobs; ++j) {
     launch.push_back(stats::WallNow());
-    runs.push_back(StartRun(config, dir + "/jobs-" + std::to_string(j), domain + j, 0));
+    runs.push_back(StartRun(config, prefix + std::to_string(j), domain + j, 0, "", executor));
   }
   std::vector<Child*> pending;
   for (Child& r : runs) pending.push_back(&r);
@@ -231,7 +263,7 @@ json ProjectCampaign(const BenchFlags& f, int domain, const std::string& dir) {
     if (runs[j].exit_code() != kExitOk) {
       throw std::runtime_error("bench: the --jobs probe run " + std::to_string(j) + " failed");
     }
-    const json team = TeamFigures(dir + "/jobs-" + std::to_string(j), launch[j], 1.0);
+    const json team = TeamFigures(prefix + std::to_string(j), launch[j], 1.0);
     s_per_rw += team.at("loop_s").get<double>() / std::max(1, team.value("cycles", 1)) / f.jobs;
     overhead_s += (wall[j] - team.at("loop_s").get<double>()) / f.jobs;  // start-up and stop
   }
@@ -242,9 +274,9 @@ json ProjectCampaign(const BenchFlags& f, int domain, const std::string& dir) {
   const double hours =
       (static_cast<double>(c.runs.size()) * overhead_s + static_cast<double>(cycles) * s_per_rw) /
       f.jobs / 3600.0;
-  return {{"spec", f.campaign},      {"runs", c.runs.size()}, {"rw_cycles", cycles},
-          {"jobs", f.jobs},          {"s_per_rw", s_per_rw},  {"overhead_s", overhead_s},
-          {"projected_hours", hours}};
+  return {{"spec", f.campaign},       {"executor", executor},    {"runs", c.runs.size()},
+          {"rw_cycles", cycles},      {"jobs", f.jobs},          {"s_per_rw", s_per_rw},
+          {"overhead_s", overhead_s}, {"projected_hours", hours}};
 }
 
 void PrintTable(const json& result) {
@@ -254,13 +286,17 @@ void PrintTable(const json& result) {
       "(p10 %.1f, p90 %.1f; %d trips)\n\n",
       rtt.at("frame_bytes").get<int>(), rtt.at("median_us").get<double>(),
       rtt.at("p10_us").get<double>(), rtt.at("p90_us").get<double>(), rtt.at("count").get<int>());
-  std::printf("%6s %9s %9s %7s %9s %9s %7s %9s %7s\n", "robots", "ticks/s", "us/tick", "x RTT",
-              "x realtm", "startup s", "dds", "floor us", "x floor");
+  std::printf("%6s %8s %9s %9s %7s %9s %9s %7s %9s %7s\n", "robots", "executor", "ticks/s",
+              "us/tick", "x RTT", "x realtm", "startup s", "dds", "floor us", "x floor");
   for (const json& t : result.at("teams")) {
-    std::printf("%6d %9.0f %9.0f %7.1f %9.1f %9.2f %7s", t.at("robots").get<int>(),
-                t.at("ticks_per_s").get<double>(), t.at("tick_us").get<double>(),
-                t.at("ratio_to_rtt").get<double>(), t.at("realtime_factor").get<double>(),
-                t.at("startup_s").get<double>(), t.value("secure", false) ? "secure" : "plain");
+    const bool inproc = t.value("executor", kDds) == std::string(kInproc);
+    std::printf("%6d %8s %9.0f %9.0f %7.1f %9.1f %9.2f %7s", t.at("robots").get<int>(),
+                inproc ? kInproc : kDds, t.at("ticks_per_s").get<double>(),
+                t.at("tick_us").get<double>(), t.at("ratio_to_rtt").get<double>(),
+                t.at("realtime_factor").get<double>(), t.at("startup_s").get<double>(),
+                inproc                     ? "none"
+                : t.value("secure", false) ? "secure"
+                                           : "plain");
     if (t.contains("floor_us")) {
       std::printf(" %9.0f %7.1f", t.at("floor_us").get<double>(),
                   t.at("ratio_to_floor").get<double>());
@@ -272,8 +308,8 @@ void PrintTable(const json& result) {
       "out, every agent's command back, no physics, camera or brain)\n");
   std::printf("\nStages, us per tick (world: the whole team; agent: one agent, the mean)\n");
   for (const json& t : result.at("teams")) {
-    std::printf("%3d robots%s  world:", t.at("robots").get<int>(),
-                t.value("secure", false) ? " (secure)" : "");
+    std::printf("%3d robots %s%s  world:", t.at("robots").get<int>(),
+                t.value("executor", kDds).c_str(), t.value("secure", false) ? " (secure)" : "");
     for (const auto& [name, us] : t.at("stages").at("world").items()) {
       std::printf(" %s %.0f", name.c_str(), us.get<double>());
     }
@@ -283,14 +319,15 @@ void PrintTable(const json& result) {
     }
     std::printf("\n");
   }
-  if (result.contains("campaign")) {
-    const json& c = result.at("campaign");
+  for (const char* key : {"campaign", "campaign_inproc"}) {
+    if (!result.contains(key)) continue;
+    const json& c = result.at(key);
     std::printf(
-        "\nPaper campaign (%s): %d runs, %lld Rw; at --jobs %d, measured %.2f s per Rw and %.1f "
-        "s start-up + stop per run (%d 4-robot runs at once): %.1f hours\n",
-        c.at("spec").get<std::string>().c_str(), c.at("runs").get<int>(),
-        c.at("rw_cycles").get<long long>(), c.at("jobs").get<int>(), c.at("s_per_rw").get<double>(),
-        c.at("overhead_s").get<double>(), c.at("jobs").get<int>(),
+        "\nPaper campaign (%s), --executor %s: %d runs, %lld Rw; at --jobs %d, measured %.2f s "
+        "per Rw and %.1f s start-up + stop per run (%d 4-robot runs at once): %.2f hours\n",
+        c.at("spec").get<std::string>().c_str(), c.value("executor", kDds).c_str(),
+        c.at("runs").get<int>(), c.at("rw_cycles").get<long long>(), c.at("jobs").get<int>(),
+        c.at("s_per_rw").get<double>(), c.at("overhead_s").get<double>(), c.at("jobs").get<int>(),
         c.at("projected_hours").get<double>());
   }
   std::fflush(stdout);
@@ -382,13 +419,17 @@ int Bench(BenchFlags f) {
     team["floor_us"] = floor_us;
     team["ratio_to_floor"] = team.at("tick_us").get<double>() / std::max(1e-9, floor_us);
     result["teams"].push_back(team);
+    if (StopRequested()) break;
+    spdlog::info("bench: {} robots in one process (--executor inproc)", n);
+    result["teams"].push_back(RunTeam(n, f, 0, f.out, rtt_us, "", kInproc));
     if (certs.empty() || StopRequested()) continue;
     spdlog::info("bench: {} robots, DDS Security", n);
     result["teams"].push_back(RunTeam(n, f, domains.first() + 1, f.out, rtt_us, certs));
   }
   if (!f.no_probe && !StopRequested()) {
     spdlog::info("bench: {} runs at once, for the campaign projection", f.jobs);
-    result["campaign"] = ProjectCampaign(f, domains.first() + 1, f.out);
+    result["campaign"] = ProjectCampaign(f, domains.first() + 1, f.out, kDds);
+    result["campaign_inproc"] = ProjectCampaign(f, 0, f.out, kInproc);
   }
   result["bench_s"] = NowSeconds() - t0;
   PrintTable(result);

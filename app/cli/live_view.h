@@ -1,5 +1,9 @@
-// The launcher's DDS observer: follows the run for the progress line and, with --view or
-// --snapshot-every, draws the arena top-down from the world's ground truth.
+// The launcher's DDS observer: takes the run's acks, Rw, contacts (and, when it draws, the
+// world's states) from the domain and follows them in a RunWatch (app/cli/run_watch.h), for the
+// progress line and --view / --snapshot-every.
+//
+// Reads: bioforage_TargetState, bioforage_Reward, bioforage_TargetContact,
+//        bioforage_WorldState (only with --view / --snapshot-every). Writes nothing.
 #ifndef BIOFORAGE_CLI_LIVE_VIEW_H_
 #define BIOFORAGE_CLI_LIVE_VIEW_H_
 
@@ -7,41 +11,26 @@
 #include <memory>
 #include <string>
 
+#include "app/cli/run_watch.h"
 #include "core/proto/config.pb.h"
 #include "process/network_flags.h"
 
 namespace bioforage::cli {
 
-// What to draw: --view (a window, or snapshots without a display) and --snapshot-every K.
-struct ViewOptions {
-  bool view = false;
-  int snapshot_every = 0;  // Rw cycles between snapshots into OUT/snapshots; 0: none
-};
-
-class Observer {
+class Observer : public RunWatch {
  public:
   // `net`: --peers / --interface of the launcher (default: loopback). secure_dir: join with the
   // identity "observer" of that `bioforage certs` folder (DDS Security), or plain when empty.
   Observer(int domain, const config::Experiment& cfg, const ViewOptions& view,
            const std::string& out, const NetworkFlags& net = {},
            const std::string& secure_dir = "");
-  ~Observer();
+  ~Observer() override;
   // Takes what arrived, waiting up to `timeout` for something.
   void Poll(std::chrono::milliseconds timeout);
-  int cycle() const;                // Rw cycles completed
-  long long tick() const;           // latest tick acknowledged by the supervisor
-  double last_rw_time() const;      // s between the last two Rw
-  std::string last_takers() const;  // who took which target in the current/last cycle, "B:2 Y:0"
-  // The solution so far, from the retrievals seen, by the --until-stable rule of the run
-  // (metrics::StableSolution, window until_stable_cycles or metrics::kSolutionWindow): the
-  // paper's notation ("" before the first Rw), and the Rw it has held for, of window().
-  std::string solution_so_far() const;
-  int solution_held() const;
-  int solution_window() const;
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  struct Dds;
+  std::unique_ptr<Dds> dds_;
 };
 
 }  // namespace bioforage::cli

@@ -1,8 +1,9 @@
 // bioforage run: starts the world, the supervisor and one agent per robot as separate processes
-// on one DDS domain, shows a live progress line, and stops everything cleanly on Ctrl-C.
+// on one DDS domain, shows a live progress line, and stops everything cleanly on Ctrl-C. With
+// --executor inproc it runs the same steps in this process instead (app/cli/inproc_run.h).
 //
-// Reads (as an observer only): bioforage_TargetState, bioforage_Reward, bioforage_TargetContact,
-//                              bioforage_WorldState (with --view / --snapshot-every)
+// Reads (as an observer only, app/cli/live_view.h): bioforage_TargetState, bioforage_Reward,
+//   bioforage_TargetContact, bioforage_WorldState (with --view / --snapshot-every)
 // Writes: nothing on DDS.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -22,6 +23,7 @@
 #include "app/cli/closing_summary.h"
 #include "app/cli/commands.h"
 #include "app/cli/faults.h"
+#include "app/cli/inproc_run.h"
 #include "app/cli/live_view.h"
 #include "app/cli/run_parts.h"
 #include "app/report/run_report.h"
@@ -67,8 +69,9 @@ struct RunFlags {
   FaultFlags faults;
   SecureFlags secure;
   ViewOptions view;
-  NetworkFlags net;    // --peers, --interface: passed on to every process
-  RunPartFlags parts;  // --only, --ids (app/cli/run_parts.h)
+  NetworkFlags net;              // --peers, --interface: passed on to every process
+  RunPartFlags parts;            // --only, --ids (app/cli/run_parts.h)
+  std::string executor = "dds";  // --executor: dds (the processes) or inproc (one process)
   // Which of the experiment's fields the command line overrides.
   CLI::Option* robots_opt = nullptr;
   CLI::Option* cycles_opt = nullptr;
@@ -137,6 +140,13 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
                "Each agent saves its learned thresholds to OUT/agent-ID.state");
   AddNetworkFlags(app, &f->net);
   AddRunPartFlags(app, &f->parts);
+  app.add_option("--executor", f->executor,
+                 "dds: the world, the supervisor and each agent as processes over DDS; inproc: "
+                 "the same steps in this process, no DDS (the same events.csv, faster; no faults, "
+                 "--only, --secure, --peers or --domain)")
+      ->type_name("dds|inproc")
+      ->check(CLI::IsMember({"dds", "inproc"}))
+      ->capture_default_str();
   AddSecureFlags(app, &f->secure, /*identity_flag=*/false);  // each child: its own identity
   app.footer(
       "Starts the world, the supervisor and N agents over DDS (loopback; across hosts with --peers "
@@ -212,6 +222,7 @@ class Launcher {
         parts_(ResolveRunParts(flags.parts, cfg_.robots(), flags.domain_opt->count() > 0)) {}
 
   int Run() {
+    if (flags_.executor == "inproc") return RunInproc();
     if (flags_.domain_opt->count() > 0) {
       domain_ = flags_.domain;
     } else {
@@ -223,16 +234,12 @@ class Launcher {
     std::filesystem::create_directories(out_ + "/logs");
     faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_);
     if (faults_) faults_->FitTiming(&cfg_);
-    config_path_ = out_ + "/config.textproto";
-    WriteFileAtomically(config_path_,
-                        "# The config of this run, every default filled in (written by bioforage "
-                        "run).\n" +
-                            ExperimentToText(cfg_));
-    tty_ = isatty(1) && !flags_.quiet;
+    WriteRunConfig();
     CheckSecureCredentials();
     // The observer joins first so it sees every event of the run.
     observer_ =
         std::make_unique<Observer>(domain_, cfg_, flags_.view, out_, flags_.net, flags_.secure.dir);
+    progress_ = observer_.get();
     follower_.emplace(parts_, flags_.net, domain_, cfg_.robots());
     StartProcesses();
     spdlog::info("{} robots, {} cycles, seed {}, domain {}, output in {}", cfg_.robots(),
@@ -246,18 +253,92 @@ class Launcher {
     if (faults_) faults_->ContinuePaused(children_);
     children_.WaitAll(seconds(10));
     children_.StopAll(seconds(5));
-    const double wall = NowSeconds() - start;
+    return Conclude(result, NowSeconds() - start, parts_.supervisor);
+  }
+
+ private:
+  // --executor inproc: the same steps in this process (app/cli/inproc_run.h).
+  int RunInproc() {
+    CheckInprocFlags();
+    out_ = flags_.out.empty() ? DefaultOutDir(cfg_.seed()) : flags_.out;
+    std::filesystem::create_directories(out_ + "/logs");
+    WriteRunConfig();
+    cfg_ = LoadConfigOrDefault(config_path_);  // as each process of a DDS run reads it
+    InprocOptions options;
+    options.realtime = flags_.realtime;
+    options.agent_state = flags_.agent_state;
+    options.stats = flags_.stats;
+    options.view = flags_.view;
+    InprocRun run(cfg_, out_, options);
+    progress_ = &run.progress();
+    spdlog::info("{} robots, {} cycles, seed {}, in this process (--executor inproc), output in {}",
+                 cfg_.robots(), cfg_.cycles(), cfg_.seed(), out_);
+    const double start = NowSeconds();
+    const int result = run.Run([&] {
+      if (StopRequested()) return false;
+      ShowProgress(start, false);
+      return true;
+    });
+    if (result < 0) {
+      EndProgressLine();
+      spdlog::warn("interrupted");
+      return ExitCodeForSignal(StopSignal());
+    }
+    ShowProgress(start, true);
+    if (result == kExitStalled || result == kExitMaxSimTime) {  // both 3: stall.json tells
+      if (std::filesystem::exists(out_ + "/stall.json")) {
+        WarnStalled();
+      } else {
+        WarnMaxSimTime();
+      }
+    }
+    return Conclude(result, NowSeconds() - start, /*has_summary=*/true);
+  }
+
+  // What the one-process executor cannot do: exit 2, naming the flag and why.
+  void CheckInprocFlags() const {
+    auto refuse = [](const std::string& flag, const std::string& why) {
+      throw UsageError(flag + " needs the processes (--executor dds): " + why);
+    };
+    const FaultFlags& f = flags_.faults;
+    if (!f.spec.empty() || !f.file.empty() || !f.chaos.empty() || !f.kill_agent.empty()) {
+      refuse("--faults/--faults-file/--chaos/--kill-agent",
+             "a fault kills and restarts processes, and --executor inproc runs none");
+    }
+    if (flags_.parts.only_opt->count() > 0 || flags_.parts.ids_opt->count() > 0) {
+      refuse("--only/--ids", "a part of a run on this host joins the others over DDS");
+    }
+    if (flags_.secure.enabled())
+      refuse("--secure", "DDS Security protects DDS traffic; there is none");
+    if (flags_.net.given())
+      refuse("--peers/--interface", "they say where DDS traffic goes; there is none");
+    if (flags_.domain_opt->count() > 0) refuse("--domain", "no DDS domain is joined");
+  }
+
+  // OUT/config.textproto: the run's config with every default filled in; and whether the
+  // progress line is drawn in place.
+  void WriteRunConfig() {
+    config_path_ = out_ + "/config.textproto";
+    WriteFileAtomically(config_path_,
+                        "# The config of this run, every default filled in (written by bioforage "
+                        "run).\n" +
+                            ExperimentToText(cfg_));
+    tty_ = isatty(1) && !flags_.quiet;
+  }
+
+  // The run is over with `result`: its closing line, pictures and summary (when this host has
+  // the supervisor's files).
+  int Conclude(int result, double wall, bool has_summary) {
     if (result == kExitOk) {
       std::printf(
           "bioforage: %d Rw cycles in %.1f s wall, start-up included (%.0f ticks/s); results in "
           "%s (%s)\n",
-          observer_->cycle(), wall, observer_->tick() / std::max(1e-9, wall), out_.c_str(),
-          parts_.supervisor ? "summary.json, cycles.jsonl, events.csv, run.pb, logs/"
-                            : "logs/, this host's part");
+          progress_->cycle(), wall, progress_->tick() / std::max(1e-9, wall), out_.c_str(),
+          has_summary ? "summary.json, cycles.jsonl, events.csv, run.pb, logs/"
+                      : "logs/, this host's part");
       std::fflush(stdout);
     }
-    if (parts_.supervisor &&
-        (result == kExitOk || result == kExitMaxSimTime)) {  // kExitStalled is 3 too
+    if (has_summary && (result == kExitOk || result == kExitMaxSimTime)) {  // kExitStalled is 3 too
       const RunPictures pictures =
           flags_.no_pictures ? RunPictures{{}, "--no-pictures"} : WriteRunPictures(out_);
       std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
@@ -266,7 +347,18 @@ class Launcher {
     return result;
   }
 
- private:
+  void WarnStalled() const {
+    spdlog::warn(
+        "{} after {} of {} cycles (see {}/stall.json)",
+        nlohmann::json::parse(ReadFileOrThrow(out_ + "/stall.json")).value("message", "stalled"),
+        progress_->cycle(), cfg_.cycles(), out_);
+  }
+
+  void WarnMaxSimTime() const {
+    spdlog::warn("stopped at the max simulated time ({:.0f} s) after {} of {} cycles",
+                 cfg_.max_sim_time_s(), progress_->cycle(), cfg_.cycles());
+  }
+
   // With --secure: every process's credentials are there and signed by DIR's CA, before any
   // starts (a SecurityError, exit 2, names the file).
   void CheckSecureCredentials() const {
@@ -362,15 +454,11 @@ class Launcher {
       if (code == kExitOk) return kExitOk;
       EndProgressLine();
       if (code == kExitStalled && std::filesystem::exists(out_ + "/stall.json")) {
-        spdlog::warn("{} after {} of {} cycles (see {}/stall.json)",
-                     nlohmann::json::parse(ReadFileOrThrow(out_ + "/stall.json"))
-                         .value("message", "stalled"),
-                     observer_->cycle(), cfg_.cycles(), out_);
+        WarnStalled();
         return kExitStalled;
       }
       if (code == kExitMaxSimTime) {
-        spdlog::warn("stopped at the max simulated time ({:.0f} s) after {} of {} cycles",
-                     cfg_.max_sim_time_s(), observer_->cycle(), cfg_.cycles());
+        WarnMaxSimTime();
         return kExitMaxSimTime;
       }
       spdlog::error("the supervisor failed ({}); see {}/logs/supervisor.log", status, out_);
@@ -403,7 +491,7 @@ class Launcher {
   }
 
   void ShowProgress(double start, bool final) {
-    const int cycle = observer_->cycle();
+    const int cycle = progress_->cycle();
     const bool changed = cycle != shown_cycle_;
     if (flags_.quiet || (!tty_ && !changed && !final)) return;
     const double now = NowSeconds();
@@ -413,17 +501,17 @@ class Launcher {
     std::string line = "cycle " + std::to_string(cycle) + " of " + std::to_string(cfg_.cycles());
     char buf[160];
     std::snprintf(buf, sizeof buf, " | tick %lld, %.0f ticks/s | last Rw %.1f s",
-                  static_cast<long long>(observer_->tick()),
-                  observer_->tick() / std::max(1e-9, now - start), observer_->last_rw_time());
+                  static_cast<long long>(progress_->tick()),
+                  progress_->tick() / std::max(1e-9, now - start), progress_->last_rw_time());
     line += buf;
     // Who took what until the first Rw, then the solution forming (one line on a terminal).
-    const std::string solution = observer_->solution_so_far();
-    if (solution.empty() && !observer_->last_takers().empty()) {
-      line += " | " + observer_->last_takers();
+    const std::string solution = progress_->solution_so_far();
+    if (solution.empty() && !progress_->last_takers().empty()) {
+      line += " | " + progress_->last_takers();
     } else if (!solution.empty()) {
       line += " | solution so far: " + solution + " (held " +
-              std::to_string(observer_->solution_held()) + " of " +
-              std::to_string(observer_->solution_window()) + " Rw)";
+              std::to_string(progress_->solution_held()) + " of " +
+              std::to_string(progress_->solution_window()) + " Rw)";
     }
     if (tty_) {
       std::printf("\r\033[K%s%s", line.c_str(), final ? "\n" : "");
@@ -446,6 +534,7 @@ class Launcher {
   bool interrupted_ = false;
   ChildGroup children_;  // each reaped (its group killed) when the launcher goes
   std::unique_ptr<Observer> observer_;
+  const RunProgress* progress_ = nullptr;  // the observer's, or the one-process run's
   std::unique_ptr<FaultExecutor> faults_;
   int shown_cycle_ = -1;
   double last_shown_ = 0.0;

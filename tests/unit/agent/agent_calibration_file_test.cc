@@ -38,28 +38,30 @@ TEST(CalibrationFileTest, ReadBackExactlyAndMalformedIgnored) {
   const std::string path = dir.path() + "/calibration.txt";
   WriteCalibrationFile(cfg, path);
   ASSERT_TRUE(std::filesystem::exists(path));
-  SetCalibrationFile(path);
-  const ForagingParams from_file = NetworkParamsOf(cfg);  // read, not computed
-  // The same settings calibrated in-process, with no file.
+  const ForagingParams from_file = CalibratedParamsFromFile(cfg, path);  // read, not computed
+  // The same settings calibrated in this process, with no file.
+  const ForagingParams computed = CalibratedParamsOf(cfg);
+  ExpectSameCalibration(from_file, computed);
+  // A malformed file: calibrated afresh, the file left alone.
   const std::string bad = dir.path() + "/bad.txt";
   WriteFile(bad, "not a calibration\n");
-  SetCalibrationFile(bad);
-  const ForagingParams base = from_file;  // the uncalibrated fields are the same
-  CalibrationKey key;
-  key.dt_ms = base.dt_ms;
-  key.steps_per_tick = base.steps_per_tick;
-  key.i_ina = base.i_ina;
-  key.vth_reference = base.vth_reference;
-  key.forward_mps = cfg.brain().forward_speed_mps();
-  key.turn_mps = cfg.brain().turn_speed_mps();
-  key.search_turn_deg = cfg.brain().search_turn_deg();
-  key.wheel_base_m = cfg.robot().wheel_base_m();
-  key.search_forward_m = cfg.retrieval().search_forward_m();
-  key.leave_m = base.leave_m;
-  const ForagingParams computed = CalibrateShared(base, key);  // malformed: computed afresh
-  ExpectSameCalibration(from_file, computed);
-  EXPECT_EQ(ReadFile(bad), "not a calibration\n");  // left alone
-  SetCalibrationFile("");
+  ExpectSameCalibration(CalibratedParamsFromFile(cfg, bad), computed);
+  EXPECT_EQ(ReadFile(bad), "not a calibration\n");
+  // No file yet: calibrated and written.
+  const std::string fresh = dir.path() + "/fresh.txt";
+  ExpectSameCalibration(CalibratedParamsFromFile(cfg, fresh), computed);
+  EXPECT_EQ(ReadFile(fresh), ReadFile(path));
+}
+
+// A file for other settings is not used for these.
+TEST(CalibrationFileTest, AFileForOtherSettingsIsIgnored) {
+  const ScratchDir dir("calibration");
+  config::Experiment other = DefaultExperiment();
+  other.mutable_brain()->set_search_turn_deg(30.0);
+  const std::string path = dir.path() + "/calibration.txt";
+  WriteCalibrationFile(other, path);
+  const config::Experiment cfg = DefaultExperiment();
+  ExpectSameCalibration(CalibratedParamsFromFile(cfg, path), CalibratedParamsOf(cfg));
 }
 
 }  // namespace

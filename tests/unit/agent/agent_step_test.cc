@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "agent/state_file.h"
 #include "core/config.h"
 #include "tests/util/test_util.h"
 
@@ -113,7 +114,7 @@ TEST(AgentStepTest, ANaiveAgentDoesNotLearnFromRwItDidNotLiveThrough) {
   EXPECT_EQ(t->cycle, 3);
 }
 
-TEST(AgentStepTest, TheStateFileRoundTrips) {
+TEST(AgentStepTest, TheStateRoundTripsAsTextAndThroughItsFile) {
   testing::ScratchDir dir("agent_step");
   const std::string path = dir.path() + "/a.state";
   const config::Experiment cfg = DefaultExperiment();
@@ -123,12 +124,26 @@ TEST(AgentStepTest, TheStateFileRoundTrips) {
   a.OnReward(Rw(1, 0));
   a.OnFrame(Frame(1, 1));
   ASSERT_TRUE(a.LearnNext().has_value());
-  a.SaveStateTo(path);
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   AgentStep b(cfg, 0);
-  EXPECT_FALSE(b.LoadStateFrom(dir.path() + "/none.state"));
-  ASSERT_TRUE(b.LoadStateFrom(path));
+  b.LoadState(a.SaveState(), "a's state");
   EXPECT_EQ(b.brain().thresholds(), a.brain().thresholds());
+  // The file (agent/state_file.h): written whole through a temporary, read back if it exists.
+  ASSERT_TRUE(SaveStateFile(a, path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  AgentStep c(cfg, 0);
+  EXPECT_FALSE(LoadStateFile(c, dir.path() + "/none.state"));
+  ASSERT_TRUE(LoadStateFile(c, path));
+  EXPECT_EQ(c.brain().thresholds(), a.brain().thresholds());
+}
+
+TEST(AgentStepTest, ItNotesItsFirstFrameAndWritesNoLog) {
+  AgentStep a(DefaultExperiment(), 0);
+  EXPECT_TRUE(a.notes().empty());
+  a.OnFrame(Frame(7, 2));
+  const std::vector<Note> notes = a.notes().Take();
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0].text, "first frame at tick 7 (cycle 2)");
+  EXPECT_TRUE(a.notes().empty());
 }
 
 TEST(AgentStepTest, AfterAGapItResynchronisesKeepsItsThresholdsAndLearnsFromTheNextRw) {

@@ -1,5 +1,7 @@
-// The supervisor node's rules without DDS: per world tick the sequencer's step, the run log,
-// the Rw before the ack, liveness, telemetry completeness and the end of the run.
+// The supervisor node's rules without DDS: per world tick the sequencer's step, the run's record,
+// the Rw before the ack, liveness, telemetry completeness and the end of the run. The step's
+// outputs are asserted as it returns them (a Recorder); only the resume test reads the files a
+// RunLog wrote, since what it takes up is a record.
 #include "supervisor/supervisor_step.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include "core/config.h"
 #include "core/exit_codes.h"
 #include "core/record_io.h"
+#include "supervisor/run_log_outputs.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage::supervisor {
@@ -20,15 +23,34 @@ namespace {
 
 using testing::ReadFile;
 
-// Records what the step sends, in order.
+// Records what the step sends (`sent`: the samples, in order) and what it records.
 struct Recorder : SupervisorStep::Outputs {
   void Reward(const RewardMsg& rw) override { sent.push_back("rw " + std::to_string(rw.cycle)); }
   void Ack(const TargetStateMsg& t) override {
     sent.push_back("ack " + std::to_string(t.tick));
     last_ack = t;
   }
+  void Tick(const TickRecord& t) override { ticks.push_back(t.tick); }
+  void Retrieval(const RetrievalEvent& e) override { retrievals.push_back(e); }
+  void Rw(const RwEvent& e) override { rws.push_back(e); }
+  void Liveness(int64_t tick, int robot, bool alive) override {
+    liveness.push_back(std::to_string(tick) + ":" + std::to_string(robot) + (alive ? "+" : "-"));
+  }
+  void Fault(const FaultRecord& f) override {
+    faults.push_back(f.action + ":" + f.process + "," + std::to_string(f.cycle) + "," +
+                     std::to_string(f.tick));
+  }
+  void Telemetry(const TelemetryEntry& t) override { telemetry.push_back(t.robot); }
+  void End(const RunEnd& e) override { ends.push_back(e); }
   std::vector<std::string> sent;
   TargetStateMsg last_ack;
+  std::vector<int64_t> ticks;
+  std::vector<RetrievalEvent> retrievals;
+  std::vector<RwEvent> rws;
+  std::vector<std::string> liveness;
+  std::vector<std::string> faults;
+  std::vector<int> telemetry;
+  std::vector<RunEnd> ends;
 };
 
 config::Experiment TwoRobotsOneCycle() {
@@ -52,20 +74,19 @@ TelemetryMsg Telemetry(int robot, int cycle) {
   return TelemetryMsg{robot, cycle, 0, {1, 2, 3, 4}, {20, 20, 20, 20}, {0, 0, 0, 0, 0, 0}, {}};
 }
 
-// A step on two robots, one cycle, writing into a scratch folder.
+// A step on two robots, one cycle.
 class SupervisorStepTest : public ::testing::Test {
  protected:
   explicit SupervisorStepTest(config::Experiment cfg = TwoRobotsOneCycle())
-      : cfg(std::move(cfg)), step(this->cfg, dir.path(), 7) {}
+      : cfg(std::move(cfg)), step(this->cfg, out) {}
   // Robot 0 retrieves the four targets of B-Y-R-V at ticks 1..4 (robot 1 alive until `dies`).
   void OneCycle(int64_t dies = 99) {
-    step.OnWorldTick(State(0, {}), out);
-    for (int64_t tick = 1; tick <= 4; ++tick) step.OnWorldTick(State(tick, {0}, tick < dies), out);
+    step.OnWorldTick(State(0, {}));
+    for (int64_t tick = 1; tick <= 4; ++tick) step.OnWorldTick(State(tick, {0}, tick < dies));
   }
-  testing::ScratchDir dir{"supstep"};
   config::Experiment cfg;
-  SupervisorStep step;
   Recorder out;
+  SupervisorStep step;
 };
 
 TEST_F(SupervisorStepTest, EachTickIsAckedAndTheRwGoesOutBeforeTheAckOfItsTick) {
@@ -78,17 +99,22 @@ TEST_F(SupervisorStepTest, EachTickIsAckedAndTheRwGoesOutBeforeTheAckOfItsTick) 
   EXPECT_EQ(out.last_ack.cycle, 1);
   EXPECT_TRUE(step.finished());
   EXPECT_FALSE(step.Accepts(State(5, {})));  // finished: nothing more
-  const std::string events = ReadFile(dir.path() + "/events.csv");
-  EXPECT_NE(events.find("retrieval,1,1,"), std::string::npos) << events;
-  EXPECT_NE(events.find("rw,1,4,"), std::string::npos) << events;
+  EXPECT_EQ(out.ticks, (std::vector<int64_t>{0, 1, 2, 3, 4}));
+  ASSERT_EQ(out.retrievals.size(), 4u);
+  EXPECT_EQ(out.retrievals[0].tick, 1);
+  EXPECT_EQ(out.retrievals[0].robot, 0);
+  EXPECT_EQ(out.retrievals[0].cycle, 1);
+  ASSERT_EQ(out.rws.size(), 1u);
+  EXPECT_EQ(out.rws[0].cycle, 1);
+  EXPECT_EQ(out.rws[0].tick, 4);
 }
 
 TEST_F(SupervisorStepTest, OnlyNewTicksAreAccepted) {
   EXPECT_TRUE(step.Accepts(State(0, {})));
-  step.OnWorldTick(State(0, {}), out);
+  step.OnWorldTick(State(0, {}));
   EXPECT_FALSE(step.Accepts(State(0, {})));
   EXPECT_TRUE(step.Accepts(State(3, {})));  // a jump is logged, not refused
-  step.OnWorldTick(State(3, {}), out);
+  step.OnWorldTick(State(3, {}));
   EXPECT_EQ(step.ticks(), 4);
 }
 
@@ -101,12 +127,17 @@ TEST_F(SupervisorStepTest, TelemetryIsCompleteWhenEveryLiveAgentReportedTheLastR
   EXPECT_FALSE(step.TelemetryComplete());
   step.OnTelemetry(Telemetry(1, 1));
   EXPECT_TRUE(step.TelemetryComplete());
+  EXPECT_EQ(out.telemetry, (std::vector<int>{0, 9, 1}));  // recorded as it came
   EXPECT_EQ(step.Finish(1.0), kExitOk);
-  EXPECT_NE(ReadFile(dir.path() + "/summary.json").find("\"finished\": true"), std::string::npos);
+  ASSERT_EQ(out.ends.size(), 1u);
+  EXPECT_EQ(out.ends[0].reason, "cycles done");
+  EXPECT_EQ(out.ends[0].ticks, 5);
+  EXPECT_TRUE(out.ends[0].stall_json.empty());
 }
 
 TEST_F(SupervisorStepTest, ADeadAgentsTelemetryIsNotWaitedFor) {
   OneCycle(/*dies=*/2);
+  EXPECT_EQ(out.liveness, (std::vector<std::string>{"0:0+", "0:1+", "2:1-"}));
   step.OnTelemetry(Telemetry(0, 1));
   EXPECT_TRUE(step.TelemetryComplete());
 }
@@ -127,7 +158,7 @@ using SupervisorStepMaxSimTimeTest = SupervisorStepWith<MaxSimTimeOneSecond>;
 
 TEST_F(SupervisorStepMaxSimTimeTest, MaxSimTimeBeforeTheCyclesExitsWithItsCode) {
   for (int64_t tick = 0; tick <= 40 && !step.finished(); ++tick) {
-    step.OnWorldTick(State(tick, {}), out);
+    step.OnWorldTick(State(tick, {}));
   }
   ASSERT_TRUE(step.finished());
   EXPECT_TRUE(out.last_ack.finished);
@@ -145,20 +176,16 @@ using SupervisorStepUntilStableTest = SupervisorStepWith<UntilStableThree>;
 TEST_F(SupervisorStepUntilStableTest, TheSameSolutionForWCyclesEndsTheRunStableWithExitOk) {
   // Robot 0 retrieves every target, one per tick: S_1 = S_2 = S_3 = R_{B,Y,R,V}.
   int64_t tick = 0;
-  step.OnWorldTick(State(tick++, {}), out);
-  while (!step.finished() && tick < 400) step.OnWorldTick(State(tick++, {0}), out);
+  step.OnWorldTick(State(tick++, {}));
+  while (!step.finished() && tick < 400) step.OnWorldTick(State(tick++, {0}));
   ASSERT_TRUE(step.finished());
   EXPECT_EQ(step.sequencer().cycles_completed(), 3);
   EXPECT_TRUE(out.last_ack.finished);
   EXPECT_EQ(step.Finish(1.0), kExitOk);
-  const std::string summary = ReadFile(dir.path() + "/summary.json");
-  EXPECT_NE(summary.find("\"end_reason\": \"stable\""), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"since_cycle\": 1"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"until_stable_cycles\": 3"), std::string::npos) << summary;
-  const nlohmann::json j = nlohmann::json::parse(summary);
-  EXPECT_EQ(j["emergence"]["cycle"], 1);
-  EXPECT_EQ(j["emergence"]["stable_window"], 3);
-  EXPECT_EQ(j["emergence"]["solution"], "R_{B,Y,R,V}");
+  ASSERT_EQ(out.ends.size(), 1u);
+  EXPECT_EQ(out.ends[0].reason, "stable");
+  EXPECT_EQ(step.sequencer().stability().since(), 1);
+  EXPECT_EQ(step.sequencer().stability().window(), 3);
 }
 
 config::Experiment StallAfterTenSeconds() {
@@ -176,7 +203,7 @@ TEST_F(SupervisorStepStallTest, NoRwForStallTimeEndsTheRunStalledNamingTheUnattr
   step.OnTelemetry(TelemetryMsg{0, 1, 4, {1, 2, 3, 4}, {22, 0, 15, 5}, {}, {}});
   step.OnTelemetry(TelemetryMsg{1, 1, 4, {1, 2, 3, 4}, {16, 13.9f, 0, 0}, {}, {}});
   int64_t tick = 5;
-  while (!step.finished() && tick < 1000) step.OnWorldTick(State(tick++, {}), out);
+  while (!step.finished() && tick < 1000) step.OnWorldTick(State(tick++, {}));
   ASSERT_TRUE(step.stalled());
   // 10 s after the Rw at 0.2 s: about tick 204 (10.2 s).
   EXPECT_NEAR(static_cast<double>(step.ticks()), 205.0, 1.0);
@@ -186,9 +213,9 @@ TEST_F(SupervisorStepStallTest, NoRwForStallTimeEndsTheRunStalledNamingTheUnattr
             std::string::npos)
       << step.StallReason();
   EXPECT_EQ(step.Finish(1.0), kExitStalled);
-  const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir.path() + "/summary.json"));
-  EXPECT_EQ(summary["end_reason"], "stalled") << summary.dump();
-  const nlohmann::json stall = nlohmann::json::parse(ReadFile(dir.path() + "/stall.json"));
+  ASSERT_EQ(out.ends.size(), 1u);
+  EXPECT_EQ(out.ends[0].reason, "stalled");
+  const nlohmann::json stall = nlohmann::json::parse(out.ends[0].stall_json);
   EXPECT_EQ(stall["unattracted"], (nlohmann::json{"Y", "V"}));
   EXPECT_EQ(stall["last_rw_cycle"], 1);
 }
@@ -201,7 +228,7 @@ TEST_F(SupervisorStepStallTest, ADeadRobotAttractsNothingAndAnRwResetsTheClock) 
   // Robot 0 retrieves the whole sequence every 150 ticks (7.5 s < 10 s): no stall.
   for (int64_t tick = 5; tick < 1200; ++tick) {
     const bool on = tick % 150 < 4;
-    step.OnWorldTick(State(tick, on ? std::vector<int>{0} : std::vector<int>{}, false), out);
+    step.OnWorldTick(State(tick, on ? std::vector<int>{0} : std::vector<int>{}, false));
     if (step.finished()) break;
   }
   EXPECT_FALSE(step.stalled());
@@ -209,10 +236,21 @@ TEST_F(SupervisorStepStallTest, ADeadRobotAttractsNothingAndAnRwResetsTheClock) 
 }
 
 TEST_F(SupervisorStepTest, AnAbortedRunKeepsItsReason) {
-  step.OnWorldTick(State(0, {}), out);
+  step.OnWorldTick(State(0, {}));
   step.Abort("world gone", 2.0);
-  EXPECT_NE(ReadFile(dir.path() + "/summary.json").find("world gone"), std::string::npos);
+  ASSERT_EQ(out.ends.size(), 1u);
+  EXPECT_EQ(out.ends[0].reason, "world gone");
+  EXPECT_EQ(out.ends[0].ticks, 1);
 }
+
+// The run's files (RunLogOutputs) with the samples recorded as the Recorder does.
+struct FileRecorder : RunLogOutputs {
+  FileRecorder(const std::string& dir, const config::Experiment& cfg, bool resume)
+      : RunLogOutputs(dir, cfg, 7, resume) {}
+  void Reward(const RewardMsg& rw) override { sent.push_back("rw " + std::to_string(rw.cycle)); }
+  void Ack(const TargetStateMsg& t) override { sent.push_back("ack " + std::to_string(t.tick)); }
+  std::vector<std::string> sent;
+};
 
 // A restarted supervisor (resume) takes up the run from the record its predecessor wrote: the Rw
 // count, the sequence position, the summary's cycles; a tick the record holds is acknowledged
@@ -223,18 +261,20 @@ TEST(SupervisorResumeTest, ARestartedSupervisorCountsNoCycleTwiceAndLosesNone) {
   cfg.set_robots(2);
   cfg.set_cycles(3);
   int64_t tick = 0;
-  Recorder out;
   {
     // The first supervisor: one whole cycle (4 retrievals), then two retrievals of the second.
-    SupervisorStep step(cfg, dir.path(), 7);
+    FileRecorder first(dir.path(), cfg, /*resume=*/false);
+    SupervisorStep step(cfg, first);
     for (int k = 0; k < 6; ++k) {
-      step.OnWorldTick(State(tick++, {}), out);
-      step.OnWorldTick(State(tick++, {0}), out);
+      step.OnWorldTick(State(tick++, {}));
+      step.OnWorldTick(State(tick++, {0}));
     }
     EXPECT_EQ(step.sequencer().cycles_completed(), 1);
     EXPECT_EQ(step.sequencer().sequence_pos(), 2);
   }  // killed: no End entry
-  SupervisorStep step(cfg, dir.path(), 7, /*resume=*/true);
+  FileRecorder out(dir.path(), cfg, /*resume=*/true);
+  ASSERT_NE(out.resume(), nullptr);
+  SupervisorStep step(cfg, out, out.resume());
   EXPECT_EQ(step.sequencer().cycles_completed(), 1);
   EXPECT_EQ(step.sequencer().sequence_pos(), 2);
   EXPECT_EQ(step.Ack(-1).active_target, step.sequencer().active_target());
@@ -242,13 +282,13 @@ TEST(SupervisorResumeTest, ARestartedSupervisorCountsNoCycleTwiceAndLosesNone) {
   out.sent.clear();
   const WorldStateMsg last = State(tick - 1, {0});
   ASSERT_TRUE(step.Accepts(last));
-  step.OnWorldTick(last, out);
+  step.OnWorldTick(last);
   EXPECT_EQ(out.sent, std::vector<std::string>{"ack " + std::to_string(tick - 1)});
   EXPECT_EQ(step.sequencer().sequence_pos(), 2);
   // The run goes on to its third Rw.
   while (!step.finished()) {
-    step.OnWorldTick(State(tick++, {}), out);
-    step.OnWorldTick(State(tick++, {0}), out);
+    step.OnWorldTick(State(tick++, {}));
+    step.OnWorldTick(State(tick++, {0}));
   }
   EXPECT_EQ(step.Finish(1.0), kExitOk);
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(dir.path() + "/summary.json"));
@@ -282,8 +322,8 @@ TEST(SupervisorResumeTest, ARestartedSupervisorCountsNoCycleTwiceAndLosesNone) {
 }
 
 TEST_F(SupervisorStepTest, ALostWorldAndTheSupervisorsOwnSleepAreRowsAndRecordEntries) {
-  step.OnWorldTick(State(0, {}), out);
-  step.OnWorldTick(State(1, {0}), out);
+  step.OnWorldTick(State(0, {}));
+  step.OnWorldTick(State(1, {0}));
   step.OnWorldLost(16.0);
   step.OnWorldBack(20.0);
   step.OnAsleep(3.0);  // shorter than peer_timeout_s: nobody lost it
@@ -292,26 +332,18 @@ TEST_F(SupervisorStepTest, ALostWorldAndTheSupervisorsOwnSleepAreRowsAndRecordEn
   step.OnAsleep(20.0);  // past peer_timeout_s: the world had lost it
   // The world's state of the tick acknowledged last comes again: acknowledged, not counted.
   ASSERT_TRUE(step.Accepts(State(1, {0})));
-  step.OnWorldTick(State(1, {0}), out);
+  step.OnWorldTick(State(1, {0}));
   EXPECT_EQ(out.sent, std::vector<std::string>{"ack 1"});
   EXPECT_EQ(step.sequencer().sequence_pos(), 1);
-  const std::string events = ReadFile(dir.path() + "/events.csv");
-  for (const char* row : {"\nlost:world,0,1,", "\nrejoined:world,0,1,", "\nlost:supervisor,0,1,",
-                          "\nrejoined:supervisor,0,1,"}) {
-    EXPECT_NE(events.find(row), std::string::npos) << row << events;
-  }
-  std::vector<std::string> faults;
-  EXPECT_TRUE(ReadRecord(dir.path() + "/run.pb", [&](const record::RecordEntry& e) {
-    if (e.has_fault()) faults.push_back(e.fault().action() + ":" + e.fault().process());
-  }));
-  EXPECT_EQ(faults, (std::vector<std::string>{"lost:world", "rejoined:world", "lost:supervisor",
-                                              "rejoined:supervisor"}));
+  EXPECT_EQ(out.faults,
+            (std::vector<std::string>{"lost:world,0,1", "rejoined:world,0,1", "lost:supervisor,0,1",
+                                      "rejoined:supervisor,0,1"}));
 }
 
 TEST(SupervisorResumeTest, ResumingWithoutARecordThrows) {
   testing::ScratchDir dir("resume");
   config::Experiment cfg = DefaultExperiment();
-  EXPECT_THROW(SupervisorStep(cfg, dir.path(), 7, true), std::runtime_error);
+  EXPECT_THROW(FileRecorder(dir.path(), cfg, true), std::runtime_error);
 }
 
 }  // namespace
