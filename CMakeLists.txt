@@ -46,7 +46,7 @@ file(RELATIVE_PATH BIOFORAGE_BIN_TO_DATA /${CMAKE_INSTALL_BINDIR} /${BIOFORAGE_D
 set(_share ${PROJECT_BINARY_DIR}/share/bioforage)
 file(MAKE_DIRECTORY ${_share})
 foreach(_item configs/arenas configs/bench configs/campaigns configs/default.textproto configs/cyclonedds.xml
-        idl scripts)
+        configs/paper_values.json idl scripts)
   get_filename_component(_name ${_item} NAME)
   if(NOT EXISTS ${_share}/${_name})
     file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${_item} ${_share}/${_name} SYMBOLIC)
@@ -88,7 +88,7 @@ endif()
 # --- Install: executables in bin/, data in share/bioforage/ ---------------------------------
 install(TARGETS world agent supervisor bioforage bench_pingpong RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY configs/arenas configs/bench configs/campaigns DESTINATION ${BIOFORAGE_DATA_RELDIR})
-install(FILES configs/default.textproto configs/cyclonedds.xml DESTINATION ${BIOFORAGE_DATA_RELDIR})
+install(FILES configs/default.textproto configs/cyclonedds.xml configs/paper_values.json DESTINATION ${BIOFORAGE_DATA_RELDIR})
 install(FILES idl/bioforage.idl DESTINATION ${BIOFORAGE_DATA_RELDIR}/idl)
 install(PROGRAMS scripts/report_plots.py DESTINATION ${BIOFORAGE_DATA_RELDIR}/scripts)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

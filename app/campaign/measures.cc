@@ -99,6 +99,7 @@ RunMetrics AnalyseRun(const RunRecord& record, int window) {
   m.specialisation_retrievals = std::move(s.retrievals);
   m.solution_entropy = metrics::SocialEntropy(m.solution);
 
+  for (const metrics::CycleRecord& cycle : record.cycles) m.rw_times.push_back(cycle.rw_time_s);
   const size_t ew = static_cast<size_t>(m.early_window);
   m.rw_time_first = MeanOf(record.cycles, 0, ew, &metrics::CycleRecord::rw_time_s);
   m.rw_time_last = MeanOf(record.cycles, n - ew, n, &metrics::CycleRecord::rw_time_s);

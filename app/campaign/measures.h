@@ -40,9 +40,10 @@ struct RunMetrics {
   double solution_entropy = 0.0;  // SocialEntropy(solution)
   double learned_entropy = 0.0;   // SocialEntropy of the final active sets
   bool has_telemetry = false;
-  double rw_time_first = 0.0;  // mean Rw time (s) over the first early_window cycles
-  double rw_time_last = 0.0;   // ... over the last early_window cycles
-  double space_first = 0.0;    // mean normalised group space, same windows
+  std::vector<double> rw_times;  // the Rw time (s) of each completed cycle, in order
+  double rw_time_first = 0.0;    // mean Rw time (s) over the first early_window cycles
+  double rw_time_last = 0.0;     // ... over the last early_window cycles
+  double space_first = 0.0;      // mean normalised group space, same windows
   double space_last = 0.0;
   std::string target_distances;  // "BY = 1.98, BR = 2.49, ..." in the arena config's order
 };

@@ -3,8 +3,10 @@
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "app/campaign/format.h"
@@ -31,6 +33,18 @@ std::string SpecTitle(const std::string& dir) {
   } catch (const ConfigError&) {
   }
   return "";
+}
+
+// The run's variant from RUN_DIR/axes.json ("" without one); an unreadable file is a note.
+std::string VariantOf(const fs::path& run_dir, ReportInput* input) {
+  const fs::path path = run_dir / "axes.json";
+  if (!campaign::IsFile(path)) return "";
+  try {
+    return nlohmann::json::parse(ReadFileOrThrow(path.string())).value("variant", "");
+  } catch (const std::exception& e) {
+    input->notes.push_back("cannot read " + path.string() + ": " + e.what());
+    return "";
+  }
 }
 
 // Adds the complete runs of one folder's runs/.
@@ -67,7 +81,7 @@ void CollectFolder(const fs::path& runs_dir, std::set<std::string>* seen, Report
       continue;
     }
     if (m.cycles < m.cycles_requested) ++input->stopped_by_time;
-    input->runs.push_back({id, run_dir.string(), std::move(m)});
+    input->runs.push_back({id, run_dir.string(), std::move(m), VariantOf(run_dir, input)});
   }
 }
 
@@ -140,10 +154,19 @@ std::string MemoryLabel(const Memory& memory) {
   if (memory.alpha >= 1.0 || memory.ltm_mode == config::Brain::LTM_LOSS_HISTORY) {
     return MemoryLabel(memory.alpha);
   }
-  const std::string reading = memory.ltm_mode == config::Brain::LTM_RAMP ? "ramp" : "off";
+  const std::string reading = LtmModeName(memory.ltm_mode);
   const std::string a = campaign::FormatAlpha(memory.alpha);
   if (memory.alpha == 0.0) return "LTM only, " + reading + " (alpha = 0)";
   return "STM + LTM " + reading + " (alpha = " + a + ")";
+}
+
+std::string LtmModeName(int ltm_mode) {
+  if (!config::Brain::LtmMode_IsValid(ltm_mode)) return "mode " + std::to_string(ltm_mode);
+  std::string name = config::Brain::LtmMode_Name(static_cast<config::Brain::LtmMode>(ltm_mode));
+  if (name.rfind("LTM_", 0) == 0) name = name.substr(4);
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  return name;
 }
 
 std::string MemoryLabel(double alpha) {

@@ -19,6 +19,9 @@ struct ReportRun {
   std::string id;
   std::string dir;
   RunMetrics metrics;
+  // The campaign's variant axis (core/proto/campaign.proto, Variant) from the run folder's
+  // axes.json: "" for the plain run or a folder without one.
+  std::string variant;
 };
 
 struct ReportInput {
@@ -81,6 +84,9 @@ std::vector<double> Values(const std::vector<const RunMetrics*>& runs, F f) {
 // "STM (alpha = 1)", "LTM only (alpha = 0)", "STM + LTM (alpha = 0.5)"; with the ramp reading of
 // eq. 5 "STM + LTM ramp (alpha = 0.5)", with the LTM off "STM + LTM off (alpha = 0.5)".
 std::string MemoryLabel(double alpha);
+// The reading of eq. 5 by its enum name (config::Brain::LtmMode): "loss_history", "ramp", "off";
+// "mode N" for a number the enum lacks (a reading added to the model later still gets a name).
+std::string LtmModeName(int ltm_mode);
 std::string MemoryLabel(const Memory& memory);
 // S(w) by the single-retrieval count of the window that ends at Rw `end`; NaN if none.
 double RetrievalSpecialisationAt(const RunMetrics& m, int end);

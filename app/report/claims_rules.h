@@ -1,6 +1,8 @@
-// The pieces the claims of app/report/claims.h are computed with, shared by claims.cc (final
-// solutions, sharing) and claims_trends.cc (S(w), convergence, improvement, D, the plateau).
-// Internal to app/report.
+// The pieces the claims of app/report/claims.h are computed with, shared by claims.cc (the
+// readings), claims_solutions.cc (final solutions, sharing, the sequence), claims_trends.cc
+// (S(w), convergence, improvement) and claims_groups.cc (D, the plateau). Internal to
+// app/report. Every rule and tolerance here is written in docs/results.md, "How each claim is
+// judged".
 #ifndef BIOFORAGE_APP_REPORT_CLAIMS_RULES_H_
 #define BIOFORAGE_APP_REPORT_CLAIMS_RULES_H_
 
@@ -12,14 +14,32 @@
 
 #include "app/report/analyse.h"
 #include "app/report/claims.h"
+#include "app/report/stats.h"
 
 namespace bioforage::report::claims {
 
 using Json = nlohmann::ordered_json;
 using Runs = std::vector<const RunMetrics*>;
 
-// The runs, their axes and the claims so far.
+// The tolerances of the rules.
+inline constexpr double kNearPaper = 0.15;   // S(w) at the start: within this of the paper's
+inline constexpr double kRwBand = 0.2;       // Rw-time convergence: the band, a share of the late
+inline constexpr int kRwLate = 30;           // ... level, the median of the last 30 Rw times
+inline constexpr double kDTolerance = 0.01;  // final D: not lower by more than this
+inline constexpr double kPlateauTolerance = 0.25;  // late(N) / late(N') within 25 % of N' / N
+inline constexpr int kMinRunsPerSequence = 3;      // a crossed subset: starts per sequence
+// The paper's numbers the rules compare with (configs/paper_values.json has each, with its
+// source; a unit test checks the two agree).
+inline constexpr double kPaperStartAsymmetric = 0.75;
+inline constexpr double kPaperStartSymmetric = 0.55;
+inline constexpr double kPaperA5RwTime = 300;
+
 bool IsStm(const RunMetrics& m);
+// Every robot's every threshold is still >= I_ina at the end: final D is D(0) = 1 - 1/R (eq. 7
+// is 1 - 1/R exactly when every q_i is 1). False without telemetry.
+bool Unspecialised(const RunMetrics& m);
+// The runs that specialised; *left_out counts the others.
+Runs Specialised(const Runs& runs, int* left_out);
 
 struct ClaimContext {
   explicit ClaimContext(const ReportInput& input) : in(input), ax(MakeAxes(input)) {}
@@ -29,10 +49,21 @@ struct ClaimContext {
     return Where(
         [&](const RunMetrics& m) { return IsStm(m) && m.robots == robots && m.arena == arena; });
   }
+  // The STM runs of one group size in one arena class.
+  Runs StmClass(int robots, const std::string& cls) const {
+    return Where([&](const RunMetrics& m) {
+      return IsStm(m) && m.robots == robots && m.arena_class == cls;
+    });
+  }
   // A new claim, not tested until its figure and verdict are filled in.
   Claim& Add(std::string id, std::string paper, std::string criterion, std::string rule) {
-    claims.push_back({std::move(id), std::move(paper), std::move(criterion), std::move(rule), "",
-                      Verdict::kNotTested, Json::object()});
+    Claim c;
+    c.id = std::move(id);
+    c.paper = std::move(paper);
+    c.criterion = std::move(criterion);
+    c.rule = std::move(rule);
+    c.values = Json::object();
+    claims.push_back(std::move(c));
     return claims.back();
   }
   // Appends one part to a claim's figure, "; " between parts.
@@ -44,17 +75,17 @@ struct ClaimContext {
   std::vector<Claim> claims;
 };
 
-// "k/n (p %)", "no runs" for n = 0.
+// "k/n (p % [lo, hi])", the bracket the share's 95 % interval; "no runs" for n = 0.
 std::string Share(int k, size_t n);
-double Median(const std::vector<double>& v);
-double Mean(const std::vector<double>& v);
-// The memories with an LTM (alpha < 1) found: one row each in the claims about the LTM.
-std::vector<Memory> LtmMemories(const Axes& ax);
-// "a0.5-ramp", "a0.5-loss_history": the claim ids' suffix for a memory.
-std::string ReadingKey(const Memory& m);
+// {"estimate", "lo", "hi"} (null for NaN).
+Json IntervalJson(const Interval& i);
+// The alpha values below 1 found: one row each in the claims about the LTM, every LTM reading
+// of that alpha pooled (the readings column splits them).
+std::vector<double> LtmAlphas(const Axes& ax);
+// The runs with this alpha (< 1), any LTM reading.
+bool HasAlpha(const RunMetrics& m, double alpha);
 // "name value, name value" ("no runs" for none).
-std::string Listing(const std::vector<std::pair<std::string, double>>& values, int precision,
-                    const std::string& unit = "");
+std::string Listing(const std::vector<std::pair<std::string, std::string>>& values);
 // agrees if every tested group holds (`full` of `tested`), partly if `some` hold at least in
 // part, no otherwise; not tested without a group.
 Verdict FullSomeNone(int full, int some, int tested);
@@ -62,9 +93,18 @@ Verdict FullSomeNone(int full, int some, int tested);
 Verdict AllSomeNone(int holds, int tested);
 // The first window end at which S(w) by whole cycles reaches kConverged; -1 if none does.
 int ConvergedAt(const RunMetrics& m);
+// ConvergedAt per run, a run that never converges counting as its length + 1.
+std::vector<double> ConvergenceTimes(const Runs& runs);
+// The Rw at which the run's Rw time settles: SettledAt(rw_times, w, kRwBand, kRwLate).
+int RwTimeSettledAt(const RunMetrics& m);
 
-// The claims of S(w), convergence, improvement (Fig. 3), D (Table 5, Fig. 4) and the plateau.
+// The claims of the final solutions, sharing and the sequence (claims_solutions.cc).
+void SolutionClaims(ClaimContext& x);
+// The claims of S(w), convergence and the improvement of Fig. 3 (claims_trends.cc).
 void TrendClaims(ClaimContext& x);
+// The claims of D (Table 5, Fig. 4) and of the plateau against the group size
+// (claims_groups.cc).
+void GroupClaims(ClaimContext& x);
 
 }  // namespace bioforage::report::claims
 

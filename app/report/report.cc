@@ -11,6 +11,7 @@
 #include "app/report/faults.h"
 #include "app/report/html.h"
 #include "app/report/markdown.h"
+#include "app/report/paper_values.h"
 #include "app/report/plots.h"
 #include "app/report/report_json.h"
 #include "app/report/run_report.h"
@@ -67,6 +68,22 @@ std::vector<std::string> ExpandShards(const std::vector<std::string>& dirs,
   return out;
 }
 
+// The paper's numbers (DATA_DIR/paper_values.json installed, configs/paper_values.json in a
+// source tree) beside ours; none, with a warning, if the file is missing or unreadable.
+std::vector<report::PaperComparison> PaperValues(const report::ReportInput& input,
+                                                 const std::string& data_dir) {
+  std::string path = (fs::path(data_dir) / "paper_values.json").string();
+  if (!IsFile(path)) path = (fs::path(data_dir) / "configs" / "paper_values.json").string();
+  try {
+    std::vector<report::PaperComparison> paper = report::ReadPaperValues(path);
+    report::CompareWithPaper(input, &paper);
+    return paper;
+  } catch (const std::exception& e) {
+    spdlog::warn("the paper's numbers are not shown: {}", e.what());
+    return {};
+  }
+}
+
 }  // namespace
 
 int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir, int window,
@@ -102,10 +119,11 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
   const std::string report = (fs::path(out_dir) / "report.md").string();
   try {
     const std::vector<report::Claim> claims = report::EvaluateClaims(input);
-    const std::string claims_md = report::ClaimsMarkdown(claims, input);
+    const std::vector<report::PaperComparison> paper = PaperValues(input, data_dir);
+    const std::string claims_md = report::ClaimsMarkdown(claims, input, paper);
     WriteFileAtomically((fs::path(out_dir) / "claims.md").string(), claims_md);
     WriteFileAtomically((fs::path(out_dir) / "claims.json").string(),
-                        report::ClaimsJson(claims, input));
+                        report::ClaimsJson(claims, input, paper));
     const std::string md = report::ReportMarkdown(input, plots, plot_error) +
                            "## The paper's claims, computed\n\n" + claims_md +
                            report::FaultsSection(input, python, data_dir, out_dir);

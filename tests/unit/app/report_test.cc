@@ -326,6 +326,25 @@ TEST_F(ReportTest, OutFolderAndWindow) {
   EXPECT_NE(md.find("110.0 ± 10.0 → 55.0 ± 5.0"), std::string::npos);
 }
 
+// `bioforage report` twice on the same folders writes the same claims.json byte for byte (the
+// bootstrap is seeded), and every claim in it has its readings (two LTM readings here).
+TEST_F(ReportTest, RegeneratingGivesTheSameClaimsJson) {
+  Synthetic ramp = FourRobots("A1", "asymmetric", 0.5);
+  ramp.ltm_mode = config::Brain::LTM_RAMP;
+  WriteRun(d1_.path(), ramp);
+  ScratchDir out("report-twice");
+  ASSERT_EQ(Report({d1_.path(), d2_.path(), "--out", out.path() + "/a"}), 1) << "no plots";
+  ASSERT_EQ(Report({d1_.path(), d2_.path(), "--out", out.path() + "/b"}), 1);
+  const std::string a = ReadFile(out.path() + "/a/claims.json");
+  EXPECT_EQ(a, ReadFile(out.path() + "/b/claims.json"));
+  const nlohmann::json js = nlohmann::json::parse(a);
+  EXPECT_EQ(js.at("reading_axes").at("ltm_mode"), nlohmann::json({"loss_history", "ramp"}));
+  for (const auto& c : js.at("claims")) {
+    EXPECT_EQ(c.at("readings").at("ltm_mode").size(), 2u) << c.at("id");
+  }
+  EXPECT_FALSE(js.at("paper_values").empty()) << "configs/paper_values.json is read";
+}
+
 TEST_F(ReportTest, WithoutPythonTheTablesAreWrittenAndItExitsOne) {
   ASSERT_EQ(Report({d1_.path()}), 1);
   const std::string md = ReadFile(d1_.path() + "/report.md");
@@ -354,27 +373,30 @@ TEST_F(ReportTest, ClaimsAreComputedFromTheRuns) {
   EXPECT_EQ(verdict("a2_three"), "not tested");              // no A2 runs
   EXPECT_EQ(verdict("competitive_sequence"), "not tested");  // one sequence
   // STM shares nothing here, so there is nothing for the LTM to remove; one row per reading.
-  EXPECT_EQ(verdict("ltm_removes_sharing/a0.5-loss_history"), "not tested");
+  EXPECT_EQ(verdict("ltm_removes_sharing/a0.5"), "not tested");
   // The late Rw time of A1 rises from 3 robots (55 s) to 4 (80 s): the plateau claim fails.
   EXPECT_EQ(verdict("plateau_group_size"), "no");
-  EXPECT_EQ(by_id["plateau_group_size"]->figure, "A1: 3 robots 55.0 s, 4 robots 80.0 s");
+  EXPECT_EQ(by_id["plateau_group_size"]->figure,
+            "A1: 3 robots 55.0 s, 4 robots 80.0 s; late(3) / late(4) 0.69 [0.62, 0.75] against "
+            "1.33");
   // S(w) before the held-out window: the three-robot runs end at 0 by cycles, 0.5 by retrievals;
   // the four-robot ones at 1.
   EXPECT_EQ(verdict("s_end/cycles"), "partly");
   EXPECT_NE(by_id["s_end/retrievals"]->figure.find("asymmetric 3 0.50"), std::string::npos)
       << by_id["s_end/retrievals"]->figure;
   const std::string md = ClaimsMarkdown(claims, input);
-  EXPECT_NE(md.find("| The paper's claim | Criterion | Ours | Verdict | Rule |"),
+  EXPECT_NE(md.find("| The paper's claim | Criterion | Ours | Verdict | By reading | Rule |"),
             std::string::npos);
   EXPECT_NE(md.find("| **agrees** |"), std::string::npos);
   const nlohmann::json js = nlohmann::json::parse(ClaimsJson(claims, input));
-  EXPECT_EQ(js.at("format"), "bioforage-claims/1");
+  EXPECT_EQ(js.at("format"), "bioforage-claims/2");
   EXPECT_EQ(js.at("claims").size(), claims.size());
   EXPECT_EQ(js.at("claims")[0].at("id"), claims[0].id);
 }
 
-// The plateau claim with three group sizes: falling from 3 to 4 robots (55 -> 40 s) but rising
-// from 4 to 5 (40 -> 50 s) is a fall with some added robots only: partly.
+// The plateau claim with three group sizes: falling from 3 to 4 robots (55 -> 40 s, a ratio of
+// 1.375 where 4/3 is expected, but every run the same, so its interval is 1.375 alone) but
+// rising from 4 to 5 (40 -> 50 s): one pair falls, none is proportional: partly.
 TEST_F(ReportTest, APlateauThatFallsWithSomeAddedRobotsIsPartly) {
   Synthetic four = FourRobots("A1", "asymmetric", 1.0);
   four.rw_time = [](int) { return 40.0; };
@@ -388,7 +410,7 @@ TEST_F(ReportTest, APlateauThatFallsWithSomeAddedRobotsIsPartly) {
   const auto it = std::find_if(claims.begin(), claims.end(),
                                [](const Claim& c) { return c.id == "plateau_group_size"; });
   ASSERT_NE(it, claims.end());
-  EXPECT_EQ(it->figure, "A1: 3 robots 55.0 s, 4 robots 40.0 s, 5 robots 50.0 s");
+  EXPECT_EQ(it->figure.substr(0, 50), "A1: 3 robots 55.0 s, 4 robots 40.0 s, 5 robots 50.");
   EXPECT_EQ(VerdictName(it->verdict), "partly");
 }
 
