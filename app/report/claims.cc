@@ -6,6 +6,7 @@
 #include <set>
 
 #include "app/campaign/format.h"
+#include "app/campaign/runs.h"
 #include "app/report/claims_rules.h"
 
 namespace bioforage::report {
@@ -76,6 +77,13 @@ std::vector<double> LtmAlphas(const Axes& ax) {
 }
 
 bool HasAlpha(const RunMetrics& m, double alpha) { return m.alpha == alpha; }
+
+Claim& AddLtmClaim(ClaimContext& x, const std::string& stem, double alpha, const std::string& paper,
+                   const std::string& criterion, const std::string& rule) {
+  const std::string label = MemoryLabel(alpha);
+  return x.Add(stem + "/a" + campaign::FormatAlpha(alpha), paper + " -- " + label,
+               criterion + label + " (every LTM reading pooled; the readings split them)", rule);
+}
 
 std::string Listing(const std::vector<std::pair<std::string, std::string>>& values) {
   std::string out;

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "app/campaign/format.h"
-#include "app/campaign/runs.h"
 #include "app/report/claims_rules.h"
 
 namespace bioforage::report::claims {
@@ -26,18 +25,15 @@ std::vector<double> FinalD(const Runs& runs) {
 }
 
 void LtmDiversity(ClaimContext& x, double alpha) {
-  const std::string label = MemoryLabel(alpha);
-  Claim& c = x.Add("ltm_faster_d/a" + campaign::FormatAlpha(alpha),
-                   "STM + LTM raises the diversity D sooner and higher than STM alone (Table 5, "
-                   "Fig. 4) -- " +
-                       label,
-                   "Per group size, the median rise time of D (cycles) and the mean final D: STM "
-                   "alone against " +
-                       label + " (every LTM reading; see the readings)",
-                   "a group holds if the 95 % interval of STM - LTM median rise time lies above 0 "
-                   "(sooner) and that of LTM - STM final D lies above -0.01 (not lower, within "
-                   "the tolerance 0.01); agrees if every group holds, partly if the point "
-                   "estimates are sooner or not lower for some, no otherwise");
+  Claim& c = AddLtmClaim(
+      x, "ltm_faster_d", alpha,
+      "STM + LTM raises the diversity D sooner and higher than STM alone (Table 5, Fig. 4)",
+      "Per group size, the median rise time of D (cycles) and the mean final D: STM alone "
+      "against ",
+      "a group holds if the 95 % interval of STM - LTM median rise time lies above 0 (sooner) "
+      "and that of LTM - STM final D lies above -0.01 (not lower, within the tolerance 0.01); "
+      "agrees if every group holds, partly if the point estimates are sooner or not lower for "
+      "some, no otherwise");
   int full = 0, some = 0, tested = 0;
   for (int robots : x.ax.robots) {
     const Runs stm = x.Where([&](const RunMetrics& m) { return IsStm(m) && m.robots == robots; });
@@ -50,10 +46,11 @@ void LtmDiversity(ClaimContext& x, double alpha) {
     full += sooner.Above(0.0) && higher.lo >= -kDTolerance;
     some += sooner.estimate > 0 || higher.estimate >= -kDTolerance;
     ClaimContext::AddToFigure(
-        c, std::to_string(robots) + " robots: rise " + Num(MedianOf(Rise(stm)), 1) + " → " +
-               Num(MedianOf(Rise(ltm)), 1) + " (STM - LTM " + WithInterval(sooner, 1) +
-               "), final D " + Num(MeanOf(FinalD(stm)), 3) + " → " + Num(MeanOf(FinalD(ltm)), 3) +
-               " (LTM - STM " + WithInterval(higher, 3) + ")");
+        c, std::to_string(robots) + " robots: rise " +
+               WithInterval(Bootstrap(Rise(stm), MedianOf), 1) + " → " +
+               WithInterval(Bootstrap(Rise(ltm), MedianOf), 1) + " (STM - LTM " +
+               WithInterval(sooner, 1) + "), final D " + Num(MeanOf(FinalD(stm)), 3) + " → " +
+               Num(MeanOf(FinalD(ltm)), 3) + " (LTM - STM " + WithInterval(higher, 3) + ")");
     c.values[std::to_string(robots)] = {{"stm_rise", MedianOf(Rise(stm))},
                                         {"ltm_rise", MedianOf(Rise(ltm))},
                                         {"rise_stm_minus_ltm", IntervalJson(sooner)},
@@ -78,7 +75,7 @@ void PlateauArena(ClaimContext& x, Claim& c, const std::string& arena, int* pair
   std::string line;
   for (size_t i = 0; i < late.size(); ++i) {
     line += (i ? ", " : "") + std::to_string(late[i].first) + " robots " +
-            Num(MedianOf(late[i].second), 1) + " s";
+            WithInterval(Bootstrap(late[i].second, MedianOf), 1, " s");
     c.values[arena][std::to_string(late[i].first)] = MedianOf(late[i].second);
   }
   for (size_t i = 1; i < late.size(); ++i) {

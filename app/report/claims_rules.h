@@ -82,6 +82,10 @@ Json IntervalJson(const Interval& i);
 // The alpha values below 1 found: one row each in the claims about the LTM, every LTM reading
 // of that alpha pooled (the readings column splits them).
 std::vector<double> LtmAlphas(const Axes& ax);
+// A claim about the LTM at one alpha: id STEM/aALPHA, the memory's label after the paper's
+// words and after the criterion (which ends "... against "), every LTM reading pooled.
+Claim& AddLtmClaim(ClaimContext& x, const std::string& stem, double alpha, const std::string& paper,
+                   const std::string& criterion, const std::string& rule);
 // The runs with this alpha (< 1), any LTM reading.
 bool HasAlpha(const RunMetrics& m, double alpha);
 // "name value, name value" ("no runs" for none).

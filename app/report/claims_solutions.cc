@@ -7,7 +7,6 @@
 #include <set>
 
 #include "app/campaign/format.h"
-#include "app/campaign/runs.h"
 #include "app/report/claims_rules.h"
 #include "core/colours.h"
 
@@ -251,17 +250,14 @@ void CompetitiveSequence(ClaimContext& x) {
 }
 
 void LtmRemovesSharing(ClaimContext& x, double alpha) {
-  const std::string label = MemoryLabel(alpha);
-  Claim& c = x.Add("ltm_removes_sharing/a" + campaign::FormatAlpha(alpha),
-                   "Adding the LTM removes the sharing of targets, three robots reaching a "
-                   "partition (section 3, Table 5) -- " +
-                       label,
-                   "Share of three-robot runs whose final solution shares a colour: STM alone "
-                   "against " +
-                       label + " (every LTM reading; see the readings), all arenas",
-                   "agrees if the LTM share is at most half the STM share and the 95 % interval "
-                   "of the difference lies below 0, partly if it is lower, no otherwise; not "
-                   "tested if no STM run shares");
+  Claim& c = AddLtmClaim(x, "ltm_removes_sharing", alpha,
+                         "Adding the LTM removes the sharing of targets, three robots reaching a "
+                         "partition (section 3, Table 5)",
+                         "Share of three-robot runs (all arenas) whose final solution shares a "
+                         "colour: STM alone against ",
+                         "agrees if the LTM share is at most half the STM share and the 95 % "
+                         "interval of the difference lies below 0, partly if it is lower, no "
+                         "otherwise; not tested if no STM run shares");
   const Runs stm = x.Where([](const RunMetrics& m) { return IsStm(m) && m.robots == 3; });
   const Runs ltm =
       x.Where([&](const RunMetrics& m) { return HasAlpha(m, alpha) && m.robots == 3; });

@@ -5,13 +5,10 @@
 #include <cmath>
 #include <map>
 
-#include "app/campaign/format.h"
 #include "app/report/claims_rules.h"
 
 namespace bioforage::report::claims {
 namespace {
-
-using campaign::Num;
 
 std::vector<double> SAt(const Runs& runs, int end, bool retrievals) {
   std::vector<double> v;
@@ -246,9 +243,11 @@ void Fig3Order(ClaimContext& x) {
     const Interval ks = DifferenceInterval(v["symmetric"], v["competitive"], MeanOf);
     full += ak.Above(0.0) && ks.Above(0.0);
     some += (a > k && a > s) || (s < a && s < k);
-    ClaimContext::AddToFigure(c, std::to_string(robots) + " robots: asymmetric " + Num(a, 0) +
-                                     " %, competitive " + Num(k, 0) + " %, symmetric " + Num(s, 0) +
-                                     " %, asymmetric - competitive " + WithInterval(ak, 0) +
+    auto mean = [&](const char* cls) { return WithInterval(Bootstrap(v[cls], MeanOf), 0, " %"); };
+    ClaimContext::AddToFigure(c, std::to_string(robots) + " robots: asymmetric " +
+                                     mean("asymmetric") + ", competitive " + mean("competitive") +
+                                     ", symmetric " + mean("symmetric") +
+                                     ", asymmetric - competitive " + WithInterval(ak, 0) +
                                      ", competitive - symmetric " + WithInterval(ks, 0));
     c.values[std::to_string(robots)] = {{"asymmetric", a},
                                         {"competitive", k},

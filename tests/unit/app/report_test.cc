@@ -377,8 +377,8 @@ TEST_F(ReportTest, ClaimsAreComputedFromTheRuns) {
   // The late Rw time of A1 rises from 3 robots (55 s) to 4 (80 s): the plateau claim fails.
   EXPECT_EQ(verdict("plateau_group_size"), "no");
   EXPECT_EQ(by_id["plateau_group_size"]->figure,
-            "A1: 3 robots 55.0 s, 4 robots 80.0 s; late(3) / late(4) 0.69 [0.62, 0.75] against "
-            "1.33");
+            "A1: 3 robots 55.0 s [50.0, 60.0], 4 robots 80.0 s; late(3) / late(4) 0.69 [0.62, "
+            "0.75] against 1.33");
   // S(w) before the held-out window: the three-robot runs end at 0 by cycles, 0.5 by retrievals;
   // the four-robot ones at 1.
   EXPECT_EQ(verdict("s_end/cycles"), "partly");
@@ -410,7 +410,8 @@ TEST_F(ReportTest, APlateauThatFallsWithSomeAddedRobotsIsPartly) {
   const auto it = std::find_if(claims.begin(), claims.end(),
                                [](const Claim& c) { return c.id == "plateau_group_size"; });
   ASSERT_NE(it, claims.end());
-  EXPECT_EQ(it->figure.substr(0, 50), "A1: 3 robots 55.0 s, 4 robots 40.0 s, 5 robots 50.");
+  EXPECT_EQ(it->figure.substr(0, 75),
+            "A1: 3 robots 55.0 s [50.0, 60.0], 4 robots 40.0 s, 5 robots 50.0 s; late(3)");
   EXPECT_EQ(VerdictName(it->verdict), "partly");
 }
 
