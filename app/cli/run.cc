@@ -207,6 +207,26 @@ std::string ClosingSummaryOf(const std::string& out_dir, const RunPictures& pict
   }
 }
 
+// What the one-process executor cannot do: exit 2, naming the flag and why.
+void CheckInprocFlags(const RunFlags& flags) {
+  auto refuse = [](const std::string& flag, const std::string& why) {
+    throw UsageError(flag + " needs the processes (--executor dds): " + why);
+  };
+  const FaultFlags& f = flags.faults;
+  if (!f.spec.empty() || !f.file.empty() || !f.chaos.empty() || !f.kill_agent.empty()) {
+    refuse("--faults/--faults-file/--chaos/--kill-agent",
+           "a fault kills and restarts processes, and --executor inproc runs none");
+  }
+  if (flags.parts.only_opt->count() > 0 || flags.parts.ids_opt->count() > 0) {
+    refuse("--only/--ids", "a part of a run on this host joins the others over DDS");
+  }
+  if (flags.secure.enabled())
+    refuse("--secure", "DDS Security protects DDS traffic; there is none");
+  if (flags.net.given())
+    refuse("--peers/--interface", "they say where DDS traffic goes; there is none");
+  if (flags.domain_opt->count() > 0) refuse("--domain", "no DDS domain is joined");
+}
+
 std::string DefaultOutDir(uint64_t seed) {
   const std::time_t t = std::time(nullptr);
   char buf[32];
@@ -259,7 +279,6 @@ class Launcher {
  private:
   // --executor inproc: the same steps in this process (app/cli/inproc_run.h).
   int RunInproc() {
-    CheckInprocFlags();
     out_ = flags_.out.empty() ? DefaultOutDir(cfg_.seed()) : flags_.out;
     std::filesystem::create_directories(out_ + "/logs");
     WriteRunConfig();
@@ -293,26 +312,6 @@ class Launcher {
       }
     }
     return Conclude(result, NowSeconds() - start, /*has_summary=*/true);
-  }
-
-  // What the one-process executor cannot do: exit 2, naming the flag and why.
-  void CheckInprocFlags() const {
-    auto refuse = [](const std::string& flag, const std::string& why) {
-      throw UsageError(flag + " needs the processes (--executor dds): " + why);
-    };
-    const FaultFlags& f = flags_.faults;
-    if (!f.spec.empty() || !f.file.empty() || !f.chaos.empty() || !f.kill_agent.empty()) {
-      refuse("--faults/--faults-file/--chaos/--kill-agent",
-             "a fault kills and restarts processes, and --executor inproc runs none");
-    }
-    if (flags_.parts.only_opt->count() > 0 || flags_.parts.ids_opt->count() > 0) {
-      refuse("--only/--ids", "a part of a run on this host joins the others over DDS");
-    }
-    if (flags_.secure.enabled())
-      refuse("--secure", "DDS Security protects DDS traffic; there is none");
-    if (flags_.net.given())
-      refuse("--peers/--interface", "they say where DDS traffic goes; there is none");
-    if (flags_.domain_opt->count() > 0) refuse("--domain", "no DDS domain is joined");
   }
 
   // OUT/config.textproto: the run's config with every default filled in; and whether the
@@ -553,6 +552,7 @@ int RunMain(int argc, char** argv) {
   AddRunFlags(app, &flags);
   InstallStopHandlers();
   return RunApp(app, common, argc, argv, [&] {
+    if (flags.executor == "inproc") CheckInprocFlags(flags);
     Launcher launcher(ExperimentFromFlags(flags), flags);
     return launcher.Run();
   });

@@ -120,9 +120,10 @@ TEST(IntegrationExecutorTest, ARunEndedStableIsTheSameInOneProcess) {
 
 TEST(IntegrationExecutorTest, DdsOnlyFeaturesAreRefusedInOneProcess) {
   ScratchDir dir("executors");
-  for (const char* flag :
-       {"--faults 'kill agent-1 @cycle 2'", "--kill-agent 1@2", "--only agents --ids 0",
-        "--secure /nonexistent", "--peers 127.0.0.1", "--domain 7"}) {
+  const std::vector<std::string> flags = {
+      "--faults 'kill agent-1 @cycle 2'", "--kill-agent 1@2",  "--only agents --ids 0",
+      "--secure " + dir.path(),           "--peers 127.0.0.1", "--domain 7"};
+  for (const std::string& flag : flags) {
     const std::string log = dir.path() + "/refused.log";
     EXPECT_EQ(RunCommand(BinDir() + "/bioforage run --executor inproc --cycles 1 --out " +
                              dir.path() + "/r " + flag,
