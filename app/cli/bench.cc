@@ -179,7 +179,8 @@ json TeamFigures(const std::string& out, double launch_unix_s, double rtt_us) {
   json world_stages = json::object();
   json agent = json::object();
   if (inproc) {
-    for (const auto& [name, us] : StagesPerTick(world, ticks).items()) {
+    const json stages = StagesPerTick(world, ticks);  // kept: items() refers into it
+    for (const auto& [name, us] : stages.items()) {
       if (IsAgentStage(name)) {
         agent[name] = us.get<double>() / std::max(1, robots);
       } else {
