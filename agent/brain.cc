@@ -75,6 +75,11 @@ struct Brain::Impl {
       network.net().set_noise(
           b.input_noise(), config.seed() + static_cast<uint64_t>(robot_id) + b.noise_seed_offset());
     }
+    if (b.search_turn_spread_deg() > 0) {
+      network.SetSearchTurns(
+          SearchTurnAngles(b.search_turn_deg(), b.search_turn_spread_deg(),
+                           SearchTurnSeed(config.seed() + b.noise_seed_offset(), robot_id)));
+    }
     ApplyThresholds();
     const size_t n = colours.size();
     cycle_spikes.assign(n + 2, 0);

@@ -18,7 +18,7 @@
 namespace bioforage::agent {
 namespace {
 
-constexpr const char* kHeader = "# bioforage network calibration 2 (agent/calibration_file.h)";
+constexpr const char* kHeader = "# bioforage network calibration 3 (agent/calibration_file.h)";
 
 std::string& FilePath() {
   static std::string path;
@@ -37,6 +37,7 @@ std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
       {"o_bias", &p->o_bias},
       {"measured_baseline_hz", &p->measured_baseline_hz},
       {"tau_k_s", &p->tau_k_s},
+      {"search_turn_gain_deg", &p->search_turn_gain_deg},
       {"k_bias", &p->k_bias},
       {"search_forward_m", &p->search_forward_m},
       {"search_pause_ms", &p->search_pause_ms},

@@ -41,7 +41,7 @@ int SpikingNetwork::AddNeuron(std::string name, double bias) {
   return size() - 1;
 }
 
-void SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms, double jump) {
+int SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms, double jump) {
   if (pre < 0 || pre >= size() || post < 0 || post >= size()) {
     throw std::invalid_argument("synapse between unknown neurons");
   }
@@ -62,8 +62,10 @@ void SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms,
     gate = gates();
     gate_pre_.push_back(pre);
     gate_tau_.push_back(tau_ms);
+    next_tau_.push_back(tau_ms);
     Append(gate_jump_, jump);
     Append(gate_decay_, 0.0);
+    Append(next_decay_, 0.0);
     Append(x_, 0.0);
     Append(gate_open_, 0.0);
   }
@@ -71,10 +73,23 @@ void SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms,
   synapse_gate_.push_back(gate);
   last_gate_[post] = gate;
   built_dt_ = -1.0;  // rebuild W and the decay factors
+  return gate;
+}
+
+void SpikingNetwork::RetimeGate(int gate, double tau_ms) {
+  if (gate < 0 || gate >= gates() || !(tau_ms > 0)) {
+    throw std::invalid_argument("retiming needs a gate and tau_ms > 0");
+  }
+  next_tau_[gate] = tau_ms;
+  if (built_dt_ > 0) next_decay_[gate] = std::exp(-built_dt_ / tau_ms);
+  retimed_ = true;
 }
 
 void SpikingNetwork::Build(double dt_ms) {
-  for (int g = 0; g < gates(); ++g) gate_decay_[g] = std::exp(-dt_ms / gate_tau_[g]);
+  for (int g = 0; g < gates(); ++g) {
+    gate_decay_[g] = std::exp(-dt_ms / gate_tau_[g]);
+    next_decay_[g] = std::exp(-dt_ms / next_tau_[g]);
+  }
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(synapses_.size());
   for (size_t s = 0; s < synapses_.size(); ++s) {
@@ -88,27 +103,7 @@ void SpikingNetwork::Build(double dt_ms) {
 
 void SpikingNetwork::set_noise(double stddev, uint64_t seed) {
   noise_ = stddev;
-  rng_.seed(seed);
-  has_spare_ = false;
-}
-
-double SpikingNetwork::Gaussian() {
-  // Marsaglia's polar method on the engine's raw 64-bit output: the same numbers on every
-  // platform (std::normal_distribution is implementation-defined).
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  double x, y, r;
-  do {
-    x = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
-    y = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
-    r = x * x + y * y;
-  } while (r >= 1.0 || r == 0.0);
-  const double f = std::sqrt(-2.0 * std::log(r) / r);
-  spare_ = y * f;
-  has_spare_ = true;
-  return x * f;
+  rng_.Seed(seed);  // portable: the same numbers on every platform
 }
 
 int SpikingNetwork::Find(const std::string& name) const {
@@ -138,7 +133,7 @@ void SpikingNetwork::Run(int steps, double dt_ms) {
     input_.noalias() += w_ * x_;
     if (noise_ > 0) {
       for (int i = 0; i < n; ++i) {
-        if (noisy_[i]) input_[i] += noise_ * Gaussian();
+        if (noisy_[i]) input_[i] += noise_ * rng_.Gaussian();
       }
     }
     input_ = input_.cwiseMax(floor_);
@@ -152,6 +147,7 @@ void SpikingNetwork::Run(int steps, double dt_ms) {
     counts_ += fired_;
     // 3. Synapses close with their time constant and open on a presynaptic spike.
     for (int g = 0; g < gate_open_.size(); ++g) gate_open_[g] = fired_[gate_pre_[g]];
+    if (retimed_) gate_decay_ = (gate_open_ > 0).select(next_decay_, gate_decay_);
     x_.array() *= gate_decay_;
     x_.array() += gate_open_ * gate_jump_ * (1.0 - x_.array());
   }
@@ -451,6 +447,12 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
         CurrentForInterval(p, run.rotate_ms * search_turn_deg / run.step_deg + p.search_pause_ms);
     if (std::abs(run.step_deg - search_turn_deg) < 0.01 * search_turn_deg) break;
   }
+  // The rotation's gain with tau, for SetSearchTurns (S's onset and end take a fixed part).
+  ForagingParams q = p, r = p;
+  q.tau_k_s *= 0.75;
+  r.tau_k_s *= 1.25;
+  p.search_turn_gain_deg =
+      (MeasureSearch(r, wheel_base_m).step_deg - MeasureSearch(q, wheel_base_m).step_deg) / 0.5;
   return p;
 }
 
@@ -505,7 +507,7 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   }
   net_.AddSynapse(io_[kCentre], io_[kLeft], p_.w_ioc_ios, p_.tau_ioc_ios);
   net_.AddSynapse(io_[kCentre], io_[kRight], p_.w_ioc_ios, p_.tau_ioc_ios);
-  net_.AddSynapse(k_, s_, p_.w_k_s, p_.tau_k_s);
+  k_s_gate_ = net_.AddSynapse(k_, s_, p_.w_k_s, p_.tau_k_s);
   for (int x = 0; x < 3; ++x) net_.AddSynapse(s_, io_[x], p_.w_s_io, p_.tau_s_io);
   if (f_ >= 0) {
     // The forward move: only while S rests and nothing is seen or avoided.
@@ -551,6 +553,18 @@ void ForagingNetwork::SetThresholds(const std::vector<double>& g_a_vth) {
   }
 }
 
+void ForagingNetwork::SetSearchTurns(const SearchTurnAngles& turns) {
+  turns_ = turns;
+  DrawNextTurn();
+}
+
+void ForagingNetwork::DrawNextTurn() {
+  next_turn_deg_ = turns_->Next();
+  const double gain = p_.search_turn_gain_deg > 0 ? p_.search_turn_gain_deg : turns_->mean_deg();
+  net_.RetimeGate(k_s_gate_,
+                  p_.tau_k_s * std::max(0.1, 1.0 + (next_turn_deg_ - turns_->mean_deg()) / gain));
+}
+
 std::array<double, 2> ForagingNetwork::Step(const NetworkInputs& in) {
   const stats::ScopedStage timed(stats::Stage::kNetwork);
   if (in.vision.size() != v_.size() || in.target.size() != v_.size()) {
@@ -572,6 +586,8 @@ std::array<double, 2> ForagingNetwork::Step(const NetworkInputs& in) {
   for (int i = 0; i < net_.size(); ++i) before_[i] = net_.count(i);
   net_.Run(p_.steps_per_tick, p_.dt_ms);
   for (int i = 0; i < net_.size(); ++i) tick_counts_[i] = net_.count(i) - before_[i];
+  // K beat in this tick: its rotation has the angle drawn before; draw the next one's.
+  if (turns_ && tick_counts_[k_] > 0) DrawNextTurn();
 
   const double period_s = p_.steps_per_tick * p_.dt_ms / 1000.0;
   std::array<double, 2> wheels{};

@@ -11,11 +11,13 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <cstdint>
-#include <random>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "agent/izhikevich.h"
+#include "agent/search_turns.h"
+#include "core/util/random.h"
 
 namespace bioforage::agent {
 
@@ -38,7 +40,13 @@ class SpikingNetwork {
 
   // A neuron with a constant bias current; returns its index.
   int AddNeuron(std::string name, double bias = 0.0);
-  void AddSynapse(int pre, int post, double weight, double tau_ms, double jump = 1.0);
+  // Returns the synapse's gate (see gates()).
+  int AddSynapse(int pre, int post, double weight, double tau_ms, double jump = 1.0);
+  // From the gate's next opening on (a spike of its presynaptic neuron), it closes with time
+  // constant tau_ms instead of its own; the opening in progress keeps the time constant it
+  // opened with. Every synapse of the gate follows. Retiming one opening at a time is how each
+  // search rotation gets its own length (ForagingNetwork::SetSearchTurns).
+  void RetimeGate(int gate, double tau_ms);
 
   // External (sensory) input current of a neuron, held until changed.
   void set_external(int neuron, double current) { external_[neuron] = current; }
@@ -83,7 +91,6 @@ class SpikingNetwork {
     double tau_ms;
     double jump;
   };
-  double Gaussian();
   // Builds W and the gate decays from synapses_ (after AddSynapse), for this dt.
   void Build(double dt_ms);
 
@@ -102,16 +109,17 @@ class SpikingNetwork {
   // Gates: presynaptic neuron, tau, decay exp(-dt / tau) per step, jump, and state x in [0, 1].
   std::vector<int> gate_pre_;
   std::vector<double> gate_tau_;
+  std::vector<double> next_tau_;  // tau of each gate's next opening (RetimeGate)
   Eigen::ArrayXd gate_decay_, gate_jump_;
+  Eigen::ArrayXd next_decay_;  // exp(-dt / next_tau_)
+  bool retimed_ = false;       // some gate was retimed: openings take next_decay_
   Eigen::VectorXd x_;
   Eigen::ArrayXd gate_open_;  // 1 if the presynaptic neuron spiked at the last step, else 0
   Eigen::SparseMatrix<double, Eigen::ColMajor> w_;  // neurons x gates
   double built_dt_ = -1.0;                          // dt of W and the decays; -1: rebuild
   double floor_ = -40.0;
   double noise_ = 0.0;
-  std::mt19937_64 rng_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
+  PortableRandom rng_;
 };
 
 // Sensory stimuli of one control period, as perception delivers them.
@@ -180,7 +188,10 @@ struct ForagingParams {
   // current crosses S's firing range quickly: S fires fast for tau ln(w / (I* - s_bias)) and
   // then stops, which makes the rotation start and stop sharply.
   double w_k_s = 600.0;
-  double tau_k_s = 500.0;                              // derived from brain.search_turn_deg
+  double tau_k_s = 500.0;  // derived from brain.search_turn_deg
+  // Derived: d(rotation, deg) / d(tau / tau_k_s) about tau_k_s, for rotations of their own
+  // angle (ForagingNetwork::SetSearchTurns); 0: not measured (taken as search_turn_deg).
+  double search_turn_gain_deg = 0.0;
   double s_bias = -200.0;                              // S is silent without K
   double w_iv_search = -800.0, tau_iv_search = 150.0;  // IV_x -> S: a target stops the search
   double w_io_search = -800.0, tau_io_search = 150.0;  // IO_x -> S: so does an obstacle
@@ -228,6 +239,13 @@ class ForagingNetwork {
 
   // The bias g_a V_th of each S&SM's vision neurons (the T_aN outputs).
   void SetThresholds(const std::vector<double>& g_a_vth);
+  // Gives each search rotation from the next beat of K on its own angle A, drawn from `turns`
+  // (whose mean is the calibrated search_turn_deg): the K -> S synapse of that beat closes with
+  // tau_k_s (1 + (A - mean) / search_turn_gain_deg), so S fires, and the robot turns, for
+  // that rotation. Without it every rotation is the calibrated one.
+  void SetSearchTurns(const SearchTurnAngles& turns);
+  // The angle (deg) the next search rotation was drawn to have; 0 without SetSearchTurns.
+  double next_search_turn_deg() const { return next_turn_deg_; }
   // Runs one control period with these inputs; returns the wheel speeds {left, right}, m/s.
   std::array<double, 2> Step(const NetworkInputs& in);
 
@@ -266,6 +284,10 @@ class ForagingNetwork {
   std::array<int, 2> o_{};
   std::vector<uint32_t> tick_counts_;
   std::vector<uint32_t> before_;
+  int k_s_gate_ = -1;  // the K -> S synapse's gate
+  std::optional<SearchTurnAngles> turns_;
+  double next_turn_deg_ = 0.0;
+  void DrawNextTurn();
 };
 
 }  // namespace bioforage::agent

@@ -132,6 +132,11 @@ double ValidateRobots(const config::Experiment& e, const Locator& at) {
     at.Fail({"robot", "max_wheel_accel_mps2"}, "robot.max_wheel_accel_mps2 must be > 0");
   }
   if (!(robot.friction() >= 0)) at.Fail({"robot", "friction"}, "robot.friction must be >= 0");
+  if (!(robot.wheel_speed_noise() >= 0 && robot.wheel_speed_noise() <= 0.5)) {
+    at.Fail({"robot", "wheel_speed_noise"},
+            "robot.wheel_speed_noise must be in [0, 0.5] (a relative standard deviation), got " +
+                Num(robot.wheel_speed_noise()));
+  }
   const double footprint = robot.length_m() * robot.width_m();
   const double arena_area = arena.shape() == config::Arena::CIRCLE
                                 ? std::numbers::pi * std::pow(arena.diameter_m() / 2.0, 2)
@@ -288,7 +293,18 @@ void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
   if (!(b.forward_speed_mps() > 0)) {
     at.Fail({"brain", "forward_speed_mps"}, "brain.forward_speed_mps must be > 0");
   }
-  if (!(b.input_noise() >= 0)) at.Fail({"brain", "input_noise"}, "input_noise must be >= 0");
+  if (!(b.input_noise() >= 0 && b.input_noise() <= 100)) {
+    at.Fail({"brain", "input_noise"},
+            "brain.input_noise must be in [0, 100] (unit of I), got " + Num(b.input_noise()));
+  }
+  // A rotation up to a third longer than search_turn_deg still ends before the clock's next
+  // beat (docs/model.md, "Searching in steps of 45 deg").
+  const double spread = b.search_turn_spread_deg();
+  if (!(spread >= 0 && spread <= b.search_turn_deg() / 3.0)) {
+    at.Fail({"brain", "search_turn_spread_deg"},
+            "brain.search_turn_spread_deg must be in [0, search_turn_deg / 3 = " +
+                Num(b.search_turn_deg() / 3.0) + "] deg, got " + Num(spread));
+  }
   if (!(b.hunger_after_s() >= 0)) {
     at.Fail({"brain", "hunger_after_s"},
             "brain.hunger_after_s must be >= 0 s (0: off), got " + Num(b.hunger_after_s()));

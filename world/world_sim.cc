@@ -16,6 +16,7 @@
 #pragma GCC diagnostic pop
 
 #include "core/colours.h"
+#include "core/util/random.h"
 #include "core/util/stage_stats.h"
 #include "world/camera.h"
 #include "world/retrieval.h"
@@ -61,6 +62,10 @@ struct WorldSim::Impl {
     // Touching something behind (a contact beyond 135 deg of the heading) at the last substep:
     // no sensor reports it; the drive loses its reverse part (see Step).
     bool behind = false;
+    // Wheel slip (robot.wheel_speed_noise): this tick's factors on the left and right wheel
+    // speeds, from the robot's own stream.
+    PortableRandom slip_rng;
+    std::array<double, 2> slip{1.0, 1.0};
   };
 
   explicit Impl(const config::Experiment& cfg)
@@ -136,6 +141,7 @@ struct WorldSim::Impl {
       world.addRigidBody(body.get());
       poses[i] = BodyPose(*body);  // as Bullet stores it (btScalar may be float)
       robots[i].body = std::move(body);
+      robots[i].slip_rng.Seed(StreamSeed(config.seed(), RandomStream::kWheelSpeed, i));
     }
   }
 
@@ -159,6 +165,7 @@ struct WorldSim::Impl {
     const config::Robot& rc = config.robot();
     const double max_dv = rc.max_wheel_accel_mps2() * dt;
     for (Robot& r : robots) r.contact = {false, false, false};
+    DrawSlip();
     for (int sub = 0; sub < config.physics().substeps(); ++sub) {
       for (size_t i = 0; i < robots.size(); ++i) {
         Robot& r = robots[i];
@@ -168,9 +175,10 @@ struct WorldSim::Impl {
         // A body cannot be driven backward through what touches its rear: the wheels skid and
         // only the turn is left (without this a robot backed flush against a wall stays pinned
         // there, unable to turn about its centre; docs/world.md, "Robots").
-        double v = 0.5 * (r.wheels.left + r.wheels.right);
+        const double left = r.wheels.left * r.slip[0], right = r.wheels.right * r.slip[1];
+        double v = 0.5 * (left + right);
         if (r.behind && v < 0) v = 0;
-        const double w = (r.wheels.right - r.wheels.left) / rc.wheel_base_m();
+        const double w = (right - left) / rc.wheel_base_m();
         const double theta = poses[i].theta;
         r.body->setLinearVelocity(btVector3(v * std::cos(theta), v * std::sin(theta), 0));
         r.body->setAngularVelocity(btVector3(0, 0, w));
@@ -186,6 +194,16 @@ struct WorldSim::Impl {
     }
     ++tick;
     retrieval.Update(OnDisc());
+  }
+
+  // Each wheel of each robot (present or not, so that a robot's draws depend on the tick
+  // alone) drives at max(0, 1 + e) times its speed this tick, e ~ N(0, wheel_speed_noise^2).
+  void DrawSlip() {
+    const double sd = config.robot().wheel_speed_noise();
+    if (!(sd > 0)) return;
+    for (Robot& r : robots) {
+      for (double& f : r.slip) f = std::max(0.0, 1.0 + sd * r.slip_rng.Gaussian());
+    }
   }
 
   // A new active target: the retrieval rule learns who is on its disc now.
@@ -430,6 +448,10 @@ bool WorldSim::enabled(int robot) const {
 
 WheelSpeeds WorldSim::wheel_speeds(int robot) const {
   return impl_->Valid(robot) ? impl_->robots[robot].wheels : WheelSpeeds{};
+}
+
+std::array<double, 2> WorldSim::wheel_slip(int robot) const {
+  return impl_->Valid(robot) ? impl_->robots[robot].slip : std::array<double, 2>{1.0, 1.0};
 }
 
 void WorldSim::Place(int robot, Pose2 pose, WheelSpeeds wheels, double travelled_m) {

@@ -50,8 +50,12 @@ class WorldSim {
   // camera or ray, and retrieves nothing; put back, it reappears at its last pose.
   void SetPresent(int robot, bool present);
   bool present(int robot) const;
-  // The wheel speeds actually driving the robot now (the command after the acceleration limit).
+  // The wheel speeds driving the robot now (the command after the acceleration limit), before
+  // the wheel slip.
   WheelSpeeds wheel_speeds(int robot) const;
+  // The slip factors {left, right} of the last Step: each wheel moved the robot at this times
+  // its speed (1 and 1 when robot.wheel_speed_noise is 0; docs/world.md, "Noise").
+  std::array<double, 2> wheel_slip(int robot) const;
 
   // Puts a robot at `pose` with its wheels turning at `wheels` and `travelled_m` travelled (a
   // world restarted from its checkpoint, world/checkpoint.h); its command becomes zero.

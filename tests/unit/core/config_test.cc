@@ -140,6 +140,42 @@ TEST(ConfigTest, HungerAndStallTime) {
   EXPECT_EQ(e.stall_time_s(), 600);
 }
 
+// The noise fields: finite, >= 0, below a bound; off by default.
+TEST(ConfigTest, Noise) {
+  struct Row {
+    const char* text;  // after kBase, from line 4
+    int line;
+    const char* error;
+  };
+  const Row rows[] = {
+      {"brain {\n  search_turn_spread_deg: -1\n}\n", 5,
+       "brain.search_turn_spread_deg must be in [0, search_turn_deg / 3 = 15] deg, got -1"},
+      {"brain {\n  search_turn_spread_deg: 16\n}\n", 5,
+       "search_turn_spread_deg must be in [0, search_turn_deg / 3 = 15] deg, got 16"},
+      {"brain {\n  search_turn_spread_deg: nan\n}\n", 5, "search_turn_spread_deg must be in"},
+      {"brain {\n  search_turn_deg: 30\n  search_turn_spread_deg: 12\n}\n", 6,
+       "search_turn_spread_deg must be in [0, search_turn_deg / 3 = 10] deg, got 12"},
+      {"robot {\n  wheel_speed_noise: -0.1\n}\n", 5,
+       "robot.wheel_speed_noise must be in [0, 0.5] (a relative standard deviation), got -0.1"},
+      {"robot {\n  wheel_speed_noise: inf\n}\n", 5, "robot.wheel_speed_noise must be in [0, 0.5]"},
+      {"robot {\n  wheel_speed_noise: 0.6\n}\n", 5, "robot.wheel_speed_noise must be in [0, 0.5]"},
+      {"brain {\n  input_noise: -1\n}\n", 5,
+       "brain.input_noise must be in [0, 100] (unit of I), got -1"},
+      {"brain {\n  input_noise: inf\n}\n", 5, "brain.input_noise must be in"},
+  };
+  for (const Row& row : rows) ExpectError(BasePlus(row.text), row.line, row.error);
+  const config::Experiment e = ParseExperiment(kBase, "my.textproto");
+  EXPECT_EQ(e.brain().search_turn_spread_deg(), 0);
+  EXPECT_EQ(e.robot().wheel_speed_noise(), 0);
+  EXPECT_EQ(e.brain().input_noise(), 0);
+  const config::Experiment on =
+      ParseExperiment(BasePlus("brain { search_turn_spread_deg: 15 input_noise: 2 }\n"
+                               "robot { wheel_speed_noise: 0.5 }\n"),
+                      "my.textproto");
+  EXPECT_EQ(on.brain().search_turn_spread_deg(), 15);
+  EXPECT_EQ(on.robot().wheel_speed_noise(), 0.5);
+}
+
 TEST(ConfigTest, Retrieval) {
   ExpectError(BasePlus("retrieval {\n  search_forward_m: -0.1\n}\n"), 5,
               "retrieval.search_forward_m must be in [0, 10] m, got -0.1");
