@@ -43,14 +43,19 @@ void ThresholdAdaptation::Retrieved(int index) {
 }
 
 double ThresholdAdaptation::LtmTerm(const std::deque<int>& window) const {
-  int sum = 0;
-  for (int s : window) sum += s;
+  int sum = 0, losses = 0;
+  for (int s : window) {
+    sum += s;
+    losses += s < 0 ? 1 : 0;  // H(-(m / N) sign) of one reward: 1 for a loss
+  }
   const double x = -(p_.ltm_gain / p_.ltm_window) * sum;  // the argument of H in eq. 5
   switch (p_.ltm_mode) {
     case config::Brain::LTM_LOSS_HISTORY:
       return x > 0 ? -1.0 : 0.0;  // H(0) = 0: a tie does not hyperpolarise
     case config::Brain::LTM_RAMP:
       return x > 0 ? -x : 0.0;
+    case config::Brain::LTM_LOSS_COUNT:
+      return -static_cast<double>(losses) / p_.ltm_window;
     case config::Brain::LTM_OFF:
     default:
       return 0.0;

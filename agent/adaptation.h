@@ -57,6 +57,7 @@ class ThresholdAdaptation {
   // dV_LTM of eq. 5 for a window of signs (+1 won, -1 lost, oldest first), per ltm_mode:
   //   LTM_LOSS_HISTORY: -H(-(m / N) sum) = -1 if the window holds more losses than wins, else 0
   //   LTM_RAMP:         -(m / N) max(0, -sum), H read as the ramp x H(x)
+  //   LTM_LOSS_COUNT:   -(losses in the window) / N, H applied to each reward's sign
   //   LTM_OFF:          0
   double LtmTerm(const std::deque<int>& window) const;
 

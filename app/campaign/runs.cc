@@ -19,6 +19,25 @@ std::string FormatAlpha(double alpha) {
   return s;
 }
 
+std::string LtmReadingName(int ltm_mode) {
+  switch (ltm_mode) {
+    case config::Brain::LTM_RAMP:
+      return "ramp";
+    case config::Brain::LTM_OFF:
+      return "off";
+    case config::Brain::LTM_LOSS_COUNT:
+      return "count";
+    default:
+      return "";
+  }
+}
+
+std::string LtmSuffix(int ltm_mode) {
+  if (ltm_mode == config::Brain::LTM_OFF) return "-ltmoff";
+  const std::string name = LtmReadingName(ltm_mode);
+  return name.empty() ? "" : "-" + name;
+}
+
 std::string NormalisedSequence(const std::vector<config::Colour>& colours) {
   std::string out;
   for (config::Colour c : colours) {

@@ -17,6 +17,11 @@ std::string RunId(const std::string& arena, int robots, const std::string& seque
                   uint64_t seed);
 // Shortest decimal that reads back as v, always with a '.': 1 -> "1.0", 0.5 -> "0.5".
 std::string FormatAlpha(double alpha);
+// The short name of an LTM reading (config::Brain::LtmMode) in run ids and reports: "ramp",
+// "off", "count"; "" for the default reading, LTM_LOSS_HISTORY (and for -1, the arena config's).
+std::string LtmReadingName(int ltm_mode);
+// The run-id suffix of a reading: "-ramp", "-ltmoff", "-count", or "".
+std::string LtmSuffix(int ltm_mode);
 // "B-Y-R-V".
 std::string NormalisedSequence(const std::vector<config::Colour>& colours);
 

@@ -331,13 +331,6 @@ std::vector<int> LtmModes(const Spec& spec, double alpha) {
   return {spec.ltm_mode().begin(), spec.ltm_mode().end()};
 }
 
-// "-ramp", "-ltmoff", or "" (the loss-history reading, or the arena config's).
-std::string LtmSuffix(int ltm_mode) {
-  if (ltm_mode == config::Brain::LTM_RAMP) return "-ramp";
-  if (ltm_mode == config::Brain::LTM_OFF) return "-ltmoff";
-  return "";
-}
-
 // The indices of one combination of the spec's axes.
 struct Combination {
   int robots = 0;  // index into Spec.robots

@@ -140,7 +140,7 @@ std::string MemoryLabel(const Memory& memory) {
   if (memory.alpha >= 1.0 || memory.ltm_mode == config::Brain::LTM_LOSS_HISTORY) {
     return MemoryLabel(memory.alpha);
   }
-  const std::string reading = memory.ltm_mode == config::Brain::LTM_RAMP ? "ramp" : "off";
+  const std::string reading = campaign::LtmReadingName(memory.ltm_mode);
   const std::string a = campaign::FormatAlpha(memory.alpha);
   if (memory.alpha == 0.0) return "LTM only, " + reading + " (alpha = 0)";
   return "STM + LTM " + reading + " (alpha = " + a + ")";

@@ -45,9 +45,8 @@ std::vector<Memory> LtmMemories(const Axes& ax) {
 }
 
 std::string ReadingKey(const Memory& m) {
-  const std::string reading = m.ltm_mode == config::Brain::LTM_RAMP  ? "ramp"
-                              : m.ltm_mode == config::Brain::LTM_OFF ? "off"
-                                                                     : "loss_history";
+  const std::string name = campaign::LtmReadingName(m.ltm_mode);
+  const std::string reading = name.empty() ? "loss_history" : name;
   return "a" + campaign::FormatAlpha(m.alpha) + "-" + reading;
 }
 

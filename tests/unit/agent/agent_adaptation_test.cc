@@ -124,6 +124,14 @@ TEST(AdaptationTest, LtmTermReadings) {
   EXPECT_EQ(ramp.LtmTerm(won3), 0.0);
   ThresholdAdaptation off(1, Params(0.5, config::Brain::LTM_OFF));
   EXPECT_EQ(off.LtmTerm(all_lost), 0.0);
+  // The loss count: -(losses in the window) / N, whatever the wins.
+  ThresholdAdaptation count(1, Params(0.5, config::Brain::LTM_LOSS_COUNT));
+  EXPECT_NEAR(count.LtmTerm(lost3), -0.6, kTol);  // 3 losses of N = 5
+  EXPECT_NEAR(count.LtmTerm(won3), -0.4, kTol);   // 2 losses: a colour mostly won still pays
+  EXPECT_EQ(count.LtmTerm(all_lost), -1.0);       // the loss-history reading's step, at most
+  EXPECT_NEAR(count.LtmTerm(tie), -0.2, kTol);    // a young window: 1 loss of N
+  EXPECT_EQ(count.LtmTerm({+1, +1, +1, +1, +1}), 0.0);
+  EXPECT_EQ(count.LtmTerm({}), 0.0);
 }
 
 TEST(AdaptationTest, StmPlusLtmAlphaHalfExactSeries) {
@@ -182,6 +190,30 @@ TEST(AdaptationTest, RampReadingExactSeries) {
   }
 }
 
+TEST(AdaptationTest, LossCountReadingExactSeries) {
+  // alpha = 0.5, LTM_LOSS_COUNT: dV = 0.5 dV_STM - 0.5 (losses in the window) / 5.
+  ThresholdAdaptation a(1, Params(0.5, config::Brain::LTM_LOSS_COUNT));
+  const std::string script = "LWWLLLWWWWW";
+  const std::vector<double> want = {
+      19.6,  // L  [-]      1 loss: -0.3 - 0.1
+      20.4,  // W  [-+]     +0.9 - 0.1
+      21.2,  // W  [-++]
+      20.7,  // L  [-++-]   2 losses: -0.3 - 0.2
+      20.1,  // L  [-++--]  3: -0.3 - 0.3
+      19.5,  // L  [++---]  3 (the first L has left the window)
+      20.1,  // W  [+---+]  3: +0.9 - 0.3
+      20.7,  // W  [---++]
+      21.4,  // W  [--+++]  2
+      22.0,  // W  [-++++]  1: 22.2 clamped
+      22.0,  // W  [+++++]  0
+  };
+  for (size_t k = 0; k < script.size(); ++k) {
+    Reward(&a, script[k] == 'W' ? std::vector<int>{0} : std::vector<int>{});
+    EXPECT_NEAR(a.threshold(0), want[k], kTol) << "Rw " << k + 1;
+  }
+  EXPECT_EQ(a.last_dv_ltm()[0], 0.0);
+}
+
 // Rewards until the threshold is below I_ina, with the colour won in the cycles marked W of
 // the repeating pattern; -1 if it never drops below within `limit` rewards.
 int RewardsToDrop(const AdaptationParams& p, const std::string& pattern, int limit = 200) {
@@ -212,6 +244,14 @@ TEST(AdaptationTest, LtmHyperpolarisesByLossHistoryAndSpeedsSpecialisation) {
   // The ramp reading is weaker than STM alone for a lost colour (16 > 11): it does not speed
   // specialisation up, one reason it is not the default.
   EXPECT_EQ(RewardsToDrop(Params(0.5, config::Brain::LTM_RAMP), "L"), 16);
+  // The loss count speeds specialisation up (9 < 11) and, more slowly than the loss history,
+  // takes the contended colour from the robot that wins it one cycle in three (26 rewards),
+  // not from its rival.
+  const AdaptationParams count = Params(0.5, config::Brain::LTM_LOSS_COUNT);
+  EXPECT_EQ(RewardsToDrop(count, "L"), 9);
+  EXPECT_EQ(RewardsToDrop(count, "LLW"), 26);
+  EXPECT_EQ(RewardsToDrop(count, "WWL"), -1);
+  EXPECT_EQ(RewardsToDrop(count, "LW"), -1);  // won one in two: kept
 }
 
 TEST(AdaptationTest, SetStateValidatesAndTrimsTheWindow) {

@@ -227,10 +227,10 @@ TEST(Campaign, LtmReadingAxisOnlyWhereAlphaIsBelowOne) {
   WriteArena(dir.path(), "T1.textproto", "T1");
   const Campaign c = ParseCampaign(
       "arena: \"T1\"\nrobots: 3\nsequence: \"B-Y-R-V\"\nalpha: [1.0, 0.5]\nseed: [1, 2]\n"
-      "ltm_mode: [LTM_LOSS_HISTORY, LTM_RAMP]\n",
+      "ltm_mode: [LTM_LOSS_HISTORY, LTM_RAMP, LTM_LOSS_COUNT]\n",
       "spec.textproto", dir.path(), dir.path());
-  // alpha 1 once, alpha 0.5 once per reading: (1 + 2) x 2 seeds.
-  ASSERT_EQ(c.runs.size(), 6u);
+  // alpha 1 once, alpha 0.5 once per reading: (1 + 3) x 2 seeds.
+  ASSERT_EQ(c.runs.size(), 8u);
   EXPECT_EQ(c.runs[0].id, "T1-r3-BYRV-a1.0-s1");
   EXPECT_EQ(c.runs[0].ltm_mode, -1);
   EXPECT_EQ(c.runs[2].id, "T1-r3-BYRV-a0.5-s1");
@@ -238,6 +238,13 @@ TEST(Campaign, LtmReadingAxisOnlyWhereAlphaIsBelowOne) {
   EXPECT_EQ(c.runs[4].id, "T1-r3-BYRV-a0.5-s1-ramp");
   EXPECT_EQ(c.runs[4].experiment.brain().ltm_mode(), config::Brain::LTM_RAMP);
   EXPECT_EQ(c.runs[5].id, "T1-r3-BYRV-a0.5-s2-ramp");
+  EXPECT_EQ(c.runs[6].id, "T1-r3-BYRV-a0.5-s1-count");
+  EXPECT_EQ(c.runs[6].experiment.brain().ltm_mode(), config::Brain::LTM_LOSS_COUNT);
+  EXPECT_EQ(c.runs[7].id, "T1-r3-BYRV-a0.5-s2-count");
+  EXPECT_EQ(LtmSuffix(config::Brain::LTM_OFF), "-ltmoff");
+  EXPECT_EQ(LtmSuffix(config::Brain::LTM_LOSS_HISTORY), "");
+  EXPECT_EQ(LtmSuffix(-1), "");
+  EXPECT_EQ(LtmReadingName(config::Brain::LTM_LOSS_COUNT), "count");
   const std::string base = "arena: \"T1\"\nrobots: 3\nsequence: \"B-Y-R-V\"\nseed: 1\n";
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"alpha: 0.5\nltm_mode: [LTM_RAMP, LTM_RAMP]\n",
