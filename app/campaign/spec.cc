@@ -281,6 +281,7 @@ config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, cons
   if (variant != nullptr) {
     e.mutable_brain()->MergeFrom(variant->brain());
     e.mutable_retrieval()->MergeFrom(variant->retrieval());
+    e.mutable_robot()->MergeFrom(variant->robot());
   }
   e.set_robots(run.robots);
   e.set_sequence(run.sequence);

@@ -190,12 +190,14 @@ TEST(Campaign, VariantAndFaultAxes) {
       "stall_time_s: 300\n"
       "variant { name: \"\" }\n"
       "variant { name: \"hunger\" brain { hunger_after_s: 60 hunger_rate_per_s: 0.5 } }\n"
+      "variant { name: \"noise\" brain { search_turn_spread_deg: 7.5 }"
+      " robot { wheel_speed_noise: 0.1 } }\n"
       "fault { name: \"none\" }\n"
       "fault { name: \"kill2\" kill_agent: \"2@40\" }\n"
       "fault { name: \"killrnd\" kill_agent: \"random@30\" }\n",
       "spec.textproto", dir.path(), dir.path());
-  // 2 group sizes x 2 variants x 3 faults x 2 seeds, seed varying fastest.
-  ASSERT_EQ(c.runs.size(), 24u);
+  // 2 group sizes x 3 variants x 3 faults x 2 seeds, seed varying fastest.
+  ASSERT_EQ(c.runs.size(), 36u);
   EXPECT_EQ(c.runs[0].id, "T1-r3-BYRV-a1.0-s1-none");
   EXPECT_EQ(c.runs[2].id, "T1-r3-BYRV-a1.0-s1-kill2");
   EXPECT_EQ(c.runs[2].kill_agent, "2@40");
@@ -204,6 +206,12 @@ TEST(Campaign, VariantAndFaultAxes) {
   EXPECT_EQ(c.runs[6].id, "T1-r3-BYRV-a1.0-s1-hunger-none");
   EXPECT_EQ(c.runs[6].experiment.brain().hunger_after_s(), 60);
   EXPECT_EQ(c.runs[0].experiment.brain().hunger_after_s(), 0);
+  // Noise as an axis: the search rotation's spread and the wheel slip, the rest of the body kept.
+  EXPECT_EQ(c.runs[12].id, "T1-r3-BYRV-a1.0-s1-noise-none");
+  EXPECT_EQ(c.runs[12].experiment.brain().search_turn_spread_deg(), 7.5);
+  EXPECT_EQ(c.runs[12].experiment.robot().wheel_speed_noise(), 0.1);
+  EXPECT_EQ(c.runs[12].experiment.robot().wheel_base_m(), 0.2);
+  EXPECT_EQ(c.runs[0].experiment.robot().wheel_speed_noise(), 0);
   EXPECT_EQ(c.runs[0].experiment.stall_time_s(), 300);
   EXPECT_TRUE(c.runs[0].kill_agent.empty());
   for (const std::string& bad :
