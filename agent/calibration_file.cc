@@ -16,7 +16,7 @@
 namespace bioforage::agent {
 namespace {
 
-constexpr const char* kHeader = "# bioforage network calibration 2 (agent/calibration_file.h)";
+constexpr const char* kHeader = "# bioforage network calibration 3 (agent/calibration_file.h)";
 
 // Every field Calibrate derives or sets, by name.
 std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
@@ -24,6 +24,7 @@ std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
       {"o_bias", &p->o_bias},
       {"measured_baseline_hz", &p->measured_baseline_hz},
       {"tau_k_s", &p->tau_k_s},
+      {"search_turn_gain_deg", &p->search_turn_gain_deg},
       {"k_bias", &p->k_bias},
       {"search_forward_m", &p->search_forward_m},
       {"search_pause_ms", &p->search_pause_ms},

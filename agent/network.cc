@@ -11,180 +11,6 @@
 
 namespace bioforage::agent {
 
-// --- SpikingNetwork ----------------------------------------------------------------------
-
-SpikingNetwork::SpikingNetwork(const IzhikevichParams& params) : params_(params) {}
-
-namespace {
-
-// Appends one entry to an Eigen vector (while the network is built, not while it runs).
-template <class Vector, class Value>
-void Append(Vector& vector, Value value) {
-  vector.conservativeResize(vector.size() + 1);
-  vector[vector.size() - 1] = value;
-}
-
-}  // namespace
-
-int SpikingNetwork::AddNeuron(std::string name, double bias) {
-  const IzhikevichNeuron rest(params_);
-  names_.push_back(std::move(name));
-  Append(v_, rest.v());
-  Append(u_, rest.u());
-  Append(bias_, bias);
-  Append(external_, 0.0);
-  Append(input_, 0.0);
-  Append(counts_, 0.0);
-  Append(noisy_, false);
-  Append(fired_, 0.0);
-  last_gate_.push_back(-1);
-  return size() - 1;
-}
-
-void SpikingNetwork::AddSynapse(int pre, int post, double weight, double tau_ms, double jump) {
-  if (pre < 0 || pre >= size() || post < 0 || post >= size()) {
-    throw std::invalid_argument("synapse between unknown neurons");
-  }
-  if (!(tau_ms > 0) || !(jump > 0 && jump <= 1)) {
-    throw std::invalid_argument("synapse needs tau_ms > 0 and jump in (0, 1]");
-  }
-  // Join a closed gate of the same kind if it comes after the post neuron's last synapse (so
-  // that the column order of W keeps each neuron's synapses in the order they were added);
-  // otherwise open a new gate.
-  int gate = -1;
-  for (int g = last_gate_[post] + 1; g < gates(); ++g) {
-    if (gate_pre_[g] == pre && gate_tau_[g] == tau_ms && gate_jump_[g] == jump && x_[g] == 0.0) {
-      gate = g;
-      break;
-    }
-  }
-  if (gate < 0) {
-    gate = gates();
-    gate_pre_.push_back(pre);
-    gate_tau_.push_back(tau_ms);
-    Append(gate_jump_, jump);
-    Append(gate_decay_, 0.0);
-    Append(x_, 0.0);
-  }
-  synapses_.push_back({pre, post, weight, tau_ms, jump});
-  synapse_gate_.push_back(gate);
-  last_gate_[post] = gate;
-  built_dt_ = -1.0;  // rebuild W and the decay factors
-}
-
-void SpikingNetwork::Build(double dt_ms) {
-  for (int g = 0; g < gates(); ++g) gate_decay_[g] = std::exp(-dt_ms / gate_tau_[g]);
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(synapses_.size());
-  for (size_t s = 0; s < synapses_.size(); ++s) {
-    entries.emplace_back(synapses_[s].post, synapse_gate_[s], synapses_[s].weight);
-  }
-  w_.resize(size(), gates());
-  w_.setFromTriplets(entries.begin(), entries.end());
-  w_.makeCompressed();
-  built_dt_ = dt_ms;
-}
-
-void SpikingNetwork::set_noise(double stddev, uint64_t seed) {
-  noise_ = stddev;
-  rng_.seed(seed);
-  has_spare_ = false;
-}
-
-double SpikingNetwork::Gaussian() {
-  // Marsaglia's polar method on the engine's raw 64-bit output: the same numbers on every
-  // platform (std::normal_distribution is implementation-defined).
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  double x, y, r;
-  do {
-    x = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
-    y = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
-    r = x * x + y * y;
-  } while (r >= 1.0 || r == 0.0);
-  const double f = std::sqrt(-2.0 * std::log(r) / r);
-  spare_ = y * f;
-  has_spare_ = true;
-  return x * f;
-}
-
-int SpikingNetwork::Find(const std::string& name) const {
-  for (int i = 0; i < size(); ++i) {
-    if (names_[i] == name) return i;
-  }
-  return -1;
-}
-
-void SpikingNetwork::ClearCounts() { counts_.setZero(); }
-
-void SpikingNetwork::Reset() {
-  const IzhikevichNeuron rest(params_);
-  v_.setConstant(rest.v());
-  u_.setConstant(rest.u());
-  x_.setZero();
-  fired_.setZero();
-  ClearCounts();
-}
-
-void SpikingNetwork::Run(int steps, double dt_ms) {
-  if (built_dt_ != dt_ms) Build(dt_ms);
-  // One pass per stage over plain arrays: the operations of the population form (Eigen's
-  // element-wise expressions and its column-major sparse product, which adds w * x column by
-  // column into the input) in the same order, so the same numbers, at a third of the cost of
-  // the expression-per-stage form (bench_micro BM_AgentNetworkStep).
-  const int n = size();
-  const int gates = this->gates();
-  double* v = v_.data();
-  double* u = u_.data();
-  double* in = input_.data();
-  double* fired = fired_.data();
-  double* counts = counts_.data();
-  double* x = x_.data();
-  const double* bias = bias_.data();
-  const double* external = external_.data();
-  const double* decay = gate_decay_.data();
-  const double* jump = gate_jump_.data();
-  const int* outer = w_.outerIndexPtr();
-  const int* row = w_.innerIndexPtr();
-  const double* weight = w_.valuePtr();
-  const IzhikevichParams& p = params_;
-  for (int step = 0; step < steps; ++step) {
-    // 1. Input currents from the synapses' state at the start of the step.
-    for (int i = 0; i < n; ++i) in[i] = bias[i] + external[i];
-    for (int g = 0; g < gates; ++g) {
-      const double xg = x[g];
-      for (int k = outer[g]; k < outer[g + 1]; ++k) in[row[k]] += weight[k] * xg;
-    }
-    if (noise_ > 0) {
-      for (int i = 0; i < n; ++i) {
-        if (noisy_[i]) in[i] += noise_ * Gaussian();
-      }
-    }
-    // 2. Every neuron advances by dt (eqs. 1 and 2); a spike resets it (v <- c, u <- u + d).
-    for (int i = 0; i < n; ++i) {
-      in[i] = std::max(in[i], floor_);
-      double vi = v[i], ui = u[i];
-      IntegrateSubthreshold(vi, ui, in[i], dt_ms, p);
-      const bool spiked = vi >= p.v_peak;
-      if (spiked) {
-        vi = p.c;
-        ui += p.d;
-        counts[i] += 1.0;
-      }
-      fired[i] = spiked ? 1.0 : 0.0;
-      v[i] = vi;
-      u[i] = ui;
-    }
-    // 3. Synapses close with their time constant and open on a presynaptic spike.
-    for (int g = 0; g < gates; ++g) {
-      x[g] *= decay[g];
-      if (fired[gate_pre_[g]] != 0.0) x[g] += jump[g] * (1.0 - x[g]);
-    }
-  }
-}
-
 // --- ForagingNetwork ---------------------------------------------------------------------
 
 namespace {
@@ -479,6 +305,12 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
         CurrentForInterval(p, run.rotate_ms * search_turn_deg / run.step_deg + p.search_pause_ms);
     if (std::abs(run.step_deg - search_turn_deg) < 0.01 * search_turn_deg) break;
   }
+  // The rotation's gain with tau, for SetSearchTurns (S's onset and end take a fixed part).
+  ForagingParams q = p, r = p;
+  q.tau_k_s *= 0.75;
+  r.tau_k_s *= 1.25;
+  p.search_turn_gain_deg =
+      (MeasureSearch(r, wheel_base_m).step_deg - MeasureSearch(q, wheel_base_m).step_deg) / 0.5;
   return p;
 }
 
@@ -533,7 +365,7 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   }
   net_.AddSynapse(io_[kCentre], io_[kLeft], p_.w_ioc_ios, p_.tau_ioc_ios);
   net_.AddSynapse(io_[kCentre], io_[kRight], p_.w_ioc_ios, p_.tau_ioc_ios);
-  net_.AddSynapse(k_, s_, p_.w_k_s, p_.tau_k_s);
+  k_s_gate_ = net_.AddSynapse(k_, s_, p_.w_k_s, p_.tau_k_s);
   for (int x = 0; x < 3; ++x) net_.AddSynapse(s_, io_[x], p_.w_s_io, p_.tau_s_io);
   if (f_ >= 0) {
     // The forward move: only while S rests and nothing is seen or avoided.
@@ -579,6 +411,18 @@ void ForagingNetwork::SetThresholds(const std::vector<double>& g_a_vth) {
   }
 }
 
+void ForagingNetwork::SetSearchTurns(const SearchTurnAngles& turns) {
+  turns_ = turns;
+  DrawNextTurn();
+}
+
+void ForagingNetwork::DrawNextTurn() {
+  next_turn_deg_ = turns_->Next();
+  const double gain = p_.search_turn_gain_deg > 0 ? p_.search_turn_gain_deg : turns_->mean_deg();
+  net_.RetimeGate(k_s_gate_,
+                  p_.tau_k_s * std::max(0.1, 1.0 + (next_turn_deg_ - turns_->mean_deg()) / gain));
+}
+
 std::array<double, 2> ForagingNetwork::Step(const NetworkInputs& in) {
   const stats::ScopedStage timed(stats::Stage::kNetwork);
   if (in.vision.size() != v_.size() || in.target.size() != v_.size()) {
@@ -600,6 +444,8 @@ std::array<double, 2> ForagingNetwork::Step(const NetworkInputs& in) {
   for (int i = 0; i < net_.size(); ++i) before_[i] = net_.count(i);
   net_.Run(p_.steps_per_tick, p_.dt_ms);
   for (int i = 0; i < net_.size(); ++i) tick_counts_[i] = net_.count(i) - before_[i];
+  // K beat in this tick: its rotation has the angle drawn before; draw the next one's.
+  if (turns_ && tick_counts_[k_] > 0) DrawNextTurn();
 
   const double period_s = p_.steps_per_tick * p_.dt_ms / 1000.0;
   std::array<double, 2> wheels{};

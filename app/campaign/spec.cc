@@ -289,6 +289,7 @@ config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, cons
   if (variant != nullptr) {
     e.mutable_brain()->MergeFrom(variant->brain());
     e.mutable_retrieval()->MergeFrom(variant->retrieval());
+    e.mutable_robot()->MergeFrom(variant->robot());
   }
   e.set_robots(run.robots);
   e.set_sequence(run.sequence);
@@ -337,13 +338,6 @@ std::vector<AxisValue> AxisValues(const Spec& spec) {
 std::vector<int> LtmModes(const Spec& spec, double alpha) {
   if (alpha >= 1.0 || spec.ltm_mode_size() == 0) return {-1};
   return {spec.ltm_mode().begin(), spec.ltm_mode().end()};
-}
-
-// "-ramp", "-ltmoff", or "" (the loss-history reading, or the arena config's).
-std::string LtmSuffix(int ltm_mode) {
-  if (ltm_mode == config::Brain::LTM_RAMP) return "-ramp";
-  if (ltm_mode == config::Brain::LTM_OFF) return "-ltmoff";
-  return "";
 }
 
 // The indices of one combination of the spec's axes.
