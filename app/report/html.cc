@@ -1,9 +1,11 @@
 #include "app/report/html.h"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "core/util/atomic_file.h"
@@ -63,7 +65,51 @@ std::string Pairs(const std::string& s, const std::string& mark, const std::stri
   return out + s.substr(pos);
 }
 
-// Inline Markdown: `code` (verbatim), **bold**, *emphasis*, <br>, \| and \*.
+bool IsColourLetter(char c) { return std::string_view("BYRVGO").find(c) != std::string_view::npos; }
+
+bool IsWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+}  // namespace
+
+std::string PaperNotation(const std::string& s) {
+  std::string out;
+  size_t pos = 0;
+  for (size_t r; (r = s.find("R_", pos)) != std::string::npos;) {
+    size_t end = std::string::npos;  // one past the notation at r, if it is one
+    std::string colours;
+    if (r > 0 && IsWordChar(s[r - 1])) {
+      // part of a longer word (FOO_R_B): not the notation
+    } else if (r + 2 < s.size() && IsColourLetter(s[r + 2]) &&
+               (r + 3 == s.size() || !IsWordChar(s[r + 3]))) {
+      colours = s.substr(r + 2, 1);
+      end = r + 3;
+    } else if (r + 2 < s.size() && s[r + 2] == '{') {
+      const size_t close = s.find('}', r + 3);
+      const std::string inner = close == std::string::npos ? "" : s.substr(r + 3, close - r - 3);
+      bool ok = !inner.empty();
+      for (size_t i = 0; i < inner.size() && ok; ++i) {
+        ok = i % 2 == 0 ? IsColourLetter(inner[i]) : inner[i] == ',';
+      }
+      if (ok && inner.size() % 2 == 1) {
+        colours = inner;
+        end = close + 1;
+      }
+    }
+    if (end == std::string::npos) {
+      out += s.substr(pos, r + 2 - pos);
+      pos = r + 2;
+      continue;
+    }
+    out += s.substr(pos, r - pos) + "R<sub>" + colours + "</sub>";
+    pos = end;
+  }
+  return out + s.substr(pos);
+}
+
+namespace {
+
+// Inline Markdown: `code` (verbatim), **bold**, *emphasis*, <br>, \| and \*; the paper's
+// notation R_{B,V} as R<sub>B,V</sub>, in code spans too (PaperNotation).
 std::string Inline(const std::string& s) {
   std::string out;
   size_t pos = 0;
@@ -77,9 +123,9 @@ std::string Inline(const std::string& s) {
     }
     for (size_t i; (i = escaped.find("\\|")) != std::string::npos;) escaped.replace(i, 2, "|");
     for (size_t i; (i = escaped.find("\\*")) != std::string::npos;) escaped.replace(i, 2, "&#42;");
-    out += Pairs(Pairs(escaped, "**", "strong"), "*", "em");
+    out += PaperNotation(Pairs(Pairs(escaped, "**", "strong"), "*", "em"));
     if (b == std::string::npos) break;
-    out += "<code>" + Escape(s.substr(a + 1, b - a - 1)) + "</code>";
+    out += "<code>" + PaperNotation(Escape(s.substr(a + 1, b - a - 1))) + "</code>";
     pos = b + 1;
   }
   return out;

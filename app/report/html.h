@@ -10,6 +10,11 @@
 
 namespace bioforage::report {
 
+// The paper's notation as the paper prints it: each R_X and R_{X,Y,...} (X, Y colour letters)
+// in `html` becomes R<sub>X</sub>, R<sub>X,Y,...</sub>; everything else is left as it is. The
+// text form stays in the terminal, JSON and CSV; only the HTML page shows the subscript.
+std::string PaperNotation(const std::string& html);
+
 // RFC 4648 base64 (with padding).
 std::string Base64(const std::string& bytes);
 

@@ -50,10 +50,42 @@ TEST(MarkdownToHtmlTest, TablesBecomeHtmlTablesWithHeaderAndEscapedPipes) {
       << html;
   EXPECT_NE(html.find("<tr><td>R0</td><td>7.4</td><td>x | y<br>z</td></tr>"), std::string::npos)
       << html;
-  EXPECT_NE(html.find("<td><code>R_{B,V} - R_Y</code></td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td><code>R<sub>B,V</sub> - R<sub>Y</sub></code></td>"), std::string::npos)
+      << html;
   EXPECT_NE(html.find("<li>two &lt;3</li>"), std::string::npos) << html;
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find("http"), std::string::npos) << "no external resource";
+}
+
+TEST(PaperNotationTest, ColoursBecomeASubscript) {
+  EXPECT_EQ(PaperNotation("R_{B,V} - R_Y - R_R"),
+            "R<sub>B,V</sub> - R<sub>Y</sub> - R<sub>R</sub>");
+  EXPECT_EQ(PaperNotation("(R_{B,Y,R,V}, R_G; R_O)"),
+            "(R<sub>B,Y,R,V</sub>, R<sub>G</sub>; R<sub>O</sub>)");
+  EXPECT_EQ(PaperNotation("ends R_B."), "ends R<sub>B</sub>.");
+}
+
+TEST(PaperNotationTest, LeavesWhatIsNotTheNotationAlone) {
+  for (const std::string s : {"", "R_", "R_X", "R_Bx", "R_{}", "R_{B,}", "R_{B V}", "R_{B,V",
+                              "FOO_R_B", "XR_{B,V}", "I_ina", "run_data.json", "R_B_count"}) {
+    EXPECT_EQ(PaperNotation(s), s);
+  }
+}
+
+TEST(MarkdownToHtmlTest, TheSolutionIsPrintedAsInThePaper) {
+  const std::string html = MarkdownToHtml(
+      "## Solution R_{B,V} - R_Y\n\nFinal: **R_{B,V} - R_R**, file `run_data.json`.\n\n"
+      "```\nsolution: R_{B,V} - R_Y\n```\n",
+      "R_{B,V}", "/nonexistent");
+  EXPECT_NE(html.find("<h2>Solution R<sub>B,V</sub> - R<sub>Y</sub></h2>"), std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<strong>R<sub>B,V</sub> - R<sub>R</sub></strong>"), std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<code>run_data.json</code>"), std::string::npos) << html;
+  // Terminal output quoted in a fenced block, and the page title, keep the text form.
+  EXPECT_NE(html.find("<pre>solution: R_{B,V} - R_Y\n</pre>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<title>R_{B,V}</title>"), std::string::npos) << html;
+  EXPECT_EQ(html.find("R_{B,V} - R_R"), std::string::npos) << html;
 }
 
 TEST(MarkdownToHtmlTest, ImagesAreEmbeddedAndMissingOnesAreSaid) {
