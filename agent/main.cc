@@ -297,7 +297,8 @@ class AgentNode {
 
 int main(int argc, char** argv) {
   using namespace bioforage;
-  CLI::App app("agent: one robot's spiking controller; learns from the global reward Rw", "agent");
+  flags::App app("agent: one robot's spiking controller; learns from the global reward Rw",
+                 "agent");
   CommonFlags common;
   AddCommonFlags(app, "agent", &common);
   int id = 0, domain = 0;

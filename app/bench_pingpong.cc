@@ -318,7 +318,7 @@ int Run(const std::string& role, int domain, int count, int warmup, int id, cons
 
 int main(int argc, char** argv) {
   using namespace bioforage;
-  CLI::App app("bench_pingpong: the bare DDS round trip of one lockstep tick", "bench_pingpong");
+  flags::App app("bench_pingpong: the bare DDS round trip of one lockstep tick", "bench_pingpong");
   CommonFlags common;
   AddCommonFlags(app, "bench_pingpong", &common);
   std::string role;
@@ -326,19 +326,19 @@ int main(int argc, char** argv) {
   Trial trial;
   app.add_option("role", role, "ping (the world's side, prints the figures) or pong")
       ->required()
-      ->check(CLI::IsMember({"ping", "pong"}));
+      ->check(flags::IsMember({"ping", "pong"}));
   AddDomainFlag(app, &domain);
   app.add_option("--count", count, "Round trips measured")
-      ->check(CLI::PositiveNumber)
+      ->check(flags::PositiveNumber)
       ->capture_default_str();
   app.add_option("--warmup", warmup, "Round trips before measuring")
-      ->check(CLI::NonNegativeNumber)
+      ->check(flags::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--agents", trial.agents, "ping: pongs that answer each tick (ids 0..A-1)")
-      ->check(CLI::Range(1, 256))
+      ->check(flags::Range(1, 256))
       ->capture_default_str();
   app.add_option("--id", id, "pong: its robot id (partition robot<ID>)")
-      ->check(CLI::Range(0, 255))
+      ->check(flags::Range(0, 255))
       ->capture_default_str();
   app.add_flag("--batched", trial.batched,
                "One frames sample per tick for every pong instead of one per robot (both roles)");
@@ -346,7 +346,7 @@ int main(int argc, char** argv) {
   app.add_option("--frame", frame,
                  "sequence: the contract's SensorFrame; fixed: the bench's fixed-size FixedFrame "
                  "(both roles)")
-      ->check(CLI::IsMember({"sequence", "fixed"}))
+      ->check(flags::IsMember({"sequence", "fixed"}))
       ->capture_default_str();
   app.add_flag("--shm", trial.shm,
                "Cyclone's shared memory (iceoryx); ping starts and stops iox-roudi (both roles)");

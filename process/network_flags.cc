@@ -126,36 +126,36 @@ void ResolveNetworkFlags(NetworkFlags* f) {
   std::string why;
   for (const std::string& p : f->peers_given) {
     std::optional<std::string> addr = Resolve(p, &why);
-    if (!addr) throw CLI::ValidationError("--peers", "cannot resolve '" + p + "': " + why);
+    if (!addr) throw flags::ValidationError("--peers", "cannot resolve '" + p + "': " + why);
     f->resolved.peers.push_back(*addr);
   }
   std::optional<Interface> iface;
   if (!f->interface_given.empty()) {
     iface = FindInterface(all, f->interface_given);
     if (!iface) {
-      throw CLI::ValidationError("--interface", "no IPv4 interface '" + f->interface_given +
-                                                    "' on this host (it has: " + Listing(all) +
-                                                    ")");
+      throw flags::ValidationError("--interface", "no IPv4 interface '" + f->interface_given +
+                                                      "' on this host (it has: " + Listing(all) +
+                                                      ")");
     }
   }
   for (size_t i = 0; i < f->resolved.peers.size(); ++i) {
     const std::string& p = f->resolved.peers[i];
     std::optional<std::string> src = RouteSource(p, &why);
     if (!src) {
-      throw CLI::ValidationError(
+      throw flags::ValidationError(
           "--peers", "no route from this host to '" + f->peers_given[i] + "' (" + p + "): " + why);
     }
     if (!iface) iface = FindInterface(all, *src);
     const bool local = FindInterface(all, p).has_value();
     if (iface && *src != iface->address && !local) {
-      throw CLI::ValidationError("--peers", "'" + f->peers_given[i] + "' (" + p +
-                                                ") is reached from " + *src +
-                                                ", not through --interface " + iface->name + " (" +
-                                                iface->address + "): DDS would never reach it");
+      throw flags::ValidationError(
+          "--peers", "'" + f->peers_given[i] + "' (" + p + ") is reached from " + *src +
+                         ", not through --interface " + iface->name + " (" + iface->address +
+                         "): DDS would never reach it");
     }
   }
   if (!iface) {
-    throw CLI::ValidationError(
+    throw flags::ValidationError(
         "--peers", "found no interface of this host toward " + Join(f->peers_given, ","));
   }
   f->resolved.interface = iface->address;
@@ -185,7 +185,7 @@ int NeverHeard(const std::string& peer, int domain, const NetworkFlags& net, dou
   return kExitBadInput;
 }
 
-void AddNetworkFlags(CLI::App& app, NetworkFlags* flags) {
+void AddNetworkFlags(flags::App& app, NetworkFlags* flags) {
   app.add_option("--peers", flags->peers_given,
                  "Hosts (names or addresses) to find the other processes on, comma-separated; "
                  "this host's own address is added; default: loopback only. CYCLONEDDS_URI, if "

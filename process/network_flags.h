@@ -13,11 +13,11 @@
 #ifndef BIOFORAGE_PROCESS_NETWORK_FLAGS_H_
 #define BIOFORAGE_PROCESS_NETWORK_FLAGS_H_
 
-#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
 #include "core/network_options.h"
+#include "process/flags.h"
 
 namespace bioforage {
 
@@ -35,10 +35,10 @@ struct NetworkFlags {
 };
 
 // Adds --peers HOST[,HOST...] and --interface NAME|ADDRESS; resolves them when parsing completes.
-void AddNetworkFlags(CLI::App& app, NetworkFlags* flags);
+void AddNetworkFlags(flags::App& app, NetworkFlags* flags);
 
 // Resolves flags->peers_given and flags->interface_given into the other fields. Throws
-// CLI::ValidationError naming the flag and value. AddNetworkFlags calls it after parsing.
+// flags::ValidationError naming the flag and value. AddNetworkFlags calls it after parsing.
 void ResolveNetworkFlags(NetworkFlags* flags);
 
 // While a node has not heard its peer yet: logs "waiting for the world on domain 7 (peers:

@@ -2,13 +2,13 @@
 
 namespace bioforage {
 
-void AddSecureFlags(CLI::App& app, SecureFlags* flags, bool identity_flag) {
-  CLI::Option* secure =
+void AddSecureFlags(flags::App& app, SecureFlags* flags, bool identity_flag) {
+  flags::Option* secure =
       app.add_option("--secure", flags->dir,
                      "DDS Security: authenticate, encrypt and access-control every DDS participant "
                      "with the credentials in DIR (made by `bioforage certs DIR`)")
           ->type_name("DIR")
-          ->check(CLI::ExistingDirectory)
+          ->check(flags::ExistingDirectory)
           ->default_str("off (plain DDS)");
   if (!identity_flag) return;
   app.add_option("--identity", flags->identity,

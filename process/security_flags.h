@@ -9,9 +9,10 @@
 #ifndef BIOFORAGE_PROCESS_SECURITY_FLAGS_H_
 #define BIOFORAGE_PROCESS_SECURITY_FLAGS_H_
 
-#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
+
+#include "process/flags.h"
 
 namespace bioforage {
 
@@ -25,7 +26,7 @@ struct SecureFlags {
 
 // Adds --secure DIR (an existing folder; bad input exits 2 naming the flag) and, unless
 // identity_flag is false (a launcher, which gives each child its own), --identity NAME.
-void AddSecureFlags(CLI::App& app, SecureFlags* flags, bool identity_flag = true);
+void AddSecureFlags(flags::App& app, SecureFlags* flags, bool identity_flag = true);
 
 // The arguments that give a child process `identity` in flags.dir: {"--secure", DIR,
 // "--identity", NAME}, or none when security is off.

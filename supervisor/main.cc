@@ -132,7 +132,7 @@ class SupervisorNode : public SupervisorStep::Outputs {
 
 int main(int argc, char** argv) {
   using namespace bioforage;
-  CLI::App app(
+  flags::App app(
       "supervisor: the target activation sequence and the global reward Rw; writes the "
       "run's events.csv, run.pb and summary.json",
       "supervisor");

@@ -192,7 +192,7 @@ class WorldNode {
 
 int main(int argc, char** argv) {
   using namespace bioforage;
-  CLI::App app(
+  flags::App app(
       "world: the Bullet world; renders every robot's sensor frame, in lockstep with the "
       "agents and the supervisor",
       "world");
@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
   auto ticks = [&](const char* name, long long* value, const char* help) {
     app.add_option(name, *value, help)
         ->type_name("K")
-        ->check(CLI::NonNegativeNumber)
+        ->check(flags::NonNegativeNumber)
         ->capture_default_str();
   };
   ticks("--camera-png-every", &opt.camera_every, "Save the camera PNGs every K ticks (0: never)");

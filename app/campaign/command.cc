@@ -18,13 +18,13 @@ namespace {
 
 // RunApp installs a logger named after the command; a second command in the same process (the
 // tests) needs the name free again.
-int RunCommand(CLI::App& app, CommonFlags& common, int argc, char** argv,
+int RunCommand(flags::App& app, CommonFlags& common, int argc, char** argv,
                const std::function<int()>& body) {
   spdlog::drop(common.name);
   return RunApp(app, common, argc, argv, body);
 }
 
-void AddPythonFlag(CLI::App& app, std::string* python, const CommandEnv& env) {
+void AddPythonFlag(flags::App& app, std::string* python, const CommandEnv& env) {
   app.add_option("--python", *python,
                  "Python 3 with numpy and matplotlib that draws the plots (DATA_DIR/scripts/"
                  "report_plots.py); default: the one found when bioforage was configured")
@@ -44,14 +44,14 @@ struct SlurmFlags {
   SlurmOptions options;
 };
 
-void AddSlurmFlags(CLI::App& app, SlurmFlags* f) {
+void AddSlurmFlags(flags::App& app, SlurmFlags* f) {
   app.add_flag("--slurm", f->slurm,
                "Submit the campaign to Slurm as a job array (one task a shard, each running "
                "`bioforage campaign --shard I/N` into DIR/shards/I) and follow it; submitting "
                "again redoes only the unfinished runs");
   app.add_option("--shards", f->options.shards, "With --slurm: the number of shards (array tasks)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber)
+      ->check(flags::PositiveNumber)
       ->capture_default_str();
   app.add_option("--partition", f->options.partition, "With --slurm: the Slurm partition")
       ->type_name("P")
@@ -72,7 +72,7 @@ void AddSlurmFlags(CLI::App& app, SlurmFlags* f) {
 }
 
 // The checks of the Slurm flags CLI11 cannot make.
-void CheckSlurmFlags(const CLI::App& app, const SlurmFlags& f, size_t runs, bool report) {
+void CheckSlurmFlags(const flags::App& app, const SlurmFlags& f, size_t runs, bool report) {
   if (!f.slurm) {
     for (const char* flag :
          {"--shards", "--partition", "--time", "--sbatch-arg", "--no-wait", "--status"}) {
@@ -94,7 +94,7 @@ void CheckSlurmFlags(const CLI::App& app, const SlurmFlags& f, size_t runs, bool
 }  // namespace
 
 int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
-  CLI::App app(
+  flags::App app(
       "Runs every combination of SPEC (arenas x robots x sequences x alphas x seeds), J at a "
       "time, each as `bioforage run` on its own DDS domain (first_domain .. first_domain + J - 1). "
       "DIR/runs/<id>/ holds each run; DIR/runs.csv lists them. Runs already complete in DIR are "
@@ -123,14 +123,14 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
                  "Runs at a time (one DDS domain each; with --slurm, in "
                  "each task)")
       ->type_name("J")
-      ->check(CLI::PositiveNumber)
+      ->check(flags::PositiveNumber)
       ->capture_default_str();
   app.add_option("--shard", shard, "Run only the runs with index % n == i, 0 <= i < n")
       ->type_name("i/n")
       ->capture_default_str();
   app.add_option("--first-domain", first_domain, "The first DDS domain id, 0..232")
       ->type_name("D")
-      ->check(CLI::Range(0, kMaxDomain))
+      ->check(flags::Range(0, kMaxDomain))
       ->default_str("the spec's first_domain");
   app.add_flag("--report", report,
                "Write DIR/report.md (bioforage report DIR) when every run "
@@ -139,7 +139,7 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
                  "Rw cycles of every run instead of the spec's, to try a spec small (such "
                  "records are redone when the folder is resumed at the spec's length)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber)
+      ->check(flags::PositiveNumber)
       ->default_str("the spec's cycles");
   app.add_flag("--dry-run", o.dry_run,
                "Say how many runs and Rw the campaign has and how many of them are still to run "
@@ -188,7 +188,7 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
 }
 
 int ReportCommand(int argc, char** argv, const CommandEnv& env) {
-  CLI::App app(
+  flags::App app(
       "Reads the runs of one or more campaign folders (shards are merged) and writes "
       "OUTDIR/report.md and report.html with the paper's tables, OUTDIR/report_data.json, and PNG "
       "plots drawn by "
@@ -212,7 +212,7 @@ int ReportCommand(int argc, char** argv, const CommandEnv& env) {
       ->default_str("the first DIR");
   app.add_option("--window", window, "The solution window w, in Rw cycles")
       ->type_name("W")
-      ->check(CLI::PositiveNumber)
+      ->check(flags::PositiveNumber)
       ->capture_default_str();
   AddPythonFlag(app, &python, env);
   return RunCommand(app, common, argc, argv, [&] {

@@ -296,17 +296,17 @@ void PrintTable(const json& result) {
   std::fflush(stdout);
 }
 
-void AddBenchFlags(CLI::App& app, BenchFlags* f) {
+void AddBenchFlags(flags::App& app, BenchFlags* f) {
   app.add_option("--teams", f->teams, "Team sizes to run, each from configs/bench/teamN.textproto")
       ->type_name("N,...")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber)
+      ->check(flags::PositiveNumber)
       ->default_str("4,16,64");
   app.add_option("--cycles", f->cycles,
                  "Rw cycles of each team's run (its simulated time stays capped by the config's "
                  "max_sim_time_s)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber)
+      ->check(flags::PositiveNumber)
       ->default_str("each config's cycles");
   app.add_option("--configs", f->config_dir, "Folder of the teamN.textproto configs")
       ->type_name("DIR")
@@ -316,11 +316,11 @@ void AddBenchFlags(CLI::App& app, BenchFlags* f) {
       ->default_str("DATA/campaigns/paper.textproto");
   app.add_option("--rtt-count", f->rtt_count, "Round trips measured")
       ->type_name("N")
-      ->check(CLI::Range(10, 1000000))
+      ->check(flags::Range(10, 1000000))
       ->capture_default_str();
   app.add_option("--jobs", f->jobs, "Concurrent runs of the campaign projection")
       ->type_name("J")
-      ->check(CLI::Range(1, 8))
+      ->check(flags::Range(1, 8))
       ->capture_default_str();
   app.add_flag("--no-projection", f->no_probe, "Skip the --jobs runs and the campaign projection");
   app.add_option("--out", f->out, "Folder for the runs' outputs and logs")
@@ -402,7 +402,7 @@ int Bench(BenchFlags f) {
 }  // namespace
 
 int BenchMain(int argc, char** argv) {
-  CLI::App app(
+  flags::App app(
       "bioforage bench: the DDS round trip, then lockstep runs of growing teams with their "
       "stage timings, and the paper campaign's projected duration (prints; asserts nothing)",
       "bioforage bench");

@@ -281,7 +281,7 @@ void MakeIdentity(const std::string& dir, const std::string& identity, int agent
 }  // namespace
 
 int CertsMain(int argc, char** argv) {
-  CLI::App app(
+  flags::App app(
       "bioforage certs DIR: DDS Security credentials for `bioforage run --secure DIR`: a CA, one "
       "identity per process, the governance and signed permissions",
       "bioforage certs");
@@ -295,11 +295,11 @@ int CertsMain(int argc, char** argv) {
       ->type_name("DIR");
   app.add_option("--robots", robots, "Agents to make identities for: agent-0 .. agent-(N-1)")
       ->type_name("N")
-      ->check(CLI::Range(1, 10000))
+      ->check(flags::Range(1, 10000))
       ->capture_default_str();
   app.add_option("--days", days, "Validity of the certificates and permissions (days)")
       ->type_name("D")
-      ->check(CLI::Range(1, 36500))
+      ->check(flags::Range(1, 36500))
       ->capture_default_str();
   app.footer(
       "Run it again with a larger --robots to add agents: the CA is kept. Keep DIR/ca.key "

@@ -23,7 +23,7 @@ using faults::Event;
 using faults::Target;
 using faults::Trigger;
 
-void AddFaultFlags(CLI::App& app, FaultFlags* f) {
+void AddFaultFlags(flags::App& app, FaultFlags* f) {
   app.add_option("--faults", f->spec,
                  "Fault schedule, events separated by ';', e.g. \"kill agent-2 @cycle 10; restart "
                  "agent-2 @+1s; pause world @cycle 4 for 2s\" (docs/faults.md)")

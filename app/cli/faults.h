@@ -10,7 +10,6 @@
 #ifndef BIOFORAGE_CLI_FAULTS_H_
 #define BIOFORAGE_CLI_FAULTS_H_
 
-#include <CLI/CLI.hpp>
 #include <functional>
 #include <map>
 #include <memory>
@@ -22,6 +21,7 @@
 #include "core/faults.h"
 #include "core/proto/config.pb.h"
 #include "process/child.h"
+#include "process/flags.h"
 
 namespace bioforage::cli {
 
@@ -32,7 +32,7 @@ struct FaultFlags {
   bool chaos_all = false;  // --chaos-all
   std::string kill_agent;  // --kill-agent ID@CYCLE
 };
-void AddFaultFlags(CLI::App& app, FaultFlags* flags);
+void AddFaultFlags(flags::App& app, FaultFlags* flags);
 
 // OUT/processes.txt: each child's name and pid, one a line (rewritten after each restart).
 void WriteProcessList(const std::string& out_dir, ChildGroup& children);

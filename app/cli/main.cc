@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
       return bioforage::kExitBadInput;
     }
   }
-  CLI::App app(
+  bioforage::flags::App app(
       "bioforage: the emergence of diversity in a group of identical bio-robots, "
       "reproduced over DDS",
       "bioforage");

@@ -31,7 +31,7 @@ void PrintEntry(const record::RecordEntry& e, const std::string& only) {
 }  // namespace
 
 int RecordMain(int argc, char** argv) {
-  CLI::App app(
+  flags::App app(
       "bioforage record: prints a run record (DIR/run.pb), one entry per line in "
       "Protobuf text format, the header's config in full first",
       "bioforage record");
@@ -41,7 +41,7 @@ int RecordMain(int argc, char** argv) {
   std::string only;
   app.add_option("RECORD", path, "The run record, DIR/run.pb")->required()->type_name("FILE");
   app.add_option("--only", only, "Print only the entries of this kind; default: every entry")
-      ->check(CLI::IsMember(
+      ->check(flags::IsMember(
           {"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
       ->type_name("KIND");
   app.footer(

@@ -38,7 +38,7 @@ struct RenderFlags {
   double fps = 25.0, px_per_m = 200.0;
 };
 
-void AddRenderFlags(CLI::App& app, RenderFlags* f) {
+void AddRenderFlags(flags::App& app, RenderFlags* f) {
   constexpr int kMax = std::numeric_limits<int>::max();
   app.add_option("RECORD", f->record_path, "A run record (DIR/run.pb)")
       ->required()
@@ -50,28 +50,28 @@ void AddRenderFlags(CLI::App& app, RenderFlags* f) {
       ->type_name("FILE");
   auto* cycle = app.add_option("--cycle", f->cycle, "The cycle to draw (1-based)")
                     ->type_name("K")
-                    ->check(CLI::Range(1, kMax))
+                    ->check(flags::Range(1, kMax))
                     ->default_str("the last completed one");
   auto* from = app.add_option("--from", f->from, "The first cycle of a video")
                    ->type_name("K1")
-                   ->check(CLI::Range(1, kMax))
+                   ->check(flags::Range(1, kMax))
                    ->default_str("1");
   auto* to = app.add_option("--to", f->to, "The last cycle of a video")
                  ->type_name("K2")
-                 ->check(CLI::Range(1, kMax))
+                 ->check(flags::Range(1, kMax))
                  ->default_str("the last one");
   cycle->excludes(from)->excludes(to);
   app.add_option("--fps", f->fps, "Video frames per second")
       ->type_name("N")
-      ->check(CLI::Range(0.1, 1000.0))
+      ->check(flags::Range(0.1, 1000.0))
       ->capture_default_str();
   app.add_option("--px-per-m", f->px_per_m, "Scale (pixels per metre)")
       ->type_name("N")
-      ->check(CLI::Range(10.0, 2000.0))
+      ->check(flags::Range(10.0, 2000.0))
       ->capture_default_str();
   app.add_option("--every", f->every, "Video: one frame every N recorded poses")
       ->type_name("N")
-      ->check(CLI::Range(1, kMax))
+      ->check(flags::Range(1, kMax))
       ->capture_default_str();
   app.footer("Exit codes: 0 written, 1 cannot write, 2 bad input (flags, record, cycle range).");
 }
@@ -192,7 +192,7 @@ int Render(const RenderFlags& f) {
 }  // namespace
 
 int RenderMain(int argc, char** argv) {
-  CLI::App app(
+  flags::App app(
       "bioforage render: draws a recorded run top-down, a PNG of one cycle or a video over a "
       "range of cycles (one frame per recorded pose, the trails restarting at each cycle)",
       "bioforage render");

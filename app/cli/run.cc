@@ -70,17 +70,17 @@ struct RunFlags {
   NetworkFlags net;    // --peers, --interface: passed on to every process
   RunPartFlags parts;  // --only, --ids (app/cli/run_parts.h)
   // Which of the experiment's fields the command line overrides.
-  CLI::Option* robots_opt = nullptr;
-  CLI::Option* cycles_opt = nullptr;
-  CLI::Option* seed_opt = nullptr;
-  CLI::Option* alpha_opt = nullptr;
-  CLI::Option* sequence_opt = nullptr;
-  CLI::Option* max_sim_time_opt = nullptr;
-  CLI::Option* until_stable_opt = nullptr;
-  CLI::Option* domain_opt = nullptr;
+  flags::Option* robots_opt = nullptr;
+  flags::Option* cycles_opt = nullptr;
+  flags::Option* seed_opt = nullptr;
+  flags::Option* alpha_opt = nullptr;
+  flags::Option* sequence_opt = nullptr;
+  flags::Option* max_sim_time_opt = nullptr;
+  flags::Option* until_stable_opt = nullptr;
+  flags::Option* domain_opt = nullptr;
 };
 
-void AddRunFlags(CLI::App& app, RunFlags* f) {
+void AddRunFlags(flags::App& app, RunFlags* f) {
   AddConfigFlag(app, &f->config);
   f->robots_opt = app.add_option("--robots", f->robots, "Number of robots (and agents)")
                       ->type_name("N")
@@ -90,7 +90,7 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
                       ->default_str("the config's, 5 in the default experiment");
   f->seed_opt = app.add_option("--seed", f->seed, "Random seed (start poses, noise)")
                     ->type_name("S")
-                    ->check(CLI::NonNegativeNumber)
+                    ->check(flags::NonNegativeNumber)
                     ->default_str("the config's");
   f->alpha_opt = app.add_option("--alpha", f->alpha, "Learning rate alpha of the STM/LTM rule")
                      ->type_name("A")
@@ -103,14 +103,14 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
       app.add_option("--max-sim-time", f->max_sim_time_s,
                      "Stop after this much simulated time (s), exit 3; 0: no limit")
           ->type_name("S")
-          ->check(CLI::NonNegativeNumber)
+          ->check(flags::NonNegativeNumber)
           ->default_str("the config's");
   f->until_stable_opt =
       app.add_option("--until-stable", f->until_stable,
                      "End the run (exit 0, status stable) once the solution has been the same for "
                      "W Rw cycles; --cycles stays the maximum; 0: off")
           ->type_name("W")
-          ->check(CLI::Range(0, 1000000))
+          ->check(flags::Range(0, 1000000))
           ->default_str("the config's until_stable_cycles, 0 (off) in the default experiment");
   app.add_option("--out", f->out, "Output folder")
       ->type_name("DIR")
@@ -125,7 +125,7 @@ void AddRunFlags(CLI::App& app, RunFlags* f) {
   app.add_option("--snapshot-every", f->view.snapshot_every,
                  "Write OUT/snapshots/cycle-K.png every K Rw cycles; 0: never")
       ->type_name("K")
-      ->check(CLI::NonNegativeNumber)
+      ->check(flags::NonNegativeNumber)
       ->capture_default_str();
   AddFaultFlags(app, &f->faults);
   app.add_flag("--no-pictures", f->no_pictures,
@@ -454,7 +454,7 @@ class Launcher {
 }  // namespace
 
 int RunMain(int argc, char** argv) {
-  CLI::App app(
+  flags::App app(
       "bioforage run: one experiment, the world, the supervisor and one agent per robot as "
       "separate processes over DDS, with a live progress line",
       "bioforage run");

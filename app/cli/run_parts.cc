@@ -51,7 +51,7 @@ std::vector<int> ParseIds(const std::string& text, int robots) {
 
 }  // namespace
 
-void AddRunPartFlags(CLI::App& app, RunPartFlags* f) {
+void AddRunPartFlags(flags::App& app, RunPartFlags* f) {
   f->only_opt = app.add_option("--only", f->only,
                                "Start only these parts of the run on this host (a run split "
                                "across hosts, docs/deploy.md): world, supervisor, agents")

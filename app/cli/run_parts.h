@@ -13,10 +13,10 @@
 #ifndef BIOFORAGE_CLI_RUN_PARTS_H_
 #define BIOFORAGE_CLI_RUN_PARTS_H_
 
-#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
+#include "process/flags.h"
 #include "process/network_flags.h"
 
 namespace bioforage::cli {
@@ -24,12 +24,12 @@ namespace bioforage::cli {
 struct RunPartFlags {
   std::string only;  // --only, as typed
   std::string ids;   // --ids, as typed
-  CLI::Option* only_opt = nullptr;
-  CLI::Option* ids_opt = nullptr;
+  flags::Option* only_opt = nullptr;
+  flags::Option* ids_opt = nullptr;
 };
 
 // --only PARTS and --ids LIST.
-void AddRunPartFlags(CLI::App& app, RunPartFlags* flags);
+void AddRunPartFlags(flags::App& app, RunPartFlags* flags);
 
 struct RunParts {
   bool world = true;

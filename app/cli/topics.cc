@@ -460,7 +460,7 @@ std::string TopicTableMarkdown() {
 }
 
 int TopicsMain(int argc, char** argv) {
-  CLI::App app(
+  flags::App app(
       "bioforage topics: the topics on a DDS domain with their types, writers, readers and "
       "partitions (read-only: joins as an observer)",
       "bioforage topics");
@@ -473,7 +473,7 @@ int TopicsMain(int argc, char** argv) {
   NetworkFlags net;
   AddNetworkFlags(app, &net);
   app.add_option("--wait", wait_s, "How long to listen for discovery (and rates), s")
-      ->check(CLI::PositiveNumber)
+      ->check(flags::PositiveNumber)
       ->type_name("S")
       ->capture_default_str();
   app.add_flag("--rate", rates, "Also measure each topic's sample rate and latency");
@@ -492,7 +492,7 @@ int TopicsMain(int argc, char** argv) {
 }
 
 int EchoMain(int argc, char** argv) {
-  CLI::App app(
+  flags::App app(
       "bioforage echo: print each sample of a topic as one line of text, live (read-only: joins "
       "as an observer, never writes)",
       "bioforage echo");
@@ -501,20 +501,20 @@ int EchoMain(int argc, char** argv) {
   EchoOptions opt;
   app.add_option("TOPIC", opt.topic, "The topic: its name for people or its DDS name")
       ->required()
-      ->check(CLI::IsMember(TopicNames()));
+      ->check(flags::IsMember(TopicNames()));
   AddDomainFlag(app, &opt.domain);
   AddNetworkFlags(app, &opt.net);
   app.add_option("--robot", opt.robot,
                  "Only robot N's samples (sensor frames: its partition); default every robot")
-      ->check(CLI::NonNegativeNumber)
+      ->check(flags::NonNegativeNumber)
       ->type_name("N");
   app.add_option("--count", opt.count, "Stop after N samples (with --rate: N rate lines); 0 never")
-      ->check(CLI::NonNegativeNumber)
+      ->check(flags::NonNegativeNumber)
       ->type_name("N")
       ->capture_default_str();
   app.add_option("--timeout", opt.timeout_s,
                  "Fail (exit 1) if --count samples have not arrived after this long, s; 0 never")
-      ->check(CLI::NonNegativeNumber)
+      ->check(flags::NonNegativeNumber)
       ->type_name("S")
       ->capture_default_str();
   app.add_flag("--rate", opt.rate,

@@ -429,26 +429,26 @@ int Drive(const Options& opt) {
 }
 
 int Main(int argc, char** argv) {
-  CLI::App app("fastdds_peer: a Fast DDS participant on bioforage's topics (the interop test)",
-               "fastdds_peer");
+  flags::App app("fastdds_peer: a Fast DDS participant on bioforage's topics (the interop test)",
+                 "fastdds_peer");
   CommonFlags common;
   AddCommonFlags(app, "fastdds_peer", &common);
   Options opt;
   app.add_option("--profile", opt.profile, "Fast DDS XML profile (fastdds_loopback.xml)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(flags::ExistingFile);
   AddDomainFlag(app, &opt.domain);
   app.add_option("--robot", opt.robot, "The robot whose frames to read (and, drive: to drive)")
       ->capture_default_str();
   app.add_option("--robots", opt.robots, "Robots in the run")->capture_default_str();
   app.add_option("--timeout", opt.timeout_s, "Give up after this long, s")->capture_default_str();
   app.require_subcommand(1);
-  CLI::App* observe = app.add_subcommand("observe", "Read a run's topics and check the values");
+  flags::App* observe = app.add_subcommand("observe", "Read a run's topics and check the values");
   observe->add_option("--samples", opt.samples, "Samples of each topic to check")
       ->capture_default_str();
   observe->add_option("--arena-x", opt.arena_x, "Half the arena's width (x), m")->required();
   observe->add_option("--arena-y", opt.arena_y, "Half the arena's height (y), m")->required();
-  CLI::App* drive = app.add_subcommand("drive", "Be robot N's agent and check it is obeyed");
+  flags::App* drive = app.add_subcommand("drive", "Be robot N's agent and check it is obeyed");
   drive->add_option("--wheel-base", opt.wheel_base, "The robot's wheel base, m")->required();
   drive->add_option("--period", opt.period, "The control period (one tick), s")->required();
   drive->add_option("--phase-ticks", opt.phase_ticks, "Ticks per spin phase")

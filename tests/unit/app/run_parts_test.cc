@@ -11,7 +11,7 @@ namespace bioforage::cli {
 namespace {
 
 RunParts Parse(std::vector<std::string> args, int robots = 4, bool domain = true) {
-  CLI::App app("t", "t");
+  flags::App app("t", "t");
   RunPartFlags flags;
   AddRunPartFlags(app, &flags);
   std::vector<const char*> argv = {"t"};

@@ -10,13 +10,13 @@ namespace bioforage {
 namespace {
 
 int Parse(std::vector<std::string> args, NetworkFlags* net, std::string* error) {
-  CLI::App app("t", "t");
+  flags::App app("t", "t");
   AddNetworkFlags(app, net);
   std::vector<const char*> argv = {"t"};
   for (const std::string& a : args) argv.push_back(a.c_str());
   try {
     app.parse(static_cast<int>(argv.size()), const_cast<char**>(argv.data()));
-  } catch (const CLI::ParseError& e) {
+  } catch (const flags::ParseError& e) {
     *error = e.what();
     return kExitBadInput;
   }
