@@ -7,9 +7,15 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Release here is -O2 without debug info: the code RelWithDebInfo makes (the same results, bit
+# for bit) at less build time (no -g: measured, see README "Quick start"); configure with
+# -DCMAKE_BUILD_TYPE=RelWithDebInfo for a debugger.
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+  set(CMAKE_BUILD_TYPE Release)
 endif()
+foreach(_lang C CXX)
+  string(REPLACE "-O3" "-O2" CMAKE_${_lang}_FLAGS_RELEASE "${CMAKE_${_lang}_FLAGS_RELEASE}")
+endforeach()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(BUILD_TESTING "Build the unit and integration tests" ON)
 include(GNUInstallDirs)
@@ -19,7 +25,36 @@ find_package(CycloneDDS REQUIRED)
 include(${CycloneDDS_DIR}/idlc/Generate.cmake OPTIONAL)
 find_package(Bullet REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui)
+# OpenCV: the runtime needs core, imgproc and imgcodecs (Debian libopencv-{core,imgproc,imgcodecs}-dev);
+# videoio (`bioforage render` to a video) and highgui (`bioforage run --view`) are used when
+# present (scripts/deps video). Debian ships OpenCV's CMake config only in libopencv-dev, which
+# pulls every module and some 180 more packages, so without it the modules are found one by one.
+find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs OPTIONAL_COMPONENTS videoio highgui)
+if(NOT OpenCV_FOUND)
+  find_path(BIOFORAGE_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+  set(OpenCV_LIBS "")
+  foreach(_module core imgproc imgcodecs videoio highgui)
+    find_library(BIOFORAGE_OPENCV_${_module} opencv_${_module})
+    if(BIOFORAGE_OPENCV_${_module} AND EXISTS ${BIOFORAGE_OPENCV_INCLUDE_DIR}/opencv2/${_module}.hpp)
+      add_library(opencv_${_module} UNKNOWN IMPORTED)
+      set_target_properties(opencv_${_module} PROPERTIES
+          IMPORTED_LOCATION ${BIOFORAGE_OPENCV_${_module}}
+          INTERFACE_INCLUDE_DIRECTORIES ${BIOFORAGE_OPENCV_INCLUDE_DIR})
+      list(APPEND OpenCV_LIBS opencv_${_module})
+    elseif(_module MATCHES "^(core|imgproc|imgcodecs)$")
+      message(FATAL_ERROR "OpenCV ${_module} not found (scripts/deps installs libopencv-${_module}-dev)")
+    endif()
+  endforeach()
+endif()
+foreach(_module videoio highgui)
+  string(TOUPPER ${_module} _upper)
+  if(TARGET opencv_${_module})
+    set(BIOFORAGE_HAVE_${_upper} ON)
+  else()
+    set(BIOFORAGE_HAVE_${_upper} OFF)
+    message(STATUS "OpenCV ${_module} not found: ${_module} features are off (scripts/deps video)")
+  endif()
+endforeach()
 find_package(Protobuf REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -37,6 +72,46 @@ endif()
 set(BIOFORAGE_PYTHON ${BIOFORAGE_PYTHON} CACHE FILEPATH "Python 3 with numpy and matplotlib")
 
 set(BIOFORAGE_WARNINGS -Wall -Wextra)
+
+# The tools' code (flags, child processes, campaigns, reports, the `bioforage` subcommands) runs
+# once per command, not once per tick: in Release it is compiled at -O1, which takes about a
+# quarter less compile time than -O2 (measured: app/cli/run.cc 9.5 s against 12.3 s of CPU) and
+# changes no result (no floating-point reordering at either level). The steps, transport and
+# the nodes stay at -O2. bioforage_tool_code(TARGET) marks a library or executable as such.
+option(BIOFORAGE_TOOLS_O1 "Compile the tools' code at -O1 in Release" ON)
+function(bioforage_tool_code target)
+  if(BIOFORAGE_TOOLS_O1)
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
+endfunction()
+
+# Precompiled headers: each library parses the heavy third-party headers its units include
+# (spdlog, nlohmann-json, Protobuf, Bullet, OpenCV, Eigen) once, not once per unit. Each folder
+# names its own list with bioforage_precompile(TARGET HEADER...); a target of one unit (the
+# mains, the tests) gets none, its header would be compiled for one use.
+option(BIOFORAGE_PCH "Precompiled headers for the heavy third-party headers" ON)
+# ccache caches a unit built against a precompiled header only with -fpch-preprocess and these
+# sloppiness settings (ccache's manual, "Precompiled headers"); without them it compiles every
+# such unit again.
+set(_pch_options "")
+if(BIOFORAGE_PCH AND CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${CMAKE_CXX_COMPILER_LAUNCHER})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set(_pch_options $<$<COMPILE_LANGUAGE:CXX>:-fpch-preprocess>)
+  endif()
+endif()
+function(bioforage_precompile target)
+  if(NOT BIOFORAGE_PCH)
+    return()
+  endif()
+  target_compile_options(${target} PRIVATE ${_pch_options})
+  foreach(_header ${ARGN})  # C++ units only (transport also compiles idlc's C)
+    string(REPLACE ">" "$<ANGLE-R>" _header "${_header}")
+    target_precompile_headers(${target} PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:${_header}>")
+  endforeach()
+endfunction()
 # Installed layout: data lives in PREFIX/share/bioforage, found relative to PREFIX/bin.
 set(BIOFORAGE_DATA_RELDIR ${CMAKE_INSTALL_DATADIR}/bioforage)
 file(RELATIVE_PATH BIOFORAGE_BIN_TO_DATA /${CMAKE_INSTALL_BINDIR} /${BIOFORAGE_DATA_RELDIR})
@@ -80,9 +155,18 @@ add_subdirectory(supervisor)
 add_subdirectory(viz)
 add_subdirectory(app)
 
+# The tests need GoogleTest (scripts/deps test); a tree configured for the demo alone, without
+# it, has no test targets, and ./scripts/test configures it again once it is installed.
 if(BUILD_TESTING)
-  enable_testing()
-  add_subdirectory(tests)
+  find_package(GTest QUIET)
+  if(GTest_FOUND)
+    enable_testing()
+    add_subdirectory(tests)
+  else()
+    message(STATUS "GoogleTest not found: no tests in this tree (scripts/deps test installs it)")
+  endif()
+  # Benchmarks print figures and assert nothing: not tests, and built without GoogleTest.
+  add_subdirectory(tests/bench)
 endif()
 
 # --- Install: executables in bin/, data in share/bioforage/ ---------------------------------

@@ -5,6 +5,8 @@ list(FILTER _srcs EXCLUDE REGEX ".*/main\\.cc$")
 add_library(bioforage_agent STATIC ${_srcs})
 target_link_libraries(bioforage_agent PUBLIC bioforage_core spdlog::spdlog ${OpenCV_LIBS} Eigen3::Eigen)
 target_compile_options(bioforage_agent PRIVATE ${BIOFORAGE_WARNINGS})
+bioforage_precompile(bioforage_agent <Eigen/Core> <opencv2/core.hpp> <spdlog/spdlog.h>
+                     "${PROJECT_BINARY_DIR}/gen/core/proto/config.pb.h")
 
 add_executable(agent main.cc)
 target_link_libraries(agent PRIVATE bioforage_agent bioforage_transport bioforage_process)

@@ -14,8 +14,15 @@ constexpr char kPrefix[] = "bioforage-agent";
 std::string AgentClaim::ToText() const {
   char since[32];
   std::snprintf(since, sizeof since, "%.3f", since_s);
-  return std::string(kPrefix) + " id=" + std::to_string(id) + " host=" + host +
-         " pid=" + std::to_string(pid) + " since=" + since;
+  // Appended piece by piece: GCC 12 at -O2 warns (-Warray-bounds, a false positive) on the same
+  // text made with operator+ once Eigen and OpenCV are precompiled ahead of it.
+  std::string text = kPrefix;
+  text += " id=" + std::to_string(id);
+  text += " host=" + host;
+  text += " pid=" + std::to_string(pid);
+  text += " since=";
+  text += since;
+  return text;
 }
 
 std::string AgentClaim::Describe() const { return "host " + host + ", pid " + std::to_string(pid); }

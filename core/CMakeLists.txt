@@ -11,3 +11,5 @@ add_library(bioforage_core STATIC ${_srcs} ${CMAKE_CURRENT_BINARY_DIR}/default_c
 target_include_directories(bioforage_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bioforage_core PUBLIC bioforage_proto nlohmann_json::nlohmann_json)
 target_compile_options(bioforage_core PRIVATE ${BIOFORAGE_WARNINGS})
+bioforage_precompile(bioforage_core <google/protobuf/message.h> <nlohmann/json.hpp>
+                     "${PROJECT_BINARY_DIR}/gen/core/proto/config.pb.h")

@@ -11,6 +11,9 @@ add_dependencies(bioforage_process bioforage_version_stamp)
 target_link_libraries(bioforage_process PUBLIC bioforage_core CLI11::CLI11 spdlog::spdlog
                       Threads::Threads)
 target_compile_options(bioforage_process PRIVATE ${BIOFORAGE_WARNINGS})
+bioforage_tool_code(bioforage_process)
+bioforage_precompile(bioforage_process <spdlog/spdlog.h>
+                     "${PROJECT_BINARY_DIR}/gen/core/proto/config.pb.h")
 target_compile_definitions(bioforage_process PRIVATE
     BIOFORAGE_BIN_TO_DATA="${BIOFORAGE_BIN_TO_DATA}"
     BIOFORAGE_PYTHON="${BIOFORAGE_PYTHON}")

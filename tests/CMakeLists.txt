@@ -1,7 +1,7 @@
 # Tests. unit/<layer>/*_test.cc: no fork, no DDS, no Python; each links only its layer.
 # integration/*_test.cc: real processes over DDS on loopback (label integration).
 include(GoogleTest)
-find_package(GTest REQUIRED)
+find_package(GTest REQUIRED)  # found already by the top CMakeLists.txt
 
 add_library(bioforage_test_util STATIC util/test_util.cc)
 target_link_libraries(bioforage_test_util PUBLIC bioforage_process)
@@ -42,8 +42,7 @@ bioforage_add_tests(integration/*_test.cc integration 600 integration_
                     bioforage_cli bioforage_world bioforage_agent bioforage_supervisor)
 add_subdirectory(interop)  # Fast DDS reads and writes our topics; skipped (said so) without it
 
-# Benchmarks print figures; they assert nothing (tests/bench/CMakeLists.txt).
-add_subdirectory(bench)
+# Benchmarks (tests/bench/) are added by the top CMakeLists.txt: they need no GoogleTest.
 
 # The layering rule (see the top CMakeLists.txt): a unit test that reads the includes.
 add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P

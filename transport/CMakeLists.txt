@@ -20,6 +20,8 @@ target_link_libraries(bioforage_transport PUBLIC bioforage_core CycloneDDS::ddsc
                       OpenSSL::Crypto ${CMAKE_DL_LIBS}
                       PRIVATE spdlog::spdlog)
 target_compile_options(bioforage_transport PRIVATE ${BIOFORAGE_WARNINGS})
+bioforage_precompile(bioforage_transport <dds/dds.h> <spdlog/spdlog.h>
+                     "${PROJECT_BINARY_DIR}/gen/core/proto/config.pb.h")
 
 # bench_pingpong's fixed-size frame (idl/bioforage_bench.idl, the shared-memory trial): not part
 # of the contract; only bench_pingpong links it, with transport/bench_topics.h.

@@ -233,9 +233,11 @@ std::string Sbatch(const SlurmOptions& o, const std::string& out, const std::vec
   try {
     r = RunTool(args, out);
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error(std::string(e.what()) +
-                             " (--slurm needs the Slurm client programs, Debian slurm-client, "
-                             "and a cluster they reach)");
+    throw std::runtime_error(
+        std::string(e.what()) +
+        " (--slurm needs the Slurm client programs, Debian slurm-client (scripts/deps "
+        "slurm installs a one-node Slurm), "
+        "and a cluster they reach)");
   }
   const std::string text = Trim(r.output);
   if (r.exit_code != 0) {

@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
-#include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
+#if BIOFORAGE_HAVE_HIGHGUI
+#include <opencv2/highgui.hpp>
+#endif
 
 #include "core/colours.h"
 #include "core/metrics.h"
@@ -41,7 +43,15 @@ struct Observer::Impl {
     snapshot_every = view.snapshot_every;
     if (view.view) {
       const char* display = std::getenv("DISPLAY");
-      if (display != nullptr && *display != '\0') {
+      if (!BIOFORAGE_HAVE_HIGHGUI && snapshot_every == 0) {
+        spdlog::warn(
+            "--view: this build has no OpenCV highgui (scripts/deps video installs it); writing "
+            "a snapshot after every Rw into {}/snapshots instead",
+            out);
+        snapshot_every = 1;
+      } else if (!BIOFORAGE_HAVE_HIGHGUI) {
+        spdlog::warn("--view: this build has no OpenCV highgui (scripts/deps video installs it)");
+      } else if (display != nullptr && *display != '\0') {
         window = true;
       } else if (snapshot_every == 0) {
         spdlog::warn(
@@ -66,7 +76,9 @@ struct Observer::Impl {
   }
 
   ~Impl() {
+#if BIOFORAGE_HAVE_HIGHGUI
     if (window) cv::destroyAllWindows();
+#endif
   }
 
   void TakeStates() {
@@ -97,10 +109,12 @@ struct Observer::Impl {
     if (!path.empty()) {
       if (!cv::imwrite(path, img)) spdlog::error("cannot write {}", path);
     }
+#if BIOFORAGE_HAVE_HIGHGUI
     if (window) {
       cv::imshow("bioforage", img);
       cv::waitKey(1);
     }
+#endif
   }
 
   // A retrieval into the record of its cycle (only the first robot on a target in a tick).

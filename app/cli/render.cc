@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
+#if BIOFORAGE_HAVE_VIDEOIO
 #include <opencv2/videoio.hpp>
+#endif
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -129,6 +131,15 @@ int WriteVideo(const RenderFlags& f, const viz::DrawnRecord& rec, const viz::Cyc
   if (k1 > k2) {
     return BadInput("--from " + std::to_string(k1) + " is after --to " + std::to_string(k2));
   }
+#if !BIOFORAGE_HAVE_VIDEOIO
+  (void)rec, (void)style, (void)mp4;
+  std::fprintf(stderr,
+               "bioforage render: %s: this build has no OpenCV videoio, so it writes no video "
+               "(scripts/deps video installs libopencv-videoio-dev; then rebuild); render PNGs "
+               "with --cycle\n",
+               f.out.c_str());
+  return kExitFailure;
+#else
   const int fourcc = mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
                          : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
   const cv::Size size = viz::TopDownSize(rec.config, style);
@@ -163,6 +174,7 @@ int WriteVideo(const RenderFlags& f, const viz::DrawnRecord& rec, const viz::Cyc
   std::printf("wrote %s (cycles %d..%d, %lld frames at %.3g fps, %dx%d px)\n", f.out.c_str(), k1,
               k2, frames, f.fps, size.width, size.height);
   return kExitOk;
+#endif
 }
 
 int Render(const RenderFlags& f) {

@@ -3,7 +3,7 @@
 // internal compose network, agent-2 killed mid-run and started again. Checks the demo's exit,
 // that the world saw agent 2 leave and rejoin, and the run's summary.json. The compose project
 // and its network are removed by the script, even on failure; a dockerd the script had to start
-// is stopped (--stop-engine). scripts/deps installs docker.io and docker-compose, so
+// is stopped (--stop-engine). scripts/deps test installs docker.io and docker-compose, so
 // ./scripts/test runs it on a clean machine; skipped with a message where no engine runs and none
 // can be started (not root, docker.io or docker-compose missing, dockerd refused).
 #include <gtest/gtest.h>

@@ -219,7 +219,7 @@ TEST_F(ReportHtmlTest, HeadlessChromiumRendersTheRunPage) {
   ASSERT_EQ(Report({run_dir_}, &log), 0) << log;
   if (::access(kChromium, X_OK) != 0) {
     GTEST_SKIP() << kChromium << " is not installed (apt-get install chromium; scripts/deps "
-                 << "installs it): the page was not opened in a browser";
+                 << "browser installs it): the page was not opened in a browser";
   }
   const std::string page = fs::absolute(run_dir_ + "/report.html").string();
   const std::string shot = scratch_->path() + "/shot.png";

@@ -8,7 +8,7 @@
 // Every daemon is a Child (process/child.h) started in the foreground, stopped by its pid (and
 // process group) when the test ends, even on failure, after the queue is emptied with scancel.
 // Skipped with a message when not root (slurmd runs jobs as their user) or when the Slurm and
-// MUNGE programs are missing or cannot start (scripts/deps installs them).
+// MUNGE programs are missing or cannot start (scripts/deps slurm installs them).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -195,7 +195,7 @@ TEST(IntegrationSlurm, SmokeCampaignInTwoShardsMergedAndResumed) {
   if (const std::string p = MissingProgram({"munged", "munge", "unmunge", "slurmctld", "slurmd",
                                             "sbatch", "squeue", "sinfo", "scancel"});
       !p.empty()) {
-    GTEST_SKIP() << p << " is not installed (scripts/deps installs slurmctld slurmd "
+    GTEST_SKIP() << p << " is not installed (scripts/deps slurm installs slurmctld slurmd "
                  << "slurm-client munge)";
   }
   ScratchDir dir("int-slurm");

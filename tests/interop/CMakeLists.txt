@@ -1,7 +1,7 @@
 # tests/interop: a second DDS vendor on bioforage's topics (issue 13). fastdds_peer is a Fast DDS
 # 2.9 program whose types fastddsgen generates from idl/bioforage.idl at build time, unchanged;
 # interop_test runs it against real runs on loopback (label integration). Where fastddsgen, Java
-# or Fast DDS is missing (scripts/deps installs them), the test is reported skipped, not passed.
+# or Fast DDS is missing (scripts/deps interop installs them), the test is reported skipped, not passed.
 find_program(BIOFORAGE_FASTDDSGEN fastddsgen)
 find_program(BIOFORAGE_JAVA java)
 find_package(fastcdr QUIET)
@@ -21,8 +21,8 @@ if(NOT fastcdr_FOUND)
 endif()
 if(_missing)
   list(JOIN _missing ", " _missing)
-  set(_why "interop: SKIPPED: ${_missing} not found (scripts/deps installs fastddsgen \
-default-jre-headless libfastrtps-dev)")
+  set(_why "interop: SKIPPED: ${_missing} not found (scripts/deps interop installs \
+fastddsgen default-jre-headless libfastrtps-dev)")
   message(STATUS "${_why}")
   add_test(NAME interop_skipped COMMAND sh -c "echo \"$0\"; exit 77" "${_why}")
   set_tests_properties(interop_skipped PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
