@@ -9,9 +9,11 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <vector>
 
 namespace bioforage {
 namespace {
@@ -45,26 +47,107 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
+// CRC-32 arithmetic modulo its polynomial (reflected, as zlib's crc32_combine): a * b.
+uint32_t MultModP(uint32_t a, uint32_t b) {
+  uint32_t m = 1u << 31;
+  uint32_t p = 0;
+  for (;;) {
+    if (a & m) {
+      p ^= b;
+      if ((a & (m - 1)) == 0) break;
+    }
+    m >>= 1;
+    b = (b & 1) ? (b >> 1) ^ 0xEDB88320u : b >> 1;
+  }
+  return p;
+}
+
+// x^(8 n) modulo the polynomial: what appending n bytes multiplies a CRC by.
+uint32_t XPow8n(uint64_t n) {
+  static const std::array<uint32_t, 32> kX2n = [] {  // x^(2^k)
+    std::array<uint32_t, 32> t{};
+    uint32_t p = 1u << 30;  // x^1
+    for (uint32_t& v : t) {
+      v = p;
+      p = MultModP(p, p);
+    }
+    return t;
+  }();
+  uint32_t p = 1u << 31;  // x^0
+  for (unsigned k = 3; n != 0; n >>= 1, ++k) {
+    if (n & 1) p = MultModP(kX2n[k & 31], p);
+  }
+  return p;
+}
+
+uint32_t CrcUpdate(uint32_t crc, const char* data, size_t size) {
+  uint32_t c = crc ^ 0xFFFFFFFFu;
+  for (size_t i = 0; i < size; ++i) {
+    c = kCrcTable[(c ^ static_cast<unsigned char>(data[i])) & 0xff] ^ (c >> 8);
+  }
+  return c ^ 0xFFFFFFFFu;
+}
+
+// The CRC-32 of any stretch of buf from `base` on in O(kStep + log size), from the CRCs of its
+// prefixes every kStep bytes (one pass, buf.size() / 16 bytes of memory). Resynchronising after
+// a bad frame checks every "BFR2" after it, each against a size that may reach to the end of the
+// file: with this the whole read stays linear in the file's size.
+class RangeCrc {
+ public:
+  RangeCrc(const std::string& buf, size_t base) : buf_(buf), base_(base) {
+    prefix_.reserve((buf.size() - base) / kStep + 1);
+    uint32_t c = 0;
+    prefix_.push_back(c);
+    for (size_t p = base; buf.size() - p >= kStep; p += kStep) {
+      c = CrcUpdate(c, buf.data() + p, kStep);
+      prefix_.push_back(c);
+    }
+  }
+  size_t base() const { return base_; }
+  // The CRC-32 of buf[begin, end), base <= begin <= end <= buf.size().
+  uint32_t Of(size_t begin, size_t end) const {
+    if (end - begin <= 4 * kStep) return CrcUpdate(0, buf_.data() + begin, end - begin);
+    // crc(A B) = crc(A) x^(8 |B|) + crc(B), A = buf[base, begin), B = buf[begin, end).
+    return Prefix(end) ^ MultModP(XPow8n(end - begin), Prefix(begin));
+  }
+
+ private:
+  static constexpr size_t kStep = 64;
+  uint32_t Prefix(size_t pos) const {
+    const size_t i = (pos - base_) / kStep;
+    const size_t at = base_ + i * kStep;
+    return CrcUpdate(prefix_[i], buf_.data() + at, pos - at);
+  }
+  const std::string& buf_;
+  size_t base_;
+  std::vector<uint32_t> prefix_;  // prefix_[i]: the CRC of buf[base, base + i kStep)
+};
+
 // The entry of a whole, intact frame at `pos` and the frame's length; false if there is none.
-bool FrameAt(const std::string& buf, size_t pos, record::RecordEntry* entry, size_t* length) {
+// `crc`, if given, computes the checksum (pos >= crc->base()).
+bool FrameAt(const std::string& buf, size_t pos, record::RecordEntry* entry, size_t* length,
+             const RangeCrc* crc = nullptr) {
   if (buf.size() - pos < kRecordFrameHeader) return false;
   if (std::memcmp(buf.data() + pos, kRecordMagic, 4) != 0) return false;
   const uint32_t size = GetU32(buf.data() + pos + 4);
   if (size > kRecordMaxEntry || buf.size() - pos - kRecordFrameHeader < size) return false;
-  const char* data = buf.data() + pos + kRecordFrameHeader;
-  if (Crc32(data, size) != GetU32(buf.data() + pos + 8)) return false;
+  const size_t begin = pos + kRecordFrameHeader;
+  const char* data = buf.data() + begin;
+  const uint32_t sum = crc != nullptr ? crc->Of(begin, begin + size) : Crc32(data, size);
+  if (sum != GetU32(buf.data() + pos + 8)) return false;
   if (!entry->ParseFromArray(data, static_cast<int>(size))) return false;
   *length = kRecordFrameHeader + size;
   return true;
 }
 
-// The first intact frame after `pos` (buf.size() if none).
-size_t NextFrame(const std::string& buf, size_t pos) {
+// The first intact frame after `pos` (buf.size() if none); each byte is looked at a bounded
+// number of times whatever the sizes the frame headers claim.
+size_t NextFrame(const std::string& buf, size_t pos, const RangeCrc& crc) {
   const std::string_view magic(kRecordMagic, 4);
   for (size_t p = buf.find(magic, pos + 1); p != std::string::npos; p = buf.find(magic, p + 1)) {
     record::RecordEntry e;
     size_t length = 0;
-    if (FrameAt(buf, p, &e, &length)) return p;
+    if (FrameAt(buf, p, &e, &length, &crc)) return p;
   }
   return buf.size();
 }
@@ -75,34 +158,64 @@ void CheckFirst(const std::string& path, const record::RecordEntry& entry) {
   }
 }
 
+using EntryFn = std::function<void(const record::RecordEntry&)>;
+
+// Passes a whole entry of `length` bytes to f, or skips and counts it if it has no kind this
+// build knows (an entry with nothing set, or one of a newer release).
+void Deliver(const record::RecordEntry& entry, size_t length, const EntryFn& f,
+             RecordReadStats& s) {
+  if (entry.entry_case() == record::RecordEntry::ENTRY_NOT_SET) {
+    ++s.unknown_entries;
+    s.bytes_skipped += static_cast<int64_t>(length);
+    return;
+  }
+  ++s.entries;
+  s.bytes_read += static_cast<int64_t>(length);
+  f(entry);
+}
+
+// Why bytes were skipped, from the stats and whether the tail was cut.
+std::string Why(const RecordReadStats& s, bool truncated) {
+  std::string why;
+  auto add = [&](const std::string& part) { why += (why.empty() ? "" : " and ") + part; };
+  if (s.corrupt_frames > 0) {
+    add(std::to_string(s.corrupt_frames) +
+        " corrupt stretch(es) (a bad checksum or bytes that are no frame)");
+  }
+  if (s.unknown_entries > 0) {
+    add(std::to_string(s.unknown_entries) +
+        " entry(ies) of no kind this build knows (empty, or of a newer release)");
+  }
+  if (truncated) add("a truncated last entry (the run died while writing it)");
+  return why;
+}
+
 // The first release's framing: a varint size before each entry, no checksum.
-bool ReadVersion1(const std::string& path, const std::string& buf,
-                  const std::function<void(const record::RecordEntry&)>& f, RecordReadStats& s) {
+bool ReadVersion1(const std::string& path, const std::string& buf, const EntryFn& f,
+                  RecordReadStats& s) {
   google::protobuf::io::ArrayInputStream in(buf.data(), static_cast<int>(buf.size()));
-  for (;;) {
+  for (bool first = true;; first = false) {
     record::RecordEntry entry;
     bool clean_eof = false;
+    const int64_t start = in.ByteCount();
     if (!google::protobuf::util::ParseDelimitedFromZeroCopyStream(&entry, &in, &clean_eof)) {
-      if (clean_eof) return true;
-      if (s.entries == 0) throw std::runtime_error(path + " is not a bioforage record");
-      s.bytes_skipped = static_cast<int64_t>(buf.size()) - s.bytes_read;
-      s.why = "a truncated last entry (the run died while writing it)";
+      if (clean_eof) break;
+      if (first) throw std::runtime_error(path + " is not a bioforage record");
+      s.bytes_skipped += static_cast<int64_t>(buf.size()) - start;
+      s.why = Why(s, true);
       return false;
     }
-    if (s.entries == 0) CheckFirst(path, entry);
-    ++s.entries;
-    s.bytes_read = in.ByteCount();
-    f(entry);
+    if (first) CheckFirst(path, entry);
+    Deliver(entry, static_cast<size_t>(in.ByteCount() - start), f, s);
   }
+  s.why = Why(s, false);
+  return s.bytes_skipped == 0;
 }
 
 }  // namespace
 
 uint32_t Crc32(const void* data, size_t size) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  uint32_t c = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) c = kCrcTable[(c ^ p[i]) & 0xff] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  return CrcUpdate(0, static_cast<const char*>(data), size);
 }
 
 std::string FrameEntry(const record::RecordEntry& entry) {
@@ -149,8 +262,7 @@ void RecordWriter::Write(const record::RecordEntry& entry) {
   }
 }
 
-bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f,
-                RecordReadStats* stats) {
+bool ReadRecord(const std::string& path, const EntryFn& f, RecordReadStats* stats) {
   const std::string buf = ReadAll(path);
   RecordReadStats local;
   RecordReadStats& s = stats != nullptr ? *stats : local;
@@ -164,18 +276,18 @@ bool ReadRecord(const std::string& path, const std::function<void(const record::
     return ReadVersion1(path, buf, f, s);
   }
   bool truncated = false;
+  std::optional<RangeCrc> crc;  // built at the first bad frame: an intact record never needs it
   for (size_t pos = 0; pos < buf.size();) {
     record::RecordEntry entry;
     size_t length = 0;
-    if (FrameAt(buf, pos, &entry, &length)) {
+    if (FrameAt(buf, pos, &entry, &length, crc ? &*crc : nullptr)) {
       if (pos == 0) CheckFirst(path, entry);
-      ++s.entries;
-      s.bytes_read += static_cast<int64_t>(length);
-      f(entry);
+      Deliver(entry, length, f, s);
       pos += length;
       continue;
     }
-    const size_t next = NextFrame(buf, pos);
+    if (!crc) crc.emplace(buf, pos);
+    const size_t next = NextFrame(buf, pos, *crc);
     s.bytes_skipped += static_cast<int64_t>(next - pos);
     if (next == buf.size()) {
       truncated = true;
@@ -184,18 +296,14 @@ bool ReadRecord(const std::string& path, const std::function<void(const record::
     }
     pos = next;
   }
-  if (s.bytes_skipped == 0) return true;
-  std::string why;
-  if (s.corrupt_frames > 0) {
-    why = std::to_string(s.corrupt_frames) + " corrupt stretch(es) (a bad checksum or bytes " +
-          "that are no frame)";
-  }
-  if (truncated) {
-    why += (why.empty() ? "" : " and ") +
-           std::string("a truncated last entry (the run died while writing it)");
-  }
-  s.why = why;
-  return false;
+  s.why = Why(s, truncated);
+  return s.bytes_skipped == 0;
+}
+
+std::string DescribeSkipped(const std::string& path, const RecordReadStats& s) {
+  return path + ": read " + std::to_string(s.entries) + " whole entries (" +
+         std::to_string(s.bytes_read) + " bytes), skipped " + std::to_string(s.bytes_skipped) +
+         " bytes: " + s.why;
 }
 
 }  // namespace bioforage

@@ -51,20 +51,28 @@ class RecordWriter {
 
 // What ReadRecord read.
 struct RecordReadStats {
-  int64_t entries = 0;         // entries read whole (and passed to f)
-  int64_t bytes_read = 0;      // the bytes of those entries, frames included
-  int64_t bytes_skipped = 0;   // the bytes not read: a truncated tail, corrupt frames
-  int64_t corrupt_frames = 0;  // stretches of bytes skipped before a good frame (bad CRC, magic)
-  std::string why;             // why bytes were skipped ("" if none)
+  int64_t entries = 0;          // entries read whole (and passed to f)
+  int64_t bytes_read = 0;       // the bytes of those entries, frames included
+  int64_t bytes_skipped = 0;    // the bytes not read: a truncated tail, corrupt frames, the
+                                // frames of unknown entries
+  int64_t corrupt_frames = 0;   // stretches of bytes skipped before a good frame (bad CRC, magic)
+  int64_t unknown_entries = 0;  // intact entries of no kind this build knows (none set, newer)
+  std::string why;              // why bytes were skipped ("" if none)
 };
 
 // Calls f for each whole, intact entry of a record file in order. A truncated last entry (a run
-// that died while writing it) or a corrupt stretch (a bad checksum, bytes that are no frame) is
+// that died while writing it), a corrupt stretch (a bad checksum, bytes that are no frame) or an
+// entry of no kind this build knows (nothing set in its oneof, or a kind of a newer release) is
 // skipped: the read goes on at the next intact frame, counts the bytes in `stats` and returns
 // false. A file that is not a record (no header first, another format version) throws
-// std::runtime_error. Returns true if the whole file was read.
+// std::runtime_error. Returns true if the whole file was read (an empty file is: a record with
+// nothing in it yet; stats->entries says so). Linear in the file's size whatever its bytes are,
+// corrupt frame headers claiming sizes to the end of the file included.
 bool ReadRecord(const std::string& path, const std::function<void(const record::RecordEntry&)>& f,
                 RecordReadStats* stats = nullptr);
+
+// "PATH: read N whole entries (B bytes), skipped S bytes: WHY", for a read that skipped bytes.
+std::string DescribeSkipped(const std::string& path, const RecordReadStats& stats);
 
 }  // namespace bioforage
 

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/record_io.h"
 #include "core/util/clock.h"
 #include "process/domain_lock.h"
 #include "process/paths.h"
@@ -84,6 +85,15 @@ void WriteFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
   if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+std::string RecordFrame(const std::string& payload) {
+  std::string frame(kRecordMagic, 4);
+  for (uint32_t v :
+       {static_cast<uint32_t>(payload.size()), Crc32(payload.data(), payload.size())}) {
+    for (int i = 0; i < 4; ++i) frame += static_cast<char>((v >> (8 * i)) & 0xff);
+  }
+  return frame + payload;
 }
 
 std::string ReplaceOnce(const std::string& text, const std::string& from, const std::string& to) {

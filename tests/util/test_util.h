@@ -41,6 +41,9 @@ void WriteFile(const std::string& path, const std::string& text);
 // `text` with its one occurrence of `from` replaced by `to`; throws std::runtime_error if `from`
 // is absent or occurs more than once (a test edit that silently matched nothing passes wrongly).
 std::string ReplaceOnce(const std::string& text, const std::string& from, const std::string& to);
+// A record frame (core/record_io.h) with a valid checksum around any payload, a RecordEntry's or
+// not: an empty entry, one of an unknown kind.
+std::string RecordFrame(const std::string& payload);
 
 // The exit code RunCommand returns for a command it had to kill at its deadline.
 inline constexpr int kTimedOut = -2;
