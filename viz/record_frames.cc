@@ -36,7 +36,7 @@ std::string Caption(const DrawnRecord& rec, const Cycles& cycles, int k, const r
 DrawnRecord LoadDrawnRecord(const std::string& path, CycleRange keep) {
   DrawnRecord rec;
   bool have_header = false;
-  ReadRecord(path, [&](const record::RecordEntry& e) {
+  const auto add = [&](const record::RecordEntry& e) {
     switch (e.entry_case()) {
       case record::RecordEntry::kHeader:
         if (!have_header) rec.config = e.header().config();
@@ -61,7 +61,8 @@ DrawnRecord LoadDrawnRecord(const std::string& path, CycleRange keep) {
       default:
         break;
     }
-  });
+  };
+  ReadRecord(path, add, &rec.read);
   if (!have_header) throw std::runtime_error(path + " has no header");
   ValidateExperiment(rec.config, path + " (header config)");
   return rec;

@@ -13,6 +13,7 @@
 
 #include "core/proto/config.pb.h"
 #include "core/proto/record.pb.h"
+#include "core/record_io.h"
 #include "viz/topdown.h"
 
 namespace bioforage::viz {
@@ -24,6 +25,7 @@ struct DrawnRecord {
   std::vector<record::Cycle> cycles;  // in cycle order
   std::vector<record::Retrieval> retrievals;
   int64_t last_pose_tick = std::numeric_limits<int64_t>::min();  // over all the record's poses
+  RecordReadStats read;  // what the read skipped (a truncated tail, corrupt frames, unknown kinds)
 };
 
 // The cycles [first, last] (1-based) whose poses LoadDrawnRecord keeps (with a few of the cycles

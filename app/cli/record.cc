@@ -1,5 +1,7 @@
 // bioforage record FILE [--only KIND]: prints a run record, one entry per line in Protobuf text
-// format (the header's config in full first).
+// format (the header's config in full first). A file with no whole entry (empty, or only a cut
+// header) is no record: exit 2; a record that holds only its header prints it and says on stderr
+// that it holds nothing else (exit 0).
 #include <google/protobuf/text_format.h>
 
 #include <cstdio>
@@ -14,7 +16,8 @@ namespace {
 
 void PrintEntry(const record::RecordEntry& e, const std::string& only) {
   const auto* field = e.GetDescriptor()->FindFieldByNumber(e.entry_case());
-  const std::string kind = field != nullptr ? field->name() : "unknown";
+  if (field == nullptr) return;  // ReadRecord passes on no entry of an unknown kind
+  const std::string kind = field->name();
   if (!only.empty() && kind != only) return;
   std::string text;
   if (e.has_header()) {
@@ -26,6 +29,37 @@ void PrintEntry(const record::RecordEntry& e, const std::string& only) {
   printer.SetSingleLineMode(true);
   printer.PrintToString(e.GetReflection()->GetMessage(e, field), &text);
   std::printf("%s { %s}\n", kind.c_str(), text.c_str());
+}
+
+int PrintRecord(const std::string& path, const std::string& only) {
+  RecordReadStats stats;
+  bool complete = false;
+  int64_t headers = 0;
+  try {
+    complete = ReadRecord(
+        path,
+        [&](const record::RecordEntry& e) {
+          headers += e.has_header() ? 1 : 0;
+          PrintEntry(e, only);
+        },
+        &stats);
+  } catch (const std::runtime_error& e) {  // unreadable, or not a record: bad input
+    std::fprintf(stderr, "bioforage record: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (!complete) {
+    std::fprintf(stderr, "bioforage record: warning: %s\n", DescribeSkipped(path, stats).c_str());
+  }
+  if (stats.entries == 0) {
+    std::fprintf(stderr, "bioforage record: %s is not a record: %s\n", path.c_str(),
+                 stats.bytes_skipped == 0 ? "it is empty (0 bytes)" : "it holds no whole entry");
+    return kExitBadInput;
+  }
+  if (stats.entries == headers) {
+    std::fprintf(stderr, "bioforage record: %s holds only its header: no entries recorded\n",
+                 path.c_str());
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -45,28 +79,10 @@ int RecordMain(int argc, char** argv) {
           {"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
       ->type_name("KIND");
   app.footer(
-      "Exit codes: 0 read (a truncated or corrupt stretch is skipped and reported on stderr), 2 "
-      "not a record.");
-  return RunApp(app, common, argc, argv, [&] {
-    RecordReadStats stats;
-    bool complete = false;
-    try {
-      complete = ReadRecord(
-          path, [&](const record::RecordEntry& e) { PrintEntry(e, only); }, &stats);
-    } catch (const std::runtime_error& e) {  // unreadable, or not a record: bad input
-      std::fprintf(stderr, "bioforage record: %s\n", e.what());
-      return kExitBadInput;
-    }
-    if (!complete) {
-      std::fprintf(stderr,
-                   "bioforage record: warning: %s: read %lld whole entries (%lld bytes), skipped "
-                   "%lld bytes: %s\n",
-                   path.c_str(), static_cast<long long>(stats.entries),
-                   static_cast<long long>(stats.bytes_read),
-                   static_cast<long long>(stats.bytes_skipped), stats.why.c_str());
-    }
-    return kExitOk;
-  });
+      "Exit codes: 0 read (a truncated or corrupt stretch, or an entry of an unknown kind, is "
+      "skipped and reported on stderr; a record holding only its header says so), 2 not a record "
+      "(no header first, empty, no whole entry, another format version).");
+  return RunApp(app, common, argc, argv, [&] { return PrintRecord(path, only); });
 }
 
 }  // namespace bioforage::cli

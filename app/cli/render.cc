@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/cli/commands.h"
+#include "core/record_io.h"
 #include "process/flags.h"
 #include "viz/record_frames.h"
 #include "viz/topdown.h"
@@ -182,6 +183,10 @@ int Render(const RenderFlags& f) {
     rec = viz::LoadDrawnRecord(f.record_path, span);
   } catch (const std::exception& e) {  // unreadable, not a record, a bad header config
     return BadInput(e.what());
+  }
+  if (rec.read.bytes_skipped > 0) {
+    std::fprintf(stderr, "bioforage render: warning: %s\n",
+                 DescribeSkipped(f.record_path, rec.read).c_str());
   }
   viz::TopDownStyle style;
   style.px_per_m = f.px_per_m;

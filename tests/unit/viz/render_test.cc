@@ -196,6 +196,24 @@ TEST_F(WorldRenderTest, RendersACycleAsPng) {
   EXPECT_FALSE(cv::imread(Path("last.png")).empty());
 }
 
+// What the read skipped (here a truncated last frame and an empty entry) is said on stderr, as
+// `bioforage record` says it; the picture is still drawn.
+TEST_F(WorldRenderTest, SkippedBytesAreWarnedAbout) {
+  const std::string path = Path("cut.pb");
+  const std::string empty_entry = FrameEntry(record::RecordEntry());
+  testing::WriteFile(path, testing::ReadFile(*record_) + empty_entry + "BFR2\x10");
+  ::testing::internal::CaptureStderr();
+  const int code = Render({path, "--out", Path("cut.png"), "--px-per-m", "50"});
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(code, 0) << err;
+  EXPECT_NE(err.find("bioforage render: warning: " + path), std::string::npos) << err;
+  EXPECT_NE(err.find("skipped " + std::to_string(empty_entry.size() + 5) + " bytes"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("no kind this build knows"), std::string::npos) << err;
+  EXPECT_NE(err.find("truncated"), std::string::npos) << err;
+}
+
 TEST_F(WorldRenderTest, DrawTopDownMarksTheActiveTarget) {
   viz::TopDownState state;
   state.poses = {{0.0, 0.0, 0.0}};
