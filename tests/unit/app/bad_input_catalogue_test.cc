@@ -66,7 +66,7 @@ std::vector<ConfigRow> ConfigRows() {
       {b + "brain { ltm_window: 0 }\n", 7, "brain.ltm_window must be in 1..1000"},
       {b + "brain { neuron_dt_ms: 2 }\n", 7, "brain.neuron_dt_ms must be in (0, 1] ms"},
       {b + "brain { forward_speed_mps: 0 }\n", 7, "brain.forward_speed_mps must be > 0"},
-      {b + "brain { input_noise: -1 }\n", 7, "input_noise must be >= 0"},
+      {b + "brain { input_noise: -1 }\n", 7, "brain.input_noise must be in [0, 100]"},
       {b + "timing { agent_timeout_s: 0 }\n", 7, "must be > 0"},
       {b + "timing { peer_timeout_s: -1 }\n", 7, "must be > 0"},
       {b + "timing { lost_wait_s: -1 }\n", 7, "must be >= 0"},
