@@ -1,4 +1,4 @@
-// One robot, one agent (issue 9): two agents started with the same id, on one host or on two,
+// One robot, one agent: two agents started with the same id, on one host or on two,
 // must not both drive the robot. Each agent's DDS participant carries its claim in its USER_DATA,
 // "bioforage-agent id=2 host=hostB pid=4711 since=1765929600.125"; an agent that sees another
 // live participant claim its id compares the two claims: the later one (by wall-clock start,

@@ -9,7 +9,7 @@
 //   bench_pingpong ping --domain D [--count N] [--warmup W]
 //       prints one line: "rtt_us MEDIAN p10 P10 p90 P90 n N" (a full round trip, microseconds)
 //
-// The batching trial (issue 12, docs/performance.md): with --agents A, ping plays a world of A
+// The batching trial (docs/performance.md): with --agents A, ping plays a world of A
 // robots and waits for A pongs (`pong --id I`, I < A) to answer each tick; by default it writes
 // one frame per robot, each in its robot's partition (what the world does); with --batched it
 // writes one sample per tick holding all A frames, which every pong reads.

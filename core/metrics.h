@@ -267,7 +267,7 @@ double SocialEntropy(const Solution& solution);
 // Linear interpolation between order statistics (numpy's default); NaN if `sorted` is empty.
 double Quantile(const std::vector<double>& sorted, double q);
 
-// The Rw time at a run's start and on its plateau, as issue 11 states its criterion: the median
+// The Rw time at a run's start and on its plateau, as the learning test states its criterion: the median
 // of the first `first` Rw times and that of the last `last` ones (10 and 30), in constant
 // memory. The summary's "rw_time"; the report's late Rw time is a mean over the last cycles.
 class RwTimeMedians {

@@ -1,4 +1,4 @@
-// Where a DDS participant's traffic goes (issue 9): filled from --peers / --interface by
+// Where a DDS participant's traffic goes: filled from --peers / --interface by
 // process/network_flags.h, turned into Cyclone XML by transport/network_config.h. A plain struct,
 // so neither of those layers needs the other.
 #ifndef BIOFORAGE_CORE_NETWORK_OPTIONS_H_

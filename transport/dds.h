@@ -91,7 +91,7 @@ class Qos {
 
 // How a participant joins its domain.
 struct ParticipantOptions {
-  // Network (issue 9): interface and unicast peers; empty: loopback only (the shipped config).
+  // Network: interface and unicast peers; empty: loopback only (the shipped config).
   NetworkOptions network;
   // The participant's USER_DATA QoS, seen by every other participant (ParticipantDirectory);
   // empty: none.

@@ -5,7 +5,7 @@
 // - RETRIEVAL_ENTER (default): a robot retrieves the active target by entering its disc. A robot
 //   on the disc when the target becomes active, or the one that has just retrieved it (a
 //   sequence may activate the same target again), must leave the disc and come back.
-// - RETRIEVAL_ON_DISC: any robot on the disc retrieves it, at once (the rule before issue 11).
+// - RETRIEVAL_ON_DISC: any robot on the disc retrieves it, at once (the rule before the leave move).
 //
 // Whatever the rule, one robot retrieves: the nearest to the centre among those allowed (ties by
 // lower id). It alone is credited by the supervisor and it alone has the target sensor show the

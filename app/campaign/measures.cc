@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "app/campaign/format.h"
@@ -64,6 +65,18 @@ void AddDiversity(const RunRecord& record, RunMetrics* m) {
   m->has_telemetry = d.has_telemetry;
   m->learned_entropy =
       metrics::SocialEntropy(metrics::ActiveSets(colours, d.last, c.brain().i_ina()));
+  m->lowest_threshold_first_window = std::nan("");
+  for (size_t k = 0; k < record.telemetry.size(); ++k) {
+    float lowest = std::numeric_limits<float>::infinity();
+    for (const std::vector<float>& robot : record.telemetry[k]) {
+      for (float v : robot) lowest = std::min(lowest, v);
+    }
+    if (!std::isfinite(lowest)) continue;  // no robot's telemetry for this cycle
+    if (static_cast<int>(k) + 1 == m->window) m->lowest_threshold_first_window = lowest;
+    if (m->first_below_ina < 0 && lowest < c.brain().i_ina()) {
+      m->first_below_ina = static_cast<int>(k) + 1;
+    }
+  }
 }
 
 }  // namespace

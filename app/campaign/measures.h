@@ -3,6 +3,7 @@
 #define BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,11 @@ struct RunMetrics {
   double solution_entropy = 0.0;  // SocialEntropy(solution)
   double learned_entropy = 0.0;   // SocialEntropy of the final active sets
   bool has_telemetry = false;
+  // Why the first window's S(w) sits where it does: the lowest threshold of any robot and colour
+  // after Rw `window` (NaN without telemetry), and the first Rw after which some threshold is
+  // below I_ina, i.e. some robot no longer attracted by some colour (-1: never).
+  double lowest_threshold_first_window = std::numeric_limits<double>::quiet_NaN();
+  int first_below_ina = -1;
   std::vector<double> rw_times;  // the Rw time (s) of each completed cycle, in order
   double rw_time_first = 0.0;    // mean Rw time (s) over the first early_window cycles
   double rw_time_last = 0.0;     // ... over the last early_window cycles

@@ -385,6 +385,53 @@ Run MakeRun(const ArenaEntry& arena, const std::vector<config::Colour>& sequence
   return run;
 }
 
+// Whether the variant (nullptr: none) runs on this combination (Variant.only_*).
+bool VariantCovers(const Variant* v, const std::string& arena, int robots, double alpha,
+                   int ltm_mode) {
+  if (v == nullptr) return true;
+  auto listed = [](const auto& list, auto value) {
+    return list.empty() || std::find(list.begin(), list.end(), value) != list.end();
+  };
+  return listed(v->only_arena(), arena) && listed(v->only_robots(), robots) &&
+         listed(v->only_alpha(), alpha) &&
+         (alpha >= 1.0 || ltm_mode < 0 || listed(v->only_ltm_mode(), ltm_mode));
+}
+
+// Each value a variant's only_* lists is one of the spec's (arena names as loaded).
+void CheckVariantScopes(const Spec& spec, const std::set<std::string>& arenas,
+                        const SpecLocator& at) {
+  auto in = [](const auto& list, auto value) {
+    return std::find(list.begin(), list.end(), value) != list.end();
+  };
+  for (int i = 0; i < spec.variant_size(); ++i) {
+    const Variant& v = spec.variant(i);
+    const std::string what = "variant \"" + v.name() + "\": ";
+    for (const std::string& a : v.only_arena()) {
+      if (!arenas.contains(a)) {
+        at.Fail("variant", i, what + "only_arena \"" + a + "\" is no arena of the spec");
+      }
+    }
+    for (int r : v.only_robots()) {
+      if (!in(spec.robots(), r)) {
+        at.Fail("variant", i, what + "only_robots " + std::to_string(r) + " is not in robots");
+      }
+    }
+    for (double a : v.only_alpha()) {
+      if (!in(spec.alpha(), a)) {
+        at.Fail("variant", i, what + "only_alpha " + FormatAlpha(a) + " is not in alpha");
+      }
+    }
+    for (int m : v.only_ltm_mode()) {
+      if (!spec.ltm_mode().empty() && !in(spec.ltm_mode(), m)) {
+        at.Fail("variant", i,
+                what + "only_ltm_mode " +
+                    config::Brain::LtmMode_Name(static_cast<config::Brain::LtmMode>(m)) +
+                    " is not in ltm_mode");
+      }
+    }
+  }
+}
+
 // Every combination of one arena, seed varying fastest.
 void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLocator& at,
              Campaign* campaign, std::set<std::string>* ids) {
@@ -396,6 +443,10 @@ void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLoca
         for (int ltm : LtmModes(spec, spec.alpha(c.alpha))) {
           c.ltm_mode = ltm;
           for (const AxisValue& axis : AxisValues(spec)) {
+            if (!VariantCovers(axis.variant, arena.name, spec.robots(c.robots), spec.alpha(c.alpha),
+                               ltm)) {
+              continue;
+            }
             for (c.seed = 0; c.seed < spec.seed_size(); ++c.seed) {
               // The paired design: seed i runs sequence i mod S only.
               if (spec.sequence_per_seed() && c.seed % sequences.size() != s) continue;
@@ -450,6 +501,7 @@ Campaign ParseCampaign(const std::string& text, const std::string& name,
       throw ConfigError(name, arenas.back().line, "two arenas are named " + arenas.back().name);
     }
   }
+  CheckVariantScopes(spec, arena_names, at);
   std::set<std::string> ids;
   for (const ArenaEntry& arena : arenas) AddRuns(arena, sequences, at, &campaign, &ids);
   return campaign;

@@ -1,4 +1,4 @@
-// `bioforage bench --long`, the long-run benchmark (issue 15): one `bioforage run` of many Rw
+// `bioforage bench --long`, the long-run benchmark: one `bioforage run` of many Rw
 // cycles (10,000 by default) in lockstep, and what it cost: the wall time per tick over the second
 // tenth of the cycles (1,001-2,000 of 10,000) and over the last tenth (9,001-10,000), their ratio
 // (constant work per Rw gives about 1), the peak RSS of every process of the run (VmHWM from /proc,

@@ -157,11 +157,34 @@ std::vector<Claim> EvaluateClaimsOnce(const ReportInput& input) {
   return std::move(x.claims);
 }
 
-std::vector<Claim> EvaluateClaims(const ReportInput& input) {
-  std::vector<Claim> out = EvaluateClaimsOnce(input);
+ReportInput PlainRuns(const ReportInput& input) {
+  bool plain = false;
+  bool other = false;
+  for (const ReportRun& r : input.runs) (r.variant.empty() ? plain : other) = true;
+  return plain && other ? UnderReading(input, "variant", "") : input;
+}
+
+std::vector<ReadingRuns> CountReadingRuns(const ReportInput& input) {
+  std::vector<ReadingRuns> out;
+  const ReportInput plain = PlainRuns(input);
   for (const ReadingAxis& axis : ReadingAxes(input)) {
     for (const std::string& value : axis.values) {
-      const std::vector<Claim> under = EvaluateClaimsOnce(UnderReading(input, axis.axis, value));
+      const ReportInput under =
+          UnderReading(axis.axis == "variant" ? input : plain, axis.axis, value);
+      out.push_back({axis.axis, value, static_cast<int>(under.runs.size()), under.stopped_by_time});
+    }
+  }
+  return out;
+}
+
+std::vector<Claim> EvaluateClaims(const ReportInput& input) {
+  const ReportInput plain = PlainRuns(input);
+  std::vector<Claim> out = EvaluateClaimsOnce(plain);
+  for (const ReadingAxis& axis : ReadingAxes(input)) {
+    for (const std::string& value : axis.values) {
+      // A variant over its own runs; an LTM reading over the plain runs only.
+      const std::vector<Claim> under = EvaluateClaimsOnce(
+          UnderReading(axis.axis == "variant" ? input : plain, axis.axis, value));
       std::map<std::string, const Claim*> by_id;
       for (const Claim& c : under) by_id[c.id] = &c;
       for (Claim& c : out) {

@@ -53,11 +53,25 @@ std::vector<ReadingAxis> ReadingAxes(const ReportInput& input);
 // The input's runs under one reading.
 ReportInput UnderReading(const ReportInput& input, const std::string& axis,
                          const std::string& value);
+// The runs the report's tables, figures and headline verdicts are made of: with plain runs
+// beside variants (a sweep of readings), the plain ones; otherwise all.
+ReportInput PlainRuns(const ReportInput& input);
+
+// How many complete runs each reading has, and how many of them ended early (the stall
+// detector or max_sim_time_s before all their cycles).
+struct ReadingRuns {
+  std::string axis;
+  std::string value;
+  int runs = 0;
+  int ended_early = 0;
+};
+std::vector<ReadingRuns> CountReadingRuns(const ReportInput& input);
 
 // S(w) >= this in a window counts as converged (the claims on convergence speed).
 inline constexpr double kConverged = 0.9;
 
-// Every claim over the input's complete runs, in a fixed order, with its readings.
+// Every claim over the input's plain complete runs (PlainRuns), in a fixed order, with its
+// readings: each variant over its own runs, each LTM reading over the plain runs.
 std::vector<Claim> EvaluateClaims(const ReportInput& input);
 // The same without the readings.
 std::vector<Claim> EvaluateClaimsOnce(const ReportInput& input);

@@ -52,7 +52,19 @@ std::string ByReading(const Claim& c) {
   return out;
 }
 
-std::string Intro(const std::vector<Claim>& claims, const ReportInput& input) {
+// Each reading's runs in words: "variant leave0 120 runs (0 ended early), ...".
+std::string ReadingRunsText(const ReportInput& all) {
+  std::string out;
+  for (const ReadingRuns& r : CountReadingRuns(all)) {
+    out += (out.empty() ? "" : ", ") + r.axis + " " + (r.value.empty() ? "plain" : r.value) + " " +
+           std::to_string(r.runs) + " runs (" + std::to_string(r.ended_early) + " ended early)";
+  }
+  return out;
+}
+
+std::string Intro(const std::vector<Claim>& claims, const ReportInput& all) {
+  const ReportInput input = PlainRuns(all);
+  const bool swept = input.runs.size() < all.runs.size();
   std::map<Verdict, int> count;
   for (const Claim& c : claims) count[c.verdict]++;
   int unspecialised = 0;
@@ -64,13 +76,14 @@ std::string Intro(const std::vector<Claim>& claims, const ReportInput& input) {
                 "cycles; their completed cycles are used)"
           : "";
   std::string axes;
-  for (const ReadingAxis& a : ReadingAxes(input)) {
+  for (const ReadingAxis& a : ReadingAxes(all)) {
     std::string values;
     for (const std::string& v : a.values)
       values += (values.empty() ? "" : ", ") + (v.empty() ? "plain" : v);
     axes += (axes.empty() ? "" : "; ") + a.axis + " (" + values + ")";
   }
-  return "Claims computed from " + std::to_string(input.runs.size()) + " complete runs" + early +
+  return "Claims computed from " + std::to_string(input.runs.size()) + " complete " +
+         (swept ? "plain " : "") + "runs" + early +
          " by `bioforage report` (app/report/claims*.cc): " +
          std::to_string(count[Verdict::kAgrees]) + " agree, " +
          std::to_string(count[Verdict::kPartly]) + " partly, " +
@@ -84,8 +97,12 @@ std::string Intro(const std::vector<Claim>& claims, const ReportInput& input) {
          " runs never specialised (every threshold still >= I_ina at the end): they are left out "
          "of the convergence and S(w)-end rows. Readings: " +
          (axes.empty() ? "no axis the paper leaves open varies in this campaign" : axes) +
-         "; the verdict column is over all the runs, the readings column judges each claim "
-         "again on each reading's runs alone.\n\n";
+         (swept ? "; the verdict column is over the plain runs (the default model), the readings "
+                  "column judges each claim again on each reading's runs alone: "
+                : "; the verdict column is over all the runs, the readings column judges each "
+                  "claim again on each reading's runs alone") +
+         (swept ? ReadingRunsText(all) + " (a variant runs only where its spec lists it)" : "") +
+         ".\n\n";
 }
 
 std::string PaperTable(const std::vector<PaperComparison>& paper) {
@@ -119,15 +136,22 @@ std::string ClaimsJson(const std::vector<Claim>& claims, const ReportInput& inpu
                        const std::vector<PaperComparison>& paper) {
   Json js;
   js["format"] = "bioforage-claims/2";
-  js["runs"] = input.runs.size();
-  js["ended_early"] = input.stopped_by_time;
+  const ReportInput plain = PlainRuns(input);
+  js["runs"] = plain.runs.size();
+  js["ended_early"] = plain.stopped_by_time;
   int unspecialised = 0;
-  for (const ReportRun& r : input.runs) unspecialised += claims::Unspecialised(r.metrics);
+  for (const ReportRun& r : plain.runs) unspecialised += claims::Unspecialised(r.metrics);
   js["unspecialised"] = unspecialised;
   js["sources"] = input.sources;
   Json axes = Json::object();
   for (const ReadingAxis& a : ReadingAxes(input)) axes[a.axis] = a.values;
   js["reading_axes"] = axes;
+  Json reading_runs = Json::array();
+  for (const ReadingRuns& r : CountReadingRuns(input)) {
+    reading_runs.push_back(
+        {{"axis", r.axis}, {"value", r.value}, {"runs", r.runs}, {"ended_early", r.ended_early}});
+  }
+  js["reading_runs"] = reading_runs;
   Json list = Json::array();
   for (const Claim& c : claims) {
     Json readings = Json::object();

@@ -26,6 +26,35 @@ std::string LeftOut(int n) {
   return n == 0 ? "" : " (" + std::to_string(n) + " unspecialised left out)";
 }
 
+// Why the first window sits where it does, measured on its runs: no robot is yet refractory to
+// any colour while every threshold is >= I_ina, and with the STM alone the lowest a threshold
+// can reach after w rewards is V_th(0) + w dV_H (20 - 0.6 w).
+void FirstWindowWhy(const Runs& runs, Claim& c) {
+  std::vector<double> lowest;
+  std::vector<double> first_below;
+  int none_below = 0;
+  for (const RunMetrics* m : runs) {
+    if (!std::isfinite(m->lowest_threshold_first_window)) continue;
+    lowest.push_back(m->lowest_threshold_first_window);
+    none_below += m->first_below_ina < 0 || m->first_below_ina > m->window;
+    if (m->first_below_ina > 0) first_below.push_back(m->first_below_ina);
+  }
+  if (lowest.empty()) return;
+  const Interval low = Bootstrap(lowest, MedianOf);
+  const Interval first = Bootstrap(first_below, MedianOf);
+  ClaimContext::AddToFigure(
+      c, "why: after the first window's last Rw the lowest threshold of any robot is a median " +
+             WithInterval(low, 1) + " (I_ina = 14); in " + std::to_string(none_below) + " of " +
+             std::to_string(lowest.size()) +
+             " runs no robot is refractory to any colour yet, so every robot still goes for "
+             "every target; the first threshold below I_ina comes after a median Rw " +
+             WithInterval(first, 0));
+  c.values["why"] = {{"lowest_threshold_at_window_end", IntervalJson(low)},
+                     {"runs_none_below_ina", none_below},
+                     {"runs", lowest.size()},
+                     {"first_rw_below_ina", IntervalJson(first)}};
+}
+
 void SStart(ClaimContext& x, bool retrievals) {
   Claim& c = x.Add(
       std::string("s_start/") + (retrievals ? "retrievals" : "cycles"),
@@ -53,9 +82,12 @@ void SStart(ClaimContext& x, bool retrievals) {
   }
   c.figure = Listing(v);
   if (s.size() < 2) return;
+  Runs why = x.StmClass(4, "asymmetric");
+  for (const RunMetrics* m : x.StmClass(4, "symmetric")) why.push_back(m);
   const Interval diff = DifferenceInterval(s["symmetric"], s["asymmetric"], MeanOf);
   c.figure += "; asymmetric - symmetric " + WithInterval(diff, 2);
   c.values["asymmetric_minus_symmetric"] = IntervalJson(diff);
+  FirstWindowWhy(why, c);
   c.verdict = near == 2                      ? Verdict::kAgrees
               : near == 1 || diff.Above(0.0) ? Verdict::kPartly
                                              : Verdict::kNo;

@@ -97,9 +97,11 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   const std::string data = (fs::path(out_dir) / "report_data.json").string();
+  // The tables and figures show the plain runs; a sweep's variants are the claims' readings.
+  const report::ReportInput plain = report::PlainRuns(input);
   std::string plot_error;
   try {
-    WriteFileAtomically(data, report::ReportJson(input));
+    WriteFileAtomically(data, report::ReportJson(plain));
     for (const std::string& f : report::PlotFiles()) fs::remove(fs::path(out_dir) / f, ec);
     plot_error =
         report::RunPlots(python, (fs::path(data_dir) / "scripts" / "report_plots.py").string(),
@@ -124,7 +126,7 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
     WriteFileAtomically((fs::path(out_dir) / "claims.md").string(), claims_md);
     WriteFileAtomically((fs::path(out_dir) / "claims.json").string(),
                         report::ClaimsJson(claims, input, paper));
-    const std::string md = report::ReportMarkdown(input, plots, plot_error) +
+    const std::string md = report::ReportMarkdown(plain, plots, plot_error) +
                            "## The paper's claims, computed\n\n" + claims_md +
                            report::FaultsSection(input, python, data_dir, out_dir);
     WriteFileAtomically(report, md);

@@ -1,4 +1,4 @@
-// Two agents started with one id (issue 9): the second is refused (exit 2) with a message naming
+// Two agents started with one id: the second is refused (exit 2) with a message naming
 // both, the first keeps its robot. No world is needed: the agents see each other's DDS
 // participants (agent/agent_claim.h). Each test on its own domain; every process is a Child.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// scripts/compose-demo end to end (issue 9, docs/deploy.md "Containers"): the image built FROM
+// scripts/compose-demo end to end (docs/deploy.md "Containers"): the image built FROM
 // scratch from this build, the world, the supervisor and four agents in containers on an
 // internal compose network, agent-2 killed mid-run and started again. Checks the demo's exit,
 // that the world saw agent 2 leave and rejoin, and the run's summary.json. The compose project

@@ -1,9 +1,9 @@
-// The loss of a specialist (issue 14), as the shipped configs run it: with the hunger mechanism
+// The loss of a specialist, as the shipped configs run it: with the hunger mechanism
 // (configs/fault-tolerance.textproto) four robots in A1 lose robot 1, the red specialist, after
 // Rw 40 and still complete 80 cycles; the same experiment without the mechanism (hunger_after_s
 // 0) cannot recover and the supervisor's stall detector ends the run by itself, "stalled", exit
 // 3, naming the colour no live robot is attracted to. That config keeps the retrieval rule before
-// issue 11 (no leave move: specialists wait on their targets). Robot 1's colour is held by it
+// the leave move existed (specialists wait on their targets). Robot 1's colour is held by it
 // alone at Rw 40 (robot 2's violet is still above I_ina for the blue specialist, so its loss
 // orphans none; docs/results.md, "Fault tolerance"). Each run on its own domain; deadlines below the ctest timeout.
 #include <gtest/gtest.h>

@@ -67,7 +67,7 @@ TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
   EXPECT_EQ(summary.at("cycles_completed"), 150);
   // Learning made the group faster, and the late Rw time is still a foraging time (each
   // specialist leaves its target after a retrieval and comes back to it): in summary.json the
-  // median of the last 30 Rw times is above 2 s and below the median of the first 10 (issue 11).
+  // median of the last 30 Rw times is above 2 s and below the median of the first 10.
   const nlohmann::json& rw = summary.at("rw_time");
   EXPECT_EQ(rw.at("first_cycles"), 10);
   EXPECT_EQ(rw.at("last_cycles"), 30);

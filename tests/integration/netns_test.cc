@@ -1,4 +1,4 @@
-// A run split across three network namespaces joined by a bridge (issue 9): the world and the
+// A run split across three network namespaces joined by a bridge: the world and the
 // supervisor in one, agents 0-1 and 2-3 in the two others, started only with `bioforage run
 // --only ...` and `--peers`. Needs root and `ip netns` (skipped with a message otherwise). All
 // traffic stays inside the namespaces the test makes (a fourth one holds the bridge, so the

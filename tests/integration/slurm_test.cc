@@ -1,4 +1,4 @@
-// `bioforage campaign --slurm` on a real one-node Slurm cluster (issue 16). The test starts its
+// `bioforage campaign --slurm` on a real one-node Slurm cluster. The test starts its
 // own munged (a fresh key and socket), slurmctld and slurmd from a generated slurm.conf in a
 // scratch folder, on free localhost ports, so it never talks to a cluster of the machine; runs
 // the smoke campaign (configs/campaigns/smoke.textproto) through `--slurm --shards 2`; checks

@@ -1,4 +1,4 @@
-// Another DDS vendor on bioforage's topics (issue 13): fastdds_peer, a Fast DDS 2.9 program built
+// Another DDS vendor on bioforage's topics: fastdds_peer, a Fast DDS 2.9 program built
 // from idl/bioforage.idl by fastddsgen, joins real runs on loopback. It reads world state, Rw,
 // target state and one robot's frames of a `bioforage run`; and, in a run where one robot has no
 // bioforage agent, it is that robot's agent and the world obeys its motor commands.

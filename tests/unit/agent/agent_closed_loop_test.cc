@@ -228,7 +228,10 @@ config::Experiment OnTheSpot() {
 }
 
 TEST(ClosedLoopTest, WithoutTargetRotatesClockwiseInStepsOfAbout45Degrees) {
-  const config::Experiment cfg = OnTheSpot();
+  // The calibrated step itself, so without the default's spread of the angle (its own test is
+  // agent_search_turns_test).
+  config::Experiment cfg = OnTheSpot();
+  cfg.mutable_brain()->set_search_turn_spread_deg(0);
   Brain brain(cfg, 0);
   SimRobot robot(cfg);
   std::vector<double> heading;
@@ -369,7 +372,7 @@ TEST(ClosedLoopTest, TheLeaveMoveTakesItOffTheDiscThenItSearchesOnTheSpot) {
 // A leave move that ends against a wall gives way to the back-off: the forward neuron F, driven
 // hard by the target neuron just before, falls silent once the contact ahead inhibits it (before
 // the guard IzhikevichParams::v_min it could fire at every step for good and push the robot
-// into the wall: the stalls of issue 11).
+// into the wall: the stalls when the leave move was new).
 TEST(ClosedLoopTest, ALeaveMoveIntoAWallEndsInABackOff) {
   config::Experiment cfg = OnTheSpot();
   cfg.mutable_retrieval()->set_leave_m(0.4);

@@ -107,7 +107,7 @@ TEST(NetworkTest, TargetAheadMovesForwardAtTheFixedSpeed) {
 // speed". The threshold decides whether a target attracts, not how fast the robot goes to it:
 // from just above the gate (14.6) to the top (22) the approach speed is forward_speed_mps, within
 // the read-out's granularity (a spike of O_x more or less per tick is 0.04 m/s; O_x switches
-// between two rates near the calibrated one). Before issue 11 it was 0.12 m/s at 14.6 and
+// between two rates near the calibrated one). Before the leave move it was 0.12 m/s at 14.6 and
 // 0.28 m/s at 22.
 TEST(NetworkTest, ApproachSpeedDoesNotDependOnTheThreshold) {
   NetworkInputs in = Nothing();

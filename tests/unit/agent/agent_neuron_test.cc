@@ -156,7 +156,7 @@ TEST(NeuronTest, StopsFiringWhenAStrongDriveEnds) {
   // the leave move's forward neuron F, input 400). Without the guard v >= v_min, the half steps
   // then threw v from the reset c = -55 to about -225 and on past v_peak in one step, so the
   // neuron "fired" at every step forever at the floor input -40 (a robot pushed into a wall for
-  // good, issue 11).
+  // good, with the leave move).
   IzhikevichNeuron n;
   n.set_state(-55.0, 286.7);
   int late = 0;

@@ -211,7 +211,7 @@ TEST(Campaign, VariantAndFaultAxes) {
   EXPECT_EQ(c.runs[12].experiment.brain().search_turn_spread_deg(), 7.5);
   EXPECT_EQ(c.runs[12].experiment.robot().wheel_speed_noise(), 0.1);
   EXPECT_EQ(c.runs[12].experiment.robot().wheel_base_m(), 0.2);
-  EXPECT_EQ(c.runs[0].experiment.robot().wheel_speed_noise(), 0);
+  EXPECT_EQ(c.runs[0].experiment.robot().wheel_speed_noise(), 0.1);  // the default's
   EXPECT_EQ(c.runs[0].experiment.stall_time_s(), 300);
   EXPECT_TRUE(c.runs[0].kill_agent.empty());
   for (const std::string& bad :
@@ -330,26 +330,73 @@ TEST(Campaign, DryRunCountsRunsAndRwAndStartsNothing) {
   }
 }
 
+// A variant's only_* lists name values of the spec's axes; anything else is refused at the
+// variant's line.
+TEST(Campaign, VariantScopeOutsideTheSpecIsRefused) {
+  ScratchDir dir("campaign-scope");
+  WriteArena(dir.path(), "T1.textproto", "T1");
+  WriteArena(dir.path(), "T2.textproto", "T2");
+  const std::string base =
+      "arena: \"T1\"\narena: \"T2\"\nrobots: [3]\nsequence: \"B-Y-R-V\"\nalpha: 1\nseed: 1\n";
+  const Campaign ok =
+      ParseCampaign(base + "variant { name: \"\" }\nvariant { name: \"x\" only_arena: \"T2\" }\n",
+                    "spec.textproto", dir.path(), dir.path());
+  ASSERT_EQ(ok.runs.size(), 3u);  // T1 plain; T2 plain and x
+  EXPECT_EQ(ok.runs[2].id, "T2-r3-BYRV-a1.0-s1-x");
+  for (const std::string& scope : {"only_arena: \"T5\"", "only_robots: 4", "only_alpha: 0.5"}) {
+    try {
+      ParseCampaign(base + "variant {\n  name: \"x\"\n  " + scope + "\n}\n", "spec.textproto",
+                    dir.path(), dir.path());
+      ADD_FAILURE() << scope << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("spec.textproto:7:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("variant \"x\""), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Campaign, TheShippedSpecsLoad) {
   // configs/ is laid out as the data folder (share/bioforage): campaigns/, arenas/.
   const std::string data = bioforage::testing::SourceDir() + "/configs";
   const Campaign paper = LoadCampaign(data + "/campaigns/paper.textproto", data);
-  // 6 arenas x 2 group sizes x 10 (seed, sequence) pairs x (alpha 1 + alpha 0.5 in two LTM
-  // readings), 300 Rw each.
-  ASSERT_EQ(paper.runs.size(), 360u);
+  // 6 arenas x 2 group sizes x 10 (seed, sequence) pairs x (alpha 1 + alpha 0.5 in three LTM
+  // readings) plain runs, and 5 sweep variants on A1, A3, A5 (alpha 1 + the loss-history LTM),
+  // 300 Rw each.
+  ASSERT_EQ(paper.runs.size(), 480u + 5u * 3u * 2u * 10u * 2u);
   EXPECT_EQ(paper.runs.front().id, "A1-r3-BYRV-a1.0-s1");
   EXPECT_EQ(paper.runs[1].id, "A1-r3-BYRV-a1.0-s6");
-  EXPECT_EQ(paper.runs.back().id, "A6-r4-BYVR-a0.5-s10-ramp");
+  EXPECT_EQ(paper.runs[2].id, "A1-r3-BYRV-a1.0-s1-leave0");
+  EXPECT_EQ(paper.runs.back().id, "A6-r4-BYVR-a0.5-s10-count");
   EXPECT_EQ(paper.runs.front().cycles, 300);
   std::map<std::string, int> classes;
-  for (const campaign::Run& r : paper.runs) classes[r.arena_class]++;
-  EXPECT_EQ(classes["asymmetric"], 120);
-  EXPECT_EQ(classes["competitive"], 120);
-  EXPECT_EQ(classes["symmetric"], 120);
+  std::map<std::string, int> variants;
+  for (const campaign::Run& r : paper.runs) {
+    classes[r.arena_class]++;
+    variants[r.variant]++;
+    if (!r.variant.empty()) {
+      EXPECT_TRUE(r.arena == "A1" || r.arena == "A3" || r.arena == "A5") << r.id;
+      EXPECT_TRUE(r.alpha == 1.0 || r.ltm_mode == 0) << r.id;  // 0: LTM_LOSS_HISTORY
+    }
+  }
+  EXPECT_EQ(classes["asymmetric"], 360);
+  EXPECT_EQ(classes["competitive"], 360);
+  EXPECT_EQ(classes["symmetric"], 360);
+  EXPECT_EQ(variants[""], 480);
+  EXPECT_EQ(variants["noiseoff"], 120);
+  const campaign::Run* leave0 = nullptr;
+  for (const campaign::Run& r : paper.runs) {
+    if (r.id == "A3-r4-BVYR-a1.0-s2-leave0") leave0 = &r;
+  }
+  ASSERT_NE(leave0, nullptr);
+  EXPECT_EQ(leave0->experiment.retrieval().leave_m(), 0.0);
+  EXPECT_EQ(leave0->experiment.brain().search_turn_spread_deg(), 7.5);  // the default's noise
+  // The crossed subset of the sequence claim.
+  const Campaign sequence = LoadCampaign(data + "/campaigns/sequence.textproto", data);
+  EXPECT_EQ(sequence.runs.size(), 90u);
   // The same crossed: every sequence from every seed.
   const Campaign crossed = LoadCampaign(data + "/campaigns/paper-crossed.textproto", data);
-  EXPECT_EQ(crossed.runs.size(), 1800u);
-  EXPECT_EQ(crossed.runs.back().id, "A6-r4-BYVR-a0.5-s10-ramp");
+  EXPECT_EQ(crossed.runs.size(), 2400u);
+  EXPECT_EQ(crossed.runs.back().id, "A6-r4-BYVR-a0.5-s10-count");
   const Campaign results = LoadCampaign(data + "/campaigns/results.textproto", data);
   EXPECT_EQ(results.runs.size(), 36u);  // 6 arenas x 2 group sizes x 3 memories, one seed
   const Campaign smoke = LoadCampaign(data + "/campaigns/smoke.textproto", data);

@@ -415,7 +415,8 @@ TEST(Readings, VariantsAreAnAxisToo) {
     c.Add(leave);
   }
   const Claim& claim = c.Get("labour_division");
-  EXPECT_EQ(VerdictName(claim.verdict), "partly");  // 5 of 10
+  // The headline is the plain runs' (the default model); the variant is a reading beside it.
+  EXPECT_EQ(VerdictName(claim.verdict), "agrees");
   ASSERT_EQ(claim.readings.size(), 2u);
   EXPECT_EQ(claim.readings[0].value, "");
   EXPECT_EQ(VerdictName(claim.readings[0].verdict), "agrees");
@@ -425,6 +426,36 @@ TEST(Readings, VariantsAreAnAxisToo) {
       ClaimsMarkdown(c.claims(), c.input())
           .find("variant: plain **agrees**, leave0.6 **no**; holds under variant = plain only"),
       std::string::npos);
+  const std::string md = ClaimsMarkdown(c.claims(), c.input());
+  EXPECT_NE(md.find("Claims computed from 5 complete plain runs"), std::string::npos) << md;
+  EXPECT_NE(md.find("variant leave0.6 5 runs (0 ended early)"), std::string::npos) << md;
+  const auto js = nlohmann::json::parse(ClaimsJson(c.claims(), c.input()));
+  EXPECT_EQ(js.at("runs"), 5);
+  ASSERT_EQ(js.at("reading_runs").size(), 2u);
+  EXPECT_EQ(js.at("reading_runs")[1].at("value"), "leave0.6");
+  EXPECT_EQ(js.at("reading_runs")[1].at("runs"), 5);
+}
+
+// The first window's S(w) is explained from the runs' thresholds: how low any got by the end of
+// the window, and when the first fell below I_ina.
+TEST(SStartRule, SaysWhyTheFirstWindowSitsWhereItDoes) {
+  Campaign c;
+  for (const auto& [arena, cls] : {std::pair<std::string, std::string>{"A1", "asymmetric"},
+                                   std::pair<std::string, std::string>{"A5", "symmetric"}}) {
+    for (int i = 0; i < 4; ++i) {
+      SynthRun r = SynthRun::Four(arena, cls, i + 1);
+      r.m.lowest_threshold_first_window = 14.6;
+      r.m.first_below_ina = i == 0 ? 8 : 12 + i;  // one run below I_ina within the window
+      c.Add(r);
+    }
+  }
+  const Claim& claim = c.Get("s_start/cycles");
+  EXPECT_NE(claim.figure.find("lowest threshold of any robot is a median 14.6"), std::string::npos)
+      << claim.figure;
+  EXPECT_NE(claim.figure.find("in 6 of 8 runs no robot is refractory"), std::string::npos)
+      << claim.figure;
+  EXPECT_EQ(claim.values.at("why").at("runs_none_below_ina"), 6);
+  EXPECT_EQ(claim.values.at("why").at("first_rw_below_ina").at("estimate"), 13.5);
 }
 
 TEST(Readings, NoAxisVaryingIsSaid) {

@@ -165,8 +165,9 @@ TEST(ConfigTest, Noise) {
   };
   for (const Row& row : rows) ExpectError(BasePlus(row.text), row.line, row.error);
   const config::Experiment e = ParseExperiment(kBase, "my.textproto");
-  EXPECT_EQ(e.brain().search_turn_spread_deg(), 0);
-  EXPECT_EQ(e.robot().wheel_speed_noise(), 0);
+  // On by default (docs/model.md, "The defaults and why").
+  EXPECT_EQ(e.brain().search_turn_spread_deg(), 7.5);
+  EXPECT_EQ(e.robot().wheel_speed_noise(), 0.1);
   EXPECT_EQ(e.brain().input_noise(), 0);
   const config::Experiment on =
       ParseExperiment(BasePlus("brain { search_turn_spread_deg: 15 input_noise: 2 }\n"

@@ -1,5 +1,5 @@
 // What arrives every tick is converted without allocating once the node's kept struct has grown
-// (issue 12: no per-tick allocation): a sensor frame into the agent's SensorFrameMsg, a world
+// (no per-tick allocation): a sensor frame into the agent's SensorFrameMsg, a world
 // state into the supervisor's WorldStateMsg, and a world state written through the scratch of
 // convert::Write (here measured on the sample building only: no writer is created).
 #include <gtest/gtest.h>

@@ -90,7 +90,7 @@ TEST(WorldArenasTest, TheDefaultExperimentIsA1) {
   }
 }
 
-// configs/arenas/A1-five.textproto (issue 11): A1's four targets and a green fifth, clear of
+// configs/arenas/A1-five.textproto (the plateau's five robots): A1's four targets and a green fifth, clear of
 // the others and of the walls, with five robots that can be placed.
 TEST(WorldArenasTest, AOneWithAFifthTargetKeepsAOnesFour) {
   const config::Experiment a1 = Load("A1");

@@ -16,6 +16,9 @@ namespace {
 TEST(WorldCheckpointTest, ARestartedWorldGoesOnFromTheCheckpoint) {
   testing::ScratchDir dir("checkpoint");
   config::Experiment cfg = DefaultExperiment();
+  // Without wheel slip: a restarted world starts its slip streams again from their seeds
+  // (docs/world.md, "Noise"), so with it the two worlds would part at once on purpose.
+  cfg.mutable_robot()->set_wheel_speed_noise(0);
   cfg.set_robots(3);
   WorldSim sim(cfg);
   for (int k = 0; k < 40; ++k) {

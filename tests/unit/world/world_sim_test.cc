@@ -33,7 +33,7 @@ struct Start {
   double x, y, heading_deg;
 };
 
-// The retrieval rule before issue 11: a robot standing on the disc retrieves it at once.
+// The retrieval rule before the leave move: a robot standing on the disc retrieves it at once.
 constexpr char kOnDisc[] = "retrieval { rule: RETRIEVAL_ON_DISC }\n";
 
 constexpr char kOneTarget[] = "target { colour: BLUE position { x: -1.2 y: 0.75 } }\n";
@@ -52,7 +52,10 @@ config::Experiment Arena(const std::vector<Start>& starts, const std::string& ex
             " y: " + std::to_string(starts[i].y) +
             " } heading_deg: " + std::to_string(starts[i].heading_deg) + " }\n";
   }
-  return ParseExperiment(text + extra, "test");
+  config::Experiment e = ParseExperiment(text + extra, "test");
+  // The body's physics itself: without the default's wheel slip (world_wheel_noise_test has it).
+  e.mutable_robot()->set_wheel_speed_noise(0);
+  return e;
 }
 
 void StepN(WorldSim* sim, int n) {
