@@ -218,6 +218,10 @@ uint32_t Crc32(const void* data, size_t size) {
   return CrcUpdate(0, static_cast<const char*>(data), size);
 }
 
+uint32_t Crc32Update(uint32_t crc, const void* data, size_t size) {
+  return CrcUpdate(crc, static_cast<const char*>(data), size);
+}
+
 std::string FrameEntry(const record::RecordEntry& entry) {
   std::string frame;
   FrameEntry(entry, &frame);

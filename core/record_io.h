@@ -26,6 +26,9 @@ inline constexpr uint32_t kRecordMaxEntry = 64u << 20;
 
 // CRC-32 (IEEE, as zlib's crc32) of `size` bytes.
 uint32_t Crc32(const void* data, size_t size);
+// The CRC-32 of the bytes whose CRC-32 is `crc` followed by `size` more (zlib's crc32(crc, ...)):
+// Crc32Update(Crc32(a), b) == Crc32(a b), Crc32Update(0, a) == Crc32(a).
+uint32_t Crc32Update(uint32_t crc, const void* data, size_t size);
 // One entry as it goes into the file: its frame header and its bytes.
 std::string FrameEntry(const record::RecordEntry& entry);
 // The same into `out` (resized; a kept string is reused without allocating once large enough).
