@@ -23,9 +23,15 @@ function(bioforage_add_tests glob label timeout prefix)
     if(label STREQUAL "integration")
       add_dependencies(${_name} world agent supervisor bioforage)
     endif()
+    # A test that needs a fixture (a ctest test that sets it up first) names it in
+    # bioforage_fixtures_<executable>.
+    set(_fixtures)
+    if(DEFINED bioforage_fixtures_${_name})
+      set(_fixtures FIXTURES_REQUIRED ${bioforage_fixtures_${_name}})
+    endif()
     # Test names carry the executable: ctest -R agent_brain_test, or -R integration_run_test.
     gtest_discover_tests(${_name} TEST_PREFIX "${_name}." PROPERTIES LABELS ${label}
-                         TIMEOUT ${timeout}
+                         TIMEOUT ${timeout} ${_fixtures}
                          DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
@@ -38,8 +44,19 @@ bioforage_add_tests(unit/viz/*_test.cc unit 120 viz_ bioforage_viz bioforage_wor
 bioforage_add_tests(unit/app/*_test.cc unit 120 app_ bioforage_cli)
 bioforage_add_tests(unit/process/*_test.cc unit 120 "" bioforage_process)
 bioforage_add_tests(unit/transport/*_test.cc unit 120 transport_ bioforage_transport)
+# The MCAP test reads run.mcap with an MCAP reader that is not ours: @mcap/core from the npm
+# registry, under Node.js (scripts/deps test), installed into the build tree by its fixture.
+set(bioforage_fixtures_integration_mcap_test mcap_reader)
 bioforage_add_tests(integration/*_test.cc integration 600 integration_
                     bioforage_cli bioforage_world bioforage_agent bioforage_supervisor)
+set(_npm ${PROJECT_BINARY_DIR}/npm)
+add_test(NAME mcap_reader_install
+         COMMAND npm install --prefer-offline --no-audit --no-fund --prefix ${_npm} @mcap/core@2.2.2)
+set_tests_properties(mcap_reader_install PROPERTIES FIXTURES_SETUP mcap_reader
+                     LABELS integration TIMEOUT 300)
+target_compile_definitions(integration_mcap_test PRIVATE
+    BIOFORAGE_MCAP_READER="${CMAKE_CURRENT_SOURCE_DIR}/integration/mcap_reader.mjs"
+    BIOFORAGE_NPM_DIR="${_npm}")
 add_subdirectory(interop)  # Fast DDS reads and writes our topics; skipped (said so) without it
 
 # Benchmarks (tests/bench/) are added by the top CMakeLists.txt: they need no GoogleTest.

@@ -1,13 +1,15 @@
 // bioforage record FILE [--only KIND]: prints a run record, one entry per line in Protobuf text
 // format (the header's config in full first). A file with no whole entry (empty, or only a cut
 // header) is no record: exit 2; a record that holds only its header prints it and says on stderr
-// that it holds nothing else (exit 0).
+// that it holds nothing else (exit 0). With --mcap OUT it writes the record as an MCAP file for
+// Foxglove instead (app/cli/record_mcap.h).
 #include <google/protobuf/text_format.h>
 
 #include <cstdio>
 #include <string>
 
 #include "app/cli/commands.h"
+#include "app/cli/record_mcap.h"
 #include "core/record_io.h"
 #include "process/flags.h"
 
@@ -62,6 +64,23 @@ int PrintRecord(const std::string& path, const std::string& only) {
   return kExitOk;
 }
 
+// --mcap OUT: the record as MCAP; not a record, or OUT not writable: exit 2.
+int WriteMcap(const std::string& path, const std::string& mcap) {
+  McapExport written;
+  try {
+    written = ExportMcap(path, mcap);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "bioforage record: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (!written.complete) {
+    std::fprintf(stderr, "bioforage record: warning: %s\n",
+                 DescribeSkipped(path, written.read).c_str());
+  }
+  std::printf("%s\n", DescribeExport(mcap, written).c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 int RecordMain(int argc, char** argv) {
@@ -73,16 +92,24 @@ int RecordMain(int argc, char** argv) {
   AddCommonFlags(app, "bioforage record", &common);
   std::string path;
   std::string only;
+  std::string mcap;
   app.add_option("RECORD", path, "The run record, DIR/run.pb")->required()->type_name("FILE");
-  app.add_option("--only", only, "Print only the entries of this kind; default: every entry")
-      ->check(flags::IsMember(
-          {"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
-      ->type_name("KIND");
+  flags::Option* only_opt =
+      app.add_option("--only", only, "Print only the entries of this kind; default: every entry")
+          ->check(flags::IsMember(
+              {"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
+          ->type_name("KIND");
+  app.add_option("--mcap", mcap,
+                 "Write the record as an MCAP file for Foxglove (scene, poses, camera frames, "
+                 "thresholds, Rw, events; docs/outputs.md) instead of printing it")
+      ->type_name("OUT.mcap")
+      ->excludes(only_opt);
   app.footer(
       "Exit codes: 0 read (a truncated or corrupt stretch, or an entry of an unknown kind, is "
       "skipped and reported on stderr; a record holding only its header says so), 2 not a record "
       "(no header first, empty, no whole entry, another format version).");
-  return RunApp(app, common, argc, argv, [&] { return PrintRecord(path, only); });
+  return RunApp(app, common, argc, argv,
+                [&] { return mcap.empty() ? PrintRecord(path, only) : WriteMcap(path, mcap); });
 }
 
 }  // namespace bioforage::cli

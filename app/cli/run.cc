@@ -25,6 +25,7 @@
 #include "app/cli/faults.h"
 #include "app/cli/inproc_run.h"
 #include "app/cli/live_view.h"
+#include "app/cli/record_mcap.h"
 #include "app/cli/run_parts.h"
 #include "app/report/run_report.h"
 #include "core/config.h"
@@ -65,6 +66,7 @@ struct RunFlags {
   bool quiet = false;
   bool agent_state = false;
   bool no_pictures = false;
+  bool mcap = false;
   bool stats = false;
   FaultFlags faults;
   SecureFlags secure;
@@ -133,6 +135,8 @@ void AddRunFlags(flags::App& app, RunFlags* f) {
   AddFaultFlags(app, &f->faults);
   app.add_flag("--no-pictures", f->no_pictures,
                "At the end, skip the run's pictures and report.html (the closing summary stays)");
+  app.add_flag("--mcap", f->mcap,
+               "At the end, also write the record as OUT/run.mcap for Foxglove (docs/outputs.md)");
   app.add_flag("--stats", f->stats,
                "Each process writes its stage timings to OUT/stats/NAME.json at exit (bioforage "
                "bench reads them)");
@@ -342,8 +346,23 @@ class Launcher {
           flags_.no_pictures ? RunPictures{{}, "--no-pictures"} : WriteRunPictures(out_);
       std::fputs(ClosingSummaryOf(out_, pictures).c_str(), stdout);
       std::fflush(stdout);
+      if (flags_.mcap && !WriteMcap()) return kExitFailure;
     }
     return result;
+  }
+
+  // --mcap: OUT/run.mcap from OUT/run.pb; false (said why) if it cannot be written.
+  bool WriteMcap() const {
+    const std::string path = out_ + "/run.mcap";
+    try {
+      std::printf("bioforage: %s\n",
+                  DescribeExport(path, ExportMcap(out_ + "/run.pb", path)).c_str());
+      std::fflush(stdout);
+      return true;
+    } catch (const std::exception& e) {
+      spdlog::error("--mcap: {}", e.what());
+      return false;
+    }
   }
 
   void WarnStalled() const {
