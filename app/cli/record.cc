@@ -69,7 +69,7 @@ int WriteMcap(const std::string& path, const std::string& mcap) {
   McapExport written;
   try {
     written = ExportMcap(path, mcap);
-  } catch (const std::runtime_error& e) {
+  } catch (const std::exception& e) {  // not a record, a bad config in it, OUT not writable
     std::fprintf(stderr, "bioforage record: %s\n", e.what());
     return kExitBadInput;
   }

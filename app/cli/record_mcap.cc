@@ -76,6 +76,12 @@ Quat CameraRotation(double tilt_rad) {
 
 std::string RobotFrame(int r) { return "robot" + std::to_string(r); }
 
+// "blue"; a colour this build does not know (a record of a newer release) by its number.
+std::string ColourName(int colour) {
+  return colour >= 1 && colour <= kNumColours ? Info(colour).name
+                                              : "colour" + std::to_string(colour);
+}
+
 class Exporter {
  public:
   explicit Exporter(const std::string& path) : writer_(path, {"", "bioforage", 4 << 20}) {}
@@ -89,7 +95,7 @@ class Exporter {
       const record::Retrieval& r = e.retrieval();
       return Log(r.sim_time(), foxglove::kLogInfo, "supervisor",
                  "retrieval: robot " + std::to_string(r.robot_id()) + " took target " +
-                     std::to_string(r.target()) + " (" + Info(r.colour()).name + "), position " +
+                     std::to_string(r.target()) + " (" + ColourName(r.colour()) + "), position " +
                      std::to_string(r.sequence_pos()) + " of cycle " +
                      std::to_string(r.cycle() + 1));
     }
@@ -159,7 +165,7 @@ class Exporter {
     camera_.emplace(cfg_);
     rgb_.resize(static_cast<size_t>(camera_->width()) * camera_->height() * 3);
     for (const config::Target& t : cfg_.target()) {
-      const std::string name = Info(t.colour()).name;
+      const std::string name = ColourName(t.colour());
       if (std::find(colours_.begin(), colours_.end(), name) == colours_.end())
         colours_.push_back(name);
     }
@@ -200,7 +206,7 @@ class Exporter {
     const double time = at != cycle_time_.end() ? at->second : last_time_;
     Json m = {{"timestamp", Time(time)}, {"robot", t.robot_id()}, {"cycle", t.cycle()}};
     for (int i = 0; i < std::min(t.colour_size(), t.threshold_size()); ++i) {
-      m[Info(t.colour(i)).name] = t.threshold(i);
+      m[ColourName(t.colour(i))] = t.threshold(i);
     }
     Emit(thresholds_[t.robot_id()], time, m);
   }
