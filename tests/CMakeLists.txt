@@ -65,3 +65,6 @@ add_subdirectory(interop)  # Fast DDS reads and writes our topics; skipped (said
 add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P
          ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
 set_tests_properties(layers PROPERTIES LABELS unit TIMEOUT 60)
+add_test(NAME layers_selftest COMMAND ${CMAKE_COMMAND} -DLAYERS=${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_selftest.cmake)
+set_tests_properties(layers_selftest PROPERTIES LABELS unit TIMEOUT 60)

@@ -1,5 +1,6 @@
 # The layering rule, checked on every build's tests (ctest -R layers): each folder includes only
-# project headers of the layers it may depend on, and only transport/ includes <dds/...>.
+# project headers of the layers it may depend on, only transport/ includes <dds/...>, the steps
+# are pure, and no text cites a tracker's issue number.
 #   cmake -DSRC=<checkout> -P tests/layers.cmake
 cmake_minimum_required(VERSION 3.22)
 # Layer -> what it may include besides itself (node mains: the layer's main.cc also gets
@@ -50,6 +51,24 @@ foreach(_step ${_steps})
     foreach(_line ${_lines})
       list(APPEND _problems "${_step}.${_ext}: ${_line} (a step logs and writes nothing)")
     endforeach()
+  endforeach()
+endforeach()
+# Code, configs and documents name reasons, not the numbers of a tracker that is not in the
+# repository: no "issue N" outside results/ (whose records keep the notes they were made with).
+set(_texts "")
+foreach(_dir ${_layers} tests docs configs idl scripts)
+  file(GLOB_RECURSE _found ${SRC}/${_dir}/*.cc ${SRC}/${_dir}/*.h ${SRC}/${_dir}/*.md
+       ${SRC}/${_dir}/*.proto ${SRC}/${_dir}/*.textproto)
+  list(APPEND _texts ${_found})
+endforeach()
+file(GLOB _top ${SRC}/*.md)
+list(APPEND _texts ${_top})
+foreach(_file ${_texts})
+  file(RELATIVE_PATH _rel ${SRC} ${_file})
+  file(STRINGS ${_file} _lines REGEX "[Ii]ssue [0-9]+")
+  foreach(_line ${_lines})
+    string(REGEX MATCH "[Ii]ssue [0-9]+" _cite "${_line}")
+    list(APPEND _problems "${_rel}: \"${_cite}\" (say the reason, not a tracker's number)")
   endforeach()
 endforeach()
 if(_problems)

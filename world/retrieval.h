@@ -2,10 +2,10 @@
 // whose centre is on the active target's disc may retrieve it, and which one does. Pure: it
 // sees only who is on the disc, never positions or physics; WorldSim feeds it once per tick.
 //
-// - RETRIEVAL_ENTER (default): a robot retrieves the active target by entering its disc. A robot
-//   on the disc when the target becomes active, or the one that has just retrieved it (a
-//   sequence may activate the same target again), must leave the disc and come back.
-// - RETRIEVAL_ON_DISC: any robot on the disc retrieves it, at once (the rule before the leave move).
+// - RETRIEVAL_ON_DISC (default): any robot on the disc retrieves it, at once.
+// - RETRIEVAL_ENTER: a robot retrieves the active target by entering its disc. A robot on the
+//   disc when the target becomes active, or the one that has just retrieved it (a sequence may
+//   activate the same target again), must leave the disc and come back.
 //
 // Whatever the rule, one robot retrieves: the nearest to the centre among those allowed (ties by
 // lower id). It alone is credited by the supervisor and it alone has the target sensor show the

@@ -120,6 +120,30 @@ std::string PaperTable(const std::vector<PaperComparison>& paper) {
          t.str();
 }
 
+// The robustness matrix: a row per claim, a column per reading, the verdict in each cell (every
+// claim has the same readings, in the same order: EvaluateClaims).
+std::string ReadingMatrix(const std::vector<Claim>& claims) {
+  if (claims.empty() || claims.front().readings.empty()) return "";
+  std::vector<std::string> header{"Claim", "Verdict"};
+  for (const ReadingVerdict& r : claims.front().readings) {
+    header.push_back((r.axis == "variant" ? "" : r.axis + " ") + ReadingName(r));
+  }
+  MarkdownTable t(header, "-");
+  for (const Claim& c : claims) {
+    std::vector<std::string> row{"`" + c.id + "`", "**" + VerdictName(c.verdict) + "**"};
+    for (const ReadingVerdict& r : c.readings) row.push_back(VerdictName(r.verdict));
+    t.Row(row);
+  }
+  return "### Each claim under each reading\n\nThe claims above again, one column per reading "
+         "of what the paper leaves open: \"Verdict\" is the table's (the plain runs: the default "
+         "model over the whole design, as the plain column), each variant column judges the claim "
+         "on that variant's runs "
+         "alone (on the part of the design its spec lists), each ltm_mode column on the STM runs "
+         "and that reading's LTM runs. \"not tested\" where a reading's runs cannot answer the "
+         "claim (e.g. an arena it does not run).\n\n" +
+         t.str();
+}
+
 }  // namespace
 
 std::string ClaimsMarkdown(const std::vector<Claim>& claims, const ReportInput& input,
@@ -129,7 +153,7 @@ std::string ClaimsMarkdown(const std::vector<Claim>& claims, const ReportInput& 
     t.Row({c.paper, c.criterion, c.figure, "**" + VerdictName(c.verdict) + "**", ByReading(c),
            c.rule});
   }
-  return Intro(claims, input) + t.str() + PaperTable(paper);
+  return Intro(claims, input) + t.str() + ReadingMatrix(claims) + PaperTable(paper);
 }
 
 std::string ClaimsJson(const std::vector<Claim>& claims, const ReportInput& input,

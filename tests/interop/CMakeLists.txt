@@ -1,4 +1,4 @@
-# tests/interop: a second DDS vendor on bioforage's topics (issue 13). fastdds_peer is a Fast DDS
+# tests/interop: a second DDS vendor on bioforage's topics. fastdds_peer is a Fast DDS
 # 2.9 program whose types fastddsgen generates from idl/bioforage.idl at build time, unchanged;
 # interop_test runs it against real runs on loopback (label integration). Where fastddsgen, Java
 # or Fast DDS is missing (scripts/deps interop installs them), the test is reported skipped, not passed.

@@ -1,0 +1,41 @@
+# The layering test's own test (ctest -R layers_selftest): layers.cmake must fail on a tree that
+# breaks each of its rules, naming each break, and pass on the same tree mended.
+#   cmake -DLAYERS=<tests/layers.cmake> -DWORK=<scratch folder> -P tests/layers_selftest.cmake
+cmake_minimum_required(VERSION 3.22)
+set(_src ${WORK}/layers-selftest)
+file(REMOVE_RECURSE ${_src})
+file(WRITE ${_src}/core/a.h "#include <vector>\n")
+file(WRITE ${_src}/world/world_step.cc "#include \"core/a.h\"\n")
+file(WRITE ${_src}/docs/x.md "Fine.\n")
+
+function(run_layers _expect_ok)
+  execute_process(COMMAND ${CMAKE_COMMAND} -DSRC=${_src} -P ${LAYERS}
+                  RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
+  set(_all "${_out}${_err}" PARENT_SCOPE)
+  if(_expect_ok AND NOT _rc EQUAL 0)
+    message(FATAL_ERROR "layers.cmake failed on a clean tree:\n${_out}${_err}")
+  elseif(NOT _expect_ok AND _rc EQUAL 0)
+    message(FATAL_ERROR "layers.cmake passed a broken tree:\n${_out}${_err}")
+  endif()
+endfunction()
+
+run_layers(TRUE)
+# Each rule broken once.
+file(WRITE ${_src}/core/b.h "#include \"world/world_step.h\"\n")    # core may not depend on world
+file(WRITE ${_src}/agent/c.cc "#include <dds/dds.h>\n")             # DDS outside transport/
+file(APPEND ${_src}/world/world_step.cc "#include <fstream>\n")     # a step that writes files
+file(APPEND ${_src}/docs/x.md "As issue 12 decided.\n")             # a tracker's number
+run_layers(FALSE)
+foreach(_expect "core/b.h: #include \"world/world_step.h\"" "agent/c.cc: #include <dds/dds.h>"
+                "world/world_step.cc: #include <fstream>" "docs/x.md: \"issue 12\"")
+  string(FIND "${_all}" "${_expect}" _at)
+  if(_at LESS 0)
+    message(FATAL_ERROR "layers.cmake did not name \"${_expect}\":\n${_all}")
+  endif()
+endforeach()
+file(REMOVE ${_src}/core/b.h ${_src}/agent/c.cc)
+file(WRITE ${_src}/world/world_step.cc "#include \"core/a.h\"\n")
+file(WRITE ${_src}/docs/x.md "As the tests decided.\n")
+run_layers(TRUE)
+file(REMOVE_RECURSE ${_src})
+message(STATUS "layers_selftest: every rule caught when broken, a mended tree passes")
