@@ -65,8 +65,9 @@ class AgentNode {
   }
 
   ~AgentNode() {
-    stats::WriteStageStats(stats_path_,
-                           {{"node", "agent"}, {"id", step_.id()}, {"frames", frames_seen_}});
+    const std::string e = stats::WriteStageStats(
+        stats_path_, {{"node", "agent"}, {"id", step_.id()}, {"frames", frames_seen_}});
+    if (!e.empty()) spdlog::warn("{}", e);
   }
 
   int Run() {

@@ -110,7 +110,10 @@ class SupervisorNode : public RunLogOutputs {
       waitset_.Wait(std::chrono::milliseconds(50));
       DrainTelemetry();
     }
-    stats::WriteStageStats(stats_path_, {{"node", "supervisor"}});
+    if (const std::string e = stats::WriteStageStats(stats_path_, {{"node", "supervisor"}});
+        !e.empty()) {
+      spdlog::warn("{}", e);
+    }
     const int code = step_.Finish(NowSeconds() - start);
     LogNotes(step_.notes());
     return code;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <opencv2/core.hpp>
@@ -291,11 +290,15 @@ void Camera::Render(const std::vector<Pose2>& poses, int self, int active_target
   if (!disc_drawn) draw_disc();
 }
 
-bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale) {
+bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale,
+                   std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
   if (frame.width <= 0 || frame.height <= 0 ||
       frame.rgb.size() != static_cast<size_t>(frame.width) * frame.height * 3) {
-    std::fprintf(stderr, "SaveCameraPng: empty or malformed frame for %s\n", path.c_str());
-    return false;
+    return fail("SaveCameraPng: empty or malformed frame for " + path);
   }
   try {
     const cv::Mat rgb(frame.height, frame.width, CV_8UC3, const_cast<uint8_t*>(frame.rgb.data()));
@@ -304,24 +307,27 @@ bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale) 
     if (scale > 1) {
       cv::resize(bgr, bgr, cv::Size(), scale, scale, cv::INTER_NEAREST);
     }
-    if (!cv::imwrite(path, bgr)) {
-      std::fprintf(stderr, "SaveCameraPng: cannot write %s\n", path.c_str());
-      return false;
-    }
+    if (!cv::imwrite(path, bgr)) return fail("SaveCameraPng: cannot write " + path);
   } catch (const cv::Exception& e) {
-    std::fprintf(stderr, "SaveCameraPng: cannot write %s: %s\n", path.c_str(), e.what());
-    return false;
+    return fail("SaveCameraPng: cannot write " + path + ": " + e.what());
   }
   return true;
 }
 
-void SaveCameraPngs(const std::vector<SensorData>& frames, const std::string& dir, int64_t tick) {
-  if (dir.empty()) return;
+std::vector<std::string> SaveCameraPngs(const std::vector<SensorData>& frames,
+                                        const std::string& dir, int64_t tick) {
+  std::vector<std::string> errors;
+  if (dir.empty()) return errors;
   std::filesystem::create_directories(dir);
   for (size_t r = 0; r < frames.size(); ++r) {
-    SaveCameraPng(frames[r],
-                  dir + "/robot" + std::to_string(r) + "-tick" + std::to_string(tick) + ".png");
+    std::string error;
+    if (!SaveCameraPng(frames[r],
+                       dir + "/robot" + std::to_string(r) + "-tick" + std::to_string(tick) + ".png",
+                       1, &error)) {
+      errors.push_back(error);
+    }
   }
+  return errors;
 }
 
 }  // namespace bioforage::world

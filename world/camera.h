@@ -63,12 +63,16 @@ class Camera {
 };
 
 // Writes a camera image (SensorData.rgb, width x height) as a PNG file, each pixel scaled up to
-// scale x scale (nearest neighbour) so it can be looked at. Returns false, with a message on
-// stderr, if the frame is empty or the file cannot be written; never throws.
-bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale = 1);
+// scale x scale (nearest neighbour) so it can be looked at. Returns false, with what went wrong
+// in *error (if given) for the caller to log, if the frame is empty or the file cannot be
+// written; never throws.
+bool SaveCameraPng(const SensorData& frame, const std::string& path, int scale = 1,
+                   std::string* error = nullptr);
 
-// Every robot's frame of `tick` as DIR/robot<N>-tick<K>.png (nothing if dir is empty).
-void SaveCameraPngs(const std::vector<SensorData>& frames, const std::string& dir, int64_t tick);
+// Every robot's frame of `tick` as DIR/robot<N>-tick<K>.png (nothing if dir is empty); returns
+// one message per frame that could not be written.
+std::vector<std::string> SaveCameraPngs(const std::vector<SensorData>& frames,
+                                        const std::string& dir, int64_t tick);
 
 }  // namespace bioforage::world
 

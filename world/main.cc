@@ -122,12 +122,14 @@ class WorldNode {
     const double loop_s = NowSeconds() - start;
     step_.NoteFinished(loop_s);
     LogNotes(step_.notes());
-    stats::WriteStageStats(opt_.stats, {{"node", "world"},
-                                        {"robots", cfg_.robots()},
-                                        {"ticks", step_.tick()},
-                                        {"sim_time_s", step_.sim().sim_time()},
-                                        {"loop_s", loop_s},
-                                        {"first_tick_unix_s", first_tick_unix_s}});
+    const std::string stats_error =
+        stats::WriteStageStats(opt_.stats, {{"node", "world"},
+                                            {"robots", cfg_.robots()},
+                                            {"ticks", step_.tick()},
+                                            {"sim_time_s", step_.sim().sim_time()},
+                                            {"loop_s", loop_s},
+                                            {"first_tick_unix_s", first_tick_unix_s}});
+    if (!stats_error.empty()) spdlog::warn("{}", stats_error);
     // Give the agents a moment to read the final frame before the writers go.
     for (auto& w : frames_) dds_wait_for_acks(w->handle(), DDS_SECS(2));
     return kExitOk;
@@ -143,7 +145,9 @@ class WorldNode {
   void Publish(bool finished) {
     step_.Sense();
     if (opt_.camera_every > 0 && step_.tick() % opt_.camera_every == 0) {
-      SaveCameraPngs(step_.frames(), opt_.camera_dir, step_.tick());
+      for (const std::string& e : SaveCameraPngs(step_.frames(), opt_.camera_dir, step_.tick())) {
+        spdlog::warn("{}", e);
+      }
     }
     const stats::ScopedStage timed(stats::Stage::kPublish);
     for (int r = 0; r < cfg_.robots(); ++r) {

@@ -165,12 +165,14 @@ class InprocRun::Impl : public supervisor::RunLogOutputs {
   void WriteStats(double loop_s, double first_tick_unix_s) const {
     if (!options_.stats) return;
     std::filesystem::create_directories(out_ + "/stats");
-    stats::WriteStageStats(out_ + "/stats/inproc.json", {{"node", "inproc"},
-                                                         {"robots", cfg_.robots()},
-                                                         {"ticks", world_.tick()},
-                                                         {"sim_time_s", world_.sim().sim_time()},
-                                                         {"loop_s", loop_s},
-                                                         {"first_tick_unix_s", first_tick_unix_s}});
+    const std::string e = stats::WriteStageStats(out_ + "/stats/inproc.json",
+                                                 {{"node", "inproc"},
+                                                  {"robots", cfg_.robots()},
+                                                  {"ticks", world_.tick()},
+                                                  {"sim_time_s", world_.sim().sim_time()},
+                                                  {"loop_s", loop_s},
+                                                  {"first_tick_unix_s", first_tick_unix_s}});
+    if (!e.empty()) spdlog::warn("{}", e);
   }
 
   const config::Experiment& cfg_;

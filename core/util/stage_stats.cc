@@ -1,6 +1,5 @@
 #include "core/util/stage_stats.h"
 
-#include <cstdio>
 #include <exception>
 
 #include "core/util/atomic_file.h"
@@ -36,8 +35,8 @@ StageTotals& Totals() {
   return totals;
 }
 
-void WriteStageStats(const std::string& path, const nlohmann::json& facts) {
-  if (path.empty()) return;
+std::string WriteStageStats(const std::string& path, const nlohmann::json& facts) {
+  if (path.empty()) return "";
   nlohmann::json j = facts;
   nlohmann::json& stages = j["stages"];
   stages = nlohmann::json::object();
@@ -49,8 +48,9 @@ void WriteStageStats(const std::string& path, const nlohmann::json& facts) {
   try {
     WriteFileAtomically(path, j.dump(1) + "\n");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "cannot write the stage stats %s: %s\n", path.c_str(), e.what());
+    return "cannot write the stage stats " + path + ": " + e.what();
   }
+  return "";
 }
 
 }  // namespace bioforage::stats

@@ -59,8 +59,9 @@ class ScopedStage {
 
 // {"stages": {"camera": {"s": total seconds, "calls": n}, ...}} merged with `facts` (e.g.
 // "ticks", "loop_s", "first_tick_unix_s"), written atomically to `path`; nothing if path is
-// empty. Stages never entered are left out. Never throws: a failure is logged.
-void WriteStageStats(const std::string& path, const nlohmann::json& facts);
+// empty. Stages never entered are left out. Never throws: returns what went wrong ("" when
+// written or not asked for), for the caller to log.
+std::string WriteStageStats(const std::string& path, const nlohmann::json& facts);
 
 }  // namespace bioforage::stats
 

@@ -206,8 +206,17 @@ TEST(WorldCameraTest, SavesACameraFrameAsPng) {
   EXPECT_EQ(q[0], p[2]);
   EXPECT_EQ(q[1], p[1]);
   EXPECT_EQ(q[2], p[0]);
-  EXPECT_FALSE(SaveCameraPng(SensorData{}, dir.path() + "/empty.png"));
-  EXPECT_FALSE(SaveCameraPng(s, dir.path() + "/no/such/dir/x.png"));
+  // A failure is told to the caller (who logs it), not printed.
+  std::string error;
+  EXPECT_FALSE(SaveCameraPng(SensorData{}, dir.path() + "/empty.png", 1, &error));
+  EXPECT_NE(error.find("empty or malformed frame"), std::string::npos) << error;
+  EXPECT_FALSE(SaveCameraPng(s, dir.path() + "/no/such/dir/x.png", 1, &error));
+  EXPECT_NE(error.find("cannot write " + dir.path() + "/no/such/dir/x.png"), std::string::npos)
+      << error;
+  const std::vector<std::string> errors =
+      SaveCameraPngs({s, SensorData{}}, dir.path() + "/frames", 7);
+  ASSERT_EQ(errors.size(), 1u);  // robot 1's empty frame
+  EXPECT_NE(errors[0].find("robot1-tick7.png"), std::string::npos) << errors[0];
 }
 
 }  // namespace
