@@ -137,7 +137,7 @@ class AgentNode {
         spdlog::info("the run is finished (tick {}, {} Rw)", step_.frame().data.tick,
                      step_.learned_cycle());
         SaveState();
-        dds_wait_for_acks(telemetry_.handle(), DDS_SECS(2));
+        telemetry_.WaitForAcks(std::chrono::seconds(2));
         return kExitOk;
       }
       // Before the first answer, look again: another agent with this id is known by now.
@@ -230,7 +230,7 @@ class AgentNode {
   }
 
   void DrainRewards() {
-    rewards_.TakeAll([&](const bioforage_msg_Reward* r, const dds_sample_info_t&) {
+    rewards_.TakeAll([&](const bioforage_msg_Reward* r, const dds::SampleInfo&) {
       if (r != nullptr) step_.OnReward(convert::FromSample(*r));
     });
   }
@@ -240,7 +240,7 @@ class AgentNode {
   // buffers kept across ticks (taken_, frame_), so a tick allocates nothing.
   bool TakeNewestFrame() {
     bool got = false;
-    frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
+    frames_.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds::SampleInfo&) {
       if (f == nullptr) return;
       convert::FromSample(*f, &taken_);
       if (!step_.Accepts(taken_) || (got && taken_.data.tick < frame_.data.tick)) return;

@@ -110,7 +110,7 @@ int Pong(int domain, int id, const Trial& trial) {
     if (!started) convert::Write(commands.writer, MotorCommandMsg{id, -1, WheelSpeeds{}});
     frames.reader.Wait(milliseconds(started ? 200 : 100));
     bool finished = false;
-    frames.reader.TakeAll([&](const typename FrameTopic::Sample* f, const dds_sample_info_t&) {
+    frames.reader.TakeAll([&](const typename FrameTopic::Sample* f, const dds::SampleInfo&) {
       if (f == nullptr) return;
       started = true;
       if (f->finished) finished = true;
@@ -142,7 +142,7 @@ class Commands {
       waitset_.Wait(milliseconds(100));
       for (size_t r = 0; r < readers_.size(); ++r) {
         auto& reader = readers_[r]->reader;
-        reader.TakeAll([&](const Command* c, const dds_sample_info_t& info) {
+        reader.TakeAll([&](const Command* c, const dds::SampleInfo& info) {
           const bool hit = tick == kGone ? reader.GoneInstanceKey(info).has_value()
                                          : c != nullptr && c->tick == tick;
           if (hit && !done[r]) done[r] = true, ++answered;
@@ -180,7 +180,7 @@ class FrameWriters<topics::SensorFrameTopic> {
     }
   }
   void AwaitAcks() const {
-    for (const auto& w : writers_) dds_wait_for_acks(w->writer.handle(), DDS_SECS(2));
+    for (const auto& w : writers_) w->writer.WaitForAcks(std::chrono::seconds(2));
   }
   size_t sample_bytes() const { return frame_.rgb.size(); }
 
@@ -229,7 +229,7 @@ class FrameWriters<topics::FixedFrameTopic> {
     }
   }
   void AwaitAcks() const {
-    for (const auto& w : writers_) dds_wait_for_acks(w->writer.handle(), DDS_SECS(2));
+    for (const auto& w : writers_) w->writer.WaitForAcks(std::chrono::seconds(2));
   }
   size_t sample_bytes() const { return sizeof(kept_->image); }
   long long loaned() const { return loaned_; }

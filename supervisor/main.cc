@@ -76,7 +76,7 @@ class SupervisorNode : public RunLogOutputs {
       }
       DrainTelemetry();
       bool progressed = false;
-      states_.TakeAll([&](const bioforage_msg_WorldState* s, const dds_sample_info_t&) {
+      states_.TakeAll([&](const bioforage_msg_WorldState* s, const dds::SampleInfo&) {
         if (s == nullptr) return;
         convert::FromSample(*s, &state_);  // reuses state_'s storage: no allocation per tick
         if (!step_.Accepts(state_)) return;
@@ -121,7 +121,7 @@ class SupervisorNode : public RunLogOutputs {
 
  private:
   void DrainTelemetry() {
-    telemetry_.TakeAll([&](const bioforage_msg_AgentTelemetry* t, const dds_sample_info_t&) {
+    telemetry_.TakeAll([&](const bioforage_msg_AgentTelemetry* t, const dds::SampleInfo&) {
       if (t != nullptr) step_.OnTelemetry(convert::FromSample(*t));
     });
   }

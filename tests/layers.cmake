@@ -1,6 +1,7 @@
 # The layering rule, checked on every build's tests (ctest -R layers): each folder includes only
-# project headers of the layers it may depend on, only transport/ includes <dds/...>, the steps
-# are pure, and no text cites a tracker's issue number.
+# project headers of the layers it may depend on, only transport/ includes, calls or links Cyclone
+# DDS (and its generated <bioforage.h>), the steps are pure, and no text cites a tracker's issue
+# number.
 #   cmake -DSRC=<checkout> -P tests/layers.cmake
 cmake_minimum_required(VERSION 3.22)
 # Layer -> what it may include besides itself (node mains: the layer's main.cc also gets
@@ -32,10 +33,29 @@ foreach(_layer ${_layers})
         if(_dep IN_LIST _layers AND NOT _dep IN_LIST _allowed)
           list(APPEND _problems "${_rel}: ${_inc} (${_layer}/ may not depend on ${_dep}/)")
         endif()
-      elseif(_inc MATCHES "^#include <dds/" AND NOT _layer STREQUAL "transport")
-        list(APPEND _problems "${_rel}: ${_inc} (only transport/ includes Cyclone DDS)")
+      elseif(_inc MATCHES "^#include <(dds/|bioforage\\.h>)" AND NOT _layer STREQUAL "transport")
+        list(APPEND _problems "${_rel}: ${_inc} (only transport/ includes Cyclone DDS or its generated types' header)")
       endif()
     endforeach()
+    # Nor calls it or names its constants: a DDS call, type or constant outside transport/ is a
+    # wall with a hole (SampleInfo, WaitForAcks, Discovery: transport's own terms for them).
+    if(NOT _layer STREQUAL "transport")
+      file(STRINGS ${_file} _calls REGEX "(^|[^A-Za-z0-9_])(dds_[a-z_]+\\(|DDS_[A-Z_]+)")
+      foreach(_call ${_calls})
+        string(REGEX MATCH "(dds_[a-z_]+\\(|DDS_[A-Z_]+)" _what "${_call}")
+        list(APPEND _problems "${_rel}: ${_what} (only transport/ calls Cyclone DDS)")
+      endforeach()
+    endif()
+  endforeach()
+endforeach()
+# Only transport/ links Cyclone DDS: no other layer's library may name ddsc.
+foreach(_layer ${_layers})
+  if(_layer STREQUAL "transport" OR NOT EXISTS ${SRC}/${_layer}/CMakeLists.txt)
+    continue()
+  endif()
+  file(STRINGS ${SRC}/${_layer}/CMakeLists.txt _links REGEX "ddsc")
+  foreach(_link ${_links})
+    list(APPEND _problems "${_layer}/CMakeLists.txt: links ddsc (only transport/ links Cyclone DDS)")
   endforeach()
 endforeach()
 # The step classes are pure: no logging library, no file or stream I/O (their callers do every

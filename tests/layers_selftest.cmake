@@ -25,15 +25,18 @@ file(WRITE ${_src}/core/b.h "#include \"world/world_step.h\"\n")    # core may n
 file(WRITE ${_src}/agent/c.cc "#include <dds/dds.h>\n")             # DDS outside transport/
 file(APPEND ${_src}/world/world_step.cc "#include <fstream>\n")     # a step that writes files
 file(APPEND ${_src}/docs/x.md "As issue 12 decided.\n")             # a tracker's number
+file(WRITE ${_src}/app/d.cc "#include <bioforage.h>\nvoid F() { dds_write(1, 0); }\n")  # DDS in app/
+file(WRITE ${_src}/world/CMakeLists.txt "target_link_libraries(w PUBLIC CycloneDDS::ddsc)\n")
 run_layers(FALSE)
 foreach(_expect "core/b.h: #include \"world/world_step.h\"" "agent/c.cc: #include <dds/dds.h>"
-                "world/world_step.cc: #include <fstream>" "docs/x.md: \"issue 12\"")
+                "world/world_step.cc: #include <fstream>" "docs/x.md: \"issue 12\""
+                "app/d.cc: #include <bioforage.h>" "app/d.cc: dds_write(" "world/CMakeLists.txt: links ddsc")
   string(FIND "${_all}" "${_expect}" _at)
   if(_at LESS 0)
     message(FATAL_ERROR "layers.cmake did not name \"${_expect}\":\n${_all}")
   endif()
 endforeach()
-file(REMOVE ${_src}/core/b.h ${_src}/agent/c.cc)
+file(REMOVE ${_src}/core/b.h ${_src}/agent/c.cc ${_src}/app/d.cc ${_src}/world/CMakeLists.txt)
 file(WRITE ${_src}/world/world_step.cc "#include \"core/a.h\"\n")
 file(WRITE ${_src}/docs/x.md "As the tests decided.\n")
 run_layers(TRUE)

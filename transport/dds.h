@@ -7,6 +7,7 @@
 #include <dds/ddsc/dds_loan_api.h>
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -169,6 +170,33 @@ class Topic {
 Entity MakePublisher(const Participant& participant, const std::string& partition);
 Entity MakeSubscriber(const Participant& participant, const std::string& partition);
 
+// What a reader knows of a sample besides its data, in our own terms, so that no caller of
+// transport needs a Cyclone type.
+struct SampleInfo {
+  enum class Instance {
+    kAlive,      // the instance has a live writer
+    kDisposed,   // its writer disposed it (an agent that ended in order)
+    kNoWriters,  // its writers are gone (an agent that died)
+  };
+  Instance instance = Instance::kAlive;
+  bool valid_data = false;
+  int64_t source_timestamp_ns = 0;  // the writer's clock when it wrote
+  uint64_t publication_handle = 0;  // the writer, unique per writer in this participant
+  uint64_t instance_handle = 0;
+};
+inline SampleInfo ToSampleInfo(const dds_sample_info_t& i) {
+  SampleInfo out;
+  out.instance = i.instance_state == DDS_IST_ALIVE ? SampleInfo::Instance::kAlive
+                 : i.instance_state == DDS_IST_NOT_ALIVE_DISPOSED
+                     ? SampleInfo::Instance::kDisposed
+                     : SampleInfo::Instance::kNoWriters;
+  out.valid_data = i.valid_data;
+  out.source_timestamp_ns = i.source_timestamp;
+  out.publication_handle = i.publication_handle;
+  out.instance_handle = i.instance_handle;
+  return out;
+}
+
 template <typename T>
 class Writer {
  public:
@@ -196,6 +224,11 @@ class Writer {
     dds_publication_matched_status_t st;
     Check(dds_get_publication_matched_status(writer_.handle(), &st), "matched status");
     return st.current_count;
+  }
+  // Waits up to `timeout` until every matched reliable reader has acknowledged what was written
+  // (before a process ends, so that its last samples are not lost); false if it timed out.
+  bool WaitForAcks(std::chrono::nanoseconds timeout) const {
+    return dds_wait_for_acks(writer_.handle(), timeout.count()) == DDS_RETCODE_OK;
   }
   dds_entity_t handle() const { return writer_.handle(); }
 
@@ -227,8 +260,8 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  // Takes every available sample; calls f(const T* sample_or_null, const dds_sample_info_t&)
-  // for each (sample is null when the info carries no valid data, e.g. a writer went away).
+  // Takes every available sample; calls f(const T* sample_or_null, const SampleInfo&) for each
+  // (sample is null when the info carries no valid data, e.g. a writer went away).
   // Returns the number of infos handled.
   template <typename F>
   int TakeAll(F&& f) {
@@ -240,7 +273,8 @@ class Reader {
       const dds_return_t n =
           Check(dds_take(reader_.handle(), samples, infos, kBatch, kBatch), "take", topic_name_);
       for (int i = 0; i < n; ++i) {
-        f(infos[i].valid_data ? static_cast<const T*>(samples[i]) : nullptr, infos[i]);
+        f(infos[i].valid_data ? static_cast<const T*>(samples[i]) : nullptr,
+          ToSampleInfo(infos[i]));
       }
       if (n > 0) dds_return_loan(reader_.handle(), samples, n);
       total += n;
@@ -250,8 +284,8 @@ class Reader {
 
   // For an info without valid data: the key fields of the instance that was disposed or lost
   // its writers (an agent gone), or nothing.
-  std::optional<T> GoneInstanceKey(const dds_sample_info_t& info) const {
-    if (info.valid_data || info.instance_state == DDS_IST_ALIVE) return std::nullopt;
+  std::optional<T> GoneInstanceKey(const SampleInfo& info) const {
+    if (info.valid_data || info.instance == SampleInfo::Instance::kAlive) return std::nullopt;
     T key{};
     if (dds_instance_get_key(reader_.handle(), info.instance_handle, &key) != DDS_RETCODE_OK) {
       return std::nullopt;

@@ -170,14 +170,14 @@ class PerRobotSubscription {
   void AttachTo(dds::WaitSet& waitset) const {
     for (const auto& r : readers_) waitset.Attach(*r);
   }
-  // Calls f(int partition_robot, const Sample* sample_or_null, const dds_sample_info_t&,
+  // Calls f(int partition_robot, const Sample* sample_or_null, const dds::SampleInfo&,
   // const std::optional<Sample>& gone) for each sample of every partition, `gone` as
   // dds::Reader::GoneInstanceKey gives it.
   template <typename F>
   void TakeAll(F&& f) {
     for (int r = 0; r < static_cast<int>(readers_.size()); ++r) {
       Reader<Tr>& reader = *readers_[r];
-      reader.TakeAll([&](const Sample* s, const dds_sample_info_t& info) {
+      reader.TakeAll([&](const Sample* s, const dds::SampleInfo& info) {
         f(r, s, info, reader.GoneInstanceKey(info));
       });
     }

@@ -131,7 +131,7 @@ class WorldNode {
                                             {"first_tick_unix_s", first_tick_unix_s}});
     if (!stats_error.empty()) spdlog::warn("{}", stats_error);
     // Give the agents a moment to read the final frame before the writers go.
-    for (auto& w : frames_) dds_wait_for_acks(w->handle(), DDS_SECS(2));
+    for (auto& w : frames_) w->WaitForAcks(std::chrono::seconds(2));
     return kExitOk;
   }
 
@@ -162,18 +162,18 @@ class WorldNode {
   void Drain() {
     const stats::ScopedStage timed(stats::Stage::kTake);
     using Command = bioforage_msg_MotorCommand;
-    commands_.TakeAll([&](int partition, const Command* c, const dds_sample_info_t& info,
+    commands_.TakeAll([&](int partition, const Command* c, const dds::SampleInfo& info,
                           const std::optional<Command>& gone) {
       if (c != nullptr) {
         step_.OnCommand(convert::FromSample(*c), info.publication_handle, NowSeconds(), partition);
       }
       if (gone) {  // its writer is gone or disposed it
         step_.OnAgentGone(gone->robot_id, info.publication_handle,
-                          info.instance_state == DDS_IST_NOT_ALIVE_DISPOSED, partition,
+                          info.instance == dds::SampleInfo::Instance::kDisposed, partition,
                           NowSeconds());
       }
     });
-    targets_.TakeAll([&](const bioforage_msg_TargetState* t, const dds_sample_info_t&) {
+    targets_.TakeAll([&](const bioforage_msg_TargetState* t, const dds::SampleInfo&) {
       if (t != nullptr) step_.OnTarget(convert::FromSample(*t));
     });
   }

@@ -184,7 +184,7 @@ struct FaultExecutor::Impl {
 
   void DrainTelemetry() {
     if (!telemetry) return;
-    telemetry->TakeAll([&](const bioforage_msg_AgentTelemetry* t, const dds_sample_info_t&) {
+    telemetry->TakeAll([&](const bioforage_msg_AgentTelemetry* t, const dds::SampleInfo&) {
       if (t == nullptr) return;
       TelemetryMsg m = convert::FromSample(*t);
       auto& slot = latest[m.robot];

@@ -47,7 +47,7 @@ void Observer::Poll(std::chrono::milliseconds timeout) {
   Dds& d = *dds_;
   d.waitset.Wait(timeout);
   if (d.states) {
-    d.states->TakeAll([&](const bioforage_msg_WorldState* s, const dds_sample_info_t&) {
+    d.states->TakeAll([&](const bioforage_msg_WorldState* s, const dds::SampleInfo&) {
       if (s == nullptr) return;
       convert::FromSample(*s, &d.state);
       OnState(d.state);
@@ -56,13 +56,13 @@ void Observer::Poll(std::chrono::milliseconds timeout) {
   d.fresh_contacts.clear();
   d.fresh_acks.clear();
   d.fresh_rewards.clear();
-  d.contacts.TakeAll([&](const bioforage_msg_TargetContact* c, const dds_sample_info_t&) {
+  d.contacts.TakeAll([&](const bioforage_msg_TargetContact* c, const dds::SampleInfo&) {
     if (c != nullptr) d.fresh_contacts.push_back(convert::FromSample(*c));
   });
-  d.targets.TakeAll([&](const bioforage_msg_TargetState* t, const dds_sample_info_t&) {
+  d.targets.TakeAll([&](const bioforage_msg_TargetState* t, const dds::SampleInfo&) {
     if (t != nullptr) d.fresh_acks.push_back(convert::FromSample(*t));
   });
-  d.rewards.TakeAll([&](const bioforage_msg_Reward* r, const dds_sample_info_t&) {
+  d.rewards.TakeAll([&](const bioforage_msg_Reward* r, const dds::SampleInfo&) {
     if (r != nullptr) d.fresh_rewards.push_back(convert::FromSample(*r));
   });
   OnEvents(d.fresh_contacts, d.fresh_acks, d.fresh_rewards);

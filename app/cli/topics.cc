@@ -9,8 +9,6 @@
 // compares them).
 #include "transport/topics.h"
 
-#include <bioforage.h>
-
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
@@ -29,6 +27,7 @@
 #include "process/security_flags.h"
 #include "process/signals.h"
 #include "transport/dds.h"
+#include "transport/discovery.h"
 
 namespace bioforage::cli {
 namespace {
@@ -143,7 +142,7 @@ class EchoReader {
  public:
   virtual ~EchoReader() = default;
   // Takes what arrived: f(line, source timestamp) per valid sample for the robot asked.
-  virtual void Take(const std::function<void(const std::string&, dds_time_t)>& f) = 0;
+  virtual void Take(const std::function<void(const std::string&, int64_t)>& f) = 0;
 };
 
 // A reader of the topic of traits Tr (transport/topics.h) with Tr's QoS, except the partition:
@@ -157,11 +156,11 @@ class TypedEchoReader : public EchoReader {
       : topic_(p), reader_(p, topic_, ReaderQos(robot)), line_(line), robot_(robot) {
     waitset.Attach(reader_);
   }
-  void Take(const std::function<void(const std::string&, dds_time_t)>& f) override {
-    reader_.TakeAll([&](const Sample* s, const dds_sample_info_t& info) {
+  void Take(const std::function<void(const std::string&, int64_t)>& f) override {
+    reader_.TakeAll([&](const Sample* s, const dds::SampleInfo& info) {
       if (s == nullptr) return;
       const std::string text = line_(*s, robot_);
-      if (!text.empty()) f(text, info.source_timestamp);
+      if (!text.empty()) f(text, info.source_timestamp_ns);
     });
   }
 
@@ -252,55 +251,22 @@ struct Endpoints {
   std::set<std::string> partitions;
 };
 
-std::string GuidText(const dds_guid_t& g) {
-  std::string out;
-  for (unsigned char b : g.v) out += Format("%02x", b);
-  return out;
-}
-
-// Reads a built-in topic's samples (T: dds_builtintopic_endpoint_t or _participant_t); f(sample,
-// alive) for each.
-template <typename T, typename F>
-void TakeBuiltin(dds_entity_t reader, F&& f) {
-  void* samples[32] = {nullptr};
-  dds_sample_info_t infos[32];
-  for (;;) {
-    const dds_return_t n = dds::Check(dds_take(reader, samples, infos, 32, 32), "take built-in");
-    for (int i = 0; i < n; ++i) {
-      if (infos[i].valid_data) {
-        f(*static_cast<const T*>(samples[i]), infos[i].instance_state == DDS_IST_ALIVE);
-      }
-    }
-    if (n > 0) dds_return_loan(reader, samples, n);
-    if (n < 32) return;
-  }
-}
-
-void NoteEndpoint(std::map<std::string, Endpoints>* topics, const dds_builtintopic_endpoint_t& e,
-                  bool alive, bool writer) {
-  Endpoints& t = (*topics)[e.topic_name];
-  t.type = e.type_name;
-  std::set<std::string>& set = writer ? t.writers : t.readers;
-  if (!alive) {
-    set.erase(GuidText(e.key));
+void NoteEndpoint(std::map<std::string, Endpoints>* topics, const dds::DiscoveredEndpoint& e) {
+  Endpoints& t = (*topics)[e.topic];
+  t.type = e.type;
+  std::set<std::string>& set = e.writer ? t.writers : t.readers;
+  if (!e.alive) {
+    set.erase(e.guid);
     return;
   }
-  set.insert(GuidText(e.key));
-  uint32_t n = 0;
-  char** parts = nullptr;
-  if (e.qos != nullptr && dds_qget_partition(e.qos, &n, &parts) && n > 0) {
-    for (uint32_t i = 0; i < n; ++i) {
-      t.partitions.insert(parts[i]);
-      dds_free(parts[i]);
-    }
-    dds_free(parts);
-  }
+  set.insert(e.guid);
+  t.partitions.insert(e.partitions.begin(), e.partitions.end());
 }
 
 // Samples per second and latency (source timestamp to receipt, same host) of the samples written
 // since `since`: the history a transient-local writer hands a late joiner is not counted.
 struct Rate {
-  dds_time_t since = dds_time();
+  int64_t since = dds::NowNs();
   long long samples = 0;
   double latency_sum = 0, latency_max = 0;
   std::string Text(double seconds) const {
@@ -308,9 +274,9 @@ struct Rate {
     return Format("%.1f/s, latency %.2f ms (max %.2f)", samples / seconds,
                   latency_sum / samples * 1e3, latency_max * 1e3);
   }
-  void Add(dds_time_t source) {
+  void Add(int64_t source) {
     if (source < since) return;
-    const double latency_s = static_cast<double>(dds_time() - source) * 1e-9;
+    const double latency_s = static_cast<double>(dds::NowNs() - source) * 1e-9;
     ++samples;
     latency_sum += latency_s;
     latency_max = std::max(latency_max, latency_s);
@@ -325,46 +291,26 @@ dds::ParticipantOptions ObserverOptions(const NetworkFlags& net, const SecureFla
 int ListTopics(int domain, double wait_s, bool rates, const NetworkFlags& net,
                const SecureFlags& secure) {
   dds::Participant participant(domain, ObserverOptions(net, secure));
-  const dds_entity_t p = participant.handle();
-  dds::Entity pubs(
-      dds::Check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
-                 "read DCPSPublication"));
-  dds::Entity subs(
-      dds::Check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
-                 "read DCPSSubscription"));
-  dds::Entity parts(
-      dds::Check(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr),
-                 "read DCPSParticipant"));
+  dds::Discovery discovery(participant);  // this participant's own endpoints left out
   dds::WaitSet waitset(participant);
   std::vector<std::unique_ptr<EchoReader>> readers;
   std::vector<Rate> rate(Topics().size());
   if (rates) {
     for (const TopicEntry& e : Topics()) readers.push_back(e.subscribe(participant, waitset, -1));
   }
-  // Our own endpoints (the rate readers) and participant are not the run's.
-  dds_guid_t own;
-  dds::Check(dds_get_guid(p, &own), "own GUID");
   std::map<std::string, Endpoints> topics;
   std::set<std::string> participants;
   const double start = NowSeconds();
   while (NowSeconds() - start < wait_s && !StopRequested()) {
     waitset.Wait(std::chrono::milliseconds(50));
     for (size_t i = 0; i < readers.size(); ++i) {
-      readers[i]->Take([&](const std::string&, dds_time_t source) { rate[i].Add(source); });
+      readers[i]->Take([&](const std::string&, int64_t source) { rate[i].Add(source); });
     }
   }
-  auto own_endpoint = [&](const dds_builtintopic_endpoint_t& e) {
-    return std::equal(own.v, own.v + 16, e.participant_key.v);
-  };
-  TakeBuiltin<dds_builtintopic_endpoint_t>(pubs.handle(), [&](const auto& e, bool alive) {
-    if (!own_endpoint(e)) NoteEndpoint(&topics, e, alive, true);
-  });
-  TakeBuiltin<dds_builtintopic_endpoint_t>(subs.handle(), [&](const auto& e, bool alive) {
-    if (!own_endpoint(e)) NoteEndpoint(&topics, e, alive, false);
-  });
-  TakeBuiltin<dds_builtintopic_participant_t>(parts.handle(), [&](const auto& e, bool alive) {
-    if (alive && !std::equal(own.v, own.v + 16, e.key.v)) participants.insert(GuidText(e.key));
-  });
+  for (const dds::DiscoveredEndpoint& e : discovery.TakeEndpoints()) NoteEndpoint(&topics, e);
+  for (const dds::DiscoveredParticipant& p : discovery.TakeParticipants()) {
+    if (p.alive) participants.insert(p.guid);
+  }
   std::printf("domain %d: %zu participants besides this one, %zu topics\n", domain,
               participants.size(), topics.size());
   std::printf("%-25s %-16s %-30s %7s %7s  %-20s %s\n", "TOPIC", "NAME", "TYPE", "WRITERS",
@@ -417,7 +363,7 @@ int Echo(const EchoOptions& opt) {
       return kExitFailure;
     }
     waitset.Wait(std::chrono::milliseconds(100));
-    sub->Take([&](const std::string& line, dds_time_t source) {
+    sub->Take([&](const std::string& line, int64_t source) {
       if (opt.rate) {
         rate.Add(source);
       } else if (opt.count == 0 || printed < opt.count) {

@@ -26,7 +26,7 @@ int TakeUntil(Reader<T>& reader, int n, F&& on_sample) {
   const double start = NowSeconds();
   while (got < n && NowSeconds() - start < 5.0) {
     reader.Wait(milliseconds(50));
-    reader.TakeAll([&](const T* s, const dds_sample_info_t&) {
+    reader.TakeAll([&](const T* s, const dds::SampleInfo&) {
       if (s != nullptr) {
         ++got;
         on_sample(*s);
@@ -100,7 +100,7 @@ TEST(DdsTest, SensorFramePartitionsSeparateRobots) {
   EXPECT_EQ(frames, 1);
   // Nothing of robot 0 arrives later either.
   r1.Wait(milliseconds(300));
-  r1.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
+  r1.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds::SampleInfo&) {
     if (f != nullptr) ADD_FAILURE() << "agent 1 received robot " << f->robot_id << "'s frame";
   });
 }
@@ -151,8 +151,8 @@ TEST(DdsTest, DeletedWriterIsReportedGone) {
   const double start = NowSeconds();
   while (!gone && NowSeconds() - start < 5.0) {
     r.Wait(milliseconds(50));
-    r.TakeAll([&](const bioforage_msg_MotorCommand* c, const dds_sample_info_t& info) {
-      if (c == nullptr && info.instance_state != DDS_IST_ALIVE) gone = true;
+    r.TakeAll([&](const bioforage_msg_MotorCommand* c, const dds::SampleInfo& info) {
+      if (c == nullptr && info.instance != SampleInfo::Instance::kAlive) gone = true;
     });
   }
   EXPECT_TRUE(gone);

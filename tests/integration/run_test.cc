@@ -283,7 +283,7 @@ int64_t WaitForTick(int domain, int64_t at_least, double timeout_s) {
   const double start = NowSeconds();
   while (tick < at_least && NowSeconds() - start < timeout_s) {
     r.Wait(milliseconds(100));
-    r.TakeAll([&](const bioforage_msg_TargetState* s, const dds_sample_info_t&) {
+    r.TakeAll([&](const bioforage_msg_TargetState* s, const dds::SampleInfo&) {
       if (s != nullptr && s->tick > tick) tick = s->tick;
     });
   }
@@ -417,7 +417,7 @@ TEST(IntegrationRunTest, NonFiniteWheelSpeedsHoldTheRobotAndAreLogged) {
   const double begin = NowSeconds();
   while (!finished && NowSeconds() - begin < 240 && world.Running()) {
     frames.Wait(milliseconds(100));
-    frames.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
+    frames.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds::SampleInfo&) {
       if (f == nullptr) return;
       if (f->finished) finished = true;
       c.tick = f->tick;

@@ -147,7 +147,7 @@ TEST(IntegrationSecureTest, StrangersAndOtherAgentsCanNeitherReadNorMoveARobot) 
     const double start = NowSeconds();
     while (!got_frame && NowSeconds() - start < 20) {
       own.Wait(milliseconds(200));
-      own.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds_sample_info_t&) {
+      own.TakeAll([&](const bioforage_msg_SensorFrame* f, const dds::SampleInfo&) {
         if (f != nullptr && f->robot_id == 1) got_frame = true;
       });
     }
@@ -196,7 +196,7 @@ TEST(IntegrationSecureTest, StrangersAndOtherAgentsCanNeitherReadNorMoveARobot) 
     const double start = NowSeconds();
     while (!got_state && NowSeconds() - start < 20) {
       world.Wait(milliseconds(200));
-      world.TakeAll([&](const bioforage_msg_WorldState* s, const dds_sample_info_t&) {
+      world.TakeAll([&](const bioforage_msg_WorldState* s, const dds::SampleInfo&) {
         got_state = got_state || s != nullptr;
       });
     }

@@ -41,7 +41,7 @@ bool TakeOne(topics::Subscription<Tr>& reader, Msg* out) {
   bool got = false;
   while (!got && NowSeconds() - start < 10) {
     reader.Wait(std::chrono::milliseconds(100));
-    reader.TakeAll([&](const typename Tr::Sample* s, const dds_sample_info_t&) {
+    reader.TakeAll([&](const typename Tr::Sample* s, const dds::SampleInfo&) {
       if (s != nullptr && !got) {
         *out = convert::FromSample(*s);
         got = true;
@@ -92,7 +92,7 @@ TEST(IntegrationTransportTest, WorldStateAndFramesRoundTripThroughTheirTopics) {
   EXPECT_EQ(f.data.ground_colour, 2);
   int other = 0;
   agent0.TakeAll(
-      [&](const bioforage_msg_SensorFrame* p, const dds_sample_info_t&) { other += p != nullptr; });
+      [&](const bioforage_msg_SensorFrame* p, const dds::SampleInfo&) { other += p != nullptr; });
   EXPECT_EQ(other, 0);
 }
 
