@@ -29,7 +29,7 @@ file(WRITE ${_src}/app/d.cc "#include <bioforage.h>\nvoid F() { dds_write(1, 0);
 file(WRITE ${_src}/world/CMakeLists.txt "target_link_libraries(w PUBLIC CycloneDDS::ddsc)\n")
 run_layers(FALSE)
 foreach(_expect "core/b.h: #include \"world/world_step.h\"" "agent/c.cc: #include <dds/dds.h>"
-                "world/world_step.cc: #include <fstream>" "docs/x.md: \"issue 12\""
+                "world/world_step.cc: #include <fstream>" "docs/x.md: issue 12"
                 "app/d.cc: #include <bioforage.h>" "app/d.cc: dds_write(" "world/CMakeLists.txt: links ddsc")
   string(FIND "${_all}" "${_expect}" _at)
   if(_at LESS 0)
