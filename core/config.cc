@@ -444,9 +444,14 @@ void ValidateExperiment(const config::Experiment& experiment, const std::string&
   Validate(experiment, Locator(nullptr, origin));
 }
 
-std::string ExperimentToText(const config::Experiment& experiment) {
+config::Experiment WithDefaultsWritten(const config::Experiment& experiment) {
   config::Experiment full = experiment;
   FillDefaults(&full);
+  return full;
+}
+
+std::string ExperimentToText(const config::Experiment& experiment) {
+  const config::Experiment full = WithDefaultsWritten(experiment);
   std::string out;
   TextFormat::Printer printer;
   printer.PrintToString(full, &out);

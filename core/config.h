@@ -39,6 +39,10 @@ void ValidateExperiment(const config::Experiment& experiment, const std::string&
 
 // Text format of a config with every field, defaults included, so a run's folder shows all.
 std::string ExperimentToText(const config::Experiment& experiment);
+// The config with every field's default written out, as a record's header keeps it: a record
+// then says the model it ran even after a default changes (a proto2 field left unset reads as
+// whatever default the reader's build has).
+config::Experiment WithDefaultsWritten(const config::Experiment& experiment);
 
 // Reads a whole file; throws ConfigError(path, 0, ...) if it cannot.
 std::string ReadFileOrThrow(const std::string& path);

@@ -107,7 +107,7 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
   record::RecordEntry entry;
   record::Header* header = entry.mutable_header();
   header->set_format("bioforage-record/1");
-  *header->mutable_config() = config;
+  *header->mutable_config() = WithDefaultsWritten(config);
   header->set_domain(domain);
   header->set_started_utc(UtcNow());
   record_->Write(entry);

@@ -468,6 +468,23 @@ TEST(Campaign, ResumeDetection) {
   EXPECT_EQ(CheckRun(rd, run), RunState::kPartial);
   WriteRecord(pb, c.runs[1].experiment, 4, true);  // another run's record (seed 2)
   EXPECT_EQ(CheckRun(rd, run), RunState::kPartial);
+  // The same id under another model (here the noise off, as before it was the default): redone,
+  // never mixed into a campaign of the new model.
+  config::Experiment noiseless = run.experiment;
+  noiseless.mutable_brain()->set_search_turn_spread_deg(0);
+  noiseless.mutable_robot()->set_wheel_speed_noise(0);
+  WriteRecord(pb, noiseless, 4, true);
+  EXPECT_EQ(CheckRun(rd, run), RunState::kPartial);
+  config::Experiment moved = run.experiment;
+  moved.mutable_target(0)->mutable_position()->set_x(0.5);
+  WriteRecord(pb, moved, 4, true);
+  EXPECT_EQ(CheckRun(rd, run), RunState::kPartial);
+  // The defaults written out are the same model as the defaults left out.
+  config::Experiment explicit_defaults = run.experiment;
+  explicit_defaults.mutable_brain()->set_search_turn_spread_deg(
+      run.experiment.brain().search_turn_spread_deg());
+  WriteRecord(pb, explicit_defaults, 4, true);
+  EXPECT_EQ(CheckRun(rd, run), RunState::kComplete);
   // A complete record cut inside its last entry (End) is partial.
   WriteRecord(pb, run.experiment, 4, true);
   const std::string bytes = ReadFile(pb);

@@ -141,6 +141,21 @@ TEST(ConfigTest, HungerAndStallTime) {
 }
 
 // The noise fields: finite, >= 0, below a bound; off by default.
+// A record's header keeps every default written out, so that it still says which model ran once a
+// default changes (the noise was off by default before).
+TEST(ConfigTest, DefaultsWrittenOutForARecord) {
+  config::Experiment bare;  // as a program builds one (a parsed config has them written already)
+  bare.set_robots(3);
+  ASSERT_FALSE(bare.brain().has_search_turn_spread_deg());
+  const config::Experiment full = WithDefaultsWritten(bare);
+  EXPECT_TRUE(full.brain().has_search_turn_spread_deg());
+  EXPECT_EQ(full.brain().search_turn_spread_deg(), 7.5);
+  EXPECT_TRUE(full.robot().has_wheel_speed_noise());
+  EXPECT_TRUE(full.retrieval().has_leave_m());
+  EXPECT_TRUE(full.has_stall_time_s());
+  EXPECT_EQ(ExperimentToText(bare), ExperimentToText(full));
+}
+
 TEST(ConfigTest, Noise) {
   struct Row {
     const char* text;  // after kBase, from line 4
