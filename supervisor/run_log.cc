@@ -70,6 +70,25 @@ metrics::DiversityTracker StartDiversity(const config::Experiment& config) {
 
 Json OrNull(const std::optional<double>& v) { return v ? Json(*v) : Json(); }
 
+// A tick's poses into `poses` (cleared first; its robots' messages are reused).
+void SetPoses(int64_t tick, double sim_time, int active_target, int cycle,
+              const std::vector<RobotTick>& robots, record::Poses* poses) {
+  poses->Clear();
+  poses->set_tick(tick);
+  poses->set_sim_time(sim_time);
+  poses->set_active_target(active_target);
+  poses->set_cycle(cycle);
+  for (size_t r = 0; r < robots.size(); ++r) {
+    record::RobotPose* p = poses->add_robot();
+    p->set_robot_id(static_cast<int>(r));
+    p->set_x(robots[r].pose.x);
+    p->set_y(robots[r].pose.y);
+    p->set_theta(robots[r].pose.theta);
+    p->set_travelled_m(robots[r].travelled_m);
+    p->set_alive(robots[r].alive);
+  }
+}
+
 }  // namespace
 
 RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int domain,
@@ -79,6 +98,7 @@ RunLog::RunLog(const std::string& out_dir, const config::Experiment& config, int
       domain_(domain),
       options_(options),
       sequence_(SequenceColours(config)),
+      trail_(config.robots(), config.physics().control_period_s()),
       window_(config.robots(), metrics::kSolutionWindow),
       stability_(config.robots(), config.until_stable_cycles() > 0 ? config.until_stable_cycles()
                                                                    : metrics::kSolutionWindow),
@@ -140,24 +160,20 @@ RunLog::~RunLog() {
 void RunLog::OnTick(int64_t tick, double sim_time, int active_target, int cycle,
                     const std::vector<RobotTick>& robots, bool force_pose) {
   last_robots_ = robots;
-  if (replaying_ || (!force_pose && tick % config_.timing().record_pose_every() != 0)) return;
+  if (replaying_) return;
+  trail_.Add(TickRecord{tick, sim_time, active_target, cycle, &robots, force_pose});
+  if (!force_pose && tick % config_.timing().record_pose_every() != 0) return;
   // The kept entry: Clear() keeps the robots' messages for the next tick's add_robot().
-  record::Poses* poses = pose_entry_.mutable_poses();
-  poses->Clear();
-  poses->set_tick(tick);
-  poses->set_sim_time(sim_time);
-  poses->set_active_target(active_target);
-  poses->set_cycle(cycle);
-  for (size_t r = 0; r < robots.size(); ++r) {
-    record::RobotPose* p = poses->add_robot();
-    p->set_robot_id(static_cast<int>(r));
-    p->set_x(robots[r].pose.x);
-    p->set_y(robots[r].pose.y);
-    p->set_theta(robots[r].pose.theta);
-    p->set_travelled_m(robots[r].travelled_m);
-    p->set_alive(robots[r].alive);
-  }
+  SetPoses(tick, sim_time, active_target, cycle, robots, pose_entry_.mutable_poses());
   record_->Write(pose_entry_);
+}
+
+void RunLog::WriteStallPoses() {
+  record::RecordEntry entry;
+  trail_.ForEach([&](const PoseTrail::Sample& s) {
+    SetPoses(s.tick, s.sim_time, s.active_target, s.cycle, s.robots, entry.mutable_stall_poses());
+    record_->Write(entry);
+  });
 }
 
 void RunLog::OnRetrieval(const RetrievalEvent& e) {
@@ -305,6 +321,7 @@ void RunLog::Finish(const std::string& reason, int64_t ticks, double sim_time, d
 void RunLog::Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s) {
   const std::string reason = metrics::RunStatusReason(status);
   WriteReadyCycles(true);
+  if (status == metrics::RunStatus::kStalled) WriteStallPoses();
   record::RecordEntry entry;
   record::End* end = entry.mutable_end();
   end->set_cycles_completed(cycles_completed());

@@ -1,5 +1,6 @@
 // What the supervisor writes into a run's folder (see docs/outputs.md): events.csv (a row per
-// retrieval and Rw), the binary record run.pb (poses, retrievals, cycles, telemetry, streamed),
+// retrieval and Rw), the binary record run.pb (poses, retrievals, cycles, telemetry, streamed;
+// a stalled run's last minute of poses at its end),
 // cycles.jsonl (a JSON line per Rw with the running measures after it) and summary.json (a small
 // document: totals, the latest measures, the solution, the names of the per-cycle files). Rows
 // and entries are flushed as they happen; the summary is rewritten atomically at the start, at
@@ -22,6 +23,7 @@
 #include "core/proto/config.pb.h"
 #include "core/record_io.h"
 #include "core/types.h"
+#include "supervisor/pose_trail.h"
 #include "supervisor/run_record.h"
 #include "supervisor/sequencer.h"
 
@@ -52,14 +54,15 @@ class RunLog {
   RunLog& operator=(const RunLog&) = delete;
 
   // Ground truth at one tick (poses are recorded every timing.record_pose_every ticks, and at
-  // every retrieval and Rw).
+  // every retrieval and Rw; the last minute's are kept for a stalled run's end, PoseTrail).
   void OnTick(int64_t tick, double sim_time, int active_target, int cycle,
               const std::vector<RobotTick>& robots, bool force_pose = false);
   void OnRetrieval(const RetrievalEvent& event);
   void OnRw(const RwEvent& event);
   void OnTelemetry(const TelemetryEntry& telemetry);
   void OnLiveness(int64_t tick, int robot, bool alive);
-  // Writes the cycles still waiting for telemetry, ends the record and writes the final summary.
+  // Writes the cycles still waiting for telemetry, ends the record and writes the final summary;
+  // a stalled run's record gets the poses of its last minute (stall_poses) before its End.
   // `reason` is a metrics::RunStatus spelling ("cycles done", "max sim time", "interrupted",
   // "world gone"); throws std::invalid_argument for any other.
   void Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s);
@@ -93,6 +96,8 @@ class RunLog {
   // Resuming: replays the record's entries through the handlers, writing nothing
   // (run_log_resume.cc).
   void LoadRecord(const std::string& path);
+  // A stalled run's end: the trail's poses as stall_poses entries.
+  void WriteStallPoses();
   // Writes the lines of the pending cycles that are ready (all of them if `all`).
   void WriteReadyCycles(bool all);
   Json RobotJson(int robot, const metrics::Solution& solution,
@@ -109,6 +114,7 @@ class RunLog {
   std::FILE* cycles_ = nullptr;
   std::unique_ptr<RecordWriter> record_;
   record::RecordEntry pose_entry_;  // OnTick's entry, kept (no allocation per recorded tick)
+  PoseTrail trail_;                 // the last minute's poses, for a stalled run's end
   int cycles_completed_ = 0;
   metrics::CycleWindow window_;          // the last kSolutionWindow cycles: solution, S(w)
   metrics::RwTimeMedians rw_times_;      // the first 10 and the last 30 Rw times: their medians

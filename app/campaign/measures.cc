@@ -64,6 +64,8 @@ void AddDiversity(const RunRecord& record, RunMetrics* m) {
   m->has_telemetry = d.has_telemetry;
   m->learned_entropy =
       metrics::SocialEntropy(metrics::ActiveSets(colours, d.last, c.brain().i_ina()));
+  m->learned_colours = std::move(colours);
+  m->learned_thresholds = d.last;
 }
 
 }  // namespace

@@ -39,6 +39,10 @@ struct RunMetrics {
   int caste_diversity_rise = -1;
   double solution_entropy = 0.0;  // SocialEntropy(solution)
   double learned_entropy = 0.0;   // SocialEntropy of the final active sets
+  // Each robot's colours and its g_a V_th for each after the last Rw (its last telemetry,
+  // carried forward; vth_initial for every target before any): the final active sets' source.
+  std::vector<std::vector<int>> learned_colours;
+  metrics::Thresholds learned_thresholds;
   bool has_telemetry = false;
   std::vector<double> rw_times;  // the Rw time (s) of each completed cycle, in order
   double rw_time_first = 0.0;    // mean Rw time (s) over the first early_window cycles

@@ -71,6 +71,9 @@ void AddEntry(const record::RecordEntry& entry, RunRecord* rec, RawRecord* raw) 
           metrics::ParseRunStatus(entry.end().reason()).value_or(metrics::RunStatus::kFailed);
       rec->wall_time_s = entry.end().wall_time_s();
       break;
+    case record::RecordEntry::kStallPoses:
+      rec->stall_poses.push_back(entry.stall_poses());
+      break;
     default:
       break;
   }
@@ -114,6 +117,7 @@ bool CompactRecord(const std::string& path) {
   bool dropped = false;
   const bool whole = ReadRecord(path, [&](const record::RecordEntry& entry) {
     const auto kind = entry.entry_case();
+    // A stalled run's stall_poses stay: they are how its stall is diagnosed.
     if (kind == record::RecordEntry::kPoses || kind == record::RecordEntry::kRetrieval) {
       dropped = true;
     } else {

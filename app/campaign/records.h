@@ -9,6 +9,7 @@
 #include "app/campaign/spec.h"
 #include "core/metrics.h"
 #include "core/proto/config.pb.h"
+#include "core/proto/record.pb.h"
 
 namespace bioforage::campaign {
 
@@ -33,6 +34,8 @@ struct RunRecord {
   int cycles_completed = 0;
   metrics::RunStatus end_status = metrics::RunStatus::kFailed;  // End.reason (kFailed: unknown)
   double wall_time_s = 0.0;
+  // A stalled run's poses of its last minute, oldest first (record.proto stall_poses).
+  std::vector<record::Poses> stall_poses;
   bool truncated = false;  // the file ended inside an entry
 };
 
@@ -43,7 +46,8 @@ RunRecord ReadRunRecord(const std::string& path);
 bool IsComplete(const RunRecord& record);
 
 // Rewrites the complete record at `path` without its pose and retrieval entries (what
-// Spec.compact_records drops; everything ReadRunRecord reads stays, in order), through a temporary
+// Spec.compact_records drops; everything ReadRunRecord reads stays, in order, a stalled run's
+// stall_poses included), through a temporary
 // file renamed over it. Returns false, leaving the file alone, if it has no such entries already.
 // Throws std::runtime_error if it cannot be read or written.
 bool CompactRecord(const std::string& path);

@@ -75,8 +75,8 @@ int RecordMain(int argc, char** argv) {
   std::string only;
   app.add_option("RECORD", path, "The run record, DIR/run.pb")->required()->type_name("FILE");
   app.add_option("--only", only, "Print only the entries of this kind; default: every entry")
-      ->check(flags::IsMember(
-          {"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
+      ->check(flags::IsMember({"header", "poses", "retrieval", "cycle", "telemetry", "liveness",
+                               "end", "fault", "stall_poses"}))
       ->type_name("KIND");
   app.footer(
       "Exit codes: 0 read (a truncated or corrupt stretch, or an entry of an unknown kind, is "

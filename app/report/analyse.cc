@@ -81,7 +81,10 @@ void CollectFolder(const fs::path& runs_dir, std::set<std::string>* seen, Report
       continue;
     }
     if (m.cycles < m.cycles_requested) ++input->stopped_by_time;
-    input->runs.push_back({id, run_dir.string(), std::move(m), VariantOf(run_dir, input)});
+    std::optional<StallDiagnosis> stall;
+    if (rec.end_status == metrics::RunStatus::kStalled) stall = DiagnoseStall(rec, m);
+    input->runs.push_back(
+        {id, run_dir.string(), std::move(m), VariantOf(run_dir, input), std::move(stall)});
   }
 }
 

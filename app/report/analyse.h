@@ -4,10 +4,12 @@
 #define BIOFORAGE_APP_REPORT_ANALYSE_H_
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "app/campaign/measures.h"
+#include "app/report/stall_diagnosis.h"
 #include "core/metrics.h"
 
 namespace bioforage::report {
@@ -22,6 +24,8 @@ struct ReportRun {
   // The campaign's variant axis (core/proto/campaign.proto, Variant) from the run folder's
   // axes.json: "" for the plain run or a folder without one.
   std::string variant;
+  // A run the stall detector ended: why, from its record (app/report/stall_diagnosis.h).
+  std::optional<StallDiagnosis> stall;
 };
 
 struct ReportInput {

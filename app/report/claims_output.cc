@@ -7,6 +7,7 @@
 #include "app/report/claims.h"
 #include "app/report/claims_rules.h"
 #include "app/report/markdown.h"
+#include "app/report/stalls.h"
 
 namespace bioforage::report {
 namespace {
@@ -121,6 +122,7 @@ std::string ClaimsJson(const std::vector<Claim>& claims, const ReportInput& inpu
   js["format"] = "bioforage-claims/2";
   js["runs"] = input.runs.size();
   js["ended_early"] = input.stopped_by_time;
+  js["stalled"] = StallsJson(input);  // each run the stall detector ended, with its cause
   int unspecialised = 0;
   for (const ReportRun& r : input.runs) unspecialised += claims::Unspecialised(r.metrics);
   js["unspecialised"] = unspecialised;

@@ -15,6 +15,7 @@
 #include "app/report/plots.h"
 #include "app/report/report_json.h"
 #include "app/report/run_report.h"
+#include "app/report/stalls.h"
 #include "core/config.h"
 #include "core/exit_codes.h"
 #include "core/util/atomic_file.h"
@@ -126,6 +127,7 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
                         report::ClaimsJson(claims, input, paper));
     const std::string md = report::ReportMarkdown(input, plots, plot_error) +
                            "## The paper's claims, computed\n\n" + claims_md +
+                           report::StallsMarkdown(input) +
                            report::FaultsSection(input, python, data_dir, out_dir);
     WriteFileAtomically(report, md);
     report::WriteHtmlReport(md, "Campaign report" + (input.title.empty() ? "" : ": " + input.title),

@@ -16,6 +16,7 @@
 #include "app/report/html.h"
 #include "app/report/markdown.h"
 #include "app/report/plots.h"
+#include "app/report/stall_diagnosis.h"
 #include "app/report/stats.h"
 #include "core/colours.h"
 #include "core/config.h"
@@ -233,13 +234,18 @@ std::string RunMarkdown(const RunInput& in, const std::vector<std::string>& pict
        << "** over the last " << m.window << " cycles (a robot keeps a colour it retrieved in at "
        << "least 20 % of them)";
     if (!m.specialisation.empty()) {
-      md << "; specialisation S(w) of the " << m.window << " cycles before them = "
-         << Num(m.specialisation.back(), 2) << " by whole cycles, "
+      md << "; specialisation S(w) of the " << m.window
+         << " cycles before them = " << Num(m.specialisation.back(), 2) << " by whole cycles, "
          << Num(m.specialisation_retrievals.back(), 2) << " by single retrievals";
     }
     md << ".\n\n";
   }
   if (const std::string e = Emergence(in.summary); !e.empty()) md << e << "\n\n";
+  if (in.record.end_status == metrics::RunStatus::kStalled) {
+    md << "## Stalled\n\nThe stall detector ended the run (no Rw for " << Num(c.stall_time_s(), 0)
+       << " s). What its record shows (app/report/stall_diagnosis.h): "
+       << report::DiagnoseStall(in.record, m).text << ".\n\n";
+  }
   ThresholdTable(in, &md);
   md << image("thresholds.png", "Each robot's g_a V_th per colour against the Rw cycle");
   RwTable(in, &md);

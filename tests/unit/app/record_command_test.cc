@@ -43,8 +43,8 @@ TEST(RecordCommandTest, AnEmptyOrUnknownEntryIsSkippedWithAWarning) {
   const std::string path = dir.path() + "/run.pb";
   record::RecordEntry cycle;
   cycle.mutable_cycle()->set_cycle(1);
-  // Field 9, length-delimited: a kind of a newer release.
-  for (const std::string& payload : {std::string(), std::string("\x4a\x02hi", 4)}) {
+  // Field 15, length-delimited: a kind of a newer release.
+  for (const std::string& payload : {std::string(), std::string("\x7a\x02hi", 4)}) {
     testing::WriteFile(path, HeaderFrame() + testing::RecordFrame(payload) + FrameEntry(cycle));
     const Result r = Record(path);
     EXPECT_EQ(r.code, kExitOk) << r.err;

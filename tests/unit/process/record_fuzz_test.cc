@@ -63,7 +63,7 @@ std::string RandomBytes(std::mt19937_64& rng, size_t n) {
 
 // An entry of a kind this build does not know: a length-delimited field past the oneof's.
 std::string UnknownPayload(std::mt19937_64& rng) {
-  const uint64_t field = 9 + rng() % 200;
+  const uint64_t field = 10 + rng() % 200;  // above the last kind (stall_poses = 9)
   const std::string body = RandomBytes(rng, rng() % 32);
   return Varint((field << 3) | 2) + Varint(body.size()) + body;
 }
