@@ -77,6 +77,8 @@ void AddDiversity(const RunRecord& record, RunMetrics* m) {
       m->first_below_ina = static_cast<int>(k) + 1;
     }
   }
+  m->learned_colours = std::move(colours);
+  m->learned_thresholds = d.last;
 }
 
 }  // namespace

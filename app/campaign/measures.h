@@ -40,6 +40,10 @@ struct RunMetrics {
   int caste_diversity_rise = -1;
   double solution_entropy = 0.0;  // SocialEntropy(solution)
   double learned_entropy = 0.0;   // SocialEntropy of the final active sets
+  // Each robot's colours and its g_a V_th for each after the last Rw (its last telemetry,
+  // carried forward; vth_initial for every target before any): the final active sets' source.
+  std::vector<std::vector<int>> learned_colours;
+  metrics::Thresholds learned_thresholds;
   bool has_telemetry = false;
   // Why the first window's S(w) sits where it does: the lowest threshold of any robot and colour
   // after Rw `window` (NaN without telemetry), and the first Rw after which some threshold is

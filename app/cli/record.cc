@@ -96,8 +96,8 @@ int RecordMain(int argc, char** argv) {
   app.add_option("RECORD", path, "The run record, DIR/run.pb")->required()->type_name("FILE");
   flags::Option* only_opt =
       app.add_option("--only", only, "Print only the entries of this kind; default: every entry")
-          ->check(flags::IsMember(
-              {"header", "poses", "retrieval", "cycle", "telemetry", "liveness", "end", "fault"}))
+          ->check(flags::IsMember({"header", "poses", "retrieval", "cycle", "telemetry", "liveness",
+                                   "end", "fault", "stall_poses"}))
           ->type_name("KIND");
   app.add_option("--mcap", mcap,
                  "Write the record as an MCAP file for Foxglove (scene, poses, camera frames, "

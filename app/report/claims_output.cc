@@ -7,6 +7,7 @@
 #include "app/report/claims.h"
 #include "app/report/claims_rules.h"
 #include "app/report/markdown.h"
+#include "app/report/stalls.h"
 
 namespace bioforage::report {
 namespace {
@@ -163,6 +164,7 @@ std::string ClaimsJson(const std::vector<Claim>& claims, const ReportInput& inpu
   const ReportInput plain = PlainRuns(input);
   js["runs"] = plain.runs.size();
   js["ended_early"] = plain.stopped_by_time;
+  js["stalled"] = StallsJson(input);  // each run the stall detector ended (any reading), its cause
   int unspecialised = 0;
   for (const ReportRun& r : plain.runs) unspecialised += claims::Unspecialised(r.metrics);
   js["unspecialised"] = unspecialised;
