@@ -164,13 +164,23 @@ ReportInput PlainRuns(const ReportInput& input) {
   return plain && other ? UnderReading(input, "variant", "") : input;
 }
 
+namespace {
+
+// The runs a reading judges: a variant over its own runs (any LTM reading), an LTM reading over
+// the plain runs only (`plain` is PlainRuns(input)).
+ReportInput RunsOfReading(const ReportInput& input, const ReportInput& plain,
+                          const std::string& axis, const std::string& value) {
+  return UnderReading(axis == "variant" ? input : plain, axis, value);
+}
+
+}  // namespace
+
 std::vector<ReadingRuns> CountReadingRuns(const ReportInput& input) {
   std::vector<ReadingRuns> out;
   const ReportInput plain = PlainRuns(input);
   for (const ReadingAxis& axis : ReadingAxes(input)) {
     for (const std::string& value : axis.values) {
-      const ReportInput under =
-          UnderReading(axis.axis == "variant" ? input : plain, axis.axis, value);
+      const ReportInput under = RunsOfReading(input, plain, axis.axis, value);
       out.push_back({axis.axis, value, static_cast<int>(under.runs.size()), under.stopped_by_time});
     }
   }
@@ -182,9 +192,8 @@ std::vector<Claim> EvaluateClaims(const ReportInput& input) {
   std::vector<Claim> out = EvaluateClaimsOnce(plain);
   for (const ReadingAxis& axis : ReadingAxes(input)) {
     for (const std::string& value : axis.values) {
-      // A variant over its own runs; an LTM reading over the plain runs only.
-      const std::vector<Claim> under = EvaluateClaimsOnce(
-          UnderReading(axis.axis == "variant" ? input : plain, axis.axis, value));
+      const std::vector<Claim> under =
+          EvaluateClaimsOnce(RunsOfReading(input, plain, axis.axis, value));
       std::map<std::string, const Claim*> by_id;
       for (const Claim& c : under) by_id[c.id] = &c;
       for (Claim& c : out) {
