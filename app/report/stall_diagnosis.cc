@@ -8,6 +8,7 @@
 
 #include "app/campaign/format.h"
 #include "core/arena.h"
+#include "core/camera_view.h"
 #include "core/colours.h"
 
 namespace bioforage::report {
@@ -97,6 +98,8 @@ struct Facts {
   double threshold = 0.0;
   Point at;               // its centre at the last sample
   double disc_m = 0.0;    // from there to the active disc's centre
+  double edge_m = 0.0;    // from there to the active disc's nearest edge (0 on the disc)
+  double near_m = 0.0;    // the nearest floor its camera sees, ahead of its centre
   double spread_m = 0.0;  // the farthest it was from `at` over the samples
   double turned_deg = 0.0;
   double blocked = 0.0;  // share of the samples whose sight line another robot's body crosses
@@ -105,7 +108,9 @@ struct Facts {
   double wall_gap_m = std::numeric_limits<double>::infinity();
 
   bool Turning() const { return spread_m <= kOnTheSpotM && turned_deg >= kTurningDeg; }
-  bool Occluded() const { return Turning() && blocked >= kBlockedShare; }
+  // Searching (turning), wherever it went in short spells of a clear view.
+  bool Occluded() const { return turned_deg >= kTurningDeg && blocked >= kBlockedShare; }
+  bool Blind() const { return Turning() && edge_m < near_m; }
   bool Pinned() const {
     return spread_m <= kStillM && turned_deg < kTurningDeg && wall_gap_m <= kWallGapM;
   }
@@ -137,6 +142,7 @@ Facts FactsOf(const RunRecord& rec, int robot, double threshold, const config::T
   Facts f;
   f.robot = robot;
   f.threshold = threshold;
+  f.near_m = NearestFloorSeenM(c);
   Motion(rec.stall_poses, robot, &f.spread_m, &f.turned_deg);
   std::map<int, int> crossings;  // robot -> samples in which it crosses the sight line
   int blocked = 0;
@@ -169,6 +175,7 @@ Facts FactsOf(const RunRecord& rec, int robot, double threshold, const config::T
   if (const record::RobotPose* end = PoseOf(rec.stall_poses.back(), robot)) {
     f.at = {end->x(), end->y()};
     f.disc_m = std::hypot(disc.x - end->x(), disc.y - end->y());
+    f.edge_m = std::max(0.0, f.disc_m - target.radius_m());
     f.wall_gap_m = WallGap(*end, body, ArenaWallFaces(c.arena()));
   }
   return f;
@@ -208,10 +215,21 @@ std::string Clause(const Facts& f, size_t attracted, const std::string& colour,
   const std::string who = Who(f, attracted, colour);
   const std::string from_disc = Num(f.disc_m, 2) + " m from the disc";
   if (f.Occluded()) {
+    const std::string where = f.spread_m <= kOnTheSpotM ? " turns on the spot at "
+                                                        : " searches, its sight clear only in "
+                                                          "spells, at ";
+    return who + where + Where(f.at) + " (within " + Num(f.spread_m, 2) + " m), " + from_disc +
+           "; robot " + std::to_string(f.occluder) + " stands on its line of sight in " +
+           Num(100 * f.blocked, 0) + " % of the last " + span + " s (moving at most " +
+           Num(f.occluder_spread_m, 2) + " m)";
+  }
+  if (f.Blind()) {
+    const std::string on = f.edge_m > 0 ? Num(f.edge_m, 2) + " m from the disc's edge"
+                                        : "on the disc, " + Num(f.disc_m, 2) + " m from its centre";
     return who + " turns on the spot at " + Where(f.at) + " (within " + Num(f.spread_m, 2) +
-           " m), " + from_disc + "; robot " + std::to_string(f.occluder) +
-           " stands on its line of sight in " + Num(100 * f.blocked, 0) + " % of the last " + span +
-           " s (moving at most " + Num(f.occluder_spread_m, 2) + " m)";
+           " m), " + on + ": its camera sees the floor only " + Num(f.near_m, 2) +
+           " m or more ahead of its centre, so the disc stays out of view (line of sight crossed " +
+           "in " + Num(100 * f.blocked, 0) + " % of the last " + span + " s)";
   }
   if (f.Pinned()) {
     return who + " stands against a wall at " + Where(f.at) + " (a corner " + Num(f.wall_gap_m, 3) +
@@ -222,6 +240,20 @@ std::string Clause(const Facts& f, size_t attracted, const std::string& colour,
          " m and turned " + Num(f.turned_deg, 0) + " deg in the last " + span +
          " s; its line of sight was crossed by another robot in " + Num(100 * f.blocked, 0) +
          " % of it";
+}
+
+// Every attracted robot occluded: occlusion; each occluded or in the blind spot, one at least
+// blind: blind spot; each occluded, blind or pinned, one at least pinned: pinned.
+StallDiagnosis::Cause CauseOf(const std::vector<Facts>& facts) {
+  const auto all = [&](auto pred) { return std::all_of(facts.begin(), facts.end(), pred); };
+  if (all([](const Facts& f) { return f.Occluded(); })) return StallDiagnosis::Cause::kOcclusion;
+  if (all([](const Facts& f) { return f.Occluded() || f.Blind(); })) {
+    return StallDiagnosis::Cause::kBlind;
+  }
+  if (all([](const Facts& f) { return f.Occluded() || f.Blind() || f.Pinned(); })) {
+    return StallDiagnosis::Cause::kPinned;
+  }
+  return StallDiagnosis::Cause::kUndiagnosed;
 }
 
 // Without poses: what the thresholds alone say (the colours no robot is attracted to).
@@ -247,6 +279,8 @@ std::string CauseName(StallDiagnosis::Cause cause) {
       return "occlusion";
     case StallDiagnosis::Cause::kUnattracted:
       return "unattracted";
+    case StallDiagnosis::Cause::kBlind:
+      return "blind spot";
     case StallDiagnosis::Cause::kPinned:
       return "pinned";
     case StallDiagnosis::Cause::kUndiagnosed:
@@ -293,16 +327,11 @@ StallDiagnosis DiagnoseStall(const RunRecord& rec, const RunMetrics& m) {
              below + ")";
     return d;
   }
-  const bool occluded =
-      std::all_of(facts.begin(), facts.end(), [](const Facts& f) { return f.Occluded(); });
-  const bool stuck = std::all_of(facts.begin(), facts.end(),
-                                 [](const Facts& f) { return f.Occluded() || f.Pinned(); });
-  d.cause = occluded ? StallDiagnosis::Cause::kOcclusion
-            : stuck  ? StallDiagnosis::Cause::kPinned
-                     : StallDiagnosis::Cause::kUndiagnosed;
-  if (occluded) d.occluder = facts.front().occluder;
+  d.cause = CauseOf(facts);
+  if (d.cause == StallDiagnosis::Cause::kOcclusion) d.occluder = facts.front().occluder;
   const std::string span = Num(last.sim_time() - rec.stall_poses.front().sim_time(), 0);
-  d.text = occluded ? "occlusion: " : stuck ? "pinned against a wall: " : "undiagnosed: ";
+  d.text = d.cause == StallDiagnosis::Cause::kPinned ? "pinned against a wall: "
+                                                     : CauseName(d.cause) + ": ";
   for (size_t i = 0; i < facts.size(); ++i) {
     d.text += (i ? "; " : "") + Clause(facts[i], facts.size(), colour, span);
   }

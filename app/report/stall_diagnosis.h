@@ -6,11 +6,15 @@
 //
 // - unattracted: no live robot is attracted by the active colour (every live robot's
 //   g_a V_th < I_ina for it), so nobody looks for it.
-// - occlusion: every robot the active colour attracts searches about one spot (its centre
-//   within kOnTheSpotM of where it ends, kTurningDeg or more of turning), and the segment from
-//   its centre to the active disc's centre crosses another robot's body (length x width of
-//   config.robot, at its pose) in at least kBlockedShare of the samples: it never sees the disc.
-// - pinned: every attracted robot is occluded as above or pinned: it neither moves nor turns
+// - occlusion: every robot the active colour attracts searches (kTurningDeg or more of turning),
+//   and the segment from its centre to the active disc's centre crosses another robot's body
+//   (length x width of config.robot, at its pose) in at least kBlockedShare of the samples: it
+//   never sees the disc, or only in spells too short to reach it.
+// - blind spot: every attracted robot is occluded as above or turns about one spot (its centre
+//   within kOnTheSpotM of where it ends) closer to the disc's edge than the nearest floor its
+//   camera sees (core/camera_view.h): the disc beside it never enters its view; one at least is
+//   blind. (Under the enter rule, a robot standing on or beside a disc it has not entered.)
+// - pinned: every attracted robot is occluded, blind or pinned: it neither moves nor turns
 //   (within kStillM and under kTurningDeg) with a corner of its body within kWallGapM of a wall;
 //   at least one is pinned.
 // - undiagnosed: anything else, or a record without the poses; the text gives the facts.
@@ -34,7 +38,7 @@ inline constexpr double kBlockedShare = 0.5;  // share of the samples with the s
 inline constexpr double kWallGapM = 0.02;     // m between a body corner and a wall: touching
 
 struct StallDiagnosis {
-  enum class Cause { kOcclusion, kUnattracted, kPinned, kUndiagnosed };
+  enum class Cause { kOcclusion, kUnattracted, kBlind, kPinned, kUndiagnosed };
   Cause cause = Cause::kUndiagnosed;
   int cycles = 0;              // the Rw the run reached
   std::string active;          // the active colour's letter at the end, "" if unknown
@@ -43,7 +47,7 @@ struct StallDiagnosis {
   std::string text;            // the cause with its facts, one sentence
 };
 
-// "occlusion", "unattracted", "pinned", "undiagnosed".
+// "occlusion", "unattracted", "blind spot", "pinned", "undiagnosed".
 std::string CauseName(StallDiagnosis::Cause cause);
 
 // The cause of a stalled run's stall. `metrics` is AnalyseRun(record) (its learned thresholds).

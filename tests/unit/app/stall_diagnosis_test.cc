@@ -1,7 +1,7 @@
 // The cause of a stalled run, named from synthetic records whose scene is known: the occlusion
-// trap, no robot attracted, a robot pinned against a wall, and what is left undiagnosed (also a
-// record without the poses of its last minute); compaction keeps those poses; the report lists
-// every stalled run with its cause.
+// trap, the blind spot beside a disc, no robot attracted, a robot pinned against a wall, and what
+// is left undiagnosed (also a record without the poses of its last minute); compaction keeps
+// those poses; the report lists every stalled run with its cause.
 #include "app/report/stall_diagnosis.h"
 
 #include <gtest/gtest.h>
@@ -158,6 +158,66 @@ TEST(StallDiagnosisTest, ASpecialistDriftingWithinABodyLengthBehindTheIdleRobotI
   EXPECT_EQ(d.cause, Cause::kOcclusion) << d.text;
   EXPECT_NE(d.text.find("(within 0.20 m), 1.54 m from the disc; robot 0 stands"), std::string::npos)
       << d.text;
+}
+
+// Blocked by one idle robot, then by another after a move in a spell of clear view: still the
+// trap, although the specialist went farther than a body length.
+TEST(StallDiagnosisTest, ASpecialistBlockedAgainAfterAMoveIsStillOccluded) {
+  Scene s;
+  s.pose = [](int robot, int i) {
+    const Pose start{0.5, 0.0};
+    const Pose moved = Towards(start, 0.6);
+    const Pose self = i < kSamples / 2 ? start : moved;
+    if (robot == 2) return Pose{self.x, self.y, 0.2 * i};
+    if (robot == (i < kSamples / 2 ? 0 : 1)) {
+      const Pose q = Towards(self, 0.4);
+      return Pose{q.x, q.y, 0.2 * i};
+    }
+    return Pose{-1.0, -0.6 + 0.3 * robot, 0.2 * i};
+  };
+  const StallDiagnosis d = Diagnose(s);
+  EXPECT_EQ(d.cause, Cause::kOcclusion) << d.text;
+  EXPECT_NE(d.text.find("searches, its sight clear only in spells, at"), std::string::npos)
+      << d.text;
+  EXPECT_NE(d.text.find("(within 0.60 m)"), std::string::npos) << d.text;
+}
+
+// Under the enter rule: a specialist that stopped beside the disc turns on the spot, and the
+// floor within 0.29 m ahead of its centre never enters its camera's view.
+TEST(StallDiagnosisTest, ASpecialistTurningBesideTheDiscIsInTheBlindSpot) {
+  Scene s;
+  s.pose = [](int robot, int i) {
+    if (robot == 2) return Pose{kYellow.x + 0.2, kYellow.y, 0.2 * i};  // 0.05 m from the edge
+    return Pose{-1.0 + 0.3 * robot, -0.6, 0.2 * i};
+  };
+  const StallDiagnosis d = Diagnose(s);
+  EXPECT_EQ(d.cause, Cause::kBlind) << d.text;
+  EXPECT_EQ(CauseName(d.cause), "blind spot");
+  EXPECT_NE(d.text.find("blind spot: robot 2, the only robot attracted by yellow (Y) (threshold "
+                        "19.1), turns on the spot at (-0.44, 0.71) (within 0.00 m), 0.05 m from "
+                        "the disc's edge: its camera sees the floor only 0.29 m or more ahead"),
+            std::string::npos)
+      << d.text;
+  s.pose = [](int robot, int i) {  // on the disc (under the enter rule it is not retrieved so)
+    if (robot == 2) return Pose{kYellow.x + 0.04, kYellow.y, 0.2 * i};
+    return Pose{-1.0 + 0.3 * robot, -0.6, 0.2 * i};
+  };
+  const StallDiagnosis on = Diagnose(s);
+  EXPECT_EQ(on.cause, Cause::kBlind) << on.text;
+  EXPECT_NE(on.text.find("(within 0.00 m), on the disc, 0.04 m from its centre: its camera sees"),
+            std::string::npos)
+      << on.text;
+}
+
+// Farther from the disc than the camera's nearest floor, a robot turning in the open with
+// nothing on its line of sight is not in the blind spot.
+TEST(StallDiagnosisTest, ASpecialistTurningInTheOpenIsNotBlind) {
+  Scene s;
+  s.pose = [](int robot, int i) {
+    if (robot == 2) return Pose{kYellow.x + 0.6, kYellow.y, 0.2 * i};  // 0.45 m from the edge
+    return Pose{-1.0 + 0.3 * robot, -0.6, 0.2 * i};
+  };
+  EXPECT_EQ(Diagnose(s).cause, Cause::kUndiagnosed);
 }
 
 TEST(StallDiagnosisTest, NoLiveRobotAttractedByTheActiveColour) {

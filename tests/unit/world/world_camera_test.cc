@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/camera_view.h"
 #include "core/colours.h"
 #include "core/config.h"
 #include "tests/util/test_util.h"
@@ -91,6 +92,26 @@ TEST(WorldCameraTest, TheActiveTargetAppearsInTheExpectedThird) {
     EXPECT_GT(v, kH / 2.0 - kW / 2.0 * std::tan(20 * kPi / 180));
     EXPECT_LT(v, kH);
   }
+}
+
+// The nearest floor the camera sees (core/camera_view.h, used by the stall diagnosis) is the
+// floor point the camera projects onto the image's lower edge, for the default camera and for a
+// higher, steeper one.
+TEST(WorldCameraTest, TheNearestFloorSeenLiesOnTheImagesLowerEdge) {
+  for (const auto& [height_m, tilt_deg] : {std::pair{0.15, 20.0}, std::pair{0.3, 35.0}}) {
+    config::Experiment cfg = Scene({{0.0, 0.0, 0.0}});
+    cfg.mutable_sensors()->set_camera_height_m(height_m);
+    cfg.mutable_sensors()->set_camera_tilt_deg(tilt_deg);
+    const Camera camera(cfg);
+    const double near = NearestFloorSeenM(cfg);
+    double u = 0, v = 0;
+    ASSERT_TRUE(camera.Project({0.0, 0.0, 0.0}, near, 0.0, 0.0, &u, &v));
+    EXPECT_NEAR(v, kH, 1e-9) << height_m;
+    EXPECT_NEAR(u, kW / 2.0, 1e-9) << height_m;
+    ASSERT_TRUE(camera.Project({0.0, 0.0, 0.0}, near + 0.01, 0.0, 0.0, &u, &v));
+    EXPECT_LT(v, kH) << height_m;  // a little farther: in the image
+  }
+  EXPECT_NEAR(NearestFloorSeenM(DefaultExperiment()), 0.2920, 1e-4);
 }
 
 TEST(WorldCameraTest, AFarTargetStillCoversPixels) {
