@@ -42,15 +42,6 @@ def finite(values):
     return [v for v in values if v is not None and np.isfinite(v)]
 
 
-def mean_sem(values):
-    v = np.array(finite(values), dtype=float)
-    if v.size == 0:
-        return np.nan, 0.0
-    if v.size == 1:
-        return float(v[0]), 0.0
-    return float(v.mean()), float(v.std(ddof=1) / np.sqrt(v.size))
-
-
 def memory_label(memory):
     return memory.replace("alpha", "α")
 
@@ -84,7 +75,9 @@ def fig3(data, out_dir):
             means, sems = [], []
             for c in classes:
                 g = groups_with(data, arena_class=c, robots=r, memory=a)
-                m, s = mean_sem(g[0][key]) if g else (np.nan, 0.0)
+                # The mean and SEM the report computed (report.json; its markdown table's).
+                m = g[0][key + "_mean"] if g else None
+                m, s = (np.nan, 0.0) if m is None else (m, g[0][key + "_sem"])
                 means.append(m)
                 sems.append(s)
                 any_data = any_data or np.isfinite(m)

@@ -83,6 +83,16 @@ Json Group(const std::string& cls, int robots, const Memory& memory, const Runs&
   }
   g["space_improvement"] = space;
   g["rw_improvement"] = rw;
+  // Fig. 3's bars: mean +- SEM over the runs, the markdown table's numbers (MeanSem).
+  const auto bar = [&](const std::string& key, double RunMetrics::*first,
+                       double RunMetrics::*last) {
+    const Stat st =
+        Describe(Values(runs, [&](const RunMetrics& m) { return Improvement(m.*first, m.*last); }));
+    g[key + "_mean"] = st.mean;  // NaN (no runs) is written as null
+    g[key + "_sem"] = std::isfinite(st.sem) ? st.sem : 0.0;
+  };
+  bar("space_improvement", &RunMetrics::space_first, &RunMetrics::space_last);
+  bar("rw_improvement", &RunMetrics::rw_time_first, &RunMetrics::rw_time_last);
   AddSpecialisation(runs, &g);
   AddDiversity(runs, &g);
   g["rise"] = rise;
