@@ -116,8 +116,8 @@ std::string PaperTable(const std::vector<PaperComparison>& paper) {
            WithInterval(p.difference, precision)});
   }
   return "### The paper's numbers beside ours\n\nEach number the paper prints or fixes in words "
-         "(configs/paper_values.json, with its source), ours from the same runs with its 95 % "
-         "interval, and the difference.\n\n" +
+         "(configs/paper_values.json, with its source), ours from the plain runs the "
+         "claims table judges, with its 95 % interval, and the difference.\n\n" +
          t.str();
 }
 

@@ -122,7 +122,8 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
   const std::string report = (fs::path(out_dir) / "report.md").string();
   try {
     const std::vector<report::Claim> claims = report::EvaluateClaims(input);
-    const std::vector<report::PaperComparison> paper = PaperValues(input, data_dir);
+    const std::vector<report::PaperComparison> paper =
+        PaperValues(plain, data_dir);  // the headline's runs
     const std::string claims_md = report::ClaimsMarkdown(claims, input, paper);
     WriteFileAtomically((fs::path(out_dir) / "claims.md").string(), claims_md);
     WriteFileAtomically((fs::path(out_dir) / "claims.json").string(),
