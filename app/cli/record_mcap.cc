@@ -318,8 +318,12 @@ void Exporter::WriteScene(double t_s, int active, const std::vector<bool>& alive
     e["metadata"] = {{{"key", "colour"}, {"value", c.name}},
                      {{"key", "active"}, {"value", on ? "true" : "false"}}};
     if (on) {
-      Json label = Label(std::string("active: ") + c.name, 0.2, 0.12);
-      label["pose"] = Pose(t.position().x(), t.position().y(), 0.2);
+      // Above the walls: Foxglove draws a label as a card facing the camera, with the depth test,
+      // so a label below the wall top whose half-width reaches past a wall loses that end inside
+      // it (the red target 0.3 m from the left wall showed "ctive: red").
+      const double z = cfg_.arena().wall_height_m() + 0.1;
+      Json label = Label(std::string("active: ") + c.name, z, 0.12);
+      label["pose"] = Pose(t.position().x(), t.position().y(), z);
       e["texts"].push_back(std::move(label));
     }
     entities.push_back(std::move(e));
