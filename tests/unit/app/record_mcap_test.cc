@@ -1,7 +1,8 @@
 // ExportMcap (app/cli/record_mcap.h) on a small record made here: one message per channel and
 // entry as docs/outputs.md says, the scene drawn again only when the active target or a robot's
-// liveness changes; a file that is no record writes nothing. The file's layout is
-// mcap_writer_test's; the integration test reads a real run's with the MCAP project's reader.
+// liveness changes, the active target's label above the walls; a file that is no record writes
+// nothing. The file's layout is mcap_writer_test's; the integration test reads a real run's
+// with the MCAP project's reader.
 #include "app/cli/record_mcap.h"
 
 #include <gtest/gtest.h>
@@ -80,6 +81,30 @@ TEST(RecordMcapTest, OneMessagePerEntryOnItsChannel) {
   EXPECT_GE(e.chunks, 1u);
   EXPECT_EQ(e.bytes, std::filesystem::file_size(mcap));
   EXPECT_NE(DescribeExport(mcap, e).find("/tf 4"), std::string::npos) << DescribeExport(mcap, e);
+}
+
+// Foxglove draws a text label with the depth test: one below the wall top beside a wall loses
+// its end inside the wall, so the active target's label is above the walls' height.
+TEST(RecordMcapTest, ActiveLabelAboveTheWalls) {
+  testing::ScratchDir dir("record_mcap");
+  const std::string record = dir.path() + "/run.pb";
+  const config::Experiment cfg = DefaultExperiment();
+  {
+    RecordWriter w(record);
+    record::RecordEntry header;
+    *header.mutable_header()->mutable_config() = cfg;
+    header.mutable_header()->mutable_config()->set_robots(2);
+    w.Write(header);
+    w.Write(Poses(2, 0, true));
+  }
+  const std::string mcap = dir.path() + "/run.mcap";
+  ASSERT_TRUE(ExportMcap(record, mcap).complete);
+  const std::string bytes = testing::ReadFile(mcap);
+  const size_t text = bytes.find("\"text\":\"active: ");
+  ASSERT_NE(text, std::string::npos);
+  const size_t z = bytes.rfind("\"z\":", text);  // the label's pose, its last key before text
+  ASSERT_NE(z, std::string::npos);
+  EXPECT_GT(std::stod(bytes.substr(z + 4, 16)), cfg.arena().wall_height_m());
 }
 
 TEST(RecordMcapTest, NoRecordWritesNoFile) {
