@@ -5,14 +5,14 @@
 
 #include <cmath>
 #include <fstream>
-#include <initializer_list>
 #include <numbers>
 #include <set>
 #include <sstream>
-#include <variant>
 #include <vector>
 
 #include "core/colours.h"
+#include "core/config_rules.h"
+#include "core/start_poses.h"
 #include "core/util/text_proto.h"
 
 namespace bioforage {
@@ -27,57 +27,8 @@ using google::protobuf::Message;
 using google::protobuf::Reflection;
 using google::protobuf::TextFormat;
 
-// A path into the config: field names, with an index after repeated fields.
-using PathPart = std::variant<const char*, int>;
-
-// Finds the 1-based line of a field from the parser's location tree; 0 if unknown.
-class Locator {
- public:
-  Locator(const TextFormat::ParseInfoTree* tree, std::string file)
-      : tree_(tree), file_(std::move(file)) {}
-
-  int Line(std::initializer_list<PathPart> path) const {
-    if (tree_ == nullptr) return 0;
-    const TextFormat::ParseInfoTree* tree = tree_;
-    const Descriptor* desc = config::Experiment::descriptor();
-    int best = 0;
-    std::vector<PathPart> parts(path);
-    for (size_t i = 0; i < parts.size(); ++i) {
-      if (!std::holds_alternative<const char*>(parts[i])) return best;
-      const FieldDescriptor* field = desc->FindFieldByName(std::get<const char*>(parts[i]));
-      if (field == nullptr) return best;
-      int index = -1;
-      if (field->is_repeated()) {
-        index = 0;
-        if (i + 1 < parts.size() && std::holds_alternative<int>(parts[i + 1])) {
-          index = std::get<int>(parts[++i]);
-        }
-      }
-      const auto loc = tree->GetLocation(field, index);
-      if (loc.line < 0) return best;
-      best = loc.line + 1;
-      if (field->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE) return best;
-      tree = tree->GetTreeForNested(field, index);
-      if (tree == nullptr) return best;
-      desc = field->message_type();
-    }
-    return best;
-  }
-
-  [[noreturn]] void Fail(std::initializer_list<PathPart> path, const std::string& message) const {
-    throw ConfigError(file_, Line(path), message);
-  }
-
- private:
-  const TextFormat::ParseInfoTree* tree_;
-  std::string file_;
-};
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+using config_rules::Locator;
+using config_rules::Num;
 
 // True if a disc of radius r at (x, y) lies inside the arena's walls.
 bool DiscInside(const config::Arena& arena, double x, double y, double r) {
@@ -87,25 +38,8 @@ bool DiscInside(const config::Arena& arena, double x, double y, double r) {
   return std::abs(x) + r <= arena.width_m() / 2.0 && std::abs(y) + r <= arena.height_m() / 2.0;
 }
 
-// The arena's size and walls.
-void ValidateArena(const config::Experiment& e, const Locator& at) {
-  const config::Arena& arena = e.arena();
-  if (arena.shape() == config::Arena::RECTANGLE) {
-    if (!(arena.width_m() > 0)) at.Fail({"arena", "width_m"}, "arena.width_m must be > 0");
-    if (!(arena.height_m() > 0)) at.Fail({"arena", "height_m"}, "arena.height_m must be > 0");
-  } else if (!(arena.diameter_m() > 0)) {
-    at.Fail({"arena", "diameter_m"}, "arena.diameter_m must be > 0");
-  }
-  if (!(arena.wall_height_m() > 0)) {
-    at.Fail({"arena", "wall_height_m"}, "arena.wall_height_m must be > 0");
-  }
-  if (!(arena.wall_thickness_m() > 0)) {
-    at.Fail({"arena", "wall_thickness_m"}, "arena.wall_thickness_m must be > 0");
-  }
-}
-
-// The robots: their number, body and room in the arena. Returns the radius of a robot's
-// footprint (m).
+// The robots: their number and room in the arena (each field's range is checked before).
+// Returns the radius of a robot's footprint (m).
 double ValidateRobots(const config::Experiment& e, const Locator& at) {
   const config::Arena& arena = e.arena();
   if (e.robots() < 1) {
@@ -114,29 +48,7 @@ double ValidateRobots(const config::Experiment& e, const Locator& at) {
   if (e.robots() > 200) {
     at.Fail({"robots"}, "robots must be at most 200, got " + std::to_string(e.robots()));
   }
-  if (e.cycles() < 1) {
-    at.Fail({"cycles"}, "cycles must be at least 1, got " + std::to_string(e.cycles()));
-  }
   const config::Robot& robot = e.robot();
-  if (!(robot.length_m() > 0)) at.Fail({"robot", "length_m"}, "robot.length_m must be > 0");
-  if (!(robot.width_m() > 0)) at.Fail({"robot", "width_m"}, "robot.width_m must be > 0");
-  if (!(robot.height_m() > 0)) at.Fail({"robot", "height_m"}, "robot.height_m must be > 0");
-  if (!(robot.mass_kg() > 0)) at.Fail({"robot", "mass_kg"}, "robot.mass_kg must be > 0");
-  if (!(robot.wheel_base_m() > 0)) {
-    at.Fail({"robot", "wheel_base_m"}, "robot.wheel_base_m must be > 0");
-  }
-  if (!(robot.max_wheel_speed_mps() > 0)) {
-    at.Fail({"robot", "max_wheel_speed_mps"}, "robot.max_wheel_speed_mps must be > 0");
-  }
-  if (!(robot.max_wheel_accel_mps2() > 0)) {
-    at.Fail({"robot", "max_wheel_accel_mps2"}, "robot.max_wheel_accel_mps2 must be > 0");
-  }
-  if (!(robot.friction() >= 0)) at.Fail({"robot", "friction"}, "robot.friction must be >= 0");
-  if (!(robot.wheel_speed_noise() >= 0 && robot.wheel_speed_noise() <= 0.5)) {
-    at.Fail({"robot", "wheel_speed_noise"},
-            "robot.wheel_speed_noise must be in [0, 0.5] (a relative standard deviation), got " +
-                Num(robot.wheel_speed_noise()));
-  }
   const double footprint = robot.length_m() * robot.width_m();
   const double arena_area = arena.shape() == config::Arena::CIRCLE
                                 ? std::numbers::pi * std::pow(arena.diameter_m() / 2.0, 2)
@@ -146,7 +58,8 @@ double ValidateRobots(const config::Experiment& e, const Locator& at) {
                             " m x " + Num(robot.width_m()) + " m cannot fit in the arena");
   }
   const double robot_radius = 0.5 * std::hypot(robot.length_m(), robot.width_m());
-  if (!DiscInside(arena, 0, 0, robot_radius)) {
+  // The world places each start footprint this far from the walls (core/start_poses.h).
+  if (!DiscInside(arena, 0, 0, robot_radius + kStartWallMarginM)) {
     at.Fail({"robot"}, "a robot does not fit inside the arena");
   }
   return robot_radius;
@@ -168,8 +81,9 @@ std::set<int> ValidateTargets(const config::Experiment& e, const Locator& at) {
     if (!t.has_position()) {
       at.Fail({"target", i}, "target " + std::to_string(i) + " has no position");
     }
-    if (!(t.radius_m() > 0)) {
-      at.Fail({"target", i, "radius_m"}, "target radius_m must be > 0");
+    if (!(t.radius_m() > 0 && t.radius_m() <= 5)) {
+      at.Fail({"target", i, "radius_m"},
+              "target radius_m must be in (0, 5] m, got " + Num(t.radius_m()));
     }
     if (!DiscInside(arena, t.position().x(), t.position().y(), t.radius_m())) {
       at.Fail({"target", i, "position"}, std::string(Info(t.colour()).name) + " target at (" +
@@ -226,6 +140,10 @@ void ValidateStarts(const config::Experiment& e, const Locator& at, double robot
       at.Fail({"start", i, "id"}, "duplicate robot id " + std::to_string(s.id()));
     }
     if (!s.has_position()) at.Fail({"start", i}, "start has no position");
+    if (!(std::abs(s.heading_deg()) <= 360)) {
+      at.Fail({"start", i, "heading_deg"},
+              "start heading_deg must be in [-360, 360] deg, got " + Num(s.heading_deg()));
+    }
     if (!DiscInside(arena, s.position().x(), s.position().y(), robot_radius)) {
       at.Fail({"start", i, "position"},
               "robot " + std::to_string(s.id()) + " start lies outside the arena");
@@ -241,61 +159,14 @@ void ValidateStarts(const config::Experiment& e, const Locator& at, double robot
   }
 }
 
-// The sensors and the physics step.
-void ValidateSensorsAndPhysics(const config::Experiment& e, const Locator& at) {
-  const config::Sensors& sn = e.sensors();
-  if (sn.camera_width_px() < 3 || sn.camera_width_px() > 1024) {
-    at.Fail({"sensors", "camera_width_px"}, "sensors.camera_width_px must be in 3..1024");
-  }
-  if (sn.camera_height_px() < 1 || sn.camera_height_px() > 1024) {
-    at.Fail({"sensors", "camera_height_px"}, "sensors.camera_height_px must be in 1..1024");
-  }
-  if (!(sn.camera_fov_deg() > 0 && sn.camera_fov_deg() < 180)) {
-    at.Fail({"sensors", "camera_fov_deg"}, "sensors.camera_fov_deg must be in (0, 180)");
-  }
-  if (!(sn.camera_height_m() > 0)) {
-    at.Fail({"sensors", "camera_height_m"}, "sensors.camera_height_m must be > 0");
-  }
-  if (!(sn.camera_tilt_deg() >= 0 && sn.camera_tilt_deg() < 90)) {
-    at.Fail({"sensors", "camera_tilt_deg"}, "sensors.camera_tilt_deg must be in [0, 90)");
-  }
-  if (!(sn.range_max_m() > 0)) at.Fail({"sensors", "range_max_m"}, "range_max_m must be > 0");
-  if (sn.rays_per_side() < 1 || sn.rays_per_side() > 32) {
-    at.Fail({"sensors", "rays_per_side"}, "sensors.rays_per_side must be in 1..32");
-  }
-
-  // Physics.
-  const config::Physics& ph = e.physics();
-  if (!(ph.control_period_s() > 0 && ph.control_period_s() <= 1.0)) {
-    at.Fail({"physics", "control_period_s"}, "physics.control_period_s must be in (0, 1] s");
-  }
-  if (ph.substeps() < 1 || ph.substeps() > 100) {
-    at.Fail({"physics", "substeps"}, "physics.substeps must be in 1..100");
-  }
-  if (!(ph.gravity_mps2() > 0)) at.Fail({"physics", "gravity_mps2"}, "gravity must be > 0");
-}
-
-// The brain and the timing of the run.
-void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
+// The rules between fields of the brain (each field's range is checked before), as the agent's
+// threshold adaptation and search turns need them.
+void ValidateBrain(const config::Experiment& e, const Locator& at) {
   const config::Brain& b = e.brain();
-  if (!(b.alpha() >= 0 && b.alpha() <= 1)) {
-    at.Fail({"brain", "alpha"}, "brain.alpha must be in [0, 1], got " + Num(b.alpha()));
-  }
   if (!(b.vth_min() <= b.vth_initial() && b.vth_initial() <= b.vth_max())) {
-    at.Fail({"brain", "vth_initial"}, "brain needs vth_min <= vth_initial <= vth_max");
-  }
-  if (b.ltm_window() < 1 || b.ltm_window() > 1000) {
-    at.Fail({"brain", "ltm_window"}, "brain.ltm_window must be in 1..1000");
-  }
-  if (!(b.neuron_dt_ms() > 0 && b.neuron_dt_ms() <= 1.0)) {
-    at.Fail({"brain", "neuron_dt_ms"}, "brain.neuron_dt_ms must be in (0, 1] ms");
-  }
-  if (!(b.forward_speed_mps() > 0)) {
-    at.Fail({"brain", "forward_speed_mps"}, "brain.forward_speed_mps must be > 0");
-  }
-  if (!(b.input_noise() >= 0 && b.input_noise() <= 100)) {
-    at.Fail({"brain", "input_noise"},
-            "brain.input_noise must be in [0, 100] (unit of I), got " + Num(b.input_noise()));
+    at.Fail({"brain", "vth_initial"}, "brain needs vth_min <= vth_initial <= vth_max, got " +
+                                          Num(b.vth_min()) + ", " + Num(b.vth_initial()) + ", " +
+                                          Num(b.vth_max()));
   }
   // A rotation up to a third longer than search_turn_deg still ends before the clock's next
   // beat (docs/model.md, "Searching in steps of 45 deg").
@@ -305,50 +176,26 @@ void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
             "brain.search_turn_spread_deg must be in [0, search_turn_deg / 3 = " +
                 Num(b.search_turn_deg() / 3.0) + "] deg, got " + Num(spread));
   }
-  if (!(b.hunger_after_s() >= 0)) {
-    at.Fail({"brain", "hunger_after_s"},
-            "brain.hunger_after_s must be >= 0 s (0: off), got " + Num(b.hunger_after_s()));
-  }
-  if (!(b.hunger_rate_per_s() > 0 && std::isfinite(b.hunger_rate_per_s()))) {
-    at.Fail({"brain", "hunger_rate_per_s"},
-            "brain.hunger_rate_per_s must be > 0 per s, got " + Num(b.hunger_rate_per_s()));
-  }
-  const double forward = e.retrieval().search_forward_m();
-  if (!(forward >= 0 && forward <= 10)) {
-    at.Fail({"retrieval", "search_forward_m"},
-            "retrieval.search_forward_m must be in [0, 10] m, got " + Num(forward));
-  }
-  const double leave = e.retrieval().leave_m();
-  if (!(leave >= 0 && leave <= 10)) {
-    at.Fail({"retrieval", "leave_m"}, "retrieval.leave_m must be in [0, 10] m, got " + Num(leave));
-  }
+}
 
-  // Timing.
-  const config::Timing& tm = e.timing();
-  if (!(tm.agent_timeout_s() > 0)) at.Fail({"timing", "agent_timeout_s"}, "must be > 0");
-  if (!(tm.peer_timeout_s() > 0)) at.Fail({"timing", "peer_timeout_s"}, "must be > 0");
-  if (!(tm.lost_wait_s() >= 0)) at.Fail({"timing", "lost_wait_s"}, "must be >= 0");
-  if (!(tm.startup_timeout_s() > 0)) at.Fail({"timing", "startup_timeout_s"}, "must be > 0");
-  if (!(tm.join_wait_s() >= 0)) at.Fail({"timing", "join_wait_s"}, "must be >= 0");
-  if (tm.record_pose_every() < 1) at.Fail({"timing", "record_pose_every"}, "must be >= 1");
-  if (!(e.max_sim_time_s() >= 0)) at.Fail({"max_sim_time_s"}, "max_sim_time_s must be >= 0");
-  if (e.until_stable_cycles() < 0) {
-    at.Fail({"until_stable_cycles"}, "until_stable_cycles must be >= 0 (0: off), got " +
-                                         std::to_string(e.until_stable_cycles()));
-  }
-  if (!(e.stall_time_s() >= 0 && std::isfinite(e.stall_time_s()))) {
-    at.Fail({"stall_time_s"}, "stall_time_s must be >= 0 s (0: off), got " + Num(e.stall_time_s()));
+// The start poses the world will draw: a config whose robots cannot all be placed fails here,
+// not in the world process.
+void ValidatePlacement(const config::Experiment& e, const Locator& at) {
+  try {
+    StartPoses(e);
+  } catch (const std::runtime_error& err) {
+    at.Fail({"robots"}, err.what());
   }
 }
 
 void Validate(const config::Experiment& e, const Locator& at) {
-  ValidateArena(e, at);
+  config_rules::ValidateFields(e, at);
   const double robot_radius = ValidateRobots(e, at);
   const std::set<int> colours = ValidateTargets(e, at);
   ValidateSequence(e, at, colours);
   ValidateStarts(e, at, robot_radius);
-  ValidateSensorsAndPhysics(e, at);
-  ValidateBrainAndTiming(e, at);
+  ValidateBrain(e, at);
+  ValidatePlacement(e, at);
 }
 
 // Sets every unset singular field to its default, recursively.
@@ -395,7 +242,11 @@ void FillDefaults(Message* msg) {
         if (!refl->HasField(*msg, f)) refl->SetEnum(msg, f, f->default_value_enum());
         break;
       case FieldDescriptor::CPPTYPE_STRING:
-        if (!refl->HasField(*msg, f)) refl->SetString(msg, f, f->default_value_string());
+        // An empty default stays unset: the same value, and a config printed with its
+        // defaults then does not write `name: ""`, which the validator refuses.
+        if (!refl->HasField(*msg, f) && !f->default_value_string().empty()) {
+          refl->SetString(msg, f, f->default_value_string());
+        }
         break;
     }
   }

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/colours.h"
+#include "core/util/utf8.h"
 
 namespace bioforage::faults {
 namespace {
@@ -192,6 +193,7 @@ class EventParser {
 }  // namespace
 
 std::vector<Event> ParseSchedule(const std::string& spec, const std::string& source) {
+  if (!ValidUtf8(spec)) throw FaultSpecError(source + ": not valid UTF-8 text");
   std::vector<Event> events;
   std::string current;
   bool comment = false;
@@ -218,6 +220,24 @@ std::vector<Event> ParseSchedule(const std::string& spec, const std::string& sou
   }
   flush();
   return events;
+}
+
+Event ParseKillAgent(const std::string& text, const std::string& source) {
+  const size_t at = text.find('@');
+  auto digits = [](const std::string& s, size_t most) {
+    return !s.empty() && s.size() <= most &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (at == std::string::npos || !digits(text.substr(0, at), 6) ||
+      !digits(text.substr(at + 1), 15)) {
+    throw FaultSpecError(source +
+                         " wants ID@K (kill agent ID once K Rw cycles are done), e.g. 1@2, "
+                         "got '" +
+                         text + "'");
+  }
+  const std::string id = std::to_string(std::stoi(text.substr(0, at)));
+  const std::string cycle = std::to_string(std::stoll(text.substr(at + 1)));
+  return ParseSchedule("kill agent-" + id + " @cycle " + cycle, source).at(0);
 }
 
 void ValidateSchedule(const std::vector<Event>& events, const config::Experiment& cfg,

@@ -61,6 +61,10 @@ struct Event {
 // Parses a schedule; `source` names it in errors ("--faults", a file name). Throws
 // FaultSpecError. An empty schedule (only blanks and comments) is an empty list.
 std::vector<Event> ParseSchedule(const std::string& spec, const std::string& source);
+// The shorthand "ID@K" of `bioforage run --kill-agent` and of a campaign's `fault { kill_agent }`:
+// the event "kill agent-ID @cycle K", the one syntax's (ValidateSchedule checks the id). Throws
+// FaultSpecError naming `source`.
+Event ParseKillAgent(const std::string& text, const std::string& source);
 // Checks a parsed schedule against the run's config: agent ids below robots, specialist colours
 // among the config's target colours. Throws FaultSpecError.
 void ValidateSchedule(const std::vector<Event>& events, const config::Experiment& cfg,

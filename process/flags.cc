@@ -25,6 +25,9 @@ Validator IsMember(std::vector<std::string> values) {
 const Validator PositiveNumber(std::make_shared<CLI::Validator>(CLI::PositiveNumber));
 const Validator NonNegativeNumber(std::make_shared<CLI::Validator>(CLI::NonNegativeNumber));
 const Validator ExistingFile(std::make_shared<CLI::Validator>(CLI::ExistingFile));
+const Validator NonEmpty(std::make_shared<CLI::Validator>(
+    [](std::string& value) { return value.empty() ? std::string("must not be empty") : ""; }, "",
+    "NonEmpty"));
 const Validator ExistingDirectory(std::make_shared<CLI::Validator>(CLI::ExistingDirectory));
 
 Option* Option::check(const Validator& validator) {

@@ -69,6 +69,7 @@ Validator Range(double min, double max);
 Validator IsMember(std::vector<std::string> values);
 extern const Validator PositiveNumber;     // > 0
 extern const Validator NonNegativeNumber;  // >= 0
+extern const Validator NonEmpty;           // not ""
 extern const Validator ExistingFile;
 extern const Validator ExistingDirectory;
 

@@ -118,6 +118,23 @@ std::string NetworkFlags::Describe() const {
          interface_name + " (" + resolved.own_address + ")";
 }
 
+void SplitPeers(NetworkFlags* f) {
+  f->peers_given.clear();
+  if (f->peers_text.empty()) return;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = f->peers_text.find(',', start);
+    const std::string host = f->peers_text.substr(start, comma - start);
+    if (host.find_first_not_of(" \t") == std::string::npos) {
+      throw flags::ValidationError(
+          "--peers", "an empty host in '" + f->peers_text + "' (HOST[,HOST...], e.g. hostA,hostB)");
+    }
+    f->peers_given.push_back(host);
+    if (comma == std::string::npos) return;
+    start = comma + 1;
+  }
+}
+
 void ResolveNetworkFlags(NetworkFlags* f) {
   f->resolved = NetworkOptions{};
   f->interface_name.clear();
@@ -186,17 +203,20 @@ int NeverHeard(const std::string& peer, int domain, const NetworkFlags& net, dou
 }
 
 void AddNetworkFlags(flags::App& app, NetworkFlags* flags) {
-  app.add_option("--peers", flags->peers_given,
+  app.add_option("--peers", flags->peers_text,
                  "Hosts (names or addresses) to find the other processes on, comma-separated; "
                  "this host's own address is added; default: loopback only. CYCLONEDDS_URI, if "
                  "set, overrides")
-      ->delimiter(',')
+      ->check(flags::NonEmpty)
       ->type_name("HOST[,HOST...]");
   app.add_option("--interface", flags->interface_given,
                  "Network interface (name or address) DDS uses; default: the one toward the "
                  "first peer, or lo without --peers")
       ->type_name("NAME|ADDRESS");
-  app.parse_complete_callback([flags] { ResolveNetworkFlags(flags); });
+  app.parse_complete_callback([flags] {
+    SplitPeers(flags);
+    ResolveNetworkFlags(flags);
+  });
 }
 
 }  // namespace bioforage

@@ -22,7 +22,8 @@
 namespace bioforage {
 
 struct NetworkFlags {
-  std::vector<std::string> peers_given;  // --peers as typed (names or addresses)
+  std::string peers_text;                // --peers as typed: HOST[,HOST...]
+  std::vector<std::string> peers_given;  // its hosts (names or addresses), none empty
   std::string interface_given;           // --interface as typed (a name or an address)
   // Resolved after parsing: the peers' addresses, the interface's address, this host's address.
   NetworkOptions resolved;
@@ -36,6 +37,10 @@ struct NetworkFlags {
 
 // Adds --peers HOST[,HOST...] and --interface NAME|ADDRESS; resolves them when parsing completes.
 void AddNetworkFlags(flags::App& app, NetworkFlags* flags);
+
+// Splits flags->peers_text into flags->peers_given; throws flags::ValidationError naming --peers
+// for an empty host (",,", "a,", "").
+void SplitPeers(NetworkFlags* flags);
 
 // Resolves flags->peers_given and flags->interface_given into the other fields. Throws
 // flags::ValidationError naming the flag and value. AddNetworkFlags calls it after parsing.

@@ -14,6 +14,10 @@ std::string ExecutableDir();
 // mirrors the installed layout, see the top CMakeLists.txt).
 std::string DataDir();
 
+// Creates the output folder `dir` and its parents (nothing if they exist); throws UsageError
+// "FLAG DIR: cannot create FOLDER: errno text" (exit 2) if it cannot, or if `dir` is empty.
+void CreateOutputDir(const std::string& dir, const std::string& flag);
+
 // The Python interpreter for plots found at configure time (-DBIOFORAGE_PYTHON=...).
 std::string DefaultPython();
 

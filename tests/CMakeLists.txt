@@ -3,7 +3,7 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)  # found already by the top CMakeLists.txt
 
-add_library(bioforage_test_util STATIC util/test_util.cc)
+add_library(bioforage_test_util STATIC util/test_util.cc util/text_mutation.cc)
 target_link_libraries(bioforage_test_util PUBLIC bioforage_process)
 target_compile_definitions(bioforage_test_util PRIVATE
     BIOFORAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -10,6 +10,7 @@
 
 #include "core/proto/config.pb.h"
 #include "core/proto/record.pb.h"
+#include "core/start_poses.h"
 #include "core/types.h"
 
 namespace bioforage::world {
@@ -94,9 +95,9 @@ class WorldSim {
   std::unique_ptr<Impl> impl_;
 };
 
-// The start poses WorldSim uses for a config: config.start where given, the others drawn from
-// config.seed (see docs/world.md). Throws std::runtime_error if 10000 draws cannot place a robot.
-std::vector<Pose2> StartPoses(const config::Experiment& config);
+// The start poses WorldSim uses for a config: core/start_poses.h (the config's validation draws
+// the same).
+using bioforage::StartPoses;
 
 // The world's ground truth now as a record entry (every robot alive), `cycle` Rw completed: for
 // tools that record a run without the supervisor (the synthetic runs of bench_world and tests).

@@ -14,7 +14,9 @@
 #include "app/campaign/runs.h"
 #include "core/colours.h"
 #include "core/config.h"
+#include "core/faults.h"
 #include "core/util/text_proto.h"
+#include "core/util/utf8.h"
 
 namespace bioforage::campaign {
 namespace {
@@ -113,6 +115,7 @@ void CheckSetsAndScalars(const Spec& spec, const SpecLocator& at) {
   if (spec.record_pose_every() < 0) {
     at.Fail("record_pose_every", 0, "record_pose_every must be >= 0 (0 keeps the arena's)");
   }
+  if (!ValidUtf8(spec.name())) at.Fail("name", 0, "name is not valid UTF-8 text");
   if (spec.sequence_per_seed() && spec.seed_size() < spec.sequence_size()) {
     at.Fail("sequence_per_seed", 0,
             "sequence_per_seed pairs the i-th seed with sequence i mod " +
@@ -255,31 +258,27 @@ void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
   }
 }
 
-// Fault.kill_agent for one run: "ID@K" as written, "random@K" with ID = seed mod robots; throws
-// ConfigError at the fault's line for anything else or an ID the run has no robot for.
-std::string KillAgentOf(const Fault& f, int index, const Run& run, const SpecLocator& at) {
-  const std::string& v = f.kill_agent();
-  if (v.empty()) return "";
-  const size_t pos = v.find('@');
-  const std::string who = pos == std::string::npos ? "" : v.substr(0, pos);
-  const std::string when = pos == std::string::npos ? "" : v.substr(pos + 1);
-  auto digits = [](const std::string& t) {
-    return !t.empty() && t.size() < 9 &&
-           std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
-  };
-  if (!digits(when) || (who != "random" && !digits(who))) {
-    throw ConfigError(
-        at.file(), at.Line("fault", index),
-        "fault \"" + f.name() + "\": kill_agent wants ID@K or random@K, got \"" + v + "\"");
+// The run's fault, checked as the launcher will (core/faults.h): `faults`, a schedule, or
+// `kill_agent`, its shorthand ID@K; throws ConfigError at the fault's line.
+void CheckFault(const Fault& f, int index, const Run& run, const SpecLocator& at) {
+  const std::string source = "fault \"" + f.name() + "\"";
+  try {
+    std::vector<faults::Event> events;
+    if (!f.kill_agent().empty()) {
+      if (f.kill_agent().rfind("random@", 0) == 0) {
+        throw faults::FaultSpecError(
+            source + ": kill_agent \"" + f.kill_agent() +
+            "\" is no longer read; write faults: \"kill agent-random @cycle " +
+            f.kill_agent().substr(7) + "\" (docs/faults.md)");
+      }
+      events.push_back(faults::ParseKillAgent(f.kill_agent(), source + ": kill_agent"));
+    } else {
+      events = faults::ParseSchedule(f.faults(), source);
+    }
+    faults::ValidateSchedule(events, run.experiment, source + " in run " + run.id);
+  } catch (const faults::FaultSpecError& e) {
+    throw ConfigError(at.file(), at.Line("fault", index), e.what());
   }
-  const int id = who == "random" ? static_cast<int>(run.seed % static_cast<uint64_t>(run.robots))
-                                 : std::stoi(who);
-  if (id >= run.robots) {
-    throw ConfigError(at.file(), at.Line("fault", index),
-                      "fault \"" + f.name() + "\": kill_agent " + v + " but run " + run.id +
-                          " has robots 0.." + std::to_string(run.robots - 1));
-  }
-  return std::to_string(id) + "@" + when;
 }
 
 // The run's experiment: the arena config with the run's values and the spec's overrides.
@@ -371,7 +370,7 @@ Run MakeRun(const ArenaEntry& arena, const std::vector<config::Colour>& sequence
       RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed) + LtmSuffix(run.ltm_mode);
   if (!run.variant.empty()) run.id += "-" + run.variant;
   if (!run.fault_name.empty()) run.id += "-" + run.fault_name;
-  if (axis.fault) run.kill_agent = KillAgentOf(*axis.fault, axis.fault_index, run, at);
+  if (axis.fault) run.kill_agent = axis.fault->kill_agent();
   if (!ids->insert(run.id).second) {
     throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
   }
@@ -382,6 +381,7 @@ Run MakeRun(const ArenaEntry& arena, const std::vector<config::Colour>& sequence
     throw ConfigError(at.file(), at.Line("robots", c.robots),
                       "run " + run.id + " (arena " + arena.file + "): " + err.message());
   }
+  if (axis.fault) CheckFault(*axis.fault, axis.fault_index, run, at);
   return run;
 }
 

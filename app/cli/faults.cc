@@ -60,23 +60,6 @@ std::string WorldCheckpointPath(const std::string& out_dir) {
 
 namespace {
 
-// "ID@CYCLE" as a schedule event.
-std::string KillAgentEvent(const std::string& v, int robots) {
-  const size_t at = v.find('@');
-  auto digits = [](const std::string& s) {
-    return !s.empty() && s.size() < 10 &&
-           std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(c) != 0; });
-  };
-  if (at == std::string::npos || !digits(v.substr(0, at)) || !digits(v.substr(at + 1))) {
-    throw UsageError("--kill-agent wants ID@CYCLE, e.g. 1@2, got '" + v + "'");
-  }
-  if (std::stoi(v.substr(0, at)) >= robots) {
-    throw UsageError("--kill-agent " + v + ": no such robot (robots 0.." +
-                     std::to_string(robots - 1) + ")");
-  }
-  return "kill agent-" + v.substr(0, at) + " @cycle " + v.substr(at + 1);
-}
-
 // "agent 2" for "agent-2", as the processes' logs name an agent.
 std::string Display(std::string process) {
   if (process.rfind("agent-", 0) == 0) process[5] = ' ';
@@ -254,15 +237,20 @@ std::unique_ptr<FaultExecutor> FaultExecutor::FromFlags(const FaultFlags& flags,
   impl->rng.seed(cfg.seed() ^ 0x6661756c7473ULL);
   auto add = [&](const std::string& spec, const std::string& source) {
     try {
-      std::vector<Event> events = faults::ParseSchedule(spec, source);
-      faults::ValidateSchedule(events, cfg, source);
+      std::vector<Event> events;
+      if (source == "--kill-agent") {
+        events.push_back(faults::ParseKillAgent(spec, "--kill-agent " + spec));
+      } else {
+        events = faults::ParseSchedule(spec, source);
+      }
+      faults::ValidateSchedule(events, cfg,
+                               source == "--kill-agent" ? source + " " + spec : source);
       for (Event& e : events) impl->events.push_back({std::move(e)});
     } catch (const faults::FaultSpecError& e) {
       throw UsageError(e.what());
     }
   };
-  if (!flags.kill_agent.empty())
-    add(KillAgentEvent(flags.kill_agent, cfg.robots()), "--kill-agent");
+  if (!flags.kill_agent.empty()) add(flags.kill_agent, "--kill-agent");
   if (!flags.spec.empty()) add(flags.spec, "--faults");
   if (!flags.file.empty()) {
     std::string text;

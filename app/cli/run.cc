@@ -119,6 +119,7 @@ void AddRunFlags(flags::App& app, RunFlags* f) {
           ->default_str("the config's until_stable_cycles, 0 (off) in the default experiment");
   app.add_option("--out", f->out, "Output folder")
       ->type_name("DIR")
+      ->check(flags::NonEmpty)
       ->default_str("runs/YYYYmmdd-HHMMSS-seedS");
   f->domain_opt = AddDomainFlag(app, &f->domain, "a free one in 1..99, held by a lock file");
   app.add_flag("--realtime", f->realtime,
@@ -255,6 +256,7 @@ class Launcher {
       domain_ = lock_->first();
     }
     out_ = flags_.out.empty() ? DefaultOutDir(cfg_.seed()) : flags_.out;
+    CreateOutputDir(out_, "--out");
     std::filesystem::create_directories(out_ + "/logs");
     faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_);
     if (faults_) faults_->FitTiming(&cfg_);
@@ -284,6 +286,7 @@ class Launcher {
   // --executor inproc: the same steps in this process (app/cli/inproc_run.h).
   int RunInproc() {
     out_ = flags_.out.empty() ? DefaultOutDir(cfg_.seed()) : flags_.out;
+    CreateOutputDir(out_, "--out");
     std::filesystem::create_directories(out_ + "/logs");
     WriteRunConfig();
     cfg_ = LoadConfigOrDefault(config_path_);  // as each process of a DDS run reads it

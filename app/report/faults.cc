@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <regex>
+#include <optional>
 #include <tuple>
 
 #include "app/campaign/format.h"
@@ -16,6 +16,7 @@
 #include "app/report/stats.h"
 #include "core/colours.h"
 #include "core/config.h"
+#include "core/faults.h"
 #include "core/util/atomic_file.h"
 
 namespace bioforage::report {
@@ -50,31 +51,48 @@ double Threshold(const campaign::RunRecord& rec, int cycle, int robot, int colou
   return NAN;
 }
 
-// K and the killed robot from `--kill-agent ID@K` or else the schedule's first kill ("kill
-// agent-2 @cycle 40", "kill agent-specialist-Y @cycle 40"); the killed robot -1 if it cannot be
-// told.
-std::pair<int, int> ParseKill(const std::string& kill_agent, const std::string& faults,
-                              const campaign::RunRecord& rec) {
-  static const std::regex id_at(R"((\d+)@(\d+))");
-  std::smatch a;
-  if (std::regex_match(kill_agent, a, id_at)) return {std::stoi(a[2]), std::stoi(a[1])};
-  static const std::regex kill(
-      R"(kill\s+agent-(\d+|specialist-([A-Za-z])|random)\s+@cycle\s+(\d+))");
-  std::smatch m;
-  if (!std::regex_search(faults, m, kill)) return {0, -1};
-  const int cycle = std::stoi(m[3]);
-  if (m[2].matched) {
-    const int colour = ColourFromLetter(static_cast<char>(std::toupper(m[2].str()[0])));
-    int best = -1;
-    double best_v = -1;
-    for (int r = 0; r < rec.config.robots(); ++r) {
-      const double v = Threshold(rec, cycle, r, colour);
-      if (v > best_v) best_v = v, best = r;
-    }
-    return {cycle, best};
+// The schedule's first kill of an agent at a cycle (the events of `--kill-agent ID@K`, else of the
+// schedule: "kill agent-2 @cycle 40", "kill agent-specialist-Y @cycle 40"), parsed as the launcher
+// does; nullopt if there is none or the text does not parse.
+std::optional<faults::Event> FirstKill(const std::string& kill_agent, const std::string& spec) {
+  std::vector<faults::Event> events;
+  try {
+    events = kill_agent.empty() ? faults::ParseSchedule(spec, "faults")
+                                : std::vector{faults::ParseKillAgent(kill_agent, "kill_agent")};
+  } catch (const faults::FaultSpecError&) {
+    return std::nullopt;
   }
-  if (m[1].str() == "random") return {cycle, -1};
-  return {cycle, std::stoi(m[1])};
+  for (const faults::Event& e : events) {
+    const bool agent = e.target.kind != faults::Target::Kind::kWorld &&
+                       e.target.kind != faults::Target::Kind::kSupervisor;
+    if (e.action == faults::Action::kKill && e.trigger == faults::Trigger::kCycle && agent) {
+      return e;
+    }
+  }
+  return std::nullopt;
+}
+
+// K and the killed robot of the run's first kill; the killed robot -1 if it cannot be told.
+std::pair<int, int> ParseKill(const std::string& kill_agent, const std::string& spec,
+                              const campaign::RunRecord& rec) {
+  const std::optional<faults::Event> kill = FirstKill(kill_agent, spec);
+  if (!kill) return {0, -1};
+  const int cycle = static_cast<int>(std::min<int64_t>(kill->at, 1 << 30));
+  switch (kill->target.kind) {
+    case faults::Target::Kind::kAgent:
+      return {cycle, kill->target.agent};
+    case faults::Target::Kind::kAgentSpecialist: {
+      int best = -1;
+      double best_v = -1;
+      for (int r = 0; r < rec.config.robots(); ++r) {
+        const double v = Threshold(rec, cycle, r, kill->target.colour);
+        if (v > best_v) best_v = v, best = r;
+      }
+      return {cycle, best};
+    }
+    default:
+      return {cycle, -1};
+  }
 }
 
 // The fault as it happened: the first robot the record shows gone after the start is the killed

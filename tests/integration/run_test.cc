@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -233,7 +234,8 @@ TEST(IntegrationRunTest, BadConfigExitsWithTwoAndSaysWhere) {
   EXPECT_EQ(RunCommand(Launcher() + " run --until-stable -3", log, 60), kExitBadInput);
   EXPECT_NE(ReadFile(log).find("--until-stable"), std::string::npos) << ReadFile(log);
   EXPECT_EQ(RunCommand(Launcher() + " run --kill-agent 7@1", log, 60), kExitBadInput);
-  EXPECT_NE(ReadFile(log).find("--kill-agent 7@1: no such robot"), std::string::npos)
+  EXPECT_NE(ReadFile(log).find("--kill-agent 7@1: fault 1 ('kill agent-7 @cycle 1'): no robot 7"),
+            std::string::npos)
       << ReadFile(log);
   // Each executable alone rejects bad input the same way.
   EXPECT_EQ(RunCommand(BinDir() + "/world --config " + config, log, 60), kExitBadInput);
@@ -241,6 +243,46 @@ TEST(IntegrationRunTest, BadConfigExitsWithTwoAndSaysWhere) {
   EXPECT_EQ(RunCommand(BinDir() + "/agent --id 9", log, 60), kExitBadInput);
   EXPECT_NE(ReadFile(log).find("--id must be in 0..3"), std::string::npos) << ReadFile(log);
   EXPECT_EQ(RunCommand(BinDir() + "/supervisor", log, 60), kExitBadInput);
+}
+
+// A value only an agent used to check (it then exited 1 at start, the run went on without agents
+// and ended stalled) is refused by the launcher at load: exit 2, the file and line, and nothing
+// started: no output folder, no logs, no process. Bad --out and --peers values likewise.
+TEST(IntegrationRunTest, AnAgentsValueIsRefusedBeforeAnyProcessStarts) {
+  ScratchDir dir("sat-value");
+  const std::string config = dir.path() + "/sat.textproto";
+  testing::WriteFile(
+      config, testing::ReplaceOnce(ReadFile(testing::DataDir() + "/default.textproto"), "\nbrain {",
+                                   "\nbrain { vision_saturation_px: -3"));
+  const std::string text = ReadFile(config);
+  const std::string line = std::to_string(
+      std::count(text.begin(), text.begin() + text.find("vision_saturation_px"), '\n') + 1);
+  const std::string log = dir.path() + "/log";
+  const std::string out = dir.path() + "/out";
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(RunLauncher("--config " + config + " --cycles 2", out, log, 60), kExitBadInput);
+  EXPECT_NE(ReadFile(log).find(config + ":" + line +
+                               ": brain.vision_saturation_px must be in (0, 1048576] px, got -3"),
+            std::string::npos)
+      << ReadFile(log);
+  EXPECT_FALSE(std::filesystem::exists(out)) << "a process was started";
+  EXPECT_EQ(ReadFile(log).find("exited"), std::string::npos) << ReadFile(log);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, seconds(20));
+  // --out "": an empty folder name, not a default folder.
+  EXPECT_EQ(RunCommand(Launcher() + " run --cycles 1 --out ''", log, 60), kExitBadInput);
+  EXPECT_NE(ReadFile(log).find("--out"), std::string::npos) << ReadFile(log);
+  // An uncreatable --out names the folder and the reason.
+  EXPECT_EQ(RunCommand(Launcher() + " run --cycles 1 --quiet --out /dev/null/x", log, 60),
+            kExitBadInput);
+  EXPECT_NE(ReadFile(log).find("--out /dev/null/x: cannot create /dev/null/x: Not a directory"),
+            std::string::npos)
+      << ReadFile(log);
+  // --peers ,, is an empty host, and the flag after it stays a flag.
+  EXPECT_EQ(RunCommand(Launcher() + " run --cycles 1 --peers ,, --quiet --out " + out, log, 60),
+            kExitBadInput);
+  EXPECT_NE(ReadFile(log).find("--peers: an empty host in ',,'"), std::string::npos)
+      << ReadFile(log);
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(IntegrationRunTest, WorldGoneMakesTheOthersExitWithAMessage) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "agent/network.h"
+#include "core/config_rules.h"
 #include "core/types.h"
 
 namespace bioforage::agent {
@@ -50,6 +51,13 @@ Motion Drive(const NetworkInputs& in, int ticks, double vth = 20.0) {
   ForagingNetwork net({'B'}, Calibrated());
   net.SetThresholds({vth});
   return Drive(&net, in, ticks);
+}
+
+// The config validator bounds the approach and turn speeds by the read-out's fastest wheel speed
+// (core/config_rules.h); Calibrate refuses anything faster.
+TEST(NetworkTest, TheValidatorsSpeedBoundIsTheReadOutsFastest) {
+  const ForagingParams p;
+  EXPECT_DOUBLE_EQ(p.wheel_gain * p.baseline_hz, config_rules::kReadOutTopSpeedMps);
 }
 
 TEST(NetworkTest, HasTheLayersOfFigureOne) {

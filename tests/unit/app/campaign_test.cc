@@ -194,15 +194,16 @@ TEST(Campaign, VariantAndFaultAxes) {
       " robot { wheel_speed_noise: 0.1 } }\n"
       "fault { name: \"none\" }\n"
       "fault { name: \"kill2\" kill_agent: \"2@40\" }\n"
-      "fault { name: \"killrnd\" kill_agent: \"random@30\" }\n",
+      "fault { name: \"killrnd\" faults: \"kill agent-random @cycle 30\" }\n",
       "spec.textproto", dir.path(), dir.path());
   // 2 group sizes x 3 variants x 3 faults x 2 seeds, seed varying fastest.
   ASSERT_EQ(c.runs.size(), 36u);
   EXPECT_EQ(c.runs[0].id, "T1-r3-BYRV-a1.0-s1-none");
   EXPECT_EQ(c.runs[2].id, "T1-r3-BYRV-a1.0-s1-kill2");
   EXPECT_EQ(c.runs[2].kill_agent, "2@40");
-  EXPECT_EQ(c.runs[4].kill_agent, "1@30");  // random: seed 1 mod 3 robots
-  EXPECT_EQ(c.runs[5].kill_agent, "2@30");  // seed 2
+  // One syntax: the schedule's agent-random, drawn from the run's seed when the fault fires.
+  EXPECT_EQ(c.runs[4].faults, "kill agent-random @cycle 30");
+  EXPECT_TRUE(c.runs[4].kill_agent.empty());
   EXPECT_EQ(c.runs[6].id, "T1-r3-BYRV-a1.0-s1-hunger-none");
   EXPECT_EQ(c.runs[6].experiment.brain().hunger_after_s(), 60);
   EXPECT_EQ(c.runs[0].experiment.brain().hunger_after_s(), 0);
@@ -217,6 +218,8 @@ TEST(Campaign, VariantAndFaultAxes) {
   for (const std::string& bad :
        {std::string("fault { name: \"k\" kill_agent: \"3@40\" }"),
         std::string("fault { name: \"k\" kill_agent: \"x@40\" }"),
+        std::string("fault { name: \"k\" kill_agent: \"random@40\" }"),
+        std::string("fault { name: \"k\" faults: \"kill agent-3 @cycle 4\" }"),
         std::string("fault { name: \"\" }"), std::string("variant { name: \"a-b\" }")}) {
     try {
       ParseCampaign(

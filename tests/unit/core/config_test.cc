@@ -114,7 +114,7 @@ TEST(ConfigTest, OverlappingTargets) {
 
 TEST(ConfigTest, ZeroSizedArena) {
   ExpectError("arena {\n  width_m: 0\n}\ntarget { colour: BLUE position { x: 0 y: 0 } }\n", 2,
-              "width_m must be > 0");
+              "arena.width_m must be in (0, 20] m, got 0");
 }
 
 TEST(ConfigTest, RobotsThatCannotFit) {
@@ -126,15 +126,17 @@ TEST(ConfigTest, AlphaOutOfRange) {
 }
 
 TEST(ConfigTest, NegativeUntilStable) {
-  ExpectError(BasePlus("until_stable_cycles: -1\n"), 4, "until_stable_cycles must be >= 0");
+  ExpectError(BasePlus("until_stable_cycles: -1\n"), 4,
+              "until_stable_cycles must be in [0, 10000000] Rw (0: off), got -1");
 }
 
 TEST(ConfigTest, HungerAndStallTime) {
   ExpectError(BasePlus("brain {\n  hunger_after_s: -1\n}\n"), 5,
-              "brain.hunger_after_s must be >= 0 s (0: off), got -1");
+              "brain.hunger_after_s must be in [0, 1000000] s (0: off), got -1");
   ExpectError(BasePlus("brain {\n  hunger_rate_per_s: 0\n}\n"), 5,
-              "brain.hunger_rate_per_s must be > 0 per s, got 0");
-  ExpectError(BasePlus("stall_time_s: -5\n"), 4, "stall_time_s must be >= 0 s (0: off), got -5");
+              "brain.hunger_rate_per_s must be in (0, 1000] per s, got 0");
+  ExpectError(BasePlus("stall_time_s: -5\n"), 4,
+              "stall_time_s must be in [0, 1000000000] s (0: off), got -5");
   const config::Experiment e = ParseExperiment(kBase, "my.textproto");
   EXPECT_EQ(e.brain().hunger_after_s(), 0);  // off
   EXPECT_EQ(e.stall_time_s(), 600);

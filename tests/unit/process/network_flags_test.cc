@@ -67,5 +67,31 @@ TEST(NetworkFlagsTest, BadValuesNameTheFlagAndTheValue) {
   EXPECT_NE(error.find("lo 127.0.0.1"), std::string::npos) << error;  // what the host has
 }
 
+// An empty host is refused naming --peers, and --peers takes one word: it never swallows the
+// flag after it.
+TEST(NetworkFlagsTest, AnEmptyHostIsRefusedAndTheNextFlagKept) {
+  for (const char* peers : {",,", "a,", ",localhost", "localhost,,localhost", " "}) {
+    NetworkFlags net;
+    std::string error;
+    bool quiet = false;
+    flags::App app("t", "t");
+    AddNetworkFlags(app, &net);
+    app.add_flag("--quiet", quiet, "");
+    std::vector<const char*> argv = {"t", "--peers", peers, "--quiet"};
+    try {
+      app.parse(static_cast<int>(argv.size()), const_cast<char**>(argv.data()));
+      ADD_FAILURE() << "accepted --peers '" << peers << "'";
+    } catch (const flags::ParseError& e) {
+      error = e.what();
+    }
+    EXPECT_NE(error.find("--peers"), std::string::npos) << peers << ": " << error;
+    EXPECT_NE(error.find("empty host"), std::string::npos) << peers << ": " << error;
+  }
+  NetworkFlags net;
+  std::string error;
+  EXPECT_EQ(Parse({"--peers", ""}, &net, &error), kExitBadInput);
+  EXPECT_NE(error.find("--peers"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace bioforage

@@ -2,6 +2,7 @@
 // start placement and determinism.
 #include "world/world_sim.h"
 
+#include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -202,8 +203,8 @@ TEST(WorldSimTest, FlushAgainstAWallBehindAReversingTurnStillTurns) {
   for (int i = 0; i < 40; ++i) sim.Step();
   const Pose2 p = sim.pose(0);
   EXPECT_GT(std::abs(std::remainder(p.theta - kPi, 2 * kPi)), 0.5) << p.theta;  // turned
-  const double extent = kLength / 2 * std::abs(std::cos(p.theta)) +
-                        kWidth / 2 * std::abs(std::sin(p.theta));
+  const double extent =
+      kLength / 2 * std::abs(std::cos(p.theta)) + kWidth / 2 * std::abs(std::sin(p.theta));
   EXPECT_LT(p.x + extent, 1.5 + 0.005);  // and is still inside
   EXPECT_EQ(sim.contacts(0), (std::array<bool, 3>{false, false, false}));
 }
@@ -417,15 +418,26 @@ TEST(WorldSimTest, ManyRobotsArePlacedOrARuntimeErrorSaysWhy) {
   for (size_t i = 0; i < poses.size(); ++i) {
     for (size_t j = 0; j < i; ++j) EXPECT_LT(OverlapDepth(poses[i], poses[j]), 0.0);
   }
-  // Four big targets leave no free floor for 20 robots.
-  config::Experiment crowded = ParseExperiment(
+  // Four big targets leave no free floor for 10 robots: the config's validation, which draws
+  // the same placement, refuses it at its robots line; built past the validation, WorldSim says
+  // why.
+  const std::string crowded_text =
       "arena { shape: RECTANGLE width_m: 1.6 height_m: 1.6 }\n"
       "target { colour: BLUE position { x: -0.4 y: -0.4 } radius_m: 0.38 }\n"
       "target { colour: YELLOW position { x: 0.4 y: -0.4 } radius_m: 0.38 }\n"
       "target { colour: RED position { x: 0.4 y: 0.4 } radius_m: 0.38 }\n"
       "target { colour: VIOLET position { x: -0.4 y: 0.4 } radius_m: 0.38 }\n"
-      "robots: 10\n",
-      "crowded");
+      "robots: 10\n";
+  try {
+    ParseExperiment(crowded_text, "crowded");
+    ADD_FAILURE() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("crowded:6: cannot place robot 0 of 10", 0), 0u)
+        << e.what();
+  }
+  config::Experiment crowded;
+  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(crowded_text, &crowded));
+  crowded = WithDefaultsWritten(crowded);
   try {
     WorldSim sim(crowded);
     FAIL() << "expected std::runtime_error";

@@ -1,4 +1,5 @@
-// StartPoses (world/world_sim.h): the start placement of docs/world.md, drawn from the seed.
+#include "core/start_poses.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,15 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "world/world_sim.h"
-
-namespace bioforage::world {
+namespace bioforage {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr int kMaxPlacementTries = 10000;
-constexpr double kStartWallMargin = 0.02;  // m between a start footprint and the walls
-constexpr double kStartGap = 0.02;         // m between two start footprints
 
 double NormaliseAngle(double a) {
   a = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
@@ -108,8 +105,8 @@ std::vector<Pose2> StartPoses(const config::Experiment& config) {
   std::mt19937_64 rng(config.seed());
   const bool circle = arena.shape() == config::Arena::CIRCLE;
   // Centres are drawn where a robot could fit in its narrowest orientation, then checked.
-  const double ex = (circle ? arena.diameter_m() : arena.width_m()) / 2.0 - kStartWallMargin - hw;
-  const double ey = (circle ? arena.diameter_m() : arena.height_m()) / 2.0 - kStartWallMargin - hw;
+  const double ex = (circle ? arena.diameter_m() : arena.width_m()) / 2.0 - kStartWallMarginM - hw;
+  const double ey = (circle ? arena.diameter_m() : arena.height_m()) / 2.0 - kStartWallMarginM - hw;
   if (ex <= 0 || ey <= 0) {
     throw std::runtime_error("cannot place robots: the arena is narrower than a robot");
   }
@@ -122,7 +119,7 @@ std::vector<Pose2> StartPoses(const config::Experiment& config) {
       p.y = Uniform(rng, -ey, ey);
       p.theta = Uniform(rng, -kPi, kPi);
       if (circle && std::hypot(p.x, p.y) > ex) continue;
-      if (!FootprintInside(arena, p, hl, hw, kStartWallMargin)) continue;
+      if (!FootprintInside(arena, p, hl, hw, kStartWallMarginM)) continue;
       bool clear = true;
       for (const config::Target& t : config.target()) {
         if (std::hypot(p.x - t.position().x(), p.y - t.position().y()) <=
@@ -132,7 +129,7 @@ std::vector<Pose2> StartPoses(const config::Experiment& config) {
         }
       }
       for (size_t k = 0; clear && k < order.size(); ++k) {
-        if (RectanglesOverlap(p, poses[order[k]], hl, hw, kStartGap)) clear = false;
+        if (RectanglesOverlap(p, poses[order[k]], hl, hw, kStartGapM)) clear = false;
       }
       if (!clear) continue;
       poses[i] = p;
@@ -152,4 +149,4 @@ std::vector<Pose2> StartPoses(const config::Experiment& config) {
   return poses;
 }
 
-}  // namespace bioforage::world
+}  // namespace bioforage
