@@ -19,7 +19,8 @@ using google::protobuf::Message;
 using google::protobuf::Reflection;
 using google::protobuf::TextFormat;
 
-// The location of the field at `path`: its tree and descriptor, or the deepest found.
+// Where the text wrote the field at `path`: its line (or the deepest part found), and whether
+// the whole path was written.
 struct Found {
   int line = 0;       // 1-based, 0 if unknown
   bool whole = true;  // the whole path was found
