@@ -62,14 +62,20 @@ find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # bioforage certs, and the credential checks of --secure
 
-# The interpreter `bioforage report` runs the plotting script with (needs numpy and
-# matplotlib: Debian's /usr/bin/python3 has them, a bare pyenv build does not). Overridable at
-# configure time (-DBIOFORAGE_PYTHON=...) and at run time (--python).
+# The interpreter `bioforage report` runs the campaign report's plotting script with (needs
+# numpy and matplotlib, scripts/deps plots: Debian's /usr/bin/python3 has them, a bare pyenv
+# build does not; one run's pictures are drawn in C++ and need no Python). Overridable at
+# configure time (-DBIOFORAGE_PYTHON=...) and at run time (--python). Not found (the demo's
+# packages have no Python), the default is /usr/bin/python3, where scripts/deps plots puts it.
 find_program(BIOFORAGE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT BIOFORAGE_PYTHON)
   find_program(BIOFORAGE_PYTHON NAMES python3)
 endif()
 set(BIOFORAGE_PYTHON ${BIOFORAGE_PYTHON} CACHE FILEPATH "Python 3 with numpy and matplotlib")
+set(BIOFORAGE_PYTHON_DEFAULT ${BIOFORAGE_PYTHON})
+if(NOT BIOFORAGE_PYTHON)
+  set(BIOFORAGE_PYTHON_DEFAULT /usr/bin/python3)
+endif()
 
 set(BIOFORAGE_WARNINGS -Wall -Wextra)
 
@@ -146,6 +152,18 @@ add_library(bioforage_proto STATIC ${BIOFORAGE_PROTO_SRCS})
 target_include_directories(bioforage_proto PUBLIC ${PROJECT_BINARY_DIR}/gen)
 target_link_libraries(bioforage_proto PUBLIC protobuf::libprotobuf)
 
+# Unity builds: each library's units compiled in batches of BIOFORAGE_UNITY_BATCH, one
+# compiler run per batch, so the headers every unit includes (nlohmann-json, spdlog and fmt,
+# Protobuf, OpenCV) are parsed and their templates instantiated and optimised once per batch, not
+# once per unit (docs/performance.md, "Build time"). Our libraries and executables only: the
+# generated Protobuf code (bioforage_proto) and the tests are compiled unit by unit. A unit that
+# cannot share a batch (a name in its anonymous namespace that another unit of its library also
+# defines) is listed below with SKIP_UNITY_BUILD_INCLUSION.
+option(BIOFORAGE_UNITY "Unity build of our libraries and executables" ON)
+set(BIOFORAGE_UNITY_BATCH 8 CACHE STRING "Units per batch of the unity build")
+set_target_properties(bioforage_proto PROPERTIES UNITY_BUILD OFF)
+set(CMAKE_UNITY_BUILD ${BIOFORAGE_UNITY})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE ${BIOFORAGE_UNITY_BATCH})
 add_subdirectory(core)
 add_subdirectory(transport)
 add_subdirectory(process)
@@ -154,6 +172,13 @@ add_subdirectory(agent)
 add_subdirectory(supervisor)
 add_subdirectory(viz)
 add_subdirectory(app)
+set(CMAKE_UNITY_BUILD OFF)
+set_source_files_properties(world/start_poses.cc DIRECTORY world PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON)  # kPi, as world_sim.cc
+set_source_files_properties(world/camera.cc DIRECTORY world PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON)  # GCC's -Wsubobject-linkage in a batch
+set_source_files_properties(app/report/faults.cc app/report/html.cc DIRECTORY app PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON)  # Num, Letters; Table (markdown.cc's)
 
 # The tests need GoogleTest (scripts/deps test); a tree configured for the demo alone, without
 # it, has no test targets, and ./scripts/test configures it again once it is installed.

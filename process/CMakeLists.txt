@@ -16,4 +16,4 @@ bioforage_precompile(bioforage_process <spdlog/spdlog.h>
                      "${PROJECT_BINARY_DIR}/gen/core/proto/config.pb.h")
 target_compile_definitions(bioforage_process PRIVATE
     BIOFORAGE_BIN_TO_DATA="${BIOFORAGE_BIN_TO_DATA}"
-    BIOFORAGE_PYTHON="${BIOFORAGE_PYTHON}")
+    BIOFORAGE_PYTHON="${BIOFORAGE_PYTHON_DEFAULT}")

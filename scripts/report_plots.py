@@ -13,29 +13,31 @@ and SEM curves of S(w) (both counts: whole cycles and single retrievals) and D(k
   table4_specialisation.png  Table 4 like: S(w) mean and SEM against Rw windows
   table5_diversity.png       Table 5 like: D(k), STM alone against STM + LTM
   fig4_rise_time.png         Fig. 4 like: box plots of the rise time of D
-Run mode (DATA.json is run_data.json, format bioforage-run-data/1, from one run's folder:
-`bioforage report RUN_DIR` and the end of `bioforage run`): per robot the g_a V_th series per
-colour, the Rw time and the space per cycle. Writes into OUTDIR:
-  thresholds.png             each robot's g_a V_th per colour against the Rw cycle, I_ina marked
-  rw_time.png                Rw time per cycle and the group's space per cycle
+(One run's pictures, thresholds.png and rw_time.png, are drawn in C++: app/report/run_charts.h.)
 Faults mode (DATA.json is faults_data.json, format bioforage-faults-data/1, written by
 `bioforage report` for a campaign with variant or fault axes): per run the Rw time of each cycle
 and the cycle K of its fault. Writes into OUTDIR:
   faults_recovery.png        per arena x group size x fault, the Rw time against the cycle
                              relative to K (fault marked), mean and min..max over seeds per
                              mechanism; x marks the end of a run that stalled
-Needs numpy and matplotlib (Debian's python3-numpy, python3-matplotlib).
+Needs numpy and matplotlib (Debian's python3-numpy, python3-matplotlib: `scripts/deps plots`);
+without them it says so and exits 3.
 """
 
 import json
 import os
 import sys
 
-import matplotlib
+try:
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as e:
+    sys.stderr.write("report_plots.py: %s: the campaign report's figures need numpy and matplotlib "
+                     "(Debian's python3-numpy and python3-matplotlib: scripts/deps plots)\n" % e)
+    sys.exit(3)
 
 
 def finite(values):
@@ -194,77 +196,6 @@ def fig4(data, out_dir):
     return path
 
 
-COLOUR_OF = {"B": "tab:blue", "Y": "gold", "R": "tab:red", "V": "darkviolet"}
-
-
-def run_thresholds(data, out_dir):
-    robots = data["robot"]
-    n = max(1, len(robots))
-    cols = min(n, 2)
-    rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(6.2 * cols, 3.4 * rows), squeeze=False,
-                             sharex=True, sharey=True)
-    i_ina = data["i_ina"]
-    for idx in range(rows * cols):
-        ax = axes[idx // cols][idx % cols]
-        if idx >= len(robots):
-            ax.axis("off")
-            continue
-        r = robots[idx]
-        for letter, series in zip(r["colours"], r["thresholds"]):
-            k = [i for i, v in enumerate(series) if v is not None]
-            ax.plot(k, [series[i] for i in k], marker=".", markersize=3, linewidth=1.4,
-                    color=COLOUR_OF.get(letter, None), label=letter)
-        ax.axhline(i_ina, color="black", linestyle="--", linewidth=1)
-        ax.text(0.01, i_ina, " I_ina = %g" % i_ina, va="bottom", fontsize=8,
-                transform=ax.get_yaxis_transform())
-        ax.set_title("robot %d" % r["id"])
-        ax.grid(alpha=0.3)
-        if idx % cols == 0:
-            ax.set_ylabel("g_a V_th")
-        if idx // cols == rows - 1:
-            ax.set_xlabel("Rw cycle")
-        ax.legend(fontsize=7, loc="lower left", ncol=len(r["colours"]), framealpha=0.8)
-    title = "Specialisation: thresholds per colour (attracted above I_ina, ignored below)"
-    if data.get("solution"):
-        title += "\nsolution " + data["solution"]
-    fig.suptitle(title)
-    fig.tight_layout()
-    path = os.path.join(out_dir, "thresholds.png")
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
-
-
-def run_rw_time(data, out_dir):
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
-    cycles = data["cycle"]
-    for ax, key, label in ((axes[0], "rw_time_s", "Rw time (s)"),
-                           (axes[1], "space", "space (group distance / tour)")):
-        values = [v if v is not None else np.nan for v in data[key]]
-        if values:
-            ax.plot(cycles, values, marker="o", markersize=3, color="tab:blue")
-            w = data.get("early_window", 0)
-            if w and len(values) >= 2 * w:
-                ax.axvspan(cycles[0] - 0.5, cycles[w - 1] + 0.5, color="tab:orange", alpha=0.12,
-                           label="early")
-                ax.axvspan(cycles[-w] - 0.5, cycles[-1] + 0.5, color="tab:green", alpha=0.12,
-                           label="late")
-                ax.legend(fontsize=8)
-        else:
-            no_data(ax, "no cycles")
-        ax.set_xlabel("Rw cycle")
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    axes[0].set_title("Rw time per cycle")
-    axes[1].set_title("The group's space per cycle")
-    fig.tight_layout()
-    path = os.path.join(out_dir, "rw_time.png")
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
-
-
 def faults_recovery(data, out_dir):
     runs = data["runs"]
     panels = sorted({(r["arena"], r["robots"], r["fault"]) for r in runs},
@@ -328,10 +259,6 @@ def main(argv):
     os.makedirs(out_dir, exist_ok=True)
     if data.get("format") == "bioforage-faults-data/1":
         print(faults_recovery(data, out_dir))
-        return 0
-    if data.get("format") == "bioforage-run-data/1":
-        for path in (run_thresholds(data, out_dir), run_rw_time(data, out_dir)):
-            print(path)
         return 0
     all_alphas = list(data["alphas"]) + [m for m in data["memories"] if m not in data["alphas"]]
     written = [

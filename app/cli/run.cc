@@ -188,7 +188,7 @@ config::Experiment ExperimentFromFlags(const RunFlags& f) {
 RunPictures WriteRunPictures(const std::string& out_dir) {
   RunPictures pictures;
   try {
-    pictures.files = report::WriteRunReport(out_dir, "", &pictures.error);
+    pictures.files = report::WriteRunReport(out_dir, &pictures.error);
     if (pictures.files.empty() && pictures.error.empty()) pictures.error = "nothing was drawn";
   } catch (const std::exception& e) {
     pictures.error = e.what();

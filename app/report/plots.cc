@@ -38,7 +38,9 @@ std::string RunPlots(const std::string& python, const std::string& script, const
                      const std::string& out_dir, const std::string& log_path) {
   if (!campaign::IsFile(script)) return "the plotting script " + script + " is missing";
   if (::access(python.c_str(), X_OK) != 0) {
-    return "cannot run " + python + " (a python3 with numpy and matplotlib is needed; --python)";
+    return "cannot run " + python +
+           " (the figures need a python3 with numpy and matplotlib: scripts/deps plots installs "
+           "python3-numpy and python3-matplotlib; or --python)";
   }
   ChildOptions options;
   options.log = log_path;

@@ -27,11 +27,11 @@ namespace fs = std::filesystem;
 namespace {
 
 // `bioforage report RUN_DIR`: the single run's report (app/report/run_report.h).
-int MakeRunReport(const std::string& dir, const std::string& out_dir, const std::string& python) {
+int MakeRunReport(const std::string& dir, const std::string& out_dir) {
   std::string error;
   std::vector<std::string> written;
   try {
-    written = report::WriteRunReport(dir, python, &error, out_dir);
+    written = report::WriteRunReport(dir, &error, out_dir);
   } catch (const std::exception& e) {
     throw ConfigError(dir, 0, std::string("not a readable run folder: ") + e.what());
   }
@@ -90,7 +90,7 @@ std::vector<report::PaperComparison> PaperValues(const report::ReportInput& inpu
 int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir, int window,
                const std::string& python, const std::string& data_dir) {
   if (dirs.size() == 1 && report::IsRunFolder(dirs.front())) {
-    return MakeRunReport(dirs.front(), out_dir, python);
+    return MakeRunReport(dirs.front(), out_dir);
   }
   std::vector<std::string> notes;
   report::ReportInput input = report::CollectRuns(ExpandShards(dirs, &notes), window);

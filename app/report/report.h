@@ -14,7 +14,7 @@ namespace bioforage::campaign {
 // written, 1 if the plots could not be made (report.md says why) or report.md could not be
 // written; throws ConfigError for a folder that is not a campaign folder. A single `dirs` that is
 // one run's folder (run.pb, no runs/) gets the run report instead (into out_dir), with the same
-// exit codes.
+// exit codes; its pictures are drawn in C++ and need no Python.
 int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir, int window,
                const std::string& python, const std::string& data_dir);
 

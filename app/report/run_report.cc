@@ -15,13 +15,12 @@
 #include "app/report/analyse.h"
 #include "app/report/html.h"
 #include "app/report/markdown.h"
-#include "app/report/plots.h"
+#include "app/report/run_charts.h"
 #include "app/report/stall_diagnosis.h"
 #include "app/report/stats.h"
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/util/atomic_file.h"
-#include "process/paths.h"
 #include "viz/record_frames.h"
 
 namespace bioforage::report {
@@ -77,7 +76,7 @@ std::string Letters(const std::vector<int>& colours) {
   return s;
 }
 
-// run_data.json (format bioforage-run-data/1): what scripts/report_plots.py draws for one run.
+// run_data.json (format bioforage-run-data/1): what the run's charts draw (run_charts.h).
 // thresholds[robot][j][k] is g_a V_th of colour colours[robot][j] after Rw k (k = 0: the start),
 // null for a cycle without telemetry from that robot.
 std::string RunJson(const RunInput& in) {
@@ -271,16 +270,14 @@ std::string WriteTopDown(const std::string& run_dir, const std::string& path) {
 
 }  // namespace
 
-std::vector<std::string> RunPlotFiles() { return {"thresholds.png", "rw_time.png"}; }
-
 bool IsRunFolder(const std::string& dir) {
   std::error_code ec;
   return campaign::IsFile(fs::path(dir) / "run.pb") &&
          !fs::is_directory(fs::path(dir) / "runs", ec);
 }
 
-std::vector<std::string> WriteRunReport(const std::string& run_dir, const std::string& python,
-                                        std::string* error, const std::string& out_dir) {
+std::vector<std::string> WriteRunReport(const std::string& run_dir, std::string* error,
+                                        const std::string& out_dir) {
   const RunInput in = LoadRun(run_dir);
   const fs::path out = out_dir.empty() ? fs::path(run_dir) : fs::path(out_dir);
   std::error_code ec;
@@ -289,17 +286,13 @@ std::vector<std::string> WriteRunReport(const std::string& run_dir, const std::s
   std::vector<std::string> pictures;
   const std::string data = (out / "run_data.json").string();
   try {
-    WriteFileAtomically(data, RunJson(in));
-    for (const std::string& f : RunPlotFiles()) fs::remove(out / f, ec);
-    const std::string why = RunPlots(python.empty() ? DefaultPython() : python,
-                                     (fs::path(DataDir()) / "scripts" / "report_plots.py").string(),
-                                     data, out.string(), (out / "report_plots.log").string());
+    const std::string json = RunJson(in);
+    WriteFileAtomically(data, json);
+    for (const std::string& f : RunChartFiles()) fs::remove(out / f, ec);
+    const std::string why = WriteRunCharts(json, out.string());
     if (!why.empty()) errors.push_back(why);
-    for (const std::string& f : RunPlotFiles()) {
+    for (const std::string& f : RunChartFiles()) {
       if (campaign::IsFile(out / f)) pictures.push_back(f);
-    }
-    if (why.empty() && pictures.size() < RunPlotFiles().size()) {
-      errors.push_back("the plotting script did not write every picture");
     }
   } catch (const std::exception& e) {
     errors.push_back(e.what());

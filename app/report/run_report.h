@@ -10,20 +10,16 @@
 
 namespace bioforage::report {
 
-// The pictures scripts/report_plots.py draws for a run (topdown.png is drawn in C++).
-std::vector<std::string> RunPlotFiles();
-
 // True if DIR is one run's folder: it has run.pb and no runs/ (a campaign folder has runs/).
 bool IsRunFolder(const std::string& dir);
 
 // Writes DIR's pictures and report.md/report.html (into `out_dir`, or DIR if empty); returns
-// the files written (full paths): run_data.json, the pictures, report.md, report.html. Never
-// throws for a missing plotting interpreter or a picture that cannot be made: *error (may be
-// null) says why ("" when everything was written) and report.md says it too. `python` runs
-// DATA_DIR/scripts/report_plots.py; "" means DefaultPython(). Throws std::runtime_error only if DIR
-// has no readable record.
-std::vector<std::string> WriteRunReport(const std::string& run_dir, const std::string& python,
-                                        std::string* error, const std::string& out_dir = "");
+// the files written (full paths): run_data.json, the pictures, report.md, report.html. Every
+// picture is drawn in C++ (run_charts.h, viz/); no Python. Never throws for a picture that
+// cannot be made: *error (may be null) says why ("" when everything was written) and report.md
+// says it too. Throws std::runtime_error only if DIR has no readable record.
+std::vector<std::string> WriteRunReport(const std::string& run_dir, std::string* error,
+                                        const std::string& out_dir = "");
 
 }  // namespace bioforage::report
 

@@ -57,12 +57,9 @@ TEST(DemoTest, UntilStableEndsStableBeforeTheCapWithTheSolutionAndItsEmergence) 
   EXPECT_NE(printed.find("final thresholds"), std::string::npos) << printed;
   EXPECT_NE(printed.find("solution so far: "), std::string::npos) << printed;
 
-  // The pictures and the page, drawn at the end of the run (the plots need Python; the top-down
-  // picture and report.html are written in any case).
-  EXPECT_TRUE(std::filesystem::exists(out + "/topdown.png")) << printed;
-  EXPECT_TRUE(std::filesystem::exists(out + "/report.html")) << printed;
-  if (printed.find("thresholds.png") != std::string::npos) {
-    EXPECT_TRUE(std::filesystem::exists(out + "/thresholds.png")) << printed;
+  // The pictures and the page, drawn at the end of the run, all in C++ (no Python).
+  for (const char* f : {"thresholds.png", "rw_time.png", "topdown.png", "report.html"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f << "\n" << printed;
   }
 
   // The record's end says the same.

@@ -192,18 +192,26 @@ TEST_F(ReportHtmlTest, SingleRunReportWritesPicturesAndAPageWithThemEmbedded) {
   ExpectImagesEmbedded(run_dir_, 3);
 }
 
-TEST_F(ReportHtmlTest, WithoutPythonTheRunReportSaysWhichPicturesAreMissing) {
+TEST_F(ReportHtmlTest, TheRunReportNeedsNoPython) {
+  // One run's pictures are drawn in C++: an interpreter that does not exist changes nothing.
   std::string log;
   const std::string out = scratch_->path() + "/no-python";
-  EXPECT_EQ(Report({run_dir_, "--out", out, "--python", "/nonexistent/python3"}, &log), 1) << log;
-  EXPECT_NE(log.find("/nonexistent/python3"), std::string::npos) << log;
-  EXPECT_TRUE(fs::is_regular_file(out + "/topdown.png")) << "drawn without Python";
-  EXPECT_FALSE(fs::exists(out + "/thresholds.png"));
+  ASSERT_EQ(Report({run_dir_, "--out", out, "--python", "/nonexistent/python3"}, &log), 0) << log;
+  for (const char* f : {"thresholds.png", "rw_time.png", "topdown.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(out + "/" + f)) << f << "\n" << log;
+  }
+  EXPECT_EQ(ReadFile(out + "/report.md").find("missing"), std::string::npos);
+  ExpectImagesEmbedded(out, 3);
+}
+
+TEST_F(ReportHtmlTest, WithoutPythonTheCampaignReportNamesThePackages) {
+  std::string log;
+  const std::string out = scratch_->path() + "/campaign-no-python";
+  EXPECT_EQ(Report({scratch_->path(), "--out", out, "--python", "/nonexistent/python3"}, &log), 1)
+      << log;
   const std::string md = ReadFile(out + "/report.md");
-  EXPECT_NE(md.find("*thresholds.png missing"), std::string::npos) << md;
   EXPECT_NE(md.find("/nonexistent/python3"), std::string::npos) << md;
-  ExpectImagesEmbedded(out, 1);
-  EXPECT_NE(ReadFile(out + "/report.html").find("<em>thresholds.png missing"), std::string::npos);
+  EXPECT_NE(md.find("python3-matplotlib"), std::string::npos) << md;
 }
 
 TEST_F(ReportHtmlTest, CampaignReportHasAPageToo) {
