@@ -173,8 +173,6 @@ add_subdirectory(supervisor)
 add_subdirectory(viz)
 add_subdirectory(app)
 set(CMAKE_UNITY_BUILD OFF)
-set_source_files_properties(world/start_poses.cc DIRECTORY world PROPERTIES
-                            SKIP_UNITY_BUILD_INCLUSION ON)  # kPi, as world_sim.cc
 set_source_files_properties(world/camera.cc DIRECTORY world PROPERTIES
                             SKIP_UNITY_BUILD_INCLUSION ON)  # GCC's -Wsubobject-linkage in a batch
 set_source_files_properties(app/report/faults.cc app/report/html.cc DIRECTORY app PROPERTIES
