@@ -9,8 +9,10 @@ inline constexpr int kExitFailure = 1;     // anything else went wrong (a peer g
 inline constexpr int kExitBadInput = 2;    // a bad flag, config, spec, record or fault schedule
 inline constexpr int kExitMaxSimTime = 3;  // stopped by max_sim_time_s before the cycles asked
 inline constexpr int kExitStalled = 3;     // stopped by the stall detector (no Rw for stall_time_s)
-inline constexpr int kExitSigint = 130;    // stopped by SIGINT (128 + 2)
-inline constexpr int kExitSigterm = 143;   // stopped by SIGTERM (128 + 15)
+// The supervisor could not write a file of the run (a full disk): not restarted, the run ends.
+inline constexpr int kExitWriteFailed = 4;
+inline constexpr int kExitSigint = 130;   // stopped by SIGINT (128 + 2)
+inline constexpr int kExitSigterm = 143;  // stopped by SIGTERM (128 + 15)
 
 // 128 + signal, the shell's convention for a process ended by a signal.
 constexpr int ExitCodeForSignal(int signal) { return 128 + signal; }

@@ -45,6 +45,9 @@ constexpr StatusNames kStatusNames[] = {
     {RunStatus::kWorldGone, "world_gone", "world gone"},
     {RunStatus::kStable, "stable", "stable"},
     {RunStatus::kStalled, "stalled", "stalled"},
+    {RunStatus::kLauncherKilled, "launcher_killed", "launcher killed"},
+    {RunStatus::kCrashed, "crashed", "crashed"},
+    {RunStatus::kWriteFailed, "write_failed", "write failed"},
 };
 
 const StatusNames& NamesOf(RunStatus status) {

@@ -243,15 +243,18 @@ class DiversityTracker {
 // report) and one reason (the record's End.reason and summary.json's end_reason, as the
 // supervisor has always written them).
 enum class RunStatus {
-  kPending,      // pending / pending: not started yet
-  kRunning,      // running / running
-  kOk,           // ok / cycles done: every cycle asked for
-  kMaxSimTime,   // max_sim_time / max sim time: stopped by max_sim_time_s, a success
-  kFailed,       // failed / failed
-  kInterrupted,  // interrupted / interrupted: SIGINT or SIGTERM
-  kWorldGone,    // world_gone / world gone: the world process vanished
-  kStable,       // stable / stable: the solution was stable for until_stable_cycles, a success
-  kStalled,      // stalled / stalled: no Rw for stall_time_s, a measured outcome
+  kPending,         // pending / pending: not started yet
+  kRunning,         // running / running
+  kOk,              // ok / cycles done: every cycle asked for
+  kMaxSimTime,      // max_sim_time / max sim time: stopped by max_sim_time_s, a success
+  kFailed,          // failed / failed
+  kInterrupted,     // interrupted / interrupted: SIGINT or SIGTERM
+  kWorldGone,       // world_gone / world gone: the world process vanished
+  kStable,          // stable / stable: the solution was stable for until_stable_cycles, a success
+  kStalled,         // stalled / stalled: no Rw for stall_time_s, a measured outcome
+  kLauncherKilled,  // launcher_killed / launcher killed: `bioforage run` died (--resume goes on)
+  kCrashed,         // crashed / crashed: a process kept crashing past the restart budget
+  kWriteFailed,     // write_failed / write failed: a file of the run could not be written
 };
 std::string RunStatusName(RunStatus status);
 std::string RunStatusReason(RunStatus status);
@@ -267,8 +270,8 @@ double SocialEntropy(const Solution& solution);
 // Linear interpolation between order statistics (numpy's default); NaN if `sorted` is empty.
 double Quantile(const std::vector<double>& sorted, double q);
 
-// The Rw time at a run's start and on its plateau, as the learning test states its criterion: the median
-// of the first `first` Rw times and that of the last `last` ones (10 and 30), in constant
+// The Rw time at a run's start and on its plateau, as the learning test states its criterion: the
+// median of the first `first` Rw times and that of the last `last` ones (10 and 30), in constant
 // memory. The summary's "rw_time"; the report's late Rw time is a mean over the last cycles.
 class RwTimeMedians {
  public:

@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/util/atomic_file.h"
+
 namespace bioforage {
 namespace {
 
@@ -261,8 +263,19 @@ void RecordWriter::Write(const record::RecordEntry& entry) {
   // One write(2) per entry (O_APPEND): a reader, or a crash, sees whole entries but the last.
   const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
   if (n != static_cast<ssize_t>(bytes.size())) {
-    throw std::runtime_error("cannot write record " + path_ + ": " +
-                             (n < 0 ? std::strerror(errno) : "short write"));
+    // A short write is the disk filling up (or a file-size limit) part way: the rest says why.
+    int err = n < 0 ? errno : 0;
+    if (n >= 0) {
+      const size_t rest = bytes.size() - static_cast<size_t>(n);
+      const ssize_t more = ::write(fd_, bytes.data() + n, rest);
+      if (more == static_cast<ssize_t>(rest)) return;  // whole after all
+      err = more < 0 ? errno : 0;
+    }
+    throw WriteError(path_, err,
+                     "cannot write record " + path_ + ": " +
+                         (err != 0 ? std::string(std::strerror(err))
+                                   : "short write, " + std::to_string(n) + " of " +
+                                         std::to_string(bytes.size()) + " bytes"));
   }
 }
 

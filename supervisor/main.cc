@@ -6,6 +6,9 @@
 // Writes: bioforage_TargetState    (the active target for the next tick; the tick's ack)
 //         bioforage_Reward         (the global Rw when the sequence is complete)
 #include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
@@ -50,9 +53,27 @@ class SupervisorNode : public RunLogOutputs {
   void Reward(const RewardMsg& rw) override { convert::Write(rewards_, rw); }
   void Ack(const TargetStateMsg& t) override { convert::Write(targets_, t); }
 
+  // The run, until it ends; a file that cannot be written (a full disk) ends it with the
+  // summary saying which and why (kExitWriteFailed: the launcher does not restart it).
   int Run() {
-    double start = NowSeconds();  // reset at the first world tick: wall time counts the run
-    Ack(step_.Ack(-1));           // up: the world may start
+    double start = NowSeconds();
+    try {
+      return Follow(start);
+    } catch (const WriteError& e) {
+      spdlog::error("{}; ending the run", e.what());
+      if (!WriteFailed(e, step_.ticks(), step_.sim_time(), NowSeconds() - start)) {
+        spdlog::error("summary.json could not say so either");
+      }
+      return kExitWriteFailed;
+    }
+  }
+
+ private:
+  // `start` is reset at the first world tick: wall time counts the run.
+  int Follow(double& start) {
+    // Up: the world may start. Resumed, at the tick the record ends with: a world resumed from
+    // its checkpoint as well (bioforage run --resume) goes on after it, not from its checkpoint's.
+    Ack(step_.Ack(resume() != nullptr ? step_.ticks() - 1 : -1));
     spdlog::info("domain {}, sequence {}, {} cycles; waiting for the world", participant_.domain(),
                  cfg_.sequence(), cfg_.cycles());
     const config::Timing& t = cfg_.timing();
@@ -61,8 +82,13 @@ class SupervisorNode : public RunLogOutputs {
     WaitingNotice waiting("world", participant_.domain(), net_);
     while (!step_.finished()) {
       if (StopRequested()) {
-        spdlog::info("stopped by signal {}", StopSignal());
-        step_.Abort("interrupted", NowSeconds() - start);
+        // Its parent gone (bioforage run killed, this process sent SIGTERM as it died): says so.
+        const bool orphaned = getppid() != parent_;
+        spdlog::info("stopped by signal {}{}", StopSignal(),
+                     orphaned ? ": the launcher is gone" : "");
+        step_.Abort(metrics::RunStatusReason(orphaned ? metrics::RunStatus::kLauncherKilled
+                                                      : metrics::RunStatus::kInterrupted),
+                    NowSeconds() - start);
         LogNotes(step_.notes());
         return ExitCodeForSignal(StopSignal());
       }
@@ -119,7 +145,6 @@ class SupervisorNode : public RunLogOutputs {
     return code;
   }
 
- private:
   void DrainTelemetry() {
     telemetry_.TakeAll([&](const bioforage_msg_AgentTelemetry* t, const dds::SampleInfo&) {
       if (t != nullptr) step_.OnTelemetry(convert::FromSample(*t));
@@ -128,6 +153,7 @@ class SupervisorNode : public RunLogOutputs {
 
   const config::Experiment& cfg_;
   const NetworkFlags& net_;
+  const pid_t parent_ = getppid();
   std::string stats_path_;
   WorldStateMsg state_;  // the last world state taken, its storage reused each tick
   SupervisorStep step_;
@@ -170,6 +196,8 @@ int main(int argc, char** argv) {
   AddSecureFlags(app, &secure);
   return RunApp(app, common, argc, argv, [&] {
     InstallStopHandlers();
+    // Past a file-size limit a write fails (EFBIG, said in the summary) instead of killing.
+    std::signal(SIGXFSZ, SIG_IGN);
     const config::Experiment cfg = LoadConfigOrDefault(config);
     supervisor::SupervisorNode node(cfg, domain, out, net, stats_path, resume, secure);
     return node.Run();

@@ -140,7 +140,7 @@ void RunLog::OnFault(const std::string& action, const std::string& process, int 
       events_, "%s:%s,%d,%lld,%.3f,,,,,\n", action.c_str(), process.c_str(), cycle,
       static_cast<long long>(tick),
       static_cast<double>(std::max<int64_t>(0, tick)) * config_.physics().control_period_s());
-  std::fflush(events_);
+  Flush(events_, out_dir_ + "/events.csv");
   record::RecordEntry entry;
   record::Fault* f = entry.mutable_fault();
   f->set_action(action);
@@ -184,7 +184,7 @@ void RunLog::OnRetrieval(const RetrievalEvent& e) {
   std::fprintf(events_, "retrieval,%d,%lld,%.3f,%d,%d,%c,%d,\n", e.cycle,
                static_cast<long long>(e.tick), e.sim_time, e.robot, e.target, Letter(e.colour),
                e.sequence_pos);
-  std::fflush(events_);
+  Flush(events_, out_dir_ + "/events.csv");
   record::RecordEntry entry;
   record::Retrieval* r = entry.mutable_retrieval();
   r->set_tick(e.tick);
@@ -202,7 +202,7 @@ void RunLog::OnRw(const RwEvent& e) {
   if (!replaying_) {
     std::fprintf(events_, "rw,%d,%lld,%.3f,,,,,%.3f\n", e.cycle, static_cast<long long>(e.tick),
                  e.sim_time, e.rw_time_s);
-    std::fflush(events_);
+    Flush(events_, out_dir_ + "/events.csv");
     record::RecordEntry entry;
     record::Cycle* c = entry.mutable_cycle();
     c->set_cycle(e.cycle);
@@ -263,7 +263,7 @@ void RunLog::WriteReadyCycles(bool all) {
     if (!replaying_ && p.cycle > last_line_cycle_) {
       const std::string line = p.row.dump() + "\n";
       std::fwrite(line.data(), 1, line.size(), cycles_);
-      std::fflush(cycles_);
+      Flush(cycles_, out_dir_ + "/" + kCyclesFile);
     }
     pending_.pop_front();
   }
@@ -333,6 +333,25 @@ void RunLog::Finish(metrics::RunStatus status, int64_t ticks, double sim_time, d
   end->set_stable_since_cycle(stability_.since());
   record_->Write(entry);
   WriteSummary(true, reason, ticks, sim_time, wall_time_s);
+}
+
+bool RunLog::FinishWriteFailed(const WriteError& error, int64_t ticks, double sim_time,
+                               double wall_time_s) {
+  write_error_ = error;
+  try {
+    WriteSummary(true, metrics::RunStatusReason(metrics::RunStatus::kWriteFailed), ticks, sim_time,
+                 wall_time_s);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void RunLog::Flush(std::FILE* f, const std::string& path) {
+  if (std::fflush(f) == 0 && std::ferror(f) == 0) return;
+  const int err = errno;
+  std::clearerr(f);
+  throw WriteError(path, err);
 }
 
 void RunLog::WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,
@@ -442,6 +461,12 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
   // Balch's simple social entropy of the robots' target sets (robots with the same set are one
   // caste), over the solution of the last window.
   j["social_entropy_bits"] = metrics::SocialEntropy(solution);
+  if (write_error_) {
+    j["write_error"] = {{"file", write_error_->file()},
+                        {"errno", write_error_->error_number()},
+                        {"error", std::strerror(write_error_->error_number())},
+                        {"message", write_error_->what()}};
+  }
   return j.dump(2);
 }
 

@@ -23,6 +23,7 @@
 #include "core/proto/config.pb.h"
 #include "core/record_io.h"
 #include "core/types.h"
+#include "core/util/atomic_file.h"
 #include "supervisor/pose_trail.h"
 #include "supervisor/run_record.h"
 #include "supervisor/sequencer.h"
@@ -67,6 +68,11 @@ class RunLog {
   // "world gone"); throws std::invalid_argument for any other.
   void Finish(const std::string& reason, int64_t ticks, double sim_time, double wall_time_s);
   void Finish(metrics::RunStatus status, int64_t ticks, double sim_time, double wall_time_s);
+  // A file of the run could not be written (a full disk, a file-size limit): the summary says
+  // so (end_reason "write failed", "write_error" naming the file and errno), writing nothing
+  // else. Best effort: false if the summary cannot be written either.
+  bool FinishWriteFailed(const WriteError& error, int64_t ticks, double sim_time,
+                         double wall_time_s);
 
   // A row of events.csv ("ACTION:PROCESS": "resumed:supervisor" where a restarted supervisor
   // resumed, "lost:world", "rejoined:world", ...) and a Fault entry of the record.
@@ -104,6 +110,8 @@ class RunLog {
                  const std::vector<int>& sequence) const;
   void WriteSummary(bool finished, const std::string& reason, int64_t ticks, double sim_time,
                     double wall_time_s);
+  // Flushes a text file of the run; throws WriteError naming it if that fails.
+  static void Flush(std::FILE* f, const std::string& path);
 
   std::string out_dir_;
   config::Experiment config_;
@@ -134,6 +142,7 @@ class RunLog {
   bool resumed_ = false;     // a restarted supervisor's log
   int last_line_cycle_ = 0;  // resuming: the last cycle cycles.jsonl already has
   RunLogResume resume_;
+  std::optional<WriteError> write_error_;  // FinishWriteFailed's, for the summary
 };
 
 }  // namespace bioforage::supervisor

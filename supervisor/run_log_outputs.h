@@ -31,6 +31,10 @@ class RunLogOutputs : public SupervisorStep::Outputs {
   // stall.json (if any), then the record's end and the final summary. A stall document that
   // cannot be written is logged; the run's end is still recorded.
   void End(const RunEnd& end) override;
+  // A file of the run could not be written: the summary says so (RunLog::FinishWriteFailed).
+  bool WriteFailed(const WriteError& error, int64_t ticks, double sim_time, double wall_s) {
+    return log_.FinishWriteFailed(error, ticks, sim_time, wall_s);
+  }
 
   // What the record held, for a resuming step; null for a new run.
   const RunLogResume* resume() const { return resumed_ ? &log_.resume() : nullptr; }

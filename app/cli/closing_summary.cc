@@ -4,7 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
+
+#include "app/report/run_report.h"
 
 namespace bioforage::cli {
 namespace {
@@ -197,6 +200,30 @@ std::string ClosingSummary(const Json& s, const CycleEnds& cycles, const std::st
   out += EarlyLateLines(s, cycles);
   out += FilesLines(run_dir, pictures);
   return out;
+}
+
+RunPictures WriteRunPictures(const std::string& out_dir) {
+  RunPictures pictures;
+  try {
+    pictures.files = report::WriteRunReport(out_dir, "", &pictures.error);
+    if (pictures.files.empty() && pictures.error.empty()) pictures.error = "nothing was drawn";
+  } catch (const std::exception& e) {
+    pictures.error = e.what();
+  }
+  return pictures;
+}
+
+std::string ClosingSummaryOf(const std::string& out_dir, const RunPictures& pictures) {
+  const std::string path = out_dir + "/summary.json";
+  std::ifstream in(path);
+  if (!in) return "bioforage: no summary: cannot read " + path + "\n";
+  try {
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    const std::string cycles = summary.value("/files/cycles"_json_pointer, "cycles.jsonl");
+    return ClosingSummary(summary, ReadCycleEnds(out_dir + "/" + cycles), out_dir, pictures);
+  } catch (const std::exception& e) {
+    return "bioforage: no summary: " + path + ": " + e.what() + "\n";
+  }
 }
 
 }  // namespace bioforage::cli

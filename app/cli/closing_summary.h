@@ -49,6 +49,15 @@ CycleEnds ReadCycleEnds(const std::string& path);
 std::string ClosingSummary(const nlohmann::json& summary, const CycleEnds& cycles,
                            const std::string& run_dir, const RunPictures& pictures);
 
+// Where `bioforage run` draws the run's pictures and report.html at its end:
+// report::WriteRunReport (app/report/run_report.h) on the run folder. Never throws: a failure
+// to draw is reported in the closing summary and does not fail the run.
+RunPictures WriteRunPictures(const std::string& out_dir);
+
+// The closing summary from OUT/summary.json and the ends of the per-cycle file it names (the
+// supervisor's, not the observer's view).
+std::string ClosingSummaryOf(const std::string& out_dir, const RunPictures& pictures);
+
 }  // namespace bioforage::cli
 
 #endif  // BIOFORAGE_CLI_CLOSING_SUMMARY_H_

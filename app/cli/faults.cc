@@ -209,6 +209,28 @@ struct FaultExecutor::Impl {
                : "no saved state yet: afresh";
   }
 
+  void Restart(ChildGroup& children, const std::string& name, bool fresh, int cycle, long long tick,
+               double now_s, const Spawn& spawn, const std::string& spec) {
+    int i = -1;
+    for (size_t k = 0; k < children.size(); ++k) {
+      if (children.name(k) == name) i = static_cast<int>(k);
+    }
+    if (i < 0) return;
+    Child& c = children.at(i);
+    if (c.Running()) {
+      down[name] = true;  // its end, if noticed, is ours
+      c.Signal(SIGKILL);
+      c.Wait(std::chrono::seconds(5));
+    }
+    paused.erase(name);
+    const int robot = RobotOf(name);
+    if (fresh && robot >= 0) std::filesystem::remove(AgentStatePath(out, robot));
+    Note("restart", name, cycle, tick, now_s, spec, fresh, ResumeDetail(name, fresh));
+    c = spawn(name);
+    down.erase(name);
+    WriteProcessList(out, children);
+  }
+
   // A row of events.csv and a Fault entry of run.pb.
   void Note(const std::string& action, const std::string& process, int cycle, long long tick,
             double now_s, const std::string& spec, bool fresh = false,
@@ -246,7 +268,8 @@ FaultExecutor::~FaultExecutor() = default;
 
 std::unique_ptr<FaultExecutor> FaultExecutor::FromFlags(const FaultFlags& flags,
                                                         const config::Experiment& cfg,
-                                                        const std::string& out_dir, int domain) {
+                                                        const std::string& out_dir, int domain,
+                                                        bool restarts) {
   auto impl = std::make_unique<Impl>();
   impl->cfg = cfg;
   impl->out = out_dir;
@@ -283,7 +306,7 @@ std::unique_ptr<FaultExecutor> FaultExecutor::FromFlags(const FaultFlags& flags,
       throw UsageError(e.what());
     }
   }
-  if (impl->events.empty() && !impl->chaos) return nullptr;
+  if (impl->events.empty() && !impl->chaos && !restarts) return nullptr;
   for (const auto& s : impl->events) {
     if (s.event.target.kind == Target::Kind::kAgentSpecialist && !impl->telemetry) {
       impl->participant = std::make_unique<dds::Participant>(domain);
@@ -305,6 +328,20 @@ void FaultExecutor::FitTiming(config::Experiment* cfg) const {
 }
 
 bool FaultExecutor::Expected(const std::string& name) const { return impl_->down.count(name) > 0; }
+
+void FaultExecutor::Restart(ChildGroup& children, const std::string& name, int cycle,
+                            long long tick, double now_s, const Spawn& spawn,
+                            const std::string& spec) {
+  if (impl_->start < 0) impl_->start = now_s;
+  impl_->Restart(children, name, /*fresh=*/false, cycle, tick, now_s, spawn, spec);
+}
+
+void FaultExecutor::Note(const std::string& action, const std::string& name, int cycle,
+                         long long tick, double now_s, const std::string& spec,
+                         const std::string& detail) {
+  if (impl_->start < 0) impl_->start = now_s;
+  impl_->Note(action, name, cycle, tick, now_s, spec, /*fresh=*/false, detail);
+}
 
 void FaultExecutor::ContinuePaused(ChildGroup& children) {
   for (size_t i = 0; i < children.size(); ++i) {
@@ -337,21 +374,7 @@ void FaultExecutor::Poll(ChildGroup& children, int cycle, long long tick, double
     m.Note("kill", name, cycle, tick, now_s, spec);
   };
   auto restart = [&](const std::string& name, bool fresh, const std::string& spec) {
-    const int i = index_of(name);
-    if (i < 0) return;
-    Child& c = children.at(i);
-    if (c.Running()) {
-      m.down[name] = true;  // its end, if noticed, is ours
-      c.Signal(SIGKILL);
-      c.Wait(std::chrono::seconds(5));
-    }
-    m.paused.erase(name);
-    const int robot = RobotOf(name);
-    if (fresh && robot >= 0) std::filesystem::remove(AgentStatePath(m.out, robot));
-    m.Note("restart", name, cycle, tick, now_s, spec, fresh, m.ResumeDetail(name, fresh));
-    c = spawn(name);
-    m.down.erase(name);
-    WriteProcessList(m.out, children);
+    m.Restart(children, name, fresh, cycle, tick, now_s, spawn, spec);
   };
   auto pause = [&](const std::string& name, double for_s, const std::string& spec) {
     const int i = index_of(name);

@@ -46,11 +46,14 @@ class FaultExecutor {
   // Starts `name` ("world", "supervisor", "agent-N") again; `restart` says it resumes.
   using Spawn = std::function<Child(const std::string& name)>;
 
-  // The schedule of `flags` checked against cfg; nullptr when there is none. Throws UsageError
-  // (exit 2) naming the flag for a bad schedule.
+  // The schedule of `flags` checked against cfg; nullptr when there is none, unless
+  // `restarts` (the launcher restarts crashed processes: it needs the executor's restart, and
+  // the saved state it restarts from). Throws UsageError (exit 2) naming the flag for a bad
+  // schedule.
   static std::unique_ptr<FaultExecutor> FromFlags(const FaultFlags& flags,
                                                   const config::Experiment& cfg,
-                                                  const std::string& out_dir, int domain);
+                                                  const std::string& out_dir, int domain,
+                                                  bool restarts = false);
   ~FaultExecutor();
 
   // The run's config with this schedule: timing.lost_wait_s raised to wait out its longest
@@ -62,6 +65,15 @@ class FaultExecutor {
   void Poll(ChildGroup& children, int cycle, long long tick, double now_s, const Spawn& spawn);
   // The launcher saw `name` end: true if a fault ended it (the run goes on).
   bool Expected(const std::string& name) const;
+  // Starts `name` again the one way every restart takes (a fault's, a crash's): killed first if
+  // it still runs, then `spawn` resuming its saved state; a "restart:NAME" row and Fault entry
+  // saying why (`spec`) and what it resumes from.
+  void Restart(ChildGroup& children, const std::string& name, int cycle, long long tick,
+               double now_s, const Spawn& spawn, const std::string& spec);
+  // A row of events.csv ("ACTION:NAME") and a Fault entry of run.pb, written by the launcher
+  // (the supervisor need not be up): "crash:world" with the wait status as its detail, ...
+  void Note(const std::string& action, const std::string& name, int cycle, long long tick,
+            double now_s, const std::string& spec, const std::string& detail);
   // SIGCONT to every paused process (before stopping them at the end of the run).
   void ContinuePaused(ChildGroup& children);
   int injected() const { return injected_; }

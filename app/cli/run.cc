@@ -27,7 +27,7 @@
 #include "app/cli/live_view.h"
 #include "app/cli/record_mcap.h"
 #include "app/cli/run_parts.h"
-#include "app/report/run_report.h"
+#include "app/cli/supervision.h"
 #include "core/config.h"
 #include "core/util/atomic_file.h"
 #include "core/util/clock.h"
@@ -69,6 +69,7 @@ struct RunFlags {
   bool mcap = false;
   bool stats = false;
   FaultFlags faults;
+  RestartFlags restart;  // --no-restart, --restart-limit, --restart-window, --resume
   SecureFlags secure;
   ViewOptions view;
   NetworkFlags net;              // --peers, --interface: passed on to every process
@@ -133,6 +134,7 @@ void AddRunFlags(flags::App& app, RunFlags* f) {
       ->check(flags::NonNegativeNumber)
       ->capture_default_str();
   AddFaultFlags(app, &f->faults);
+  AddRestartFlags(app, &f->restart);
   app.add_flag("--no-pictures", f->no_pictures,
                "At the end, skip the run's pictures and report.html (the closing summary stays)");
   app.add_flag("--mcap", f->mcap,
@@ -154,15 +156,25 @@ void AddRunFlags(flags::App& app, RunFlags* f) {
   AddSecureFlags(app, &f->secure, /*identity_flag=*/false);  // each child: its own identity
   app.footer(
       "Starts the world, the supervisor and N agents over DDS (loopback; across hosts with --peers "
-      "and --only, docs/deploy.md); at the end writes the run's pictures and report.html into OUT "
+      "and --only, docs/deploy.md); a process that dies unasked is started again (docs/faults.md); "
+      "at the end writes the run's pictures and report.html into OUT "
       "and prints a closing summary. Exit codes: 0 when "
-      "K Rw cycles are done or the solution was stable for W, 1 a process failed, 2 bad input, 3 "
+      "K Rw cycles are done or the solution was stable for W, 1 a process failed (or kept "
+      "crashing), 2 bad input (also a process refusing its input, e.g. its credentials), 3 "
       "stopped at --max-sim-time first, "
       "130 interrupted (SIGINT), 143 terminated (SIGTERM).");
 }
 
-// The experiment of --config with the command line's overrides, validated.
+// The experiment of --config with the command line's overrides, validated (--resume: the run's).
 config::Experiment ExperimentFromFlags(const RunFlags& f) {
+  if (f.restart.resume_opt->count() > 0) {
+    bool others = !f.config.empty() || !f.out.empty() || f.executor != "dds";
+    for (const flags::Option* o : {f.robots_opt, f.cycles_opt, f.seed_opt, f.alpha_opt,
+                                   f.sequence_opt, f.max_sim_time_opt, f.until_stable_opt}) {
+      others = others || o->count() > 0;
+    }
+    return ResumedExperiment(f.restart.resume, others);
+  }
   config::Experiment cfg = LoadConfigOrDefault(f.config);
   if (f.robots_opt->count() > 0) {
     cfg.set_robots(f.robots);
@@ -180,35 +192,6 @@ config::Experiment ExperimentFromFlags(const RunFlags& f) {
   if (f.until_stable_opt->count() > 0) cfg.set_until_stable_cycles(f.until_stable);
   ValidateExperiment(cfg, "command line");
   return cfg;
-}
-
-// The place where `bioforage run` draws the run's pictures and report.html at its end:
-// report::WriteRunReport (app/report/run_report.h) on the run folder. Never throws: a failure
-// to draw is reported in the closing summary and does not fail the run.
-RunPictures WriteRunPictures(const std::string& out_dir) {
-  RunPictures pictures;
-  try {
-    pictures.files = report::WriteRunReport(out_dir, "", &pictures.error);
-    if (pictures.files.empty() && pictures.error.empty()) pictures.error = "nothing was drawn";
-  } catch (const std::exception& e) {
-    pictures.error = e.what();
-  }
-  return pictures;
-}
-
-// The closing summary from OUT/summary.json and the ends of the per-cycle file it names (the
-// supervisor's, not the observer's view).
-std::string ClosingSummaryOf(const std::string& out_dir, const RunPictures& pictures) {
-  const std::string path = out_dir + "/summary.json";
-  std::ifstream in(path);
-  if (!in) return "bioforage: no summary: cannot read " + path + "\n";
-  try {
-    const nlohmann::json summary = nlohmann::json::parse(in);
-    const std::string cycles = summary.value("/files/cycles"_json_pointer, "cycles.jsonl");
-    return ClosingSummary(summary, ReadCycleEnds(out_dir + "/" + cycles), out_dir, pictures);
-  } catch (const std::exception& e) {
-    return "bioforage: no summary: " + path + ": " + e.what() + "\n";
-  }
 }
 
 // What the one-process executor cannot do: exit 2, naming the flag and why.
@@ -254,9 +237,13 @@ class Launcher {
       lock_.emplace(DomainLock::TakeFree(kFirstRunDomain, kLastRunDomain));
       domain_ = lock_->first();
     }
-    out_ = flags_.out.empty() ? DefaultOutDir(cfg_.seed()) : flags_.out;
+    out_ = resuming() ? flags_.restart.resume
+                      : (flags_.out.empty() ? DefaultOutDir(cfg_.seed()) : flags_.out);
     std::filesystem::create_directories(out_ + "/logs");
-    faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_);
+    const bool restarts = !flags_.restart.no_restart;
+    if (restarts) crashes_.emplace(flags_.restart);
+    // Restarting needs the executor's restart and the state each process saves for it.
+    faults_ = FaultExecutor::FromFlags(flags_.faults, cfg_, out_, domain_, restarts || resuming());
     if (faults_) faults_->FitTiming(&cfg_);
     WriteRunConfig();
     CheckSecureCredentials();
@@ -272,6 +259,11 @@ class Launcher {
     const double start = NowSeconds();
     const int result = FollowRun(start);
     if (interrupted_) return result;
+    if (end_status_) {  // a process kept crashing, or refused its input: the others are stopped
+      children_.StopAll(seconds(5));
+      MarkRunEnded(out_, *end_status_, end_detail_);
+      return result;
+    }
     ShowProgress(start, true);
     // The supervisor is done: the world and the agents exit on their own; then make sure.
     if (faults_) faults_->ContinuePaused(children_);
@@ -322,12 +314,15 @@ class Launcher {
   // progress line is drawn in place.
   void WriteRunConfig() {
     config_path_ = out_ + "/config.textproto";
+    tty_ = isatty(1) && !flags_.quiet;
+    if (resuming()) return;  // the run's own, as its processes read it before
     WriteFileAtomically(config_path_,
                         "# The config of this run, every default filled in (written by bioforage "
                         "run).\n" +
                             ExperimentToText(cfg_));
-    tty_ = isatty(1) && !flags_.quiet;
   }
+
+  bool resuming() const { return flags_.restart.resume_opt->count() > 0; }
 
   // The run is over with `result`: its closing line, pictures and summary (when this host has
   // the supervisor's files).
@@ -407,7 +402,10 @@ class Launcher {
         args.insert(args.end(), {"--state", AgentStatePath(out_, std::stoi(id))});
       }
     }
-    if (restart && args[0] != "agent") args.push_back("--resume");
+    const bool record = std::filesystem::exists(out_ + "/run.pb");
+    if (restart && (args[0] == "world" || (args[0] == "supervisor" && record))) {
+      args.push_back("--resume");
+    }
     const std::vector<std::string> net = flags_.net.AsArgs();
     args.insert(args.end(), net.begin(), net.end());
     const std::vector<std::string> secure = SecureChildArgs(flags_.secure, name);
@@ -424,15 +422,23 @@ class Launcher {
     return Child::Spawn(args, options);
   }
 
+  // Resuming, every process resumes what the one before it saved.
   void StartProcesses() {
-    if (parts_.world) children_.Add("world", Spawn("world", false));
-    if (parts_.supervisor) children_.Add("supervisor", Spawn("supervisor", false));
+    const bool again = resuming();
+    if (again) {
+      const int cycles = RecordCycles(out_ + "/run.pb");
+      spdlog::info("resuming the run in {} after Rw {}", out_, cycles);
+      faults_->Note("resume", "launcher", cycles, -1, NowSeconds(), "--resume",
+                    "the run's processes started again from what they saved");
+    }
+    if (parts_.world) children_.Add("world", Spawn("world", again));
+    if (parts_.supervisor) children_.Add("supervisor", Spawn("supervisor", again));
     // Calibrated once here, while the world and the supervisor start, instead of in each agent.
     calibration_path_ = out_ + "/calibration.txt";
     if (!parts_.agents.empty()) agent::WriteCalibrationFile(cfg_, calibration_path_);
     for (int r : parts_.agents) {
       const std::string name = "agent-" + std::to_string(r);
-      children_.Add(name, Spawn(name, false));
+      children_.Add(name, Spawn(name, again));
     }
     WriteProcessList(out_, children_);
   }
@@ -453,6 +459,7 @@ class Launcher {
         faults_->Poll(children_, observer_->cycle(), observer_->tick(), NowSeconds(),
                       [&](const std::string& name) { return Spawn(name, true); });
       }
+      RestartCrashed();
       follower_->PollWaiting(observer_->tick() > 0, NowSeconds());
       ShowProgress(start, false);
       for (int i; (i = children_.WaitAny(milliseconds(0))) >= 0;) {
@@ -468,8 +475,26 @@ class Launcher {
     const int code = children_.at(i).exit_code();
     const std::string status = DescribeStatus(children_.at(i).status());
     if (faults_ && faults_->Expected(name)) return -1;  // a fault of the schedule
+    if (crashes_ && CrashRestarts::IsCrash(children_.at(i).status())) {
+      EndProgressLine();
+      if (crashes_->OnCrash(*faults_, name, status, progress_->cycle(), progress_->tick(),
+                            NowSeconds(), out_)) {
+        return -1;  // started again after its back-off (RestartCrashed)
+      }
+      return EndRun(metrics::RunStatus::kCrashed, crashes_->Exhausted(name, status), kExitFailure);
+    }
+    if (code == kExitBadInput) {  // its credentials refused by DDS Security, a refused id, ...
+      EndProgressLine();
+      return EndRun(metrics::RunStatus::kFailed,
+                    name + " refused to run (exit 2, bad input): " + LastErrorOf(name, out_),
+                    kExitBadInput);
+    }
     if (name == "supervisor") {
       if (code == kExitOk) return kExitOk;
+      if (code == kExitWriteFailed) {  // summary.json's write_error names the file and errno
+        return EndRun(metrics::RunStatus::kWriteFailed,
+                      "the supervisor could not write: " + LastErrorOf(name, out_), kExitFailure);
+      }
       EndProgressLine();
       if (code == kExitStalled && std::filesystem::exists(out_ + "/stall.json")) {
         WarnStalled();
@@ -494,6 +519,24 @@ class Launcher {
     }
     if (!parts_.supervisor) return PartEnded(code);
     return -1;
+  }
+
+  // The crashed processes whose back-off is over, started again as a fault's restart is.
+  void RestartCrashed() {
+    if (!crashes_) return;
+    for (const std::string& name : crashes_->TakeDue(NowSeconds())) {
+      faults_->Restart(
+          children_, name, progress_->cycle(), progress_->tick(), NowSeconds(),
+          [&](const std::string& n) { return Spawn(n, true); }, "after its crash");
+    }
+  }
+
+  // The run cannot go on: the others are stopped and summary.json says why (Run()).
+  int EndRun(metrics::RunStatus status, const std::string& detail, int code) {
+    end_status_ = status;
+    end_detail_ = detail;
+    spdlog::error("{}; the run ends", detail);
+    return code;
   }
 
   // A part without the supervisor (--only): over once every process it started has ended.
@@ -554,6 +597,9 @@ class Launcher {
   std::unique_ptr<Observer> observer_;
   const RunProgress* progress_ = nullptr;  // the observer's, or the one-process run's
   std::unique_ptr<FaultExecutor> faults_;
+  std::optional<CrashRestarts> crashes_;          // without --no-restart
+  std::optional<metrics::RunStatus> end_status_;  // the run ends so, said in summary.json
+  std::string end_detail_;
   int shown_cycle_ = -1;
   double last_shown_ = 0.0;
 };
@@ -570,6 +616,8 @@ int RunMain(int argc, char** argv) {
   RunFlags flags;
   AddRunFlags(app, &flags);
   InstallStopHandlers();
+  // Past a file-size limit a write fails (EFBIG) instead of killing; the processes inherit it.
+  std::signal(SIGXFSZ, SIG_IGN);
   return RunApp(app, common, argc, argv, [&] {
     if (flags.executor == "inproc") CheckInprocFlags(flags);
     Launcher launcher(ExperimentFromFlags(flags), flags);

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 namespace bioforage {
 namespace {
@@ -40,15 +41,17 @@ class TempFile {
   }
   void RenameTo(const std::string& path) {
     if (std::rename(path_.c_str(), path.c_str()) != 0) {
-      throw std::runtime_error("cannot write " + path + ": rename from " + path_ + ": " +
-                               std::strerror(errno));
+      const int err = errno;
+      throw WriteError(
+          path, err, "cannot write " + path + ": rename from " + path_ + ": " + std::strerror(err));
     }
     renamed_ = true;
   }
 
  private:
   [[noreturn]] void Fail(const char* what) {
-    throw std::runtime_error(std::string(what) + " " + path_ + ": " + std::strerror(errno));
+    const int err = errno;
+    throw WriteError(path_, err, std::string(what) + " " + path_ + ": " + std::strerror(err));
   }
   std::string path_;
   int fd_ = -1;
@@ -56,6 +59,12 @@ class TempFile {
 };
 
 }  // namespace
+
+WriteError::WriteError(std::string file, int error_number, const std::string& what)
+    : std::runtime_error(what), file_(std::move(file)), errno_(error_number) {}
+
+WriteError::WriteError(const std::string& file, int error_number)
+    : WriteError(file, error_number, "cannot write " + file + ": " + std::strerror(error_number)) {}
 
 void WriteFileAtomically(const std::string& path, const std::string& text) {
   TempFile tmp(path);
