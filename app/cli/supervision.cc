@@ -20,8 +20,8 @@ namespace bioforage::cli {
 
 void AddRestartFlags(flags::App& app, RestartFlags* f) {
   app.add_flag("--no-restart", f->no_restart,
-               "A process that dies unasked ends the run (exit 1), as before the launcher "
-               "restarted crashed processes");
+               "No restart of a process that dies unasked: a dead world or supervisor ends the "
+               "run (exit 1), a dead agent's robot stops (the launcher of before)");
   app.add_option("--restart-limit", f->limit,
                  "Restarts of one crashed process within --restart-window; one more crash ends "
                  "the run, status crashed")
