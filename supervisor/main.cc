@@ -8,7 +8,11 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
+#include <fstream>
+#include <string>
+#include <thread>
 
 #include "core/util/clock.h"
 #include "core/util/peer_watch.h"
@@ -27,6 +31,25 @@ namespace {
 
 // How long the supervisor waits, after the final ack, for the telemetry of the last Rw.
 constexpr double kTelemetryWaitS = 3.0;
+
+// Whether `parent` (the launcher) is gone: this process was handed to another, or the parent is
+// a zombie. A parent killed outright sends its death signal (SIGTERM) while it exits, maybe
+// before either shows: after a SIGTERM it is looked at for up to 1 s.
+bool ParentGone(pid_t parent, int signal) {
+  const double until = NowSeconds() + (signal == SIGTERM ? 1.0 : 0.0);
+  for (;;) {
+    if (getppid() != parent) return true;
+    std::ifstream in("/proc/" + std::to_string(parent) + "/stat");
+    std::string stat;
+    std::getline(in, stat);
+    const size_t paren = stat.rfind(')');
+    if (paren == std::string::npos || paren + 2 >= stat.size()) return true;  // no such process
+    const char state = stat[paren + 2];
+    if (state == 'Z' || state == 'X') return true;
+    if (NowSeconds() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
 
 class SupervisorNode : public RunLogOutputs {
  public:
@@ -83,7 +106,7 @@ class SupervisorNode : public RunLogOutputs {
     while (!step_.finished()) {
       if (StopRequested()) {
         // Its parent gone (bioforage run killed, this process sent SIGTERM as it died): says so.
-        const bool orphaned = getppid() != parent_;
+        const bool orphaned = ParentGone(parent_, StopSignal());
         spdlog::info("stopped by signal {}{}", StopSignal(),
                      orphaned ? ": the launcher is gone" : "");
         step_.Abort(metrics::RunStatusReason(orphaned ? metrics::RunStatus::kLauncherKilled

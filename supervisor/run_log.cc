@@ -199,10 +199,14 @@ void RunLog::OnRetrieval(const RetrievalEvent& e) {
 
 void RunLog::OnRw(const RwEvent& e) {
   cycles_completed_ = std::max(cycles_completed_, e.cycle);
-  if (!replaying_) {
+  // Resuming, an Rw whose row the supervisor before wrote (killed before its record entry) is
+  // not written twice.
+  if (!replaying_ && e.cycle > last_rw_row_) {
     std::fprintf(events_, "rw,%d,%lld,%.3f,,,,,%.3f\n", e.cycle, static_cast<long long>(e.tick),
                  e.sim_time, e.rw_time_s);
     Flush(events_, out_dir_ + "/events.csv");
+  }
+  if (!replaying_) {
     record::RecordEntry entry;
     record::Cycle* c = entry.mutable_cycle();
     c->set_cycle(e.cycle);

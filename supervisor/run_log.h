@@ -141,6 +141,7 @@ class RunLog {
   bool replaying_ = false;   // LoadRecord: the handlers write nothing
   bool resumed_ = false;     // a restarted supervisor's log
   int last_line_cycle_ = 0;  // resuming: the last cycle cycles.jsonl already has
+  int last_rw_row_ = 0;      // resuming: the last rw row events.csv already has
   RunLogResume resume_;
   std::optional<WriteError> write_error_;  // FinishWriteFailed's, for the summary
 };

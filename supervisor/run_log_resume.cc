@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -43,6 +44,17 @@ int LastLineCycle(const std::string& path) {
   for (std::string line; std::getline(in, line);) {
     const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (j.is_object() && j.contains("cycle")) last = std::max(last, j["cycle"].get<int>());
+  }
+  return last;
+}
+
+// The cycle of the last rw row of events.csv (0 if none): a supervisor killed between its row
+// and its record entry left an Rw there that the record does not hold.
+int LastRwRow(const std::string& path) {
+  std::ifstream in(path);
+  int last = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("rw,", 0) == 0) last = std::max(last, std::atoi(line.c_str() + 3));
   }
   return last;
 }
@@ -89,6 +101,7 @@ void RunLog::LoadRecord(const std::string& path) {
   resumed_ = true;
   for (int r = 0; r < config_.robots(); ++r) resume_.telemetry_cycles.push_back(telemetry_cycle(r));
   last_line_cycle_ = LastLineCycle(out_dir_ + "/" + kCyclesFile);
+  last_rw_row_ = LastRwRow(out_dir_ + "/events.csv");
   if (!whole) {
     spdlog::warn("resuming from {}: skipped {} bytes ({})", path, stats.bytes_skipped, stats.why);
   }

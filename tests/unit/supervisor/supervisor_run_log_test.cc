@@ -2,6 +2,9 @@
 // keys and the fields docs/outputs.md promises.
 #include <gtest/gtest.h>
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -222,6 +225,68 @@ TEST(RunLogTest, TheSummaryStaysSmallAndIsRewrittenAtMostEverySummaryInterval) {
   EXPECT_EQ(lines.back().at("cycle"), 2000);
   EXPECT_EQ(lines.back().at("diversity"), d.at("diversity").at("latest"));
   EXPECT_EQ(lines.back().at("solution"), d.at("solution"));
+}
+
+// An Rw of cycle k at tick 100 k, for the resume and write-error tests.
+RwEvent RwOfCycle(int k) {
+  RwEvent rw;
+  rw.cycle = k;
+  rw.tick = 100 * k;
+  rw.sim_time = 5.0 * k;
+  rw.rw_time_s = 5.0;
+  rw.distance_m = {1.0, 1.0};
+  rw.retrievers = {0, 1, 0, 1};
+  rw.colours = {1, 2, 3, 4};
+  return rw;
+}
+
+config::Experiment TwoRobots() {
+  config::Experiment cfg = DefaultExperiment();
+  cfg.set_robots(2);
+  return cfg;
+}
+
+TEST(RunLogTest, ResumedAnRwWhoseRowTheSupervisorBeforeWroteIsNotWrittenTwice) {
+  testing::ScratchDir dir("runlog_resume");
+  const config::Experiment cfg = TwoRobots();
+  {
+    RunLog log(dir.path(), cfg, 7);
+    log.OnRw(RwOfCycle(1));
+  }
+  // Killed between the row of Rw 2 and its record entry.
+  {
+    std::ofstream events(dir.path() + "/events.csv", std::ios::app);
+    events << "rw,2,200,10.000,,,,,5.000\n";
+  }
+  RunLog log(dir.path(), cfg, 7, RunLogOptions(), RunLog::Open::kResume);
+  EXPECT_EQ(log.cycles_completed(), 1);
+  log.OnRw(RwOfCycle(2));
+  log.OnRw(RwOfCycle(3));
+  const std::string events = ReadFile(dir.path() + "/events.csv");
+  EXPECT_EQ(testing::CountLines(events, "rw,2,"), 1) << events;
+  EXPECT_EQ(testing::CountLines(events, "rw,3,"), 1) << events;
+  std::vector<int> cycles;
+  ReadRecord(dir.path() + "/run.pb", [&](const record::RecordEntry& e) {
+    if (e.has_cycle()) cycles.push_back(e.cycle().cycle());
+  });
+  EXPECT_EQ(cycles, (std::vector<int>{1, 2, 3}));
+}
+
+TEST(RunLogTest, AFileThatCannotBeWrittenEndsTheSummaryNamingItAndItsErrno) {
+  testing::ScratchDir dir("runlog_full");
+  RunLog log(dir.path(), TwoRobots(), 7);
+  log.OnRw(RwOfCycle(1));
+  const WriteError error(dir.path() + "/run.pb", ENOSPC);
+  EXPECT_EQ(std::string(error.what()),
+            "cannot write " + dir.path() + "/run.pb: " + std::strerror(ENOSPC));
+  ASSERT_TRUE(log.FinishWriteFailed(error, 101, 5.0, 1.0));
+  const Json d = ParseUniqueKeys(ReadFile(dir.path() + "/summary.json"));
+  EXPECT_EQ(d.at("finished"), true);
+  EXPECT_EQ(d.at("end_reason"), "write failed");
+  EXPECT_EQ(d.at("cycles_completed"), 1);
+  EXPECT_EQ(d.at("write_error").at("file"), dir.path() + "/run.pb");
+  EXPECT_EQ(d.at("write_error").at("errno"), ENOSPC);
+  EXPECT_EQ(d.at("write_error").at("error"), std::strerror(ENOSPC));
 }
 
 }  // namespace
