@@ -154,6 +154,7 @@ add_subdirectory(agent)
 add_subdirectory(supervisor)
 add_subdirectory(viz)
 add_subdirectory(app)
+add_subdirectory(examples)
 
 # The tests need GoogleTest (scripts/deps test); a tree configured for the demo alone, without
 # it, has no test targets, and ./scripts/test configures it again once it is installed.

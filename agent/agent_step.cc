@@ -8,10 +8,13 @@ namespace bioforage::agent {
 
 AgentStep::AgentStep(const config::Experiment& config, int robot_id,
                      const ForagingParams& calibrated)
-    : id_(robot_id), brain_(config, robot_id, calibrated) {}
+    : AgentStep(robot_id, MakeBuiltInController(config, robot_id, calibrated)) {}
 
 AgentStep::AgentStep(const config::Experiment& config, int robot_id)
     : AgentStep(config, robot_id, CalibratedParamsOf(config)) {}
+
+AgentStep::AgentStep(int robot_id, std::unique_ptr<Controller> controller)
+    : id_(robot_id), controller_(std::move(controller)) {}
 
 void AgentStep::OnReward(const RewardMsg& reward) {
   if (reward.cycle > learned_cycle_) pending_rewards_[reward.cycle] = reward.tick;
@@ -43,9 +46,9 @@ std::optional<TelemetryMsg> AgentStep::LearnNext() {
   pending_rewards_.erase(it);
   ++learned_cycle_;
   // Telemetry holds what the cycle's STM was, then the thresholds after learning.
-  const Telemetry before = brain_.telemetry();
-  brain_.OnReward(learned_cycle_);
-  const Telemetry after = brain_.telemetry();
+  const Telemetry before = controller_->telemetry();
+  controller_->OnReward(learned_cycle_);
+  const Telemetry after = controller_->telemetry();
   return TelemetryMsg{id_,           learned_cycle_,  tick, after.colours, after.thresholds,
                       before.spikes, before.retrieved};
 }
@@ -61,7 +64,7 @@ void AgentStep::Resync() {
 
 MotorCommandMsg AgentStep::Act() {
   last_tick_ = frame_.data.tick;
-  return MotorCommandMsg{id_, frame_.data.tick, brain_.Step(frame_.data)};
+  return MotorCommandMsg{id_, frame_.data.tick, controller_->Step(frame_.data)};
 }
 
 }  // namespace bioforage::agent

@@ -1,5 +1,6 @@
-// The agent node's rules, without DDS: one robot's Brain driven by its own frames and the
-// global reward. agent/main.cc feeds it what arrives and writes out what it returns.
+// The agent node's rules, without DDS: one robot's Controller (agent/controller.h; the spiking
+// Brain by default) driven by its own frames and the global reward. agent/main.cc feeds it what
+// arrives and writes out what it returns.
 //
 // The determinism contract: a frame of tick k carries the number of Rw given before k; before
 // stepping on the frame the agent learns from every Rw up to that number, in order (the node
@@ -19,10 +20,11 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
-#include "agent/brain.h"
+#include "agent/controller.h"
 #include "core/messages.h"
 #include "core/proto/config.pb.h"
 #include "core/util/notes.h"
@@ -32,8 +34,11 @@ namespace bioforage::agent {
 class AgentStep {
  public:
   // `calibrated`: the network's parameters (agent/calibration.h), computed once by the caller.
+  // The robot's built-in controller (MakeBuiltInController).
   AgentStep(const config::Experiment& config, int robot_id, const ForagingParams& calibrated);
   AgentStep(const config::Experiment& config, int robot_id);
+  // Any controller (e.g. a user's own, docs/controllers.md).
+  AgentStep(int robot_id, std::unique_ptr<Controller> controller);
 
   int id() const { return id_; }
   // A reward sample; kept until learned (duplicates and Rw already learned are ignored).
@@ -57,17 +62,20 @@ class AgentStep {
   const Rejoin& rejoin() const { return rejoin_; }
   // Every Rw the current frame announces is learned: Act() may go.
   bool CaughtUp() const { return learned_cycle_ >= frame_.cycle; }
-  // Steps the brain on the current frame (CaughtUp() must hold) and returns its answer.
+  // Steps the controller on the current frame (CaughtUp() must hold) and returns its answer.
   MotorCommandMsg Act();
 
   const SensorFrameMsg& frame() const { return frame_; }
   bool seen_frame() const { return seen_frame_; }
   int learned_cycle() const { return learned_cycle_; }
-  // The learned state to save (Brain::SaveState), and one to resume from (Brain::LoadState:
-  // throws ConfigError naming `name` if it is bad). The caller keeps it in a file.
-  std::string SaveState() const { return brain_.SaveState(); }
-  void LoadState(const std::string& text, const std::string& name) { brain_.LoadState(text, name); }
-  const Brain& brain() const { return brain_; }
+  // The learned state to save (Controller::SaveState), and one to resume from
+  // (Controller::LoadState: throws ConfigError naming `name` if it is bad). The caller keeps it
+  // in a file.
+  std::string SaveState() const { return controller_->SaveState(); }
+  void LoadState(const std::string& text, const std::string& name) {
+    controller_->LoadState(text, name);
+  }
+  const Controller& controller() const { return *controller_; }
   // What the step had to say since the last call (core/util/notes.h).
   Notes& notes() { return notes_; }
 
@@ -76,7 +84,7 @@ class AgentStep {
   void Resync();
 
   int id_;
-  Brain brain_;
+  std::unique_ptr<Controller> controller_;
   SensorFrameMsg frame_;
   bool seen_frame_ = false;
   Rejoin rejoin_;

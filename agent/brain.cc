@@ -9,6 +9,7 @@
 
 #include "agent/adaptation.h"
 #include "agent/calibration.h"
+#include "agent/forager.h"
 #include "agent/network.h"
 #include "agent/perception.h"
 #include "core/colours.h"
@@ -27,6 +28,10 @@ constexpr const char* kOldStateHeader = "bioforage-agent-state 1";
 class StateText {
  public:
   StateText(const std::string& text, std::string name) : name_(std::move(name)) {
+    if (text.find("(response-threshold controller)") != std::string::npos) {
+      throw ConfigError(name_, 1,
+                        "the state of a response-threshold controller, not of the spiking brain");
+    }
     if (text.rfind(kOldStateHeader, 0) == 0) {
       throw ConfigError(name_, 1,
                         "an agent state in the old line format, no longer read; delete the file "
@@ -53,54 +58,29 @@ class StateText {
   google::protobuf::TextFormat::ParseInfoTree tree_;
 };
 
-std::vector<int> ColoursOf(const config::Experiment& config) {
-  std::vector<int> colours;
-  for (const config::Target& t : config.target()) colours.push_back(t.colour());
-  if (colours.empty()) throw std::invalid_argument("the config has no target colour");
-  return colours;
-}
-
 }  // namespace
 
 struct Brain::Impl {
   Impl(const config::Experiment& config, int robot_id, const ForagingParams& params)
       : robot_id(robot_id),
         control_period_s(config.physics().control_period_s()),
-        colours(ColoursOf(config)),
-        perception(colours, PerceptionParams::FromConfig(config)),
+        forager(config, robot_id, params),
+        colours(forager.colours()),
         adaptation(static_cast<int>(colours.size()), AdaptationParams::FromConfig(config.brain())),
-        network(Letters(colours), params) {
-    const config::Brain& b = config.brain();
-    if (b.input_noise() > 0) {
-      network.net().set_noise(
-          b.input_noise(), config.seed() + static_cast<uint64_t>(robot_id) + b.noise_seed_offset());
-    }
-    if (b.search_turn_spread_deg() > 0) {
-      network.SetSearchTurns(
-          SearchTurnAngles(b.search_turn_deg(), b.search_turn_spread_deg(),
-                           SearchTurnSeed(config.seed() + b.noise_seed_offset(), robot_id)));
-    }
+        network(forager.network()) {
     ApplyThresholds();
     const size_t n = colours.size();
     cycle_spikes.assign(n + 2, 0);
-  }
-
-  static std::vector<char> Letters(const std::vector<int>& colours) {
-    std::vector<char> letters;
-    for (int c : colours) letters.push_back(Letter(c));
-    return letters;
   }
 
   void ApplyThresholds() { network.SetThresholds(adaptation.thresholds()); }
 
   int robot_id;
   double control_period_s;  // simulated time per Step
-  std::vector<int> colours;
-  Perception perception;
+  Forager forager;          // perception and the network
+  const std::vector<int>& colours;
   ThresholdAdaptation adaptation;
-  ForagingNetwork network;
-  Percept percept;
-  NetworkInputs inputs;
+  ForagingNetwork& network;
   std::vector<uint32_t> cycle_spikes;  // since the last reward: per colour V spikes, O_L, O_R
   int last_cycle = 0;
   bool has_last_cycle = false;
@@ -119,12 +99,8 @@ WheelSpeeds Brain::Step(const SensorData& frame) {
   Impl& m = *impl_;
   // Hunger (off unless brain.hunger_after_s > 0): lost colours drift back towards I_ina.
   if (m.adaptation.Tick(m.control_period_s)) m.ApplyThresholds();
-  m.perception.Process(frame, &m.percept);
-  m.inputs.vision = m.percept.vision;
-  m.inputs.target = m.percept.target;
-  m.inputs.proximity = m.percept.proximity;
-  m.inputs.contact = m.percept.contact;
-  const std::array<double, 2> w = m.network.Step(m.inputs);
+  m.forager.Perceive(frame);
+  const WheelSpeeds w = m.forager.Move();
   const int n = static_cast<int>(m.colours.size());
   for (int c = 0; c < n; ++c) {
     // The STM learns from the S&SM's target neuron T: a spike means "this robot is on it".
@@ -133,7 +109,7 @@ WheelSpeeds Brain::Step(const SensorData& frame) {
   }
   m.cycle_spikes[n] += m.network.last_tick_spikes(m.network.o(0));
   m.cycle_spikes[n + 1] += m.network.last_tick_spikes(m.network.o(1));
-  return {w[0], w[1]};
+  return w;
 }
 
 void Brain::OnReward(int cycle) {
@@ -161,7 +137,7 @@ Telemetry Brain::telemetry() const {
 
 const ForagingNetwork& Brain::network() const { return impl_->network; }
 const ThresholdAdaptation& Brain::adaptation() const { return impl_->adaptation; }
-const Percept& Brain::percept() const { return impl_->percept; }
+const Percept& Brain::percept() const { return impl_->forager.percept(); }
 
 std::vector<float> Brain::thresholds() const {
   std::vector<float> out;

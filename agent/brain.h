@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "agent/controller.h"
 #include "core/proto/config.pb.h"
 #include "core/types.h"
 
@@ -19,36 +20,26 @@ struct ForagingParams;
 class ThresholdAdaptation;
 struct Percept;
 
-// What telemetry() reports: the thresholds now, and the cycle in progress since the last
-// OnReward (or the start): `spikes` holds, per colour (config order), the spikes of its three
-// vision neurons V_L + V_C + V_R, then those of O_L and of O_R; `retrieved` is the STM. Read
-// it just before OnReward for the cycle's STM and spikes, just after for the new thresholds.
-struct Telemetry {
-  std::vector<int> colours;       // config::Colour of each S&SM, in the config's target order
-  std::vector<float> thresholds;  // g_a V_th of each colour's vision neurons
-  std::vector<uint32_t> spikes;   // spike counts since the last reward (see docs/model.md)
-  std::vector<int> retrieved;     // colours retrieved since the last reward (the STM)
-};
-
-class Brain {
+// The paper's spiking controller, one implementation of Controller (agent/controller.h).
+class Brain : public Controller {
  public:
   // The agent knows the target colours (from the config's targets), not their positions.
   // `calibrated`: the network's parameters for this config (agent/calibration.h), computed once
   // by the caller; without it they are CalibratedParamsOf(config).
   Brain(const config::Experiment& config, int robot_id, const ForagingParams& calibrated);
   Brain(const config::Experiment& config, int robot_id);
-  ~Brain();
+  ~Brain() override;
   Brain(const Brain&) = delete;
   Brain& operator=(const Brain&) = delete;
 
   // One control period: perceive the frame, run the network, return the wheel speeds.
-  WheelSpeeds Step(const SensorData& frame);
+  WheelSpeeds Step(const SensorData& frame) override;
 
   // The global reward Rw number `cycle`: adapt the thresholds from the STM (and the LTM when
   // alpha < 1), then empty the STM.
-  void OnReward(int cycle);
+  void OnReward(int cycle) override;
 
-  Telemetry telemetry() const;
+  Telemetry telemetry() const override;
   std::vector<float> thresholds() const;
 
   // Learned state as a bioforage.agent.AgentState message (core/proto/agent_state.proto) in
@@ -57,8 +48,9 @@ class Brain {
   // throws ConfigError(name, line, what is wrong) (processes exit 2 on it), leaving the state
   // as it was; `name` is the file the text came from. Files of the old line format
   // ("bioforage-agent-state 1") are refused with that reason.
-  std::string SaveState() const;
-  void LoadState(const std::string& text, const std::string& name = "agent state");
+  std::string SaveState() const override;
+  void LoadState(const std::string& text, const std::string& name) override;
+  void LoadState(const std::string& text) { LoadState(text, "agent state"); }
 
   // The parts, for tests and benchmarks.
   const ForagingNetwork& network() const;

@@ -341,6 +341,63 @@ void ValidateBrainAndTiming(const config::Experiment& e, const Locator& at) {
   }
 }
 
+// The robots' controllers (docs/controllers.md): ids in range, each robot named once, a program
+// only for CONTROLLER_PROGRAM, the response-threshold parameters in range.
+void ValidateResponseThreshold(const config::ResponseThreshold& rt, const Locator& at,
+                               std::initializer_list<PathPart> where) {
+  auto fail = [&](const std::string& message) { at.Fail(where, message); };
+  if (!(rt.theta_min() > 0 && rt.theta_min() <= rt.theta_initial() &&
+        rt.theta_initial() <= rt.theta_max() && std::isfinite(rt.theta_max()))) {
+    fail("response_threshold needs 0 < theta_min <= theta_initial <= theta_max, got " +
+         Num(rt.theta_min()) + ", " + Num(rt.theta_initial()) + ", " + Num(rt.theta_max()));
+  }
+  if (!(rt.xi_per_s() >= 0 && rt.phi_per_s() >= 0 && std::isfinite(rt.xi_per_s()) &&
+        std::isfinite(rt.phi_per_s()))) {
+    fail("response_threshold.xi_per_s and phi_per_s must be >= 0 per s");
+  }
+  if (!(rt.delta_per_s() > 0 && std::isfinite(rt.delta_per_s()))) {
+    fail("response_threshold.delta_per_s must be > 0 per s, got " + Num(rt.delta_per_s()));
+  }
+  if (!(rt.decision_period_s() > 0 && rt.decision_period_s() <= 3600)) {
+    fail("response_threshold.decision_period_s must be in (0, 3600] s, got " +
+         Num(rt.decision_period_s()));
+  }
+}
+
+void ValidateController(const config::Controller& c, const Locator& at,
+                        std::initializer_list<PathPart> where) {
+  const bool program = c.kind() == config::Controller::CONTROLLER_PROGRAM;
+  if (program && c.program().empty()) {
+    at.Fail(where, "a controller of kind CONTROLLER_PROGRAM needs its program");
+  }
+  if (!program && !c.program().empty()) {
+    at.Fail(where,
+            "controller.program \"" + c.program() + "\" is only for kind CONTROLLER_PROGRAM");
+  }
+  ValidateResponseThreshold(c.response_threshold(), at, where);
+}
+
+void ValidateControllers(const config::Experiment& e, const Locator& at) {
+  ValidateController(e.controller(), at, {"controller"});
+  std::set<int> named;
+  for (int i = 0; i < e.robot_controller_size(); ++i) {
+    const config::RobotController& rc = e.robot_controller(i);
+    if (rc.id_size() == 0) at.Fail({"robot_controller", i}, "robot_controller names no robot id");
+    for (int id : rc.id()) {
+      if (id < 0 || id >= e.robots()) {
+        at.Fail({"robot_controller", i}, "robot_controller id " + std::to_string(id) +
+                                             " is not a robot (0.." +
+                                             std::to_string(e.robots() - 1) + ")");
+      }
+      if (!named.insert(id).second) {
+        at.Fail({"robot_controller", i},
+                "robot " + std::to_string(id) + " is given a controller twice");
+      }
+    }
+    ValidateController(rc.controller(), at, {"robot_controller", i, "controller"});
+  }
+}
+
 void Validate(const config::Experiment& e, const Locator& at) {
   ValidateArena(e, at);
   const double robot_radius = ValidateRobots(e, at);
@@ -349,6 +406,7 @@ void Validate(const config::Experiment& e, const Locator& at) {
   ValidateStarts(e, at, robot_radius);
   ValidateSensorsAndPhysics(e, at);
   ValidateBrainAndTiming(e, at);
+  ValidateControllers(e, at);
 }
 
 // Sets every unset singular field to its default, recursively.

@@ -10,6 +10,7 @@
 
 #include "core/colours.h"
 #include "core/config.h"
+#include "core/controller_choice.h"
 #include "core/util/atomic_file.h"
 
 namespace bioforage::supervisor {
@@ -347,6 +348,7 @@ Json RunLog::RobotJson(int r, const metrics::Solution& solution,
   const size_t ri = static_cast<size_t>(r);
   Json j;
   j["id"] = r;
+  j["controller"] = ControllerName(ControllerOf(config_, r));  // docs/controllers.md
   j["alive"] = ri < last_robots_.size() && last_robots_[ri].alive;
   j["distance_m"] = ri < last_robots_.size() ? last_robots_[ri].travelled_m : 0.0;
   Json retrieved = Json::object();
@@ -401,6 +403,7 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
                 {"record", "run.pb"},
                 {"cycles", kCyclesFile},
                 {"cycles_written", cycles_written()}};
+  j["team"] = TeamDescription(config_);  // the robots' controllers, e.g. "spiking"
   j["robots"] = Json::array();
   for (int r = 0; r < robots; ++r) j["robots"].push_back(RobotJson(r, solution, sequence_));
   j["solution"] = metrics::SolutionString(solution, sequence_);

@@ -68,3 +68,5 @@ set_tests_properties(layers PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME layers_selftest COMMAND ${CMAKE_COMMAND} -DLAYERS=${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake
          -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_selftest.cmake)
 set_tests_properties(layers_selftest PROPERTIES LABELS unit TIMEOUT 60)
+# The example controller's program runs in a test with `bioforage run` giving it a robot.
+add_dependencies(integration_controllers_test random_forager)

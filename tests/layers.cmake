@@ -4,8 +4,9 @@
 # number.
 #   cmake -DSRC=<checkout> -P tests/layers.cmake
 cmake_minimum_required(VERSION 3.22)
-# Layer -> what it may include besides itself (node mains: the layer's main.cc also gets
-# transport/ and process/, because a main is the layer's DDS adapter).
+# Layer -> what it may include besides itself (node mains: the layer's main.cc, and node.cc, the
+# agent's adapter made reusable for other controllers' mains, also get transport/ and process/,
+# because they are the layer's DDS adapter).
 set(_allowed_core "")
 set(_allowed_transport "core")
 set(_allowed_process "core")
@@ -33,7 +34,7 @@ foreach(_layer ${_layers})
     file(RELATIVE_PATH _rel ${SRC} ${_file})
     set(_allowed ${_layer} ${_allowed_${_layer}})
     get_filename_component(_fname ${_file} NAME)
-    if(_fname STREQUAL "main.cc")
+    if(_fname STREQUAL "main.cc" OR _fname STREQUAL "node.cc")
       list(APPEND _allowed transport process)
     endif()
     file(STRINGS ${_file} _includes REGEX "^#include [\"<]")

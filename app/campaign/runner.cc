@@ -80,6 +80,7 @@ void WriteRunAxes(const campaign::Run& run, const std::string& path) {
   nlohmann::ordered_json j;
   j["id"] = run.id;
   j["variant"] = run.variant;
+  j["controller"] = run.controller;
   j["fault"] = run.fault_name;
   j["faults"] = run.faults;
   j["kill_agent"] = run.kill_agent;

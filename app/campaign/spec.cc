@@ -235,6 +235,22 @@ void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
     }
   }
   seen.clear();
+  for (int i = 0; i < spec.controller_size(); ++i) {
+    const std::string& name = spec.controller(i).name();
+    if (name.empty() || !good(name)) {
+      at.Fail("controller", i, "controller name \"" + name + "\" not [A-Za-z0-9._]+ (e.g. \"rt\")");
+    }
+    if (!seen.insert(name).second) {
+      at.Fail("controller", i, "controller \"" + name + "\" is listed twice");
+    }
+    const bool program =
+        spec.controller(i).controller().kind() == config::Controller::CONTROLLER_PROGRAM;
+    if (program && spec.executor() == "inproc") {
+      at.Fail("controller", i,
+              "controller \"" + name + "\": executor \"inproc\" runs no program: use \"dds\"");
+    }
+  }
+  seen.clear();
   for (int i = 0; i < spec.fault_size(); ++i) {
     const Fault& f = spec.fault(i);
     if (f.name().empty() || !good(f.name())) {
@@ -284,8 +300,12 @@ std::string KillAgentOf(const Fault& f, int index, const Run& run, const SpecLoc
 
 // The run's experiment: the arena config with the run's values and the spec's overrides.
 config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, const Run& run,
-                                 const Variant* variant) {
+                                 const Variant* variant, const ControllerChoice* controller) {
   config::Experiment e = arena.config;
+  if (controller != nullptr) {  // the team's controllers replace the arena config's
+    *e.mutable_controller() = controller->controller();
+    *e.mutable_robot_controller() = controller->robot_controller();
+  }
   if (variant != nullptr) {
     e.mutable_brain()->MergeFrom(variant->brain());
     e.mutable_retrieval()->MergeFrom(variant->retrieval());
@@ -315,20 +335,26 @@ config::Experiment RunExperiment(const Spec& spec, const ArenaEntry& arena, cons
   return e;
 }
 
-// One value of the variant x fault axes (nullptr: the axis is not used).
+// One value of the controller x variant x fault axes (nullptr: the axis is not used).
 struct AxisValue {
   const Variant* variant = nullptr;
   const Fault* fault = nullptr;
   int fault_index = -1;
+  const ControllerChoice* controller = nullptr;
 };
 std::vector<AxisValue> AxisValues(const Spec& spec) {
   std::vector<const Variant*> variants;
   for (const Variant& v : spec.variant()) variants.push_back(&v);
   if (variants.empty()) variants.push_back(nullptr);
+  std::vector<const ControllerChoice*> controllers;
+  for (const ControllerChoice& c : spec.controller()) controllers.push_back(&c);
+  if (controllers.empty()) controllers.push_back(nullptr);
   std::vector<AxisValue> out;
-  for (const Variant* v : variants) {
-    for (int f = 0; f < spec.fault_size(); ++f) out.push_back({v, &spec.fault(f), f});
-    if (spec.fault_size() == 0) out.push_back({v, nullptr, -1});
+  for (const ControllerChoice* c : controllers) {
+    for (const Variant* v : variants) {
+      for (int f = 0; f < spec.fault_size(); ++f) out.push_back({v, &spec.fault(f), f, c});
+      if (spec.fault_size() == 0) out.push_back({v, nullptr, -1, c});
+    }
   }
   return out;
 }
@@ -365,17 +391,19 @@ Run MakeRun(const ArenaEntry& arena, const std::vector<config::Colour>& sequence
   run.seed = spec.seed(c.seed);
   run.cycles = spec.cycles();
   run.variant = axis.variant ? axis.variant->name() : "";
+  run.controller = axis.controller ? axis.controller->name() : "";
   run.fault_name = axis.fault ? axis.fault->name() : "";
   run.faults = axis.fault ? axis.fault->faults() : "";
   run.id =
       RunId(run.arena, run.robots, run.sequence, run.alpha, run.seed) + LtmSuffix(run.ltm_mode);
+  if (!run.controller.empty()) run.id += "-" + run.controller;
   if (!run.variant.empty()) run.id += "-" + run.variant;
   if (!run.fault_name.empty()) run.id += "-" + run.fault_name;
   if (axis.fault) run.kill_agent = KillAgentOf(*axis.fault, axis.fault_index, run, at);
   if (!ids->insert(run.id).second) {
     throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
   }
-  run.experiment = RunExperiment(spec, arena, run, axis.variant);
+  run.experiment = RunExperiment(spec, arena, run, axis.variant, axis.controller);
   try {
     ValidateExperiment(run.experiment, run.id);
   } catch (const ConfigError& err) {
@@ -409,6 +437,12 @@ void CheckVariantScopes(const Spec& spec, const std::set<std::string>& arenas,
     for (const std::string& a : v.only_arena()) {
       if (!arenas.contains(a)) {
         at.Fail("variant", i, what + "only_arena \"" + a + "\" is no arena of the spec");
+      }
+    }
+    for (const std::string& c : v.only_controller()) {
+      if (std::none_of(spec.controller().begin(), spec.controller().end(),
+                       [&](const ControllerChoice& x) { return x.name() == c; })) {
+        at.Fail("variant", i, what + "only_controller \"" + c + "\" is no controller of the spec");
       }
     }
     for (int r : v.only_robots()) {
@@ -446,6 +480,13 @@ void AddRuns(const ArenaEntry& arena, const Sequences& sequences, const SpecLoca
             if (!VariantCovers(axis.variant, arena.name, spec.robots(c.robots), spec.alpha(c.alpha),
                                ltm)) {
               continue;
+            }
+            if (axis.variant != nullptr && axis.controller != nullptr &&
+                axis.variant->only_controller_size() > 0 &&
+                std::find(axis.variant->only_controller().begin(),
+                          axis.variant->only_controller().end(),
+                          axis.controller->name()) == axis.variant->only_controller().end()) {
+              continue;  // Variant.only_controller
             }
             for (c.seed = 0; c.seed < spec.seed_size(); ++c.seed) {
               // The paired design: seed i runs sequence i mod S only.

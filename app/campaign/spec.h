@@ -31,6 +31,7 @@ struct Run {
   uint64_t seed = 0;
   int cycles = 0;
   std::string variant;            // Spec.variant name ("" without variants or for the plain one)
+  std::string controller;         // Spec.controller name ("" without the controller axis)
   std::string fault_name;         // Spec.fault name ("" without faults)
   std::string faults;             // the schedule for `bioforage run --faults` ("" for none)
   std::string kill_agent;         // ID@K for `bioforage run --kill-agent` ("" for none)
@@ -40,7 +41,8 @@ struct Run {
 struct Campaign {
   std::string spec_file;
   Spec spec;
-  // arena x robots x sequence x alpha (x LTM reading for alpha < 1) x variant x fault x seed,
+  // arena x robots x sequence x alpha (x LTM reading for alpha < 1) x controller x variant x
+  // fault x seed,
   // seed varying fastest; with Spec.sequence_per_seed only the seeds i with i mod S equal to the
   // sequence's index (the paired design)
   std::vector<Run> runs;

@@ -72,6 +72,8 @@ std::string SolutionLines(const Json& s) {
     }
     out += "\n";
   }
+  const std::string team = s.value("team", std::string("spiking"));
+  if (team != "spiking") out += "  controllers: " + team + " (docs/controllers.md)\n";
   return out;
 }
 
@@ -119,6 +121,10 @@ std::string ThresholdTable(const Json& s) {
       char value[24];
       std::snprintf(value, sizeof value, "%.2f", v);
       out += Cell(value, v >= i_ina ? "attr" : "ign");
+    }
+    // A team not all spiking: each robot's controller (docs/controllers.md).
+    if (s.value("team", std::string("spiking")) != "spiking") {
+      out += "   " + r.value("controller", std::string("?"));
     }
     TrimEnd(out);
     out += "\n";

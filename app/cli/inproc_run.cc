@@ -11,9 +11,11 @@
 #include "agent/calibration.h"
 #include "agent/state_file.h"
 #include "app/cli/faults.h"
+#include "core/controller_choice.h"
 #include "core/exit_codes.h"
 #include "core/util/clock.h"
 #include "core/util/stage_stats.h"
+#include "process/flags.h"
 #include "process/log.h"
 #include "supervisor/run_log_outputs.h"
 #include "supervisor/supervisor_step.h"
@@ -43,6 +45,14 @@ class InprocRun::Impl : public supervisor::RunLogOutputs {
         supervisor_(cfg, *this),
         watch_(cfg, options.view, out),
         frames_(cfg.robots()) {
+    for (int r = 0; r < cfg.robots(); ++r) {
+      const config::Controller& c = ControllerOf(cfg, r);
+      if (c.kind() == config::Controller::CONTROLLER_PROGRAM) {
+        throw UsageError("--executor inproc runs no process, so it cannot start robot " +
+                         std::to_string(r) + "'s controller program \"" + c.program() +
+                         "\" (docs/controllers.md); use --executor dds");
+      }
+    }
     const agent::ForagingParams calibrated = agent::CalibratedParamsOf(cfg);  // once for all
     for (int r = 0; r < cfg.robots(); ++r) {
       const std::string name = "agent-" + std::to_string(r);

@@ -29,6 +29,7 @@
 #include "app/cli/run_parts.h"
 #include "app/report/run_report.h"
 #include "core/config.h"
+#include "core/controller_choice.h"
 #include "core/util/atomic_file.h"
 #include "core/util/clock.h"
 #include "process/child.h"
@@ -391,6 +392,7 @@ class Launcher {
   Child Spawn(const std::string& name, bool restart) {
     std::vector<std::string> args = {"", "--config", config_path_, "--domain",
                                      std::to_string(domain_)};
+    std::string program;  // an agent's executable
     if (name == "world") {
       args[0] = "world";
       if (flags_.realtime) args.push_back("--realtime");
@@ -399,8 +401,10 @@ class Launcher {
       args[0] = "supervisor";
       args.insert(args.end(), {"--out", out_});
     } else {
+      // The robot's controller's program (docs/controllers.md): `agent`, or one of the user's.
       args[0] = "agent";
       const std::string id = name.substr(name.find('-') + 1);
+      program = AgentProgram(cfg_, std::stoi(id), ExecutableDir());
       args.insert(args.end(), {"--id", id, "--calibration", calibration_path_});
       // With faults, an agent saves its state at each Rw, so a restart resumes it.
       if (flags_.agent_state || faults_) {
@@ -416,7 +420,7 @@ class Launcher {
       std::filesystem::create_directories(out_ + "/stats");
       args.insert(args.end(), {"--stats", out_ + "/stats/" + name + ".json"});
     }
-    args[0] = ExecutableDir() + "/" + args[0];
+    args[0] = program.empty() ? ExecutableDir() + "/" + args[0] : program;
     ChildOptions options;
     options.log = out_ + "/logs/" + name + ".log";
     // A launcher killed outright (SIGKILL, a test's deadline) still stops its run.
@@ -425,6 +429,14 @@ class Launcher {
   }
 
   void StartProcesses() {
+    for (int r : parts_.agents) {  // a user's controller program that is not there: exit 2
+      const std::string program = AgentProgram(cfg_, r, ExecutableDir());
+      if (access(program.c_str(), X_OK) != 0) {
+        throw UsageError("robot " + std::to_string(r) + "'s controller program " + program +
+                         " is not an executable (config controller.program; a bare name is "
+                         "looked up beside bioforage)");
+      }
+    }
     if (parts_.world) children_.Add("world", Spawn("world", false));
     if (parts_.supervisor) children_.Add("supervisor", Spawn("supervisor", false));
     // Calibrated once here, while the world and the supervisor start, instead of in each agent.

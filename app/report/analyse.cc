@@ -13,6 +13,7 @@
 #include "app/campaign/records.h"
 #include "app/campaign/runs.h"
 #include "core/config.h"
+#include "core/controller_choice.h"
 #include "core/proto/campaign.pb.h"
 
 namespace bioforage::report {
@@ -35,16 +36,32 @@ std::string SpecTitle(const std::string& dir) {
   return "";
 }
 
-// The run's variant from RUN_DIR/axes.json ("" without one); an unreadable file is a note.
-std::string VariantOf(const fs::path& run_dir, ReportInput* input) {
+// Field `key` of RUN_DIR/axes.json ("" without one); an unreadable file is a note.
+std::string AxisOf(const fs::path& run_dir, const char* key, ReportInput* input) {
   const fs::path path = run_dir / "axes.json";
   if (!campaign::IsFile(path)) return "";
   try {
-    return nlohmann::json::parse(ReadFileOrThrow(path.string())).value("variant", "");
+    return nlohmann::json::parse(ReadFileOrThrow(path.string())).value(key, "");
   } catch (const std::exception& e) {
-    input->notes.push_back("cannot read " + path.string() + ": " + e.what());
+    if (std::string(key) == "variant") {
+      input->notes.push_back("cannot read " + path.string() + ": " + e.what());
+    }
     return "";
   }
+}
+
+// With both, the runs of teams not all spiking go to other_controllers (analyse.h).
+void SeparateControllers(ReportInput* input) {
+  std::vector<ReportRun> spiking, other;
+  for (ReportRun& r : input->runs) {
+    (r.team.empty() || r.team == "spiking" ? spiking : other).push_back(std::move(r));
+  }
+  if (spiking.empty()) {
+    input->runs = std::move(other);
+    return;
+  }
+  input->runs = std::move(spiking);
+  input->other_controllers = std::move(other);
 }
 
 // Adds the complete runs of one folder's runs/.
@@ -83,8 +100,9 @@ void CollectFolder(const fs::path& runs_dir, std::set<std::string>* seen, Report
     if (m.cycles < m.cycles_requested) ++input->stopped_by_time;
     std::optional<StallDiagnosis> stall;
     if (rec.end_status == metrics::RunStatus::kStalled) stall = DiagnoseStall(rec, m);
-    input->runs.push_back(
-        {id, run_dir.string(), std::move(m), VariantOf(run_dir, input), std::move(stall)});
+    input->runs.push_back({id, run_dir.string(), std::move(m), AxisOf(run_dir, "variant", input),
+                           AxisOf(run_dir, "controller", input), TeamDescription(rec.config),
+                           std::move(stall)});
   }
 }
 
@@ -108,6 +126,7 @@ ReportInput CollectRuns(const std::vector<std::string>& dirs, int window) {
   }
   std::sort(input.runs.begin(), input.runs.end(),
             [](const ReportRun& a, const ReportRun& b) { return a.id < b.id; });
+  SeparateControllers(&input);
   return input;
 }
 

@@ -24,6 +24,11 @@ struct ReportRun {
   // The campaign's variant axis (core/proto/campaign.proto, Variant) from the run folder's
   // axes.json: "" for the plain run or a folder without one.
   std::string variant;
+  // The campaign's controller axis (Spec.controller) from axes.json ("" without one), and the
+  // team's controllers from the record's config (TeamDescription: "spiking", "response-threshold",
+  // "spiking x2, response-threshold x2").
+  std::string controller;
+  std::string team;
   // A run the stall detector ended: why, from its record (app/report/stall_diagnosis.h).
   std::optional<StallDiagnosis> stall;
 };
@@ -32,9 +37,13 @@ struct ReportInput {
   std::string title;
   std::vector<std::string> sources;  // the campaign folders
   std::vector<ReportRun> runs;       // complete runs, sorted by id
-  int incomplete = 0;                // run folders without a complete record (left out)
-  int unreadable = 0;                // run folders whose run.pb could not be read
-  int duplicates = 0;                // the same run id in more than one folder (first kept)
+  // With the spiking brain's runs and others in the folders: those whose team is not all
+  // spiking. The paper's tables, the claims, the stalls and the fault section read `runs` (the
+  // paper's controller); the Controllers section (app/report/controllers.h) compares both.
+  std::vector<ReportRun> other_controllers;
+  int incomplete = 0;       // run folders without a complete record (left out)
+  int unreadable = 0;       // run folders whose run.pb could not be read
+  int duplicates = 0;       // the same run id in more than one folder (first kept)
   int stopped_by_time = 0;  // complete runs that max_sim_time_s or the stall detector ended early
   std::vector<std::string> notes;  // one line each, shown in the report
   int window = metrics::kSolutionWindow;

@@ -8,6 +8,7 @@
 #include "app/campaign/slurm.h"
 #include "app/report/analyse.h"
 #include "app/report/claims.h"
+#include "app/report/controllers.h"
 #include "app/report/faults.h"
 #include "app/report/html.h"
 #include "app/report/markdown.h"
@@ -130,7 +131,8 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
     const std::string md = report::ReportMarkdown(plain, plots, plot_error) +
                            "## The paper's claims, computed\n\n" + claims_md +
                            report::StallsMarkdown(input) +
-                           report::FaultsSection(input, python, data_dir, out_dir);
+                           report::FaultsSection(input, python, data_dir, out_dir) +
+                           report::ControllersMarkdown(input);
     WriteFileAtomically(report, md);
     report::WriteHtmlReport(md, "Campaign report" + (input.title.empty() ? "" : ": " + input.title),
                             out_dir);

@@ -22,7 +22,7 @@ constexpr uint64_t SplitMix64(uint64_t x) {
 
 // The named streams of a run; a stream's seed mixes the run's seed, the stream and an id (the
 // robot), so streams and robots draw independent sequences.
-enum class RandomStream : uint64_t { kSearchTurn = 1, kWheelSpeed = 2 };
+enum class RandomStream : uint64_t { kSearchTurn = 1, kWheelSpeed = 2, kEngage = 3 };
 
 constexpr uint64_t StreamSeed(uint64_t seed, RandomStream stream, uint64_t id) {
   return SplitMix64(SplitMix64(SplitMix64(seed) ^ static_cast<uint64_t>(stream)) ^ id);

@@ -1,6 +1,7 @@
 // The agent node's rules without DDS: which frames it acts on, Rw learned before the step
 // (the determinism contract), a naive agent's start, the telemetry split, the state file.
 #include "agent/agent_step.h"
+#include "agent/brain.h"
 
 #include <gtest/gtest.h>
 
@@ -105,7 +106,7 @@ TEST(AgentStepTest, ANaiveAgentDoesNotLearnFromRwItDidNotLiveThrough) {
   EXPECT_TRUE(a.CaughtUp());
   EXPECT_FALSE(a.LearnNext().has_value());
   EXPECT_EQ(a.learned_cycle(), 2);
-  EXPECT_EQ(a.brain().thresholds(), (std::vector<float>{20, 20, 20, 20}));
+  EXPECT_EQ(a.controller().thresholds(), (std::vector<float>{20, 20, 20, 20}));
   a.Act();
   a.OnReward(Rw(3, 25));
   a.OnFrame(Frame(26, 3));
@@ -126,14 +127,14 @@ TEST(AgentStepTest, TheStateRoundTripsAsTextAndThroughItsFile) {
   ASSERT_TRUE(a.LearnNext().has_value());
   AgentStep b(cfg, 0);
   b.LoadState(a.SaveState(), "a's state");
-  EXPECT_EQ(b.brain().thresholds(), a.brain().thresholds());
+  EXPECT_EQ(b.controller().thresholds(), a.controller().thresholds());
   // The file (agent/state_file.h): written whole through a temporary, read back if it exists.
   ASSERT_TRUE(SaveStateFile(a, path));
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   AgentStep c(cfg, 0);
   EXPECT_FALSE(LoadStateFile(c, dir.path() + "/none.state"));
   ASSERT_TRUE(LoadStateFile(c, path));
-  EXPECT_EQ(c.brain().thresholds(), a.brain().thresholds());
+  EXPECT_EQ(c.controller().thresholds(), a.controller().thresholds());
 }
 
 TEST(AgentStepTest, ItNotesItsFirstFrameAndWritesNoLog) {
@@ -154,7 +155,7 @@ TEST(AgentStepTest, AfterAGapItResynchronisesKeepsItsThresholdsAndLearnsFromTheN
   a.OnFrame(Frame(1, 1, config::RED));
   ASSERT_TRUE(a.LearnNext().has_value());
   a.Act();
-  const std::vector<float> learned = a.brain().thresholds();
+  const std::vector<float> learned = a.controller().thresholds();
   // Cut off: the frame of tick 2 announces Rw 2, which never arrives; the world drops the agent.
   a.OnFrame(Frame(2, 2));
   EXPECT_FALSE(a.rejoined());
@@ -169,7 +170,7 @@ TEST(AgentStepTest, AfterAGapItResynchronisesKeepsItsThresholdsAndLearnsFromTheN
   EXPECT_EQ(a.rejoin().skipped_to, 4);
   EXPECT_TRUE(a.CaughtUp());
   EXPECT_EQ(a.learned_cycle(), 4);
-  EXPECT_EQ(a.brain().thresholds(), learned);  // kept
+  EXPECT_EQ(a.controller().thresholds(), learned);  // kept
   EXPECT_EQ(a.Act().tick, 500);
   // A late sample of a skipped Rw is ignored; the next one is learned.
   a.OnReward(Rw(3, 300));
