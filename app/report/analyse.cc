@@ -102,7 +102,7 @@ void CollectFolder(const fs::path& runs_dir, std::set<std::string>* seen, Report
     if (rec.end_status == metrics::RunStatus::kStalled) stall = DiagnoseStall(rec, m);
     input->runs.push_back({id, run_dir.string(), std::move(m), AxisOf(run_dir, "variant", input),
                            AxisOf(run_dir, "controller", input), TeamDescription(rec.config),
-                           std::move(stall)});
+                           AxisOf(run_dir, "fault", input), std::move(stall)});
   }
 }
 

@@ -29,6 +29,7 @@ struct ReportRun {
   // "spiking x2, response-threshold x2").
   std::string controller;
   std::string team;
+  std::string fault;  // the fault axis's name from axes.json ("" without one)
   // A run the stall detector ended: why, from its record (app/report/stall_diagnosis.h).
   std::optional<StallDiagnosis> stall;
 };

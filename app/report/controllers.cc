@@ -8,6 +8,7 @@
 
 #include "app/report/faults.h"
 #include "app/report/stats.h"
+#include "core/util/atomic_file.h"
 
 namespace bioforage::report {
 namespace {
@@ -81,13 +82,14 @@ std::string RecoveryTable(const ReportInput& input,
   std::string out =
       "\n**Recovery after the loss of a robot** (the runs with a fault; app/report/faults.h has "
       "each measure):\n\n" +
-      Row({"controller", "robots", "runs", "all Rw", "recovered", "adopted", "cycles to adopt",
-           "Rw time before, s", "Rw time after, s"});
-  out += Row(std::vector<std::string>(9, "---"));
+      Row({"controller", "robots", "runs", "all Rw", "Rw done", "recovered", "adopted",
+           "cycles to adopt", "Rw time before, s", "Rw time after, s"});
+  out += Row(std::vector<std::string>(10, "---"));
   for (const auto& [key, runs] : groups) {
-    std::vector<double> all, recovered, adopted, cycles, before, after;
+    std::vector<double> all, done, recovered, adopted, cycles, before, after;
     for (const FaultRun& f : runs) {
       all.push_back(f.stalled ? 0.0 : 1.0);
+      done.push_back(f.cycles);
       recovered.push_back(f.recovered ? 1.0 : 0.0);
       adopted.push_back(f.adopted_cycle > 0 ? 1.0 : 0.0);
       cycles.push_back(f.adopted_cycle > 0 ? f.adopted_cycle - f.fault_cycle : NAN);
@@ -95,8 +97,8 @@ std::string RecoveryTable(const ReportInput& input,
       after.push_back(f.adopted_cycle > 0 ? f.after : NAN);
     }
     out += Row({key.first, std::to_string(key.second), std::to_string(runs.size()), Mean(all, 2),
-                Mean(recovered, 2), Mean(adopted, 2), Mean(cycles, 1), Mean(before, 1),
-                Mean(after, 1)});
+                Mean(done, 1), Mean(recovered, 2), Mean(adopted, 2), Mean(cycles, 1),
+                Mean(before, 1), Mean(after, 1)});
   }
   return out;
 }
@@ -117,7 +119,9 @@ std::string ControllersMarkdown(const ReportInput& input) {
   for (const auto* list : {&input.runs, &input.other_controllers}) {
     for (const ReportRun& r : *list) {
       label[r.id] = ControllerLabel(r);
-      groups[{label[r.id], r.metrics.robots}].push_back(&r);
+      // A run with a fault is the recovery table's, not the measures'.
+      if (r.fault.empty() || r.fault == "none")
+        groups[{label[r.id], r.metrics.robots}].push_back(&r);
     }
   }
   std::set<std::string> controllers;
@@ -132,6 +136,12 @@ std::string ControllersMarkdown(const ReportInput& input) {
          "read on the g_a V_th scale for every controller (docs/model.md, \"The "
          "response-threshold controller\").\n\n" +
          MeasuresTable(groups) + RecoveryTable(input, label) + "\n";
+}
+
+std::string ControllersSection(const ReportInput& input, const std::string& out_dir) {
+  const std::string md = ControllersMarkdown(input);
+  if (!md.empty()) WriteFileAtomically(out_dir + "/controllers.md", md);
+  return md;
 }
 
 }  // namespace bioforage::report

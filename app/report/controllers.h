@@ -26,6 +26,8 @@ std::string ControllerLabel(const ReportRun& run);
 // The section's markdown; "" unless the runs (input.runs and input.other_controllers) have at
 // least two controller labels.
 std::string ControllersMarkdown(const ReportInput& input);
+// The same, also written to OUT_DIR/controllers.md (docs/results.md copies it) when not empty.
+std::string ControllersSection(const ReportInput& input, const std::string& out_dir);
 
 }  // namespace bioforage::report
 

@@ -132,7 +132,7 @@ int MakeReport(const std::vector<std::string>& dirs, const std::string& out_dir,
                            "## The paper's claims, computed\n\n" + claims_md +
                            report::StallsMarkdown(input) +
                            report::FaultsSection(input, python, data_dir, out_dir) +
-                           report::ControllersMarkdown(input);
+                           report::ControllersSection(input, out_dir);
     WriteFileAtomically(report, md);
     report::WriteHtmlReport(md, "Campaign report" + (input.title.empty() ? "" : ": " + input.title),
                             out_dir);

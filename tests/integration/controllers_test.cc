@@ -26,7 +26,7 @@ using testing::UniqueDomain;
 std::string Config(const std::string& name) { return SourceDir() + "/configs/" + name; }
 
 // `bioforage run ARGS --out OUT` (DDS on a fresh domain unless `inproc`); its exit code.
-int Run(const std::string& args, const std::string& out, bool inproc = false) {
+int RunBioforage(const std::string& args, const std::string& out, bool inproc = false) {
   const std::string executor =
       inproc ? " --executor inproc" : " --domain " + std::to_string(UniqueDomain());
   return RunCommand(BinDir() + "/bioforage run " + args + executor + " --quiet --out " + out,
@@ -47,7 +47,7 @@ TEST(IntegrationControllers, MixedTeamNamesEachControllerAndBothExecutorsAgree) 
   ScratchDir dir("controllers-mixed");
   const std::string dds = dir.path() + "/dds", inproc = dir.path() + "/inproc";
   const std::string args = "--config " + Config("mixed-team.textproto") + " --cycles 3";
-  ASSERT_EQ(Run(args, dds), kExitOk) << ReadFile(dds + ".log");
+  ASSERT_EQ(RunBioforage(args, dds), kExitOk) << ReadFile(dds + ".log");
   const nlohmann::json s = Summary(dds);
   EXPECT_EQ(s.value("cycles_completed", 0), 3);
   EXPECT_EQ(Controllers(s), (std::vector<std::string>{"spiking", "spiking", "response-threshold",
@@ -56,14 +56,15 @@ TEST(IntegrationControllers, MixedTeamNamesEachControllerAndBothExecutorsAgree) 
   EXPECT_NE(ReadFile(dds + ".log").find("controllers: spiking x2, response-threshold x2"),
             std::string::npos)
       << ReadFile(dds + ".log");
-  ASSERT_EQ(Run(args, inproc, /*inproc=*/true), kExitOk) << ReadFile(inproc + ".log");
+  ASSERT_EQ(RunBioforage(args, inproc, /*inproc=*/true), kExitOk) << ReadFile(inproc + ".log");
   EXPECT_EQ(ReadFile(inproc + "/events.csv"), ReadFile(dds + "/events.csv"));
 }
 
 TEST(IntegrationControllers, TheExampleControllerDrivesARobotAsItsOwnProgram) {
   ScratchDir dir("controllers-example");
   const std::string out = dir.path() + "/out";
-  ASSERT_EQ(Run("--config " + Config("random-forager.textproto") + " --cycles 2", out), kExitOk)
+  ASSERT_EQ(RunBioforage("--config " + Config("random-forager.textproto") + " --cycles 2", out),
+            kExitOk)
       << ReadFile(out + ".log");
   const nlohmann::json s = Summary(out);
   EXPECT_EQ(s.value("cycles_completed", 0), 2);
@@ -79,8 +80,9 @@ TEST(IntegrationControllers, TheExampleControllerDrivesARobotAsItsOwnProgram) {
 TEST(IntegrationControllers, TheOneProcessExecutorRefusesAProgram) {
   ScratchDir dir("controllers-refuse");
   const std::string out = dir.path() + "/out";
-  EXPECT_EQ(Run("--config " + Config("random-forager.textproto") + " --cycles 1", out, true),
-            kExitBadInput);
+  EXPECT_EQ(
+      RunBioforage("--config " + Config("random-forager.textproto") + " --cycles 1", out, true),
+      kExitBadInput);
   const std::string log = ReadFile(out + ".log");
   EXPECT_NE(log.find("random_forager"), std::string::npos) << log;
   EXPECT_NE(log.find("--executor dds"), std::string::npos) << log;

@@ -140,6 +140,29 @@ TEST(ConfigTest, HungerAndStallTime) {
   EXPECT_EQ(e.stall_time_s(), 600);
 }
 
+// The robots' controllers (docs/controllers.md): ids in range and named once, a program only for
+// CONTROLLER_PROGRAM and always for it, the response-threshold parameters in range.
+TEST(ConfigTest, Controllers) {
+  ExpectError(BasePlus("robot_controller { id: [7] }\n"), 4,
+              "robot_controller id 7 is not a robot (0..3)");
+  ExpectError(BasePlus("robot_controller { id: [1] }\nrobot_controller { id: [2, 1] }\n"), 5,
+              "robot 1 is given a controller twice");
+  ExpectError(BasePlus("robot_controller { }\n"), 4, "names no robot id");
+  ExpectError(BasePlus("controller {\n  kind: CONTROLLER_PROGRAM\n}\n"), 4, "needs its program");
+  ExpectError(BasePlus("robot_controller {\n  id: [0]\n  controller { program: \"x\" }\n}\n"), 6,
+              "controller.program \"x\" is only for kind CONTROLLER_PROGRAM");
+  ExpectError(BasePlus("controller {\n  response_threshold { theta_min: 0 }\n}\n"), 4,
+              "0 < theta_min <= theta_initial <= theta_max");
+  ExpectError(BasePlus("controller {\n  response_threshold { delta_per_s: 0 }\n}\n"), 4,
+              "delta_per_s must be > 0");
+  const config::Experiment e = ParseExperiment(
+      BasePlus("robot_controller { id: [2, 3] controller { kind: CONTROLLER_RESPONSE_THRESHOLD } "
+               "}\n"),
+      "my.textproto");
+  EXPECT_EQ(e.controller().kind(), config::Controller::CONTROLLER_SPIKING);  // the default
+  EXPECT_EQ(e.robot_controller(0).controller().response_threshold().theta_initial(), 5.0);
+}
+
 // The noise fields: finite, >= 0, below a bound; off by default.
 // A record's header keeps every default written out, so that it still says which model ran once a
 // default changes (the noise was off by default before).
