@@ -172,6 +172,7 @@ add_subdirectory(agent)
 add_subdirectory(supervisor)
 add_subdirectory(viz)
 add_subdirectory(app)
+add_subdirectory(examples)
 set(CMAKE_UNITY_BUILD OFF)
 set_source_files_properties(world/camera.cc DIRECTORY world PROPERTIES
                             SKIP_UNITY_BUILD_INCLUSION ON)  # GCC's -Wsubobject-linkage in a batch
