@@ -12,7 +12,7 @@ namespace {
 
 auto Tied(const CalibrationKey& k) {
   return std::tie(k.dt_ms, k.steps_per_tick, k.i_ina, k.vth_reference, k.forward_mps, k.turn_mps,
-                  k.search_turn_deg, k.wheel_base_m, k.search_forward_m, k.leave_m);
+                  k.search_turn_deg, k.wheel_base_m, k.search_forward_m, k.leave_m, k.escape_m);
 }
 
 }  // namespace
@@ -27,7 +27,7 @@ std::string CalibrationKey::ToText() const {
   return HexFloat(dt_ms) + " " + std::to_string(steps_per_tick) + " " + HexFloat(i_ina) + " " +
          HexFloat(vth_reference) + " " + HexFloat(forward_mps) + " " + HexFloat(turn_mps) + " " +
          HexFloat(search_turn_deg) + " " + HexFloat(wheel_base_m) + " " +
-         HexFloat(search_forward_m) + " " + HexFloat(leave_m);
+         HexFloat(search_forward_m) + " " + HexFloat(leave_m) + " " + HexFloat(escape_m);
 }
 
 bool CalibrationKey::operator<(const CalibrationKey& o) const { return Tied(*this) < Tied(o); }
@@ -45,6 +45,8 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
   p.i_ina = b.i_ina();
   p.vth_reference = b.vth_initial();
   p.leave_m = config.retrieval().leave_m();  // the leave move (docs/model.md, "Retrieval")
+  // The escape's length, when there is one (its count is set by the Forager, uncalibrated).
+  p.escape_m = config.retrieval().escape_after_turns() > 0 ? config.retrieval().escape_m() : 0.0;
   *key = {p.dt_ms,
           p.steps_per_tick,
           p.i_ina,
@@ -54,7 +56,8 @@ ForagingParams UncalibratedParamsOf(const config::Experiment& config, Calibratio
           b.search_turn_deg(),
           config.robot().wheel_base_m(),
           config.retrieval().search_forward_m(),
-          p.leave_m};
+          p.leave_m,
+          p.escape_m};
   return p;
 }
 

@@ -20,6 +20,8 @@ struct CalibrationKey {
   double forward_mps = 0, turn_mps = 0, search_turn_deg = 0, wheel_base_m = 0;
   double search_forward_m = 0;  // config.retrieval.search_forward_m
   double leave_m = 0;           // ForagingParams::leave_m (config.retrieval.leave_m)
+  // ForagingParams::escape_m: config.retrieval.escape_m with the escape on, else 0.
+  double escape_m = 0;
   std::string ToText() const;   // one line, exact (hexadecimal floats)
   bool operator<(const CalibrationKey& o) const;
 };

@@ -16,7 +16,7 @@
 namespace bioforage::agent {
 namespace {
 
-constexpr const char* kHeader = "# bioforage network calibration 3 (agent/calibration_file.h)";
+constexpr const char* kHeader = "# bioforage network calibration 4 (agent/calibration_file.h)";
 
 // Every field Calibrate derives or sets, by name.
 std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
@@ -30,7 +30,9 @@ std::vector<std::pair<std::string, double*>> Fields(ForagingParams* p) {
       {"search_pause_ms", &p->search_pause_ms},
       {"tau_s_io", &p->tau_s_io},
       {"leave_m", &p->leave_m},
-      {"tau_t_f", &p->tau_t_f}};
+      {"tau_t_f", &p->tau_t_f},
+      {"escape_m", &p->escape_m},
+      {"tau_e_f", &p->tau_e_f}};
   const std::pair<const char*, std::array<double, 2>*> pairs[] = {{"speed_iv_c", &p->speed_iv_c},
                                                                   {"speed_iv_l", &p->speed_iv_l},
                                                                   {"speed_iv_r", &p->speed_iv_r},

@@ -14,6 +14,12 @@ std::vector<char> Letters(const std::vector<int>& colours) {
   return letters;
 }
 
+// The calibrated parameters with the config's escape count (not part of the calibration).
+ForagingParams WithEscape(ForagingParams p, const config::Retrieval& retrieval) {
+  p.escape_after_turns = retrieval.escape_after_turns();
+  return p;
+}
+
 }  // namespace
 
 std::vector<int> TargetColours(const config::Experiment& config) {
@@ -26,7 +32,7 @@ std::vector<int> TargetColours(const config::Experiment& config) {
 Forager::Forager(const config::Experiment& config, int robot_id, const ForagingParams& calibrated)
     : colours_(TargetColours(config)),
       perception_(colours_, PerceptionParams::FromConfig(config)),
-      network_(Letters(colours_), calibrated) {
+      network_(Letters(colours_), WithEscape(calibrated, config.retrieval())) {
   const config::Brain& b = config.brain();
   if (b.input_noise() > 0) {
     network_.net().set_noise(

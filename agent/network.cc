@@ -110,6 +110,27 @@ SearchRun MeasureSearch(const ForagingParams& p, double wheel_base_m) {
   return r;
 }
 
+// Runs the network with nothing seen or felt and the escape after one rotation; returns the
+// path (m, from the read-out) of its first escape move, 0 if none came within 20 s.
+double MeasureEscape(ForagingParams p) {
+  p.escape_after_turns = 1;
+  ForagingNetwork net(std::vector<char>{'B'}, p);
+  NetworkInputs in;
+  in.vision.assign(1, {0, 0, 0});
+  in.target.assign(1, 0);
+  const double tick_s = p.steps_per_tick * p.dt_ms / 1000.0;
+  double path = 0;
+  bool started = false;
+  for (int i = 0; i < static_cast<int>(20.0 / tick_s); ++i) {
+    const std::array<double, 2> w = net.Step(in);
+    const bool driven = net.last_tick_spikes(net.f()) > 0;
+    if (started && !driven && net.last_tick_spikes(net.s()) > 0) break;  // searching again
+    started = started || driven;
+    if (started) path += std::max(0.0, (w[0] + w[1]) / 2.0) * tick_s;
+  }
+  return path;
+}
+
 // Which ticks MeasureOutputs averages over: all (after settling), those in which S fires at
 // least 5 spikes (the search's rotations), or those in which F does and S is silent (the search's
 // forward moves).
@@ -222,11 +243,17 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
     p.search_pause_ms = search_forward_m / f * 1000.0;
     p.tau_s_io = 100.0;
   }
+  const double rheobase_f = SaddleNodeCurrent(p.neuron) - p.s_bias;
+  if (p.escape_m > 0) {
+    // F fires while w_t_f e^(-t / tau) exceeds its rheobase less s_bias: from E's spikes (after
+    // the rotation, nothing seen) for escape_m at speed f.
+    p.tau_e_f = p.escape_m / f * 1000.0 / std::log(p.w_t_f / rheobase_f);
+  }
   if (p.leave_m > 0) {
     // F fires while w_t_f e^(-t / tau) exceeds its rheobase less s_bias: from the end of IV_x's
     // inhibition (leave_delay_ms after the target vanished) for leave_m at speed f.
     p.tau_t_f = (p.leave_delay_ms + p.leave_m / f * 1000.0) /
-                std::log(p.w_t_f / (SaddleNodeCurrent(p.neuron) - p.s_bias));
+                std::log(p.w_t_f / rheobase_f);
   }
 
   // Read-out: O_x's bias gives the baseline rate; each driver's weights give, with the driver
@@ -283,7 +310,7 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
   in.vision[0] = {0, 0, 1};
   add(&p.w_iv_r, &p.speed_iv_r, in, Ticks::kAll);
   add(&p.w_s, &p.speed_s, none, Ticks::kSearchTurn);
-  if (search_forward_m > 0 || p.leave_m > 0) {
+  if (search_forward_m > 0 || p.leave_m > 0 || p.escape_m > 0) {
     add(&p.w_f, &p.speed_f, none, Ticks::kSearchForward);
   }
   for (int x = 0; x < 3; ++x) {
@@ -304,6 +331,14 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
     p.k_bias =
         CurrentForInterval(p, run.rotate_ms * search_turn_deg / run.step_deg + p.search_pause_ms);
     if (std::abs(run.step_deg - search_turn_deg) < 0.01 * search_turn_deg) break;
+  }
+  // The escape's length: F driven by E fires faster than the fitted forward move, so the
+  // synapse's time constant is corrected from the path the network actually drives.
+  for (int iter = 0; p.escape_m > 0 && iter < 4; ++iter) {
+    const double path = MeasureEscape(p);
+    if (!(path > 0)) break;
+    p.tau_e_f *= std::clamp(p.escape_m / path, 0.5, 2.0);
+    if (std::abs(path - p.escape_m) < 0.02 * p.escape_m) break;
   }
   // The rotation's gain with tau, for SetSearchTurns (S's onset and end take a fixed part).
   ForagingParams q = p, r = p;
@@ -340,9 +375,16 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   for (int x = 0; x < 3; ++x) iv_[x] = net_.AddNeuron(std::string("IV_") + kSide[x]);
   k_ = net_.AddNeuron("K", p_.k_bias);
   s_ = net_.AddNeuron("S", p_.s_bias);
-  if (p_.search_forward_m > 0 || p_.leave_m > 0) {
+  const bool escape = p_.escape_after_turns > 0;
+  if (escape && !(p_.tau_e_f > 0)) {
+    throw std::invalid_argument("the escape needs parameters calibrated with escape_m > 0");
+  }
+  // F exists for the forward moves: the search's, the leave move, the escape (also while the
+  // escape is calibrated, escape_m > 0, before its count is set).
+  if (p_.search_forward_m > 0 || p_.leave_m > 0 || p_.escape_m > 0) {
     f_ = net_.AddNeuron("F", p_.search_forward_m > 0 || p_.f_tonic ? p_.f_bias : p_.s_bias);
   }
+  if (escape) e_ = net_.AddNeuron("E");  // silent unless the count drives it, like T
   // Output layer.
   o_[0] = net_.AddNeuron("O_L", p_.o_bias);
   o_[1] = net_.AddNeuron("O_R", p_.o_bias);
@@ -377,8 +419,11 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   }
   if (f_ >= 0 && p_.leave_m > 0) {
     for (int t : t_) net_.AddSynapse(t, f_, p_.w_t_f, p_.tau_t_f);
-    // No rotation while leaving (when F is not also the search's tonic forward move).
-    if (p_.search_forward_m <= 0) net_.AddSynapse(f_, s_, p_.w_inhibit_f, p_.tau_s_f);
+  }
+  if (e_ >= 0) net_.AddSynapse(e_, f_, p_.w_t_f, p_.tau_e_f);
+  if (f_ >= 0 && (p_.leave_m > 0 || p_.escape_m > 0) && p_.search_forward_m <= 0) {
+    // No rotation while leaving or escaping (when F is not also the search's tonic forward move).
+    net_.AddSynapse(f_, s_, p_.w_inhibit_f, p_.tau_s_f);
   }
   // Inter -> output.
   auto to_o = [&](int pre, const std::array<double, 2>& w, double tau) {
@@ -423,6 +468,20 @@ void ForagingNetwork::DrawNextTurn() {
                   p_.tau_k_s * std::max(0.1, 1.0 + (next_turn_deg_ - turns_->mean_deg()) / gain));
 }
 
+void ForagingNetwork::CountFruitlessTurns() {
+  bool attracted = false;
+  for (int x = 0; x < 3; ++x) attracted = attracted || tick_counts_[iv_[x]] > 0;
+  if (attracted || tick_counts_[f_] > 0) {
+    fruitless_turns_ = 0;
+  } else if (tick_counts_[k_] > 0) {
+    ++fruitless_turns_;  // a rotation begins
+  }
+  // Once the last of them has ended (S silent), E fires in the next control period.
+  escape_now_ = fruitless_turns_ >= p_.escape_after_turns && tick_counts_[k_] == 0 &&
+                tick_counts_[s_] == 0;
+  if (escape_now_) fruitless_turns_ = 0;
+}
+
 std::array<double, 2> ForagingNetwork::Step(const NetworkInputs& in) {
   const stats::ScopedStage timed(stats::Stage::kNetwork);
   if (in.vision.size() != v_.size() || in.target.size() != v_.size()) {
@@ -441,11 +500,13 @@ std::array<double, 2> ForagingNetwork::Step(const NetworkInputs& in) {
       net_.set_external(v_[c][x], vision_gain_ * std::clamp(in.vision[c][x], 0.0, 1.0));
     }
   }
+  if (e_ >= 0) net_.set_external(e_, escape_now_ ? p_.target_current : 0.0);
   for (int i = 0; i < net_.size(); ++i) before_[i] = net_.count(i);
   net_.Run(p_.steps_per_tick, p_.dt_ms);
   for (int i = 0; i < net_.size(); ++i) tick_counts_[i] = net_.count(i) - before_[i];
   // K beat in this tick: its rotation has the angle drawn before; draw the next one's.
   if (turns_ && tick_counts_[k_] > 0) DrawNextTurn();
+  if (e_ >= 0) CountFruitlessTurns();
 
   const double period_s = p_.steps_per_tick * p_.dt_ms / 1000.0;
   std::array<double, 2> wheels{};

@@ -181,6 +181,15 @@ struct ForagingParams {
   double leave_m = 0.0;
   double w_t_f = 600.0, tau_t_f = 0.0;
   double leave_delay_ms = 600.0;  // IV_x's inhibition of F after the target vanished, about
+  // The escape (retrieval.escape_after_turns, beyond the paper; 0: none): after this many search
+  // rotations in a row in which nothing attracted the robot (no IV_x spike) and it did not move
+  // forward, the escape neuron E fires for one control period once the rotation has ended, and
+  // its E -> F synapse (w_t_f, tau_e_f derived) holds F firing, as a retrieval's T does for the
+  // leave move: the robot drives about escape_m forward (obstacles and targets stop it) and then
+  // searches again. Not calibrated: set from the config on the calibrated parameters.
+  int escape_after_turns = 0;
+  double escape_m = 0.0;  // the escape's length, m; calibrated with it (CalibrationKey)
+  double tau_e_f = 0.0;   // derived when escape_m > 0
   bool f_tonic = false;           // F fires tonically even without search_forward_m (calibration)
   double k_bias = 0.0;            // derived: K's period = rotation + pause
   // S sits far below its rheobase and K's synapse far above it, so that the decaying K -> S
@@ -268,7 +277,12 @@ class ForagingNetwork {
   int iv(int side) const { return iv_[side]; }
   int k() const { return k_; }
   int s() const { return s_; }
-  int f() const { return f_; }  // search forward; -1 when search_forward_m and leave_m are 0
+  // Search forward; -1 when search_forward_m and leave_m are 0 and there is no escape.
+  int f() const { return f_; }
+  int e() const { return e_; }  // the escape neuron; -1 without the escape
+  // Search rotations since the robot last saw something attractive or moved forward (counted
+  // only with the escape).
+  int fruitless_turns() const { return fruitless_turns_; }
   int o(int side) const { return o_[side]; }  // 0 left, 1 right
 
  private:
@@ -279,7 +293,9 @@ class ForagingNetwork {
   std::vector<int> t_;
   std::vector<double> vth_;
   std::array<int, 3> c_{}, d_{}, io_{}, iv_{};
-  int k_ = -1, s_ = -1, f_ = -1;
+  int k_ = -1, s_ = -1, f_ = -1, e_ = -1;
+  int fruitless_turns_ = 0;
+  bool escape_now_ = false;  // E is driven in the next control period
   std::array<int, 2> o_{};
   std::vector<uint32_t> tick_counts_;
   std::vector<uint32_t> before_;
@@ -287,6 +303,7 @@ class ForagingNetwork {
   std::optional<SearchTurnAngles> turns_;
   double next_turn_deg_ = 0.0;
   void DrawNextTurn();
+  void CountFruitlessTurns();
 };
 
 }  // namespace bioforage::agent

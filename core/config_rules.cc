@@ -255,6 +255,8 @@ const std::vector<Range>& Ranges() {
       {"timing", "lost_wait_s", 0, 86400, false, false, "s", ""},
       {"retrieval", "search_forward_m", 0, 10, false, false, "m", ""},
       {"retrieval", "leave_m", 0, 10, false, false, "m", ""},
+      {"retrieval", "escape_after_turns", 0, 1000, false, false, "rotations", "(0: off)"},
+      {"retrieval", "escape_m", 0, 10, true, false, "m", ""},
       {"", "cycles", 1, 1e7, false, false, "Rw", ""},
       {"", "max_sim_time_s", 0, 1e9, false, false, "s", "(0: no limit)"},
       {"", "until_stable_cycles", 0, 1e7, false, false, "Rw", "(0: off)"},

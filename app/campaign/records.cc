@@ -140,15 +140,21 @@ bool IsComplete(const RunRecord& record) {
 }
 
 // Whether a record's config has the model a run asks for: the brain, the retrieval rule, the
-// robot's body, the sensors and the targets, field by field (a variant or a changed default,
-// e.g. the noise, makes another run of the same id; proto2 defaults compare by value).
+// robot's body, the sensors, the targets and the controllers, field by field (a variant or a
+// changed default, e.g. the noise, or another controller parameter makes another run of the
+// same id; proto2 defaults compare by value).
 bool SameModel(const config::Experiment& a, const config::Experiment& b) {
   using google::protobuf::util::MessageDifferencer;
   if (a.target_size() != b.target_size()) return false;
   for (int i = 0; i < a.target_size(); ++i) {
     if (!MessageDifferencer::Equivalent(a.target(i), b.target(i))) return false;
   }
-  return MessageDifferencer::Equivalent(a.brain(), b.brain()) &&
+  if (a.robot_controller_size() != b.robot_controller_size()) return false;
+  for (int i = 0; i < a.robot_controller_size(); ++i) {
+    if (!MessageDifferencer::Equivalent(a.robot_controller(i), b.robot_controller(i))) return false;
+  }
+  return MessageDifferencer::Equivalent(a.controller(), b.controller()) &&
+         MessageDifferencer::Equivalent(a.brain(), b.brain()) &&
          MessageDifferencer::Equivalent(a.retrieval(), b.retrieval()) &&
          MessageDifferencer::Equivalent(a.robot(), b.robot()) &&
          MessageDifferencer::Equivalent(a.sensors(), b.sensors());

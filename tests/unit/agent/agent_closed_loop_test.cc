@@ -369,6 +369,24 @@ TEST(ClosedLoopTest, TheLeaveMoveTakesItOffTheDiscThenItSearchesOnTheSpot) {
   EXPECT_LT(robot.pose.theta, theta - 2 * kPi);  // a full turn, clockwise, in 45 deg steps
 }
 
+// The escape (retrieval.escape_after_turns, docs/model.md "The escape"): with nothing to see, a
+// full turn of rotations on the spot, then a move of about escape_m forward, then another turn.
+TEST(ClosedLoopTest, WithTheEscapeAFruitlessFullTurnEndsInAMoveForward) {
+  config::Experiment cfg = OnTheSpot();
+  cfg.mutable_retrieval()->set_escape_after_turns(8);
+  cfg.mutable_retrieval()->set_escape_m(0.4);
+  Brain brain(cfg, 0);
+  ASSERT_GE(brain.network().e(), 0);
+  SimRobot robot(cfg);
+  for (int i = 0; i < 120; ++i) robot.Move(brain.Step(robot.Sense()));  // 6 s: turning
+  EXPECT_LT(std::hypot(robot.pose.x, robot.pose.y), 0.05);               // on the spot
+  EXPECT_LT(robot.pose.theta, -1.5 * kPi);
+  robot.travelled = 0;
+  for (int i = 0; i < 160; ++i) robot.Move(brain.Step(robot.Sense()));  // 8 s more
+  EXPECT_GT(std::hypot(robot.pose.x, robot.pose.y), 0.3);  // it left the spot
+  EXPECT_LT(robot.travelled, 0.6);  // one escape, about escape_m
+}
+
 // A leave move that ends against a wall gives way to the back-off: the forward neuron F, driven
 // hard by the target neuron just before, falls silent once the contact ahead inhibits it (before
 // the guard IzhikevichParams::v_min it could fire at every step for good and push the robot

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 #include "agent/network.h"
@@ -214,6 +215,85 @@ TEST(NetworkTest, AfterARetrievalTheRobotLeavesThenSearchesOnTheSpot) {
   }
   EXPECT_LT(std::abs(path), 0.05);
   EXPECT_LT(turned, -2.0);
+}
+
+// The escape (retrieval.escape_after_turns, beyond the paper, docs/model.md "The escape"): after
+// a full turn of fruitless rotations the robot drives about escape_m forward, then searches on
+// the spot again; an attractive target in view resets the count.
+const ForagingParams& WithEscape() {
+  static const ForagingParams p = [] {
+    ForagingParams base;
+    base.leave_m = 0.4;
+    base.escape_m = 0.4;
+    ForagingParams q = ForagingNetwork::Calibrate(base, kForward, kTurn, 45.0, kWheelBase, 0.0);
+    q.escape_after_turns = 8;
+    return q;
+  }();
+  return p;
+}
+
+TEST(NetworkTest, AfterAFruitlessFullTurnTheRobotEscapesForwardThenSearchesAgain) {
+  ForagingNetwork net({'B'}, WithEscape());
+  net.SetThresholds({20.0});
+  ASSERT_GE(net.e(), 0);
+  ASSERT_GE(net.f(), 0);
+  const NetworkInputs in = Nothing();
+  const double dt = 0.05;
+  // Per escape: the rotations (K beats) before it and the path of its forward move.
+  std::vector<int> beats_before;
+  std::vector<double> paths;
+  std::vector<double> turned_during;
+  int beats = 0;
+  bool moving = false;
+  for (int i = 0; i < 800; ++i) {  // 40 s
+    const std::array<double, 2> w = net.Step(in);
+    const double forward = (w[0] + w[1]) / 2.0;
+    if (net.last_tick_spikes(net.k()) > 0 && !moving) ++beats;
+    const bool now = net.last_tick_spikes(net.f()) > 0;
+    if (now && !moving) {
+      beats_before.push_back(beats);
+      paths.push_back(0);
+      turned_during.push_back(0);
+      beats = 0;
+    }
+    moving = now || (moving && forward > 0.05);
+    if (moving) {
+      paths.back() += forward * dt;
+      turned_during.back() += (w[1] - w[0]) / kWheelBase * dt;
+    }
+  }
+  ASSERT_GE(paths.size(), 3u);
+  for (size_t k = 0; k < paths.size(); ++k) {
+    EXPECT_EQ(beats_before[k], 8) << "escape " << k;  // a full turn of 45 deg rotations
+    EXPECT_NEAR(paths[k], 0.4, 0.12) << "escape " << k;
+    EXPECT_LT(std::abs(turned_during[k]), 0.25) << "escape " << k;  // straight ahead
+  }
+}
+
+TEST(NetworkTest, AnAttractiveTargetInViewResetsTheEscapesCountAnUnattractiveOneDoesNot) {
+  for (const double vth : {20.0, 10.0}) {
+    ForagingNetwork net({'B'}, WithEscape());
+    net.SetThresholds({vth});
+    NetworkInputs in = Nothing();
+    for (int i = 0; i < 60; ++i) net.Step(in);  // 3 s: a few fruitless rotations
+    ASSERT_GE(net.fruitless_turns(), 2) << "vth " << vth;
+    in.vision[0] = {0.0, 1.0, 0.0};
+    for (int i = 0; i < 10; ++i) net.Step(in);
+    if (vth > 14.0) {
+      EXPECT_EQ(net.fruitless_turns(), 0);
+    } else {
+      EXPECT_GE(net.fruitless_turns(), 2);
+    }
+  }
+}
+
+TEST(NetworkTest, WithoutTheEscapeThereIsNoEscapeNeuron) {
+  ForagingNetwork net({'B'}, Calibrated());
+  EXPECT_EQ(net.e(), -1);
+  EXPECT_EQ(net.f(), -1);
+  ForagingParams uncalibrated = Calibrated();
+  uncalibrated.escape_after_turns = 8;  // without escape_m calibrated: refused
+  EXPECT_THROW(ForagingNetwork({'B'}, uncalibrated), std::invalid_argument);
 }
 
 TEST(NetworkTest, UnattractiveColourInViewIsIgnored) {

@@ -482,6 +482,19 @@ TEST(Campaign, ResumeDetection) {
   moved.mutable_target(0)->mutable_position()->set_x(0.5);
   WriteRecord(pb, moved, 4, true);
   EXPECT_EQ(CheckRun(rd, run), RunState::kPartial);
+  // Another controller parameter (the response-threshold's forgetting, team-wide or one robot's)
+  // is another model too.
+  config::Experiment other_phi = run.experiment;
+  other_phi.mutable_controller()->set_kind(config::Controller::CONTROLLER_RESPONSE_THRESHOLD);
+  other_phi.mutable_controller()->mutable_response_threshold()->set_phi_per_s(0.05);
+  WriteRecord(pb, other_phi, 4, true);
+  EXPECT_EQ(CheckRun(rd, run), RunState::kPartial);
+  config::Experiment one_robot = run.experiment;
+  config::RobotController* rc = one_robot.add_robot_controller();
+  rc->add_id(1);
+  rc->mutable_controller()->set_kind(config::Controller::CONTROLLER_RESPONSE_THRESHOLD);
+  WriteRecord(pb, one_robot, 4, true);
+  EXPECT_EQ(CheckRun(rd, run), RunState::kPartial);
   // The defaults written out are the same model as the defaults left out.
   config::Experiment explicit_defaults = run.experiment;
   explicit_defaults.mutable_brain()->set_search_turn_spread_deg(
