@@ -70,3 +70,7 @@ add_test(NAME layers_selftest COMMAND ${CMAKE_COMMAND} -DLAYERS=${CMAKE_CURRENT_
 set_tests_properties(layers_selftest PROPERTIES LABELS unit TIMEOUT 60)
 # The example controller's program runs in a test with `bioforage run` giving it a robot.
 add_dependencies(integration_controllers_test random_forager)
+# The slow tests' costs, so that `ctest -j` starts them first even in a clean tree; read by ctest
+# after the discovered tests' own files, hence after every bioforage_add_tests above.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)
