@@ -5,7 +5,8 @@
 // 3, naming the colour no live robot is attracted to. That config keeps the retrieval rule before
 // the leave move existed (specialists wait on their targets). Robot 1's colour is held by it
 // alone at Rw 40 (robot 2's violet is still above I_ina for the blue specialist, so its loss
-// orphans none; docs/results.md, "Fault tolerance"). Each run on its own domain; deadlines below the ctest timeout.
+// orphans none; docs/results.md, "Fault tolerance"). Each run on its own domain; deadlines below
+// the ctest timeout.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -53,6 +54,12 @@ TEST(FaultToleranceTest, WithoutItTheStallDetectorEndsTheRunNamingTheOrphanedCol
   const std::string hunger = "hunger_after_s: 120";
   ASSERT_NE(config.find(hunger), std::string::npos);
   config.replace(config.find(hunger), hunger.size(), "hunger_after_s: 0");
+  // The detector after 150 s of simulated time without a Rw, not its default 600 s (12000 ticks
+  // at the end of a run that had 9800 until the kill): still well above the longest Rw time of
+  // an unbroken run (40.2 s, docs/results.md), and without hunger no threshold changes without
+  // a Rw, so a run stalled for 150 s is stalled for good.
+  ASSERT_EQ(config.find("stall_time_s"), std::string::npos);
+  config += "stall_time_s: 150\n";
   testing::WriteFile(dir.path() + "/nohunger.textproto", config);
   const int rc = RunFault(
       "--config " + dir.path() + "/nohunger.textproto --kill-agent 1@40 --cycles 80", out, 280);
