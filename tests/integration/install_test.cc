@@ -31,25 +31,32 @@ TEST(InstallTest, InstalledTreeRunsCampaignsAndReportsWithTheCheckoutHidden) {
                        scratch.path() + "/install.log"),
             0)
       << ReadFile(scratch.path() + "/install.log");
-  for (const char* f : {"bin/bioforage", "bin/world", "bin/agent", "bin/supervisor",
-                        "share/bioforage/campaigns/smoke.textproto",
-                        "share/bioforage/arenas/A1.textproto", "share/bioforage/idl/bioforage.idl",
-                        "share/bioforage/scripts/report_plots.py"}) {
+  for (const char* f :
+       {"bin/bioforage", "bin/world", "bin/agent", "bin/supervisor",
+        "share/bioforage/campaigns/smoke.textproto", "share/bioforage/arenas/A1.textproto",
+        "share/bioforage/idl/bioforage.idl", "share/bioforage/scripts/report_plots.py"}) {
     EXPECT_TRUE(fs::exists(prefix + "/" + f)) << f;
   }
 
   // Everything below runs with the checkout (SourceDir(), build/ included) hidden.
   const std::string work = scratch.path() + "/elsewhere";
   fs::create_directories(work);
+  // The installed smoke campaign is checked whole (--dry-run: every run's config, its arenas
+  // from share/bioforage) and run with 2 Rw cycles a run, not 12: its 8 runs (both arenas, 3
+  // and 4 robots, both alphas) start from the installed tree all the same, in a quarter of the
+  // time. The 12-cycle campaign itself is integration_campaign_test's.
+  const std::string smoke = prefix + "/share/bioforage/campaigns/smoke.textproto";
+  WriteFile(work + "/smoke-2.textproto",
+            ReplaceOnce(ReadFile(smoke), "\ncycles: 12\n", "\ncycles: 2\n"));
   const int domains = UniqueDomains(3);
   const std::string bin = prefix + "/bin/bioforage";
   const std::string script =
-      "set -e; mount -t tmpfs none " + Quote(SourceDir()) + "; cd " + Quote(work) +
-      "; test ! -e " + Quote(SourceDir() + "/configs") + "; unset BIOFORAGE_DATA_DIR; " + bin +
-      " run --robots 3 --cycles 2 --quiet --domain " + std::to_string(domains) +
-      " --out run1; " + bin + " campaign " + prefix +
-      "/share/bioforage/campaigns/smoke.textproto --jobs 2 --first-domain " +
-      std::to_string(domains + 1) + " --out camp; " + bin + " report camp";
+      "set -e; mount -t tmpfs none " + Quote(SourceDir()) + "; cd " + Quote(work) + "; test ! -e " +
+      Quote(SourceDir() + "/configs") + "; unset BIOFORAGE_DATA_DIR; " + bin +
+      " run --robots 3 --cycles 2 --quiet --domain " + std::to_string(domains) + " --out run1; " +
+      bin + " campaign " + smoke + " --dry-run --out dry; " + bin +
+      " campaign smoke-2.textproto --jobs 2 --first-domain " + std::to_string(domains + 1) +
+      " --out camp; " + bin + " report camp";
   const std::string log = scratch.path() + "/hidden.log";
   const int rc = RunCommand("unshare --mount sh -c " + Quote(script), log);
   ASSERT_EQ(rc, 0) << ReadFile(log);
@@ -60,6 +67,8 @@ TEST(InstallTest, InstalledTreeRunsCampaignsAndReportsWithTheCheckoutHidden) {
   EXPECT_TRUE(fs::exists(work + "/camp/runs.csv"));
   const std::string report = ReadFile(work + "/camp/report.md");
   EXPECT_NE(report.find("Table 1"), std::string::npos);
+  EXPECT_NE(report.find("Runs: 8 complete; 0 incomplete"), std::string::npos) << report;
+  EXPECT_NE(ReadFile(log).find("dry run: 8 runs of 96 Rw"), std::string::npos) << ReadFile(log);
 }
 
 }  // namespace
