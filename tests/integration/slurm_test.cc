@@ -1,9 +1,10 @@
 // `bioforage campaign --slurm` on a real one-node Slurm cluster. The test starts its
 // own munged (a fresh key and socket), slurmctld and slurmd from a generated slurm.conf in a
 // scratch folder, on free localhost ports, so it never talks to a cluster of the machine; runs
-// the smoke campaign (configs/campaigns/smoke.textproto) through `--slurm --shards 2`; checks
-// `--slurm --status` and the report that `bioforage report OUT` merges from the two shards;
-// then removes one run and submits again, which redoes only that shard's missing run.
+// the smoke campaign (configs/campaigns/smoke.textproto, with 2 Rw cycles a run) through
+// `--slurm --shards 2`; checks `--slurm --status` and the report that `bioforage report OUT`
+// merges from the two shards; then removes one run and submits again, which redoes only that
+// shard's missing run.
 //
 // Every daemon is a Child (process/child.h) started in the foreground, stopped by its pid (and
 // process group) when the test ends, even on failure, after the queue is emptied with scancel.
@@ -170,7 +171,17 @@ class LocalSlurm {
   Child slurmd_;
 };
 
-std::string SmokeSpec() { return bioforage::testing::DataDir() + "/campaigns/smoke.textproto"; }
+// The smoke campaign with 2 Rw cycles a run, not 12, in `dir`: its 8 runs and their ids, in
+// shards as before, a quarter of the simulated time (the 12-cycle campaign and its report's
+// tables are integration_campaign_test's; this test is about the shards, the merge and the
+// resubmission).
+std::string SmokeSpec(const std::string& dir) {
+  const std::string path = dir + "/smoke-2.textproto";
+  WriteFile(path, bioforage::testing::ReplaceOnce(
+                      ReadFile(bioforage::testing::DataDir() + "/campaigns/smoke.textproto"),
+                      "\ncycles: 12\n", "\ncycles: 2\n"));
+  return path;
+}
 
 // `bioforage ARGS` under this cluster, to its end or `timeout_s`; its exit code.
 int Bioforage(const LocalSlurm& slurm, const std::string& args, const std::string& log,
@@ -205,10 +216,12 @@ TEST(IntegrationSlurm, SmokeCampaignInTwoShardsMergedAndResumed) {
   if (const std::string why = slurm.Start(); !why.empty()) {
     GTEST_SKIP() << "cannot start a one-node Slurm cluster here: " << why;
   }
-  const Campaign smoke = LoadCampaign(SmokeSpec(), bioforage::testing::DataDir());
+  const std::string spec = SmokeSpec(dir.path());
+  const Campaign smoke = LoadCampaign(spec, bioforage::testing::DataDir());
   ASSERT_EQ(smoke.runs.size(), 8u);
+  ASSERT_EQ(smoke.runs[0].cycles, 2);
   const int first_domain = bioforage::testing::UniqueDomains(2);
-  const std::string submit = "campaign '" + SmokeSpec() + "' --slurm --shards 2 --out '" + out +
+  const std::string submit = "campaign '" + spec + "' --slurm --shards 2 --out '" + out +
                              "' --first-domain " + std::to_string(first_domain);
 
   // 1. Submit and follow: every run complete, in two shard folders, with progress on the way.
