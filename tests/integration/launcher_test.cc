@@ -108,11 +108,13 @@ struct Launched {
 
 TEST(IntegrationLauncherTest, AWorldAndASupervisorKilledFromOutsideAreStartedAgain) {
   ScratchDir dir("launcher-crash");
-  Launched run(dir, "--robots 3 --cycles 60 --seed 3");
+  // 20 Rw: the kills at Rw 3 and 6, then 14 cycles (about 8000 ticks, seconds even on a quiet
+  // machine) between the second kill and the end, against a kill within 20 ms of its Rw row.
+  Launched run(dir, "--robots 3 --cycles 20 --seed 3");
   run.KillAfter(3, "world");
   run.KillAfter(6, "supervisor");
   EXPECT_EQ(run.Exit(), kExitOk) << ReadFile(run.log);
-  run.ExpectEveryRwOnce(60);
+  run.ExpectEveryRwOnce(20);
   EXPECT_EQ(run.Rows("crash:world"), 1);
   EXPECT_EQ(run.Rows("crash:supervisor"), 1);
   EXPECT_EQ(run.Rows("restart:world"), 1);
