@@ -7,6 +7,7 @@
 // every wait has a deadline.
 #include <bioforage.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <filesystem>
@@ -116,10 +117,11 @@ TEST(IntegrationSecureTest, StrangersAndOtherAgentsCanNeitherReadNorMoveARobot) 
   MakeCerts(dir, creds, 3);
   const int domain = testing::UniqueDomain();
   const std::string out = dir.path() + "/out";
-  // Paced to the wall clock and stopped by its max simulated time: time for the intruders.
+  // Paced to the wall clock, so it is still going when the intruders are done (its max
+  // simulated time only a cap); then stopped with SIGINT.
   Child run =
       testing::Start({testing::BinDir() + "/bioforage", "run", "--robots", "3", "--cycles", "50",
-                      "--seed", "2", "--realtime", "--max-sim-time", "25", "--secure", creds,
+                      "--seed", "2", "--realtime", "--max-sim-time", "300", "--secure", creds,
                       "--domain", std::to_string(domain), "--quiet", "--no-pictures", "--out", out},
                      dir.path() + "/run.log");
   const std::string world_log = out + "/logs/world.log";
@@ -192,22 +194,33 @@ TEST(IntegrationSecureTest, StrangersAndOtherAgentsCanNeitherReadNorMoveARobot) 
     topics::Topic<topics::WorldStateTopic> states(observer);
     EXPECT_TRUE(refused([&] { topics::Writer<topics::WorldStateTopic> x(observer, states); }));
     topics::Reader<topics::WorldStateTopic> world(observer, states);
-    bool got_state = false;
+    // The first state it reads, then one 40 ticks (2 s of the paced run) later: the world has
+    // had those ticks to take the impostor's leaving for agent 2's (checked below).
+    int64_t first_tick = -1;
+    int64_t last_tick = -1;
     const double start = NowSeconds();
-    while (!got_state && NowSeconds() - start < 20) {
+    while ((first_tick < 0 || last_tick < first_tick + 40) && NowSeconds() - start < 20) {
       world.Wait(milliseconds(200));
       world.TakeAll([&](const bioforage_msg_WorldState* s, const dds::SampleInfo&) {
-        got_state = got_state || s != nullptr;
+        if (s == nullptr) return;
+        if (first_tick < 0) first_tick = s->tick;
+        last_tick = s->tick;
       });
     }
-    EXPECT_TRUE(got_state) << "the observer's credentials read no world state";
+    EXPECT_GE(first_tick, 0) << "the observer's credentials read no world state";
+    EXPECT_GE(last_tick, first_tick + 40) << "the world did not go on while the observer read";
   }
-  ASSERT_TRUE(run.Wait(seconds(150))) << testing::ReadFile(world_log);
-  EXPECT_EQ(run.exit_code(), kExitMaxSimTime) << testing::ReadFile(dir.path() + "/run.log");
+  // The run went on through the intruders; what the world logged until now is theirs (once
+  // stopped, every agent leaves).
+  ASSERT_TRUE(run.Running()) << testing::ReadFile(world_log)
+                             << testing::ReadFile(dir.path() + "/run.log");
   const std::string log = testing::ReadFile(world_log);
   EXPECT_NE(log.find("written in another robot's partition (robot1)"), std::string::npos) << log;
   EXPECT_EQ(log.find("for tick 1000000"), std::string::npos) << log;
   EXPECT_EQ(log.find("agent 2 is gone"), std::string::npos) << log;  // the impostor's leaving
+  kill(run.pid(), SIGINT);
+  ASSERT_TRUE(run.Wait(seconds(60))) << testing::ReadFile(world_log);
+  EXPECT_EQ(run.exit_code(), kExitSigint) << testing::ReadFile(dir.path() + "/run.log");
 }
 
 TEST(IntegrationSecureTest, PermissionsSignedByAnotherCaAreRefusedAtStart) {
