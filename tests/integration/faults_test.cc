@@ -98,11 +98,12 @@ TEST(IntegrationFaultsTest, AKilledWorldRestartedGoesOnFromItsCheckpoint) {
 TEST(IntegrationFaultsTest, APausedAgentIsDroppedAndRejoinsWhenContinued) {
   // Paused longer than agent_timeout_s (3 s): the world drops it, then takes it back. Paced to
   // the wall clock (--realtime), so the run's length does not depend on the machine's speed: a Rw
-  // is about 25-35 s of simulated time before the robots specialise (seed 7), against the 4 s
-  // pause and the rejoin about 5 s of simulated time after the pause began. As fast as the
-  // processes go, a quiet machine ran 9 cycles in 4.3 s and ended before the rejoin. Paused at
-  // tick 20 (1 s into Rw 1), so Rw 1 spans the drop and the rejoin and Rw 2 is a whole cycle
-  // with the rejoined agent, in two cycles of wall time (a pause at Rw 1 needed a third).
+  // is 20-35 s of simulated time before the robots specialise (seed 7: Rw 1 at 23 s, Rw 2 at
+  // 56 s), against the 4 s pause and the rejoin about 5 s of simulated time after the pause
+  // began. As fast as the processes go, a quiet machine ran 9 cycles in 4.3 s and ended before
+  // the rejoin. Paused at tick 20 (1 s into Rw 1), so Rw 1 spans the drop and the rejoin and Rw 2
+  // is a whole cycle with the rejoined agent: two cycles of wall time, where a pause at Rw 1
+  // needed a third.
   const FaultRun r =
       RunWithFaults("--robots 3 --cycles 2 --seed 7 --realtime", "pause agent-2 @tick 20 for 4s");
   ExpectContinuous(r, 2);
