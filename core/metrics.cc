@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <utility>
 
 #include "core/colours.h"
@@ -393,23 +394,33 @@ double Quantile(const std::vector<double>& sorted, double q) {
   return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
 
-void RwTimeMedians::Add(double rw_time_s) {
-  if (first_.size() < first_n_) first_.push_back(rw_time_s);
-  last_.push_back(rw_time_s);
-  if (last_.size() > last_n_) last_.pop_front();
+int EarlyLateWindow(size_t n, int window) {
+  if (n == 0) return 0;
+  const size_t w = static_cast<size_t>(std::max(window, 1));
+  return static_cast<int>(std::max<size_t>(1, std::min(w, n / 2)));
 }
 
-namespace {
-template <class C>
-std::optional<double> MedianOf(const C& values) {
-  if (values.empty()) return std::nullopt;
-  std::vector<double> sorted(values.begin(), values.end());
-  std::sort(sorted.begin(), sorted.end());
-  return Quantile(sorted, 0.5);
+void EarlyLateTracker::Add(double value) {
+  ++added_;
+  if (first_.size() < window_) first_.push_back(value);
+  last_.push_back(value);
+  if (last_.size() > window_) last_.pop_front();
 }
-}  // namespace
 
-std::optional<double> RwTimeMedians::first() const { return MedianOf(first_); }
-std::optional<double> RwTimeMedians::last() const { return MedianOf(last_); }
+EarlyLate EarlyLateTracker::Get() const {
+  EarlyLate e;
+  e.window = EarlyLateWindow(added_, static_cast<int>(window_));
+  if (e.window == 0) return e;
+  const size_t w = static_cast<size_t>(e.window);
+  e.early = std::accumulate(first_.begin(), first_.begin() + w, 0.0) / static_cast<double>(w);
+  e.late = std::accumulate(last_.end() - w, last_.end(), 0.0) / static_cast<double>(w);
+  return e;
+}
+
+EarlyLate EarlyLateOf(const std::vector<double>& series, int window) {
+  EarlyLateTracker tracker(window);
+  for (double v : series) tracker.Add(v);
+  return tracker.Get();
+}
 
 }  // namespace bioforage::metrics

@@ -1,17 +1,19 @@
 // The paper's measures, computed from a run's events: the emerging solution (notation
 // R_{B,V} - R_Y - R_R), the specialisation index S(w) (eq. 6), the behavioural diversity D(k)
-// (eqs. 7 and 8) with its rise time, and Balch's simple social entropy; and a run's status. Pure
-// functions over a run's series, and running figures (CycleWindow, StableSolution, RiseTracker,
-// DiversityTracker) that take one cycle at a time with memory bounded by the window (not by the
-// run's length); each batch function is its running figure fed the whole series, so the two
-// agree by construction (tests/unit/core/metrics_test.cc shows it). summary.json and cycles.jsonl
-// (supervisor/run_log.cc) and the report (app/report/) all compute their measures here.
+// (eqs. 7 and 8) with its rise time, Balch's simple social entropy and the early and late means;
+// and a run's status. Pure functions over a run's series, and running figures (CycleWindow,
+// StableSolution, RiseTracker, DiversityTracker, EarlyLateTracker) that take one cycle at a time
+// with memory bounded by the window (not by the run's length); each batch function is its running
+// figure fed the whole series, so the two agree by construction (tests/unit/core/metrics_test.cc
+// shows it). summary.json and cycles.jsonl (supervisor/run_log.cc) and the report (app/report/) all
+// compute their measures here.
 #ifndef BIOFORAGE_METRICS_H_
 #define BIOFORAGE_METRICS_H_
 
 #include <algorithm>
 #include <cstddef>
 #include <deque>
+#include <limits>
 #include <optional>
 #include <set>
 #include <string>
@@ -270,24 +272,43 @@ double SocialEntropy(const Solution& solution);
 // Linear interpolation between order statistics (numpy's default); NaN if `sorted` is empty.
 double Quantile(const std::vector<double>& sorted, double q);
 
-// The Rw time at a run's start and on its plateau, as the learning test states its criterion: the
-// median of the first `first` Rw times and that of the last `last` ones (10 and 30), in constant
-// memory. The summary's "rw_time"; the report's late Rw time is a mean over the last cycles.
-class RwTimeMedians {
+// Early and late (docs/model.md, "Early / late"): the mean of the first and of the last W of a
+// run's n per-cycle values (its Rw times, its space, a robot's distance), W = EarlyLateWindow(n).
+// The one rule of the summary's "rw_time", the closing summary, the run and campaign reports
+// (Fig. 3's improvement) and the fault report. It is the rule the documented measures already
+// used most (the report's tables and Fig. 3 and the closing summary took it; the summary's medians
+// of the first 10 and the last 30 Rw times and the fault report's fixed 10 were the others), and
+// the one whose two windows never overlap: W = min(w, n / 2) with the paper's w = 10, so a run of
+// n >= 2 cycles compares two disjoint stretches of equal length; 1 for n = 1 (the one cycle is
+// both), 0 for n = 0.
+int EarlyLateWindow(size_t n, int window = kSolutionWindow);
+
+// The two means of a series; NaN both for n = 0.
+struct EarlyLate {
+  int window = 0;                                           // W = EarlyLateWindow(n, w)
+  double early = std::numeric_limits<double>::quiet_NaN();  // mean of the first W values
+  double late = std::numeric_limits<double>::quiet_NaN();   // mean of the last W values
+};
+
+// EarlyLate of a series given one value at a time, in constant memory: the first w values and
+// the last w (every W <= w); the supervisor's summary.json "rw_time" and the closing summary.
+class EarlyLateTracker {
  public:
-  explicit RwTimeMedians(size_t first = 10, size_t last = 30) : first_n_(first), last_n_(last) {}
-  void Add(double rw_time_s);
-  // nullopt before the first Rw; over fewer Rw times while there are fewer.
-  std::optional<double> first() const;
-  std::optional<double> last() const;
-  size_t first_n() const { return first_n_; }
-  size_t last_n() const { return last_n_; }
+  explicit EarlyLateTracker(int window = kSolutionWindow)
+      : window_(static_cast<size_t>(std::max(window, 1))) {}
+  void Add(double value);
+  size_t added() const { return added_; }
+  EarlyLate Get() const;  // EarlyLateOf(the values so far, window)
 
  private:
-  size_t first_n_, last_n_;
+  size_t window_;
+  size_t added_ = 0;
   std::vector<double> first_;
   std::deque<double> last_;
 };
+
+// EarlyLateTracker fed the series.
+EarlyLate EarlyLateOf(const std::vector<double>& series, int window = kSolutionWindow);
 
 }  // namespace bioforage::metrics
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -70,6 +71,7 @@ metrics::DiversityTracker StartDiversity(const config::Experiment& config) {
 }
 
 Json OrNull(const std::optional<double>& v) { return v ? Json(*v) : Json(); }
+Json FiniteOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 
 // A tick's poses into `poses` (cleared first; its robots' messages are reused).
 void SetPoses(int64_t tick, double sim_time, int active_target, int cycle,
@@ -404,7 +406,7 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
   const int robots = config_.robots();
   const metrics::Solution solution = window_.solution();
   Json j;
-  j["format"] = "bioforage-summary/2";
+  j["format"] = "bioforage-summary/3";
   j["seed"] = static_cast<uint64_t>(config_.seed());
   j["robot_count"] = robots;  // "robots" is the per-robot array below
   j["cycles_requested"] = config_.cycles();
@@ -445,12 +447,13 @@ std::string RunLog::SummaryJson(bool finished, const std::string& reason, int64_
                       {"solution", j["stable"]["solution"]},
                       {"stable_window", stability_.window()}};
   }
-  // The Rw time at the start and on the plateau: the medians of the first 10 and of the last 30
-  // Rw times (null before the first Rw).
-  j["rw_time"] = {{"first_cycles", rw_times_.first_n()},
-                  {"first_median_s", OrNull(rw_times_.first())},
-                  {"last_cycles", rw_times_.last_n()},
-                  {"last_median_s", OrNull(rw_times_.last())}};
+  // The Rw time at the start and at the end: the means of the first and of the last W =
+  // min(10, n / 2) Rw times, the report's early and late (metrics::EarlyLate; null before the
+  // first Rw).
+  const metrics::EarlyLate rw = rw_times_.Get();
+  j["rw_time"] = {{"window_cycles", rw.window},
+                  {"early_mean_s", FiniteOrNull(rw.early)},
+                  {"late_mean_s", FiniteOrNull(rw.late)}};
   j["i_ina"] = config_.brain().i_ina();
   // S(w) of the last window against the solution: the last value of the report's series.
   j["specialisation"] = {{"window", metrics::SolutionWindow(window_.cycles().size())},

@@ -125,7 +125,7 @@ class RunLog {
   PoseTrail trail_;                 // the last minute's poses, for a stalled run's end
   int cycles_completed_ = 0;
   metrics::CycleWindow window_;          // the last kSolutionWindow cycles: solution, S(w)
-  metrics::RwTimeMedians rw_times_;      // the first 10 and the last 30 Rw times: their medians
+  metrics::EarlyLateTracker rw_times_;   // the Rw times' early and late means (metrics::EarlyLate)
   metrics::StableSolution stability_;    // the --until-stable rule, as the sequencer applies it
   metrics::DiversityTracker diversity_;  // D(k) up to the last line written
   double diversity_start_ = 0.0;         // D(0)

@@ -13,14 +13,6 @@
 namespace bioforage::campaign {
 namespace {
 
-double MeanOf(const std::vector<metrics::CycleRecord>& cycles, size_t begin, size_t end,
-              double metrics::CycleRecord::*field) {
-  if (end <= begin) return std::nan("");
-  double sum = 0.0;
-  for (size_t k = begin; k < end; ++k) sum += cycles[k].*field;
-  return sum / static_cast<double>(end - begin);
-}
-
 // "BY = 1.98, BR = 2.49, ...": the distance between every two targets.
 std::string TargetDistances(const config::Experiment& c) {
   std::string distances;
@@ -104,8 +96,6 @@ RunMetrics AnalyseRun(const RunRecord& record, int window) {
   m.complete = IsComplete(record) && n > 0;
   m.ltm_mode = c.brain().ltm_mode();
   window = std::max(window, 1);
-  m.early_window = n >= 2 ? static_cast<int>(std::min<size_t>(static_cast<size_t>(window), n / 2))
-                          : static_cast<int>(n);
   metrics::RunSpecialisation s = metrics::SpecialisationOfRun(record.cycles, m.robots, window);
   m.window = s.window;
   m.solution = std::move(s.solution);
@@ -114,12 +104,18 @@ RunMetrics AnalyseRun(const RunRecord& record, int window) {
   m.specialisation_retrievals = std::move(s.retrievals);
   m.solution_entropy = metrics::SocialEntropy(m.solution);
 
-  for (const metrics::CycleRecord& cycle : record.cycles) m.rw_times.push_back(cycle.rw_time_s);
-  const size_t ew = static_cast<size_t>(m.early_window);
-  m.rw_time_first = MeanOf(record.cycles, 0, ew, &metrics::CycleRecord::rw_time_s);
-  m.rw_time_last = MeanOf(record.cycles, n - ew, n, &metrics::CycleRecord::rw_time_s);
-  m.space_first = MeanOf(record.cycles, 0, ew, &metrics::CycleRecord::space);
-  m.space_last = MeanOf(record.cycles, n - ew, n, &metrics::CycleRecord::space);
+  std::vector<double> space;
+  for (const metrics::CycleRecord& cycle : record.cycles) {
+    m.rw_times.push_back(cycle.rw_time_s);
+    space.push_back(cycle.space);
+  }
+  const metrics::EarlyLate rw = metrics::EarlyLateOf(m.rw_times, window);
+  const metrics::EarlyLate sp = metrics::EarlyLateOf(space, window);
+  m.early_window = rw.window;
+  m.rw_time_first = rw.early;
+  m.rw_time_last = rw.late;
+  m.space_first = sp.early;
+  m.space_last = sp.late;
   AddDiversity(record, &m);
   m.target_distances = TargetDistances(c);
   return m;

@@ -27,7 +27,7 @@ struct RunMetrics {
   // only for alpha < 1.
   int ltm_mode = 0;
   int window = 0;               // W = metrics::HeldOutWindow(cycles, w)
-  int early_window = 0;         // cycles averaged for "early" and "late": min(w, cycles/2)
+  int early_window = 0;         // cycles averaged for "early" and "late": metrics::EarlyLate
   metrics::Solution solution;   // held out: over the last `window` cycles
   std::string solution_string;  // the paper's notation
   // S(w) (eq. 6) against `solution`, window ends window .. cycles - window (the windows before

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -24,24 +25,6 @@ std::string EarlyLate(double early, double late) {
     std::snprintf(buf, sizeof buf, "%.1f -> %.1f", early, late);
   }
   return buf;
-}
-
-// Mean of `key` (or of key[index] when index >= 0) over the first `n` cycles, or the last `n`
-// when `late`.
-double Mean(const CycleEnds& cycles, bool late, size_t n, const char* key, int index = -1) {
-  double sum = 0.0;
-  size_t used = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const Json& c = late ? cycles.from_end(i) : cycles.first(i);
-    const Json& v = c.contains(key) ? c[key] : Json();
-    const Json& x =
-        index < 0 ? v : (v.is_array() && index < static_cast<int>(v.size()) ? v[index] : Json());
-    if (x.is_number()) {
-      sum += x.get<double>();
-      ++used;
-    }
-  }
-  return used > 0 ? sum / static_cast<double>(used) : 0.0;
 }
 
 // One column of the threshold table: the value right-aligned, then its mark.
@@ -138,20 +121,19 @@ std::string ThresholdTable(const Json& s) {
 std::string EarlyLateLines(const Json& s, const CycleEnds& cycles) {
   const int k = cycles.count();
   if (k < 2) return "  too few cycles to compare early with late\n";
-  const size_t w = static_cast<size_t>(EarlyLateWindow(k));
-  const size_t late = static_cast<size_t>(k) - w;
-  std::string out = "  early (cycles 1-" + std::to_string(w) + ") -> late (cycles " +
+  const metrics::EarlyLate rw = cycles.rw_time();
+  const int late = k - rw.window;
+  std::string out = "  early (cycles 1-" + std::to_string(rw.window) + ") -> late (cycles " +
                     std::to_string(late + 1) + "-" + std::to_string(k) + "), means:\n";
-  auto row = [&](const std::string& label, const char* key, int index) {
+  auto row = [&](const std::string& label, const metrics::EarlyLate& e) {
     char head[40];
     std::snprintf(head, sizeof head, "    %-18s ", (label + ":").c_str());
-    out += head + EarlyLate(Mean(cycles, false, w, key, index), Mean(cycles, true, w, key, index)) +
-           "\n";
+    out += head + EarlyLate(e.early, e.late) + "\n";
   };
-  row("Rw time, s", "rw_time_s", -1);
-  row("space (group)", "space", -1);
+  row("Rw time, s", rw);
+  row("space (group)", cycles.space());
   for (int r = 0; r < s.value("robot_count", 0); ++r) {
-    row("R" + std::to_string(r) + " distance, m", "distance_m", r);
+    row("R" + std::to_string(r) + " distance, m", cycles.distance(static_cast<size_t>(r)));
   }
   return out;
 }
@@ -175,15 +157,19 @@ std::string FilesLines(const std::string& run_dir, const RunPictures& pictures) 
 
 }  // namespace
 
-int EarlyLateWindow(int cycles) {
-  return std::max(1, std::min(static_cast<int>(CycleEnds::kKept), cycles / 2));
-}
-
 void CycleEnds::Add(const Json& line) {
   ++count_;
-  if (first_.size() < kKept) first_.push_back(line);
-  last_.push_back(line);
-  if (last_.size() > kKept) last_.pop_front();
+  auto number = [](const Json& v) {
+    return v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN();
+  };
+  rw_time_.Add(number(line.value("rw_time_s", Json())));
+  space_.Add(number(line.value("space", Json())));
+  const Json distances = line.value("distance_m", Json::array());
+  const size_t robots = distances.is_array() ? distances.size() : 0;
+  if (distance_.size() < robots) distance_.resize(robots);
+  for (size_t r = 0; r < distance_.size(); ++r) {
+    distance_[r].Add(r < robots ? number(distances[r]) : std::numeric_limits<double>::quiet_NaN());
+  }
 }
 
 CycleEnds ReadCycleEnds(const std::string& path) {

@@ -5,10 +5,11 @@
 #ifndef BIOFORAGE_CLI_CLOSING_SUMMARY_H_
 #define BIOFORAGE_CLI_CLOSING_SUMMARY_H_
 
-#include <deque>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "core/metrics.h"
 
 namespace bioforage::cli {
 
@@ -18,25 +19,25 @@ struct RunPictures {
   std::string error;  // empty when drawing succeeded
 };
 
-// The cycles compared as "early" and "late": the first and the last min(10, K / 2) of K.
-int EarlyLateWindow(int cycles);
-
-// The first and the last kKept lines of a run's cycles.jsonl (docs/outputs.md) and how many
-// there are: all the early/late comparison needs, in memory bounded for a run of any length.
+// The early and late means of a run's cycles.jsonl (docs/outputs.md): its Rw time, its space and
+// each robot's distance, each a metrics::EarlyLateTracker (the one rule of early and late, in
+// memory bounded for a run of any length). A line without a value adds NaN to its tracker.
 class CycleEnds {
  public:
-  static constexpr size_t kKept = 10;  // >= EarlyLateWindow of any K
   void Add(const nlohmann::json& line);
   int count() const { return count_; }
-  // Line i (0-based from the first) of the first min(count, kKept), or of the last ones
-  // (i = count - 1 is the last line).
-  const nlohmann::json& first(size_t i) const { return first_[i]; }
-  const nlohmann::json& from_end(size_t i) const { return last_[last_.size() - 1 - i]; }
+  metrics::EarlyLate rw_time() const { return rw_time_.Get(); }
+  metrics::EarlyLate space() const { return space_.Get(); }
+  // Robot r's distance (m); NaN means for a robot no line named.
+  metrics::EarlyLate distance(size_t r) const {
+    return r < distance_.size() ? distance_[r].Get() : metrics::EarlyLate();
+  }
 
  private:
   int count_ = 0;
-  std::vector<nlohmann::json> first_;
-  std::deque<nlohmann::json> last_;
+  metrics::EarlyLateTracker rw_time_;
+  metrics::EarlyLateTracker space_;
+  std::vector<metrics::EarlyLateTracker> distance_;
 };
 
 // The ends of the cycles.jsonl at `path`, read line by line; lines that are not JSON objects

@@ -51,7 +51,7 @@ std::vector<double> ConvergenceTimes(const Runs& runs) {
 }
 
 int RwTimeSettledAt(const RunMetrics& m) {
-  return SettledAt(m.rw_times, metrics::kSolutionWindow, kRwBand, kRwLate);
+  return SettledAt(m.rw_times, metrics::kSolutionWindow, kRwBand);
 }
 
 std::string Share(int k, size_t n) {

@@ -24,7 +24,7 @@ using Runs = std::vector<const RunMetrics*>;
 // The tolerances of the rules.
 inline constexpr double kNearPaper = 0.15;   // S(w) at the start: within this of the paper's
 inline constexpr double kRwBand = 0.2;       // Rw-time convergence: the band, a share of the late
-inline constexpr int kRwLate = 30;           // ... level, the median of the last 30 Rw times
+                                             // Rw time (metrics::EarlyLate)
 inline constexpr double kDTolerance = 0.01;  // final D: not lower by more than this
 inline constexpr double kPlateauTolerance = 0.25;  // late(N) / late(N') within 25 % of N' / N
 inline constexpr int kMinRunsPerSequence = 3;      // a crossed subset: starts per sequence
@@ -99,7 +99,7 @@ Verdict AllSomeNone(int holds, int tested);
 int ConvergedAt(const RunMetrics& m);
 // ConvergedAt per run, a run that never converges counting as its length + 1.
 std::vector<double> ConvergenceTimes(const Runs& runs);
-// The Rw at which the run's Rw time settles: SettledAt(rw_times, w, kRwBand, kRwLate).
+// The Rw at which the run's Rw time settles: SettledAt(rw_times, w, kRwBand).
 int RwTimeSettledAt(const RunMetrics& m);
 
 // The claims of the final solutions, sharing and the sequence (claims_solutions.cc).

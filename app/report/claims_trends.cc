@@ -188,7 +188,8 @@ void A5Needs300(ClaimContext& x) {
       "(section 3, three robots)",
       "Per three-robot A5 STM run that specialised, the Rw at which its Rw time converges (the "
       "first Rw k from which the median of the 10 Rw times ending at each later Rw stays within "
-      "20 % of the late level, the median of the last 30); the median over the runs",
+      "20 % of the late level, the run's late Rw time: the mean of its last min(10, cycles / 2)); "
+      "the median over the runs",
       "agrees if the median lies in 150..450 Rw, partly if its 95 % interval reaches into "
       "150..450, no otherwise; not tested without runs of at least 300 Rw");
   int unspecialised = 0;

@@ -17,6 +17,7 @@
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/faults.h"
+#include "core/metrics.h"
 #include "core/util/atomic_file.h"
 
 namespace bioforage::report {
@@ -24,16 +25,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kWindow = 10;  // cycles averaged for "before" and "after"
+// The late Rw time of a run had it ended after Rw `cycles` (clipped to the run): the one rule of
+// early and late (metrics::EarlyLate, the mean of the last min(w, cycles / 2)); NaN for none.
+double LateRwTime(const std::vector<double>& rw, int cycles) {
+  const size_t n = std::min(rw.size(), static_cast<size_t>(std::max(cycles, 0)));
+  return metrics::EarlyLateOf(std::vector<double>(rw.begin(), rw.begin() + n)).late;
+}
 
-// Mean Rw time of cycles [first, last] (1-based, clipped to the run); NaN if none.
-double MeanRwTime(const std::vector<double>& rw, int first, int last) {
-  first = std::max(first, 1);
-  last = std::min(last, static_cast<int>(rw.size()));
-  if (last < first) return NAN;
-  double sum = 0.0;
-  for (int k = first; k <= last; ++k) sum += rw[k - 1];
-  return sum / (last - first + 1);
+// Mean Rw time of cycles first .. last (1-based, clipped to the run); NaN for none.
+double StretchRwTime(const std::vector<double>& rw, int first, int last) {
+  const size_t a = static_cast<size_t>(std::max(first, 1) - 1);
+  const size_t b = std::min(rw.size(), static_cast<size_t>(std::max(last, 0)));
+  return a < b ? Describe(std::vector<double>(rw.begin() + a, rw.begin() + b)).mean : NAN;
 }
 
 // The threshold of `colour` for `robot` after Rw `cycle`, from its latest telemetry at or
@@ -139,7 +142,7 @@ void MeasureFault(const campaign::RunRecord& rec, FaultRun* f) {
       if (!other) f->orphaned.push_back(c);
     }
   }
-  f->before = MeanRwTime(f->rw_time_s, K - kWindow + 1, K);
+  f->before = LateRwTime(f->rw_time_s, K);
   // The first Rw completed by the survivors alone: a cycle in progress when the agent died may
   // still hold the dead robot's retrieval.
   for (int k = K + 1; k <= f->cycles && !f->recovered; ++k) {
@@ -155,9 +158,10 @@ void MeasureFault(const campaign::RunRecord& rec, FaultRun* f) {
   for (int k = K + 1; k <= f->adopted_cycle; ++k) t += f->rw_time_s[k - 1];
   f->adopted_s = t;
   const int during_end = f->adopted_cycle > 0 ? f->adopted_cycle : f->cycles;
-  f->during = MeanRwTime(f->rw_time_s, K + 1, during_end);
-  f->after = f->adopted_cycle > 0 && f->cycles - f->adopted_cycle >= kWindow
-                 ? MeanRwTime(f->rw_time_s, f->cycles - kWindow + 1, f->cycles)
+  f->during = StretchRwTime(f->rw_time_s, K + 1, during_end);
+  const int late_window = metrics::EarlyLateWindow(static_cast<size_t>(std::max(f->cycles, 0)));
+  f->after = f->adopted_cycle > 0 && f->cycles - f->adopted_cycle >= late_window
+                 ? LateRwTime(f->rw_time_s, f->cycles)
                  : NAN;
   if (f->restarted && !f->orphaned.empty()) {
     f->taken_back = true;
@@ -202,7 +206,7 @@ void SetSurvivorsLate(std::vector<FaultRun>* runs) {
     for (const FaultRun& p : *runs) {
       if (p.variant.empty() && p.fault_cycle == 0 && p.arena == f.arena && p.alpha == f.alpha &&
           p.robots == f.robots - 1) {
-        late.push_back(MeanRwTime(p.rw_time_s, p.cycles - kWindow + 1, p.cycles));
+        late.push_back(LateRwTime(p.rw_time_s, p.cycles));
       }
     }
     f.survivors_late = late.empty() ? NAN : Describe(late).mean;
@@ -267,7 +271,7 @@ std::vector<std::string> GroupCells(const std::vector<const FaultRun*>& members)
   const bool has_fault = faulted > 0;
   auto only = [&](std::string s) { return has_fault ? s : std::string("-"); };
   auto late = [](const FaultRun& r) {
-    return r.fault_cycle > 0 ? r.after : MeanRwTime(r.rw_time_s, r.cycles - kWindow + 1, r.cycles);
+    return r.fault_cycle > 0 ? r.after : LateRwTime(r.rw_time_s, r.cycles);
   };
   return {
       std::to_string(members.size()),
@@ -397,8 +401,10 @@ std::string FaultsMarkdown(const std::vector<FaultRun>& runs, const std::string&
       "\n\nPer group (mean ± sd over seeds): K, the Rw cycles done when the record shows the "
       "agent gone; *recovered*, runs with an Rw after K completed by the survivors alone; *Rw "
       "resumes*, simulated time from Rw K to that Rw; *adopted*, cycles and simulated "
-      "time from Rw K until every orphaned colour attracts a survivor; Rw time (s) *before* (10 "
-      "cycles up to K), *during* (K + 1 to the adoption, or to the end), *after* (last 10 cycles); "
+      "time from Rw K until every orphaned colour attracts a survivor; Rw time (s) *before* (the "
+      "late Rw time of cycles 1 to K: the mean of their last min(10, K / 2)), *during* (K + 1 "
+      "to the adoption, or to the end), *after* (the run's late Rw time, its last min(10, "
+      "cycles / 2) cycles, all after the adoption); "
       "*efficiency* before / after; *vs R - 1*, the late Rw time of the plain runs without a "
       "fault with one robot fewer (same arena and alpha, mean over seeds) / after, i.e. 1 when the "
       "survivors do as well as a colony that never had the lost robot; *taken back*, runs where "

@@ -14,9 +14,11 @@
 //   resume_s       simulated time from Rw K to that Rw
 //   adopted        the first Rw k > K after which every orphaned colour attracts a live robot
 //                  other than the killed one (cycles k - K and the simulated time from Rw K)
-//   before         mean Rw time of the 10 cycles up to Rw K
+//   before         the late Rw time (metrics::EarlyLate) of cycles 1 .. K: the mean of
+//                  their last min(10, K / 2)
 //   during         mean Rw time of cycles K + 1 .. adopted (or to the end without adoption)
-//   after          mean Rw time of the last 10 cycles after the adoption
+//   after          the run's late Rw time (the mean of its last min(10, cycles / 2)), when
+//                  those cycles all come after the adoption
 //   efficiency     before / after (1: the pre-fault efficiency is back)
 //   vs R - 1       the late Rw time of the plain fault-free runs with one robot fewer / after
 //                  (1: the survivors do as well as a colony that never had the lost robot)

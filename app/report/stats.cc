@@ -161,11 +161,10 @@ std::string WithInterval(const Interval& i, int precision, const std::string& un
   return out;
 }
 
-int SettledAt(const std::vector<double>& series, int window, double band, int late_n) {
+int SettledAt(const std::vector<double>& series, int window, double band) {
   const int n = static_cast<int>(series.size());
   if (window < 1 || n < window) return -1;
-  const int tail = std::max(1, std::min(late_n, n / 2));
-  const double late = MedianOf(std::vector<double>(series.end() - tail, series.end()));
+  const double late = metrics::EarlyLateOf(series, window).late;
   int settled = n + 1;
   for (int j = n; j >= window; --j) {
     const double m =

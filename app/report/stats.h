@@ -78,11 +78,12 @@ Interval ClusterBootstrap(size_t groups,
 std::string WithInterval(const Interval& i, int precision, const std::string& unit = "");
 
 // When a series settles: the first k (1-based, k >= window) such that, for every j >= k, the
-// median of the `window` values ending at j lies within band * late of `late`, the median of the
-// last min(late_n, n / 2) values (at least one); n + 1 if the last running median is outside the
-// band; -1 for a series shorter than `window`. A series that settles only at its end gives a k
-// near n: a caller that needs to tell the two apart compares k with n.
-int SettledAt(const std::vector<double>& series, int window, double band, int late_n);
+// median of the `window` values ending at j lies within band * late of `late`, the series' late
+// mean (metrics::EarlyLateOf(series, window): the mean of its last min(window, n / 2) values);
+// n + 1 if the last running median is outside the band; -1 for a series shorter than `window`.
+// A series that settles only at its end gives a k near n: a caller that needs to tell the two
+// apart compares k with n.
+int SettledAt(const std::vector<double>& series, int window, double band);
 
 }  // namespace bioforage::report
 

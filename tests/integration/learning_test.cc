@@ -7,7 +7,6 @@
 // the robots sharing blue and violet (R_B - R_{B,V} - R_Y - R_R), as the paper's shared solutions.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <regex>
 #include <set>
 #include <string>
@@ -67,23 +66,22 @@ TEST(IntegrationLearningTest, FourRobotsShareOutTheFourTargets) {
   EXPECT_EQ(summary.at("cycles_completed"), 150);
   // Learning made the group faster, and the late Rw time is still a foraging time (each
   // specialist leaves its target after a retrieval and comes back to it): in summary.json the
-  // median of the last 30 Rw times is above 2 s and below the median of the first 10.
+  // late Rw time (the mean of the last 10, metrics::EarlyLate) is above 2 s and below the early.
   const nlohmann::json& rw = summary.at("rw_time");
-  EXPECT_EQ(rw.at("first_cycles"), 10);
-  EXPECT_EQ(rw.at("last_cycles"), 30);
-  const double first = rw.at("first_median_s").get<double>();
-  const double last = rw.at("last_median_s").get<double>();
+  EXPECT_EQ(rw.at("window_cycles"), 10);
+  const double first = rw.at("early_mean_s").get<double>();
+  const double last = rw.at("late_mean_s").get<double>();
   EXPECT_GT(last, 2.0) << rw.dump();
   EXPECT_LT(last, first) << rw.dump();
-  // The same from the record's Rw times: the last 30 of 150.
+  // The same from the record's Rw times: the last 10 of 150.
   std::vector<double> rw_times;
   ReadRecord(out + "/run.pb", [&](const record::RecordEntry& e) {
     if (e.has_cycle()) rw_times.push_back(e.cycle().rw_time_s());
   });
   ASSERT_EQ(rw_times.size(), 150u);
-  std::vector<double> late(rw_times.end() - 30, rw_times.end());
-  std::sort(late.begin(), late.end());
-  EXPECT_DOUBLE_EQ(last, 0.5 * (late[14] + late[15]));
+  double late = 0.0;
+  for (size_t k = 140; k < 150; ++k) late += rw_times[k];
+  EXPECT_NEAR(last, late / 10, 1e-9);
 }
 
 }  // namespace

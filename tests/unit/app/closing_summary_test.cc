@@ -75,17 +75,16 @@ TEST(ClosingSummary, ACycleOrNoneIsTooFewToCompare) {
   one.Add({{"rw_time_s", 5.0}});
   EXPECT_NE(ClosingSummary(Fixture(false), one, "d", {}).find("too few cycles"), std::string::npos);
   EXPECT_NE(ClosingSummary(Fixture(false), {}, "d", {}).find("too few cycles"), std::string::npos);
-  EXPECT_EQ(EarlyLateWindow(33), 10);
-  EXPECT_EQ(EarlyLateWindow(7), 3);
-  EXPECT_EQ(EarlyLateWindow(1), 1);
+  // The windows are metrics::EarlyLate's: min(10, K / 2) of K.
+  EXPECT_EQ(one.rw_time().window, 1);
+  EXPECT_EQ(Cycles().rw_time().window, 2);
 }
 
 TEST(ClosingSummary, KeepsOnlyTheEndsOfALongRun) {
   CycleEnds ends;
   for (int k = 1; k <= 5000; ++k) ends.Add({{"cycle", k}, {"rw_time_s", k <= 10 ? 30.0 : 3.0}});
   EXPECT_EQ(ends.count(), 5000);
-  EXPECT_EQ(ends.first(0).at("cycle"), 1);
-  EXPECT_EQ(ends.from_end(0).at("cycle"), 5000);
+  EXPECT_EQ(ends.rw_time().window, 10);
   const std::string text = ClosingSummary(Fixture(false), ends, "d", {});
   EXPECT_NE(text.find("early (cycles 1-10) -> late (cycles 4991-5000)"), std::string::npos) << text;
   EXPECT_NE(text.find("Rw time, s:        30.0 -> 3.0 (-90 %)"), std::string::npos) << text;

@@ -63,17 +63,22 @@ TEST(SettledAt, WhereTheRunningMedianStaysInTheBand) {
   std::vector<double> s(100, 60.0);
   for (size_t k = 50; k < 100; ++k) s[k] = 20.0;  // Rw 51 on: 20 s
   // The median of 10 is 20 once six of them are: the window ending at Rw 56.
-  EXPECT_EQ(SettledAt(s, 10, 0.2, 30), 56);
+  EXPECT_EQ(SettledAt(s, 10, 0.2), 56);
   // A spike later that moves no running median out of the band changes nothing.
   s[80] = 100.0;
-  EXPECT_EQ(SettledAt(s, 10, 0.2, 30), 56);
+  EXPECT_EQ(SettledAt(s, 10, 0.2), 56);
   // Leaving the band for six Rw late on (Rw 71-76) moves the settling after it: the first
   // window after them with at most four values off 20 s (Rw 74-76 and the spike at Rw 81)
   // ends at Rw 83.
   for (size_t k = 70; k < 76; ++k) s[k] = 60.0;
-  EXPECT_EQ(SettledAt(s, 10, 0.2, 30), 83);
-  EXPECT_EQ(SettledAt(std::vector<double>(100, 5.0), 10, 0.2, 30), 10);
-  EXPECT_EQ(SettledAt({1, 2}, 10, 0.2, 30), -1);
+  EXPECT_EQ(SettledAt(s, 10, 0.2), 83);
+  EXPECT_EQ(SettledAt(std::vector<double>(100, 5.0), 10, 0.2), 10);
+  EXPECT_EQ(SettledAt({1, 2}, 10, 0.2), -1);
+  // The late level is the late mean (metrics::EarlyLateOf), not a median: one Rw of 200 s among
+  // the last ten lifts it to 38 s, out of the band of every running median (20 s).
+  std::vector<double> spiked(100, 20.0);
+  spiked[95] = 200.0;
+  EXPECT_EQ(SettledAt(spiked, 10, 0.2), 101);
 }
 
 }  // namespace

@@ -405,23 +405,68 @@ TEST(RiseTracker, MatchesRiseTimeOfTheSeriesSoFar) {
   EXPECT_EQ(flat.rise(), -1);
 }
 
-TEST(RwTimeMedians, FirstTenAndLastThirty) {
-  RwTimeMedians m;
-  EXPECT_FALSE(m.first().has_value());
-  EXPECT_FALSE(m.last().has_value());
-  m.Add(5.0);
-  EXPECT_EQ(m.first(), 5.0);
-  EXPECT_EQ(m.last(), 5.0);
-  // Rw k takes k s, k = 1..150: the first ten 1..10 (median 5.5), the last 30 121..150 (135.5).
-  RwTimeMedians run;
-  for (int k = 1; k <= 150; ++k) run.Add(k);
-  EXPECT_DOUBLE_EQ(*run.first(), 5.5);
-  EXPECT_DOUBLE_EQ(*run.last(), 135.5);
-  // An odd count: the middle value.
-  RwTimeMedians odd(3, 3);
-  for (double t : {9.0, 1.0, 4.0, 7.0}) odd.Add(t);
-  EXPECT_DOUBLE_EQ(*odd.first(), 4.0);  // 9, 1, 4
-  EXPECT_DOUBLE_EQ(*odd.last(), 4.0);   // 1, 4, 7
+TEST(EarlyLate, TheFirstAndTheLastMinOfWAndHalfTheRun) {
+  // n = 0: no window, no means.
+  const EarlyLate none = EarlyLateOf({});
+  EXPECT_EQ(none.window, 0);
+  EXPECT_TRUE(std::isnan(none.early));
+  EXPECT_TRUE(std::isnan(none.late));
+  // n = 1: the one cycle is both.
+  const EarlyLate one = EarlyLateOf({7.0});
+  EXPECT_EQ(one.window, 1);
+  EXPECT_DOUBLE_EQ(one.early, 7.0);
+  EXPECT_DOUBLE_EQ(one.late, 7.0);
+  // n < 2w, even: W = n / 2, the two halves.
+  const EarlyLate even = EarlyLateOf({1, 2, 3, 4, 5, 6});
+  EXPECT_EQ(even.window, 3);
+  EXPECT_DOUBLE_EQ(even.early, 2.0);
+  EXPECT_DOUBLE_EQ(even.late, 5.0);
+  // n < 2w, odd: W = (n - 1) / 2, the middle value in neither.
+  const EarlyLate odd = EarlyLateOf({1, 2, 100, 4, 5});
+  EXPECT_EQ(odd.window, 2);
+  EXPECT_DOUBLE_EQ(odd.early, 1.5);
+  EXPECT_DOUBLE_EQ(odd.late, 4.5);
+  // n >= 2w: W = w. Rw k takes k s, k = 1..150: the first ten 1..10, the last ten 141..150.
+  std::vector<double> run;
+  for (int k = 1; k <= 150; ++k) run.push_back(k);
+  const EarlyLate long_run = EarlyLateOf(run);
+  EXPECT_EQ(long_run.window, kSolutionWindow);
+  EXPECT_DOUBLE_EQ(long_run.early, 5.5);
+  EXPECT_DOUBLE_EQ(long_run.late, 145.5);
+  // Another nominal w.
+  EXPECT_EQ(EarlyLateOf(run, 30).window, 30);
+  EXPECT_DOUBLE_EQ(EarlyLateOf(run, 30).late, 135.5);
+  EXPECT_EQ(EarlyLateWindow(0), 0);
+  EXPECT_EQ(EarlyLateWindow(1), 1);
+  EXPECT_EQ(EarlyLateWindow(7), 3);
+  EXPECT_EQ(EarlyLateWindow(20), 10);
+  EXPECT_EQ(EarlyLateWindow(33), 10);
+  EXPECT_EQ(EarlyLateWindow(33, 0), 1);  // w below 1 counts as 1
+}
+
+TEST(EarlyLate, TheTrackerAgreesWithTheBatchAtEveryLength) {
+  EarlyLateTracker tracker;
+  std::vector<double> so_far;
+  for (int k = 1; k <= 45; ++k) {
+    const double v = (k * 37) % 11 + 0.5 * k;
+    so_far.push_back(v);
+    tracker.Add(v);
+    const EarlyLate a = tracker.Get();
+    const EarlyLate b = EarlyLateOf(so_far);
+    EXPECT_EQ(tracker.added(), so_far.size());
+    EXPECT_EQ(a.window, b.window) << "after " << k;
+    EXPECT_DOUBLE_EQ(a.early, b.early) << "after " << k;
+    EXPECT_DOUBLE_EQ(a.late, b.late) << "after " << k;
+    // The batch's definition, written out.
+    const size_t w = std::min<size_t>(10, std::max<size_t>(1, so_far.size() / 2));
+    double early = 0.0, late = 0.0;
+    for (size_t i = 0; i < w; ++i) {
+      early += so_far[i];
+      late += so_far[so_far.size() - 1 - i];
+    }
+    EXPECT_NEAR(b.early, early / w, 1e-12) << "after " << k;
+    EXPECT_NEAR(b.late, late / w, 1e-12) << "after " << k;
+  }
 }
 
 TEST(Quantile, InterpolatesBetweenOrderStatistics) {

@@ -48,7 +48,7 @@ std::vector<Json> CycleLines(const std::string& dir) {
 
 // The final summary of the run below has what docs/outputs.md promises.
 void ExpectFinalSummary(const Json& d, const config::Experiment& cfg) {
-  EXPECT_EQ(d.at("format"), "bioforage-summary/2");
+  EXPECT_EQ(d.at("format"), "bioforage-summary/3");
   EXPECT_EQ(d.at("cycles_completed"), 1);
   EXPECT_EQ(d.at("robot_count"), 2);
   EXPECT_EQ(d.at("seed"), 1);
