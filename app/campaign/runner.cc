@@ -83,7 +83,6 @@ void WriteRunAxes(const campaign::Run& run, const std::string& path) {
   j["controller"] = run.controller;
   j["fault"] = run.fault_name;
   j["faults"] = run.faults;
-  j["kill_agent"] = run.kill_agent;
   WriteFileAtomically(path, j.dump(2) + "\n");
 }
 
@@ -275,9 +274,6 @@ class Runner {
       if (!run.faults.empty()) {
         args.push_back("--faults");
         args.push_back(run.faults);
-      } else if (!run.kill_agent.empty()) {
-        args.push_back("--kill-agent");
-        args.push_back(run.kill_agent);
       }
       WriteRunAxes(run, (run_dir / "axes.json").string());
       slot.child = Child::Spawn(args, options);

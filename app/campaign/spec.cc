@@ -62,6 +62,19 @@ class SpecLocator {
     return std::max<int>(1, static_cast<int>(lines_.size()));
   }
 
+  // The line of field `nested` inside element `index` of the message field `field`; Line(field,
+  // index) if it cannot be told.
+  int NestedLine(const char* field, int index, const char* nested) const {
+    const FieldDescriptor* f = Spec::descriptor()->FindFieldByName(field);
+    const auto* tree =
+        f != nullptr && tree_ != nullptr ? tree_->GetTreeForNested(f, index) : nullptr;
+    const FieldDescriptor* n = f != nullptr && f->message_type() != nullptr
+                                   ? f->message_type()->FindFieldByName(nested)
+                                   : nullptr;
+    const int line = tree != nullptr && n != nullptr ? tree->GetLocation(n, -1).line : -1;
+    return line >= 0 ? line + 1 : Line(field, index);
+  }
+
   [[noreturn]] void Fail(const char* field, int index, const std::string& message) const {
     throw ConfigError(file_, Line(field, index), message);
   }
@@ -223,6 +236,23 @@ ArenaEntry LoadArena(const Spec& spec, int i, const Sequences& sequences, const 
 
 // A name of a variant or fault: unique, and [A-Za-z0-9._]+ (it goes into run ids); an empty
 // variant name is the plain run's. Fault schedules need a name; a fault without one is "none".
+// A fault's `kill_agent: "ID@K"`, refused: `faults` is the one syntax (core/faults.h). The message
+// names the line to write instead.
+std::string KillAgentRefusal(const Fault& f) {
+  std::string schedule = "kill agent-ID @cycle K";
+  const std::string& text = f.kill_agent();
+  if (text.rfind("random@", 0) == 0) {
+    schedule = "kill agent-random @cycle " + text.substr(7);
+  } else {
+    try {
+      schedule = faults::ParseKillAgent(text, "kill_agent").text;
+    } catch (const faults::FaultSpecError&) {
+    }
+  }
+  return "fault \"" + f.name() + "\": kill_agent \"" + text +
+         "\" is no longer read; write faults: \"" + schedule + "\" (docs/faults.md)";
+}
+
 void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
   auto good = [](const std::string& name) {
     return std::all_of(name.begin(), name.end(), [](char c) {
@@ -260,8 +290,8 @@ void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
       at.Fail("fault", i, "fault name \"" + f.name() + "\" not [A-Za-z0-9._]+ (e.g. \"killY\")");
     }
     if (!seen.insert(f.name()).second) at.Fail("fault", i, "fault \"" + f.name() + "\" twice");
-    if (!f.faults().empty() && !f.kill_agent().empty()) {
-      at.Fail("fault", i, "fault \"" + f.name() + "\": give faults or kill_agent, not both");
+    if (f.has_kill_agent()) {
+      throw ConfigError(at.file(), at.NestedLine("fault", i, "kill_agent"), KillAgentRefusal(f));
     }
   }
   if (spec.executor() != "dds" && spec.executor() != "inproc") {
@@ -274,23 +304,12 @@ void CheckAxisNames(const Spec& spec, const SpecLocator& at) {
   }
 }
 
-// The run's fault, checked as the launcher will (core/faults.h): `faults`, a schedule, or
-// `kill_agent`, its shorthand ID@K; throws ConfigError at the fault's line.
+// The run's fault, its `faults` schedule checked as the launcher will (core/faults.h); throws
+// ConfigError at the fault's line.
 void CheckFault(const Fault& f, int index, const Run& run, const SpecLocator& at) {
   const std::string source = "fault \"" + f.name() + "\"";
   try {
-    std::vector<faults::Event> events;
-    if (!f.kill_agent().empty()) {
-      if (f.kill_agent().rfind("random@", 0) == 0) {
-        throw faults::FaultSpecError(
-            source + ": kill_agent \"" + f.kill_agent() +
-            "\" is no longer read; write faults: \"kill agent-random @cycle " +
-            f.kill_agent().substr(7) + "\" (docs/faults.md)");
-      }
-      events.push_back(faults::ParseKillAgent(f.kill_agent(), source + ": kill_agent"));
-    } else {
-      events = faults::ParseSchedule(f.faults(), source);
-    }
+    const std::vector<faults::Event> events = faults::ParseSchedule(f.faults(), source);
     faults::ValidateSchedule(events, run.experiment, source + " in run " + run.id);
   } catch (const faults::FaultSpecError& e) {
     throw ConfigError(at.file(), at.Line("fault", index), e.what());
@@ -398,7 +417,6 @@ Run MakeRun(const ArenaEntry& arena, const std::vector<config::Colour>& sequence
   if (!run.controller.empty()) run.id += "-" + run.controller;
   if (!run.variant.empty()) run.id += "-" + run.variant;
   if (!run.fault_name.empty()) run.id += "-" + run.fault_name;
-  if (axis.fault) run.kill_agent = axis.fault->kill_agent();
   if (!ids->insert(run.id).second) {
     throw ConfigError(at.file(), arena.line, "two runs would share the id " + run.id);
   }

@@ -34,7 +34,6 @@ struct Run {
   std::string controller;         // Spec.controller name ("" without the controller axis)
   std::string fault_name;         // Spec.fault name ("" without faults)
   std::string faults;             // the schedule for `bioforage run --faults` ("" for none)
-  std::string kill_agent;         // ID@K for `bioforage run --kill-agent` ("" for none)
   config::Experiment experiment;  // the arena config with the run's values put in
 };
 

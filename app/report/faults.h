@@ -2,7 +2,7 @@
 // campaign with Spec.variant / Spec.fault axes (each run folder's axes.json), whether the colony
 // recovers from the fault, and how fast.
 //
-// Per run with a fault (--kill-agent N@K, or a schedule "kill TARGET @cycle K"):
+// Per run with a fault (a schedule "kill TARGET @cycle K"; an old record's kill_agent N@K):
 //   killed robot   the first robot the record's liveness shows gone, and K the Rw cycles
 //                  recorded before that (the launcher kills once it has seen Rw K; a fast colony
 //                  may complete one or two more first); without a recorded death, N, or for
@@ -46,7 +46,7 @@ struct FaultRun {
   std::string variant;     // "" plain
   std::string fault;       // the fault's name ("" none)
   std::string faults;      // its schedule
-  std::string kill_agent;  // or its --kill-agent ID@K
+  std::string kill_agent;  // or an old record's kill_agent ID@K (axes.json before one syntax)
   bool hunger = false;     // brain.hunger_after_s > 0
   int fault_cycle = 0;     // K (0: no fault)
   int killed = -1;

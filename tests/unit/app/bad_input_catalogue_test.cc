@@ -298,10 +298,17 @@ TEST(BadInputCatalogueTest, EveryBadCampaignSpecNamesItsLine) {
       // Each run's fault, parsed and checked as the launcher will.
       {ok + "fault { name: \"boom\" faults: \"explode everything now\" }\n", 6,
        "fault \"boom\": fault 1 ('explode everything now'), column 1: unknown action 'explode'"},
+      // One fault syntax: kill_agent is refused at its line, naming the faults line to write.
       {ok + "fault { name: \"k\" kill_agent: \"random@3\" }\n", 6,
        "kill_agent \"random@3\" is no longer read; write faults: \"kill agent-random @cycle 3\""},
-      {ok + "fault { name: \"k\" kill_agent: \"9@3\" }\n", 6, "no robot 9 in a run of 4 robots"},
-      {ok + "fault { name: \"k\" kill_agent: \"two@3\" }\n", 6, "kill_agent wants ID@K"},
+      {ok + "fault { name: \"k\" kill_agent: \"2@40\" }\n", 6,
+       "fault \"k\": kill_agent \"2@40\" is no longer read; write faults: \"kill agent-2 @cycle "
+       "40\" "
+       "(docs/faults.md)"},
+      {ok + "fault {\n  name: \"k\"\n  kill_agent: \"two@3\"\n}\n", 8,
+       "write faults: \"kill agent-ID @cycle K\""},
+      {ok + "fault { name: \"k\" faults: \"kill agent-9 @cycle 3\" }\n", 6,
+       "no robot 9 in a run of 4 robots"},
       {ok + "fault { name: \"k\" faults: \"kill agent-specialist-green @cycle 3\" }\n", 6,
        "the config has no green target"},
       {ok + "name: \"\xff\"\n", 6, "name is not valid UTF-8 text"},

@@ -193,17 +193,16 @@ TEST(Campaign, VariantAndFaultAxes) {
       "variant { name: \"noise\" brain { search_turn_spread_deg: 7.5 }"
       " robot { wheel_speed_noise: 0.1 } }\n"
       "fault { name: \"none\" }\n"
-      "fault { name: \"kill2\" kill_agent: \"2@40\" }\n"
+      "fault { name: \"kill2\" faults: \"kill agent-2 @cycle 40\" }\n"
       "fault { name: \"killrnd\" faults: \"kill agent-random @cycle 30\" }\n",
       "spec.textproto", dir.path(), dir.path());
   // 2 group sizes x 3 variants x 3 faults x 2 seeds, seed varying fastest.
   ASSERT_EQ(c.runs.size(), 36u);
   EXPECT_EQ(c.runs[0].id, "T1-r3-BYRV-a1.0-s1-none");
   EXPECT_EQ(c.runs[2].id, "T1-r3-BYRV-a1.0-s1-kill2");
-  EXPECT_EQ(c.runs[2].kill_agent, "2@40");
+  EXPECT_EQ(c.runs[2].faults, "kill agent-2 @cycle 40");
   // One syntax: the schedule's agent-random, drawn from the run's seed when the fault fires.
   EXPECT_EQ(c.runs[4].faults, "kill agent-random @cycle 30");
-  EXPECT_TRUE(c.runs[4].kill_agent.empty());
   EXPECT_EQ(c.runs[6].id, "T1-r3-BYRV-a1.0-s1-hunger-none");
   EXPECT_EQ(c.runs[6].experiment.brain().hunger_after_s(), 60);
   EXPECT_EQ(c.runs[0].experiment.brain().hunger_after_s(), 0);
@@ -214,9 +213,9 @@ TEST(Campaign, VariantAndFaultAxes) {
   EXPECT_EQ(c.runs[12].experiment.robot().wheel_base_m(), 0.2);
   EXPECT_EQ(c.runs[0].experiment.robot().wheel_speed_noise(), 0.1);  // the default's
   EXPECT_EQ(c.runs[0].experiment.stall_time_s(), 300);
-  EXPECT_TRUE(c.runs[0].kill_agent.empty());
+  EXPECT_TRUE(c.runs[0].faults.empty());
   for (const std::string& bad :
-       {std::string("fault { name: \"k\" kill_agent: \"3@40\" }"),
+       {std::string("fault { name: \"k\" kill_agent: \"2@40\" }"),
         std::string("fault { name: \"k\" kill_agent: \"x@40\" }"),
         std::string("fault { name: \"k\" kill_agent: \"random@40\" }"),
         std::string("fault { name: \"k\" faults: \"kill agent-3 @cycle 4\" }"),
@@ -407,7 +406,7 @@ TEST(Campaign, TheShippedSpecsLoad) {
   const Campaign faults = LoadCampaign(data + "/campaigns/faults.textproto", data);
   EXPECT_EQ(faults.runs.size(), 96u);  // 2 group sizes x 2 alphas x 3 variants x 2 faults x 4 seeds
   EXPECT_EQ(faults.runs[4].id, "A1-r3-BYRV-a1.0-s1-kill2");
-  EXPECT_EQ(faults.runs[4].kill_agent, "2@40");
+  EXPECT_EQ(faults.runs[4].faults, "kill agent-2 @cycle 40");
   // The plateau campaign runs the default retrieval: on the disc, the search on the spot.
   const Campaign plateau = LoadCampaign(data + "/campaigns/plateau.textproto", data);
   ASSERT_EQ(plateau.runs.size(), 15u);  // 3 group sizes x 5 seeds

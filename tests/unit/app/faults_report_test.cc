@@ -101,7 +101,9 @@ TEST(FaultsReport, RecoveryMeasuresOfAKilledSpecialist) {
   killed.id = "A1-r4-BYRV-a1.0-s1-hunger-kill2";
   killed.variant = "hunger";
   killed.fault = "kill2";
-  killed.kill_agent = "2@4";  // the launcher saw Rw 4; the agent was gone after Rw 5
+  // An old record's axes.json with kill_agent (a spec may no longer give it; the record still
+  // reads). The launcher saw Rw 4; the agent was gone after Rw 5.
+  killed.kill_agent = "2@4";
   killed.killed = 2;
   killed.death_after = 5;
   killed.rw_time = [](int k) { return k <= 5 ? 1.0 : k == 6 ? 50.0 : 10.0; };
