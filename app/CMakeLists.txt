@@ -1,13 +1,24 @@
-# app: the tools on top of every layer. campaign/ (campaigns and reports) and cli/ (the
-# subcommands run | record | render | campaign | report) are libraries, so tests call them
-# in-process; cli/main.cc is the `bioforage` executable.
-file(GLOB _campaign_srcs CONFIGURE_DEPENDS campaign/*.cc report/*.cc)
-add_library(bioforage_campaign STATIC ${_campaign_srcs})
-target_link_libraries(bioforage_campaign PUBLIC bioforage_core bioforage_process bioforage_viz)
-target_compile_options(bioforage_campaign PRIVATE ${BIOFORAGE_WARNINGS})
-bioforage_tool_code(bioforage_campaign)
-bioforage_precompile(bioforage_campaign <nlohmann/json.hpp> <spdlog/spdlog.h>
-                     "${PROJECT_BINARY_DIR}/gen/core/proto/config.pb.h")
+# app: the tools on top of every layer, themselves three libraries in one direction (each may use
+# only those before it; tests/layers.cmake checks the includes): runs/ (a run's record read back
+# and its measures, run ids, shard folders), report/ (the reports and `bioforage report`),
+# campaign/ (specs, the runner, Slurm, `bioforage campaign`); then cli/ (the subcommands run |
+# record | render | campaign | report ...), a library too so tests call them in-process;
+# cli/main.cc is the `bioforage` executable.
+foreach(_lib runs report campaign)
+  file(GLOB _srcs_${_lib} CONFIGURE_DEPENDS ${_lib}/*.cc)
+  add_library(bioforage_${_lib} STATIC ${_srcs_${_lib}})
+  target_compile_options(bioforage_${_lib} PRIVATE ${BIOFORAGE_WARNINGS})
+  bioforage_tool_code(bioforage_${_lib})
+  if(NOT _lib STREQUAL "runs")  # runs/ is one unity batch: a precompiled header saves nothing
+    bioforage_precompile(bioforage_${_lib} <nlohmann/json.hpp> <spdlog/spdlog.h>
+                         "${PROJECT_BINARY_DIR}/gen/core/proto/config.pb.h")
+  endif()
+endforeach()
+target_link_libraries(bioforage_runs PUBLIC bioforage_core bioforage_process)
+target_link_libraries(bioforage_report PUBLIC bioforage_runs bioforage_core bioforage_process
+                      bioforage_viz)
+target_link_libraries(bioforage_campaign PUBLIC bioforage_report bioforage_runs bioforage_core
+                      bioforage_process)
 
 file(GLOB _cli_srcs CONFIGURE_DEPENDS cli/*.cc)
 list(FILTER _cli_srcs EXCLUDE REGEX ".*/main\\.cc$")

@@ -1,5 +1,5 @@
 # The layering rule, checked on every build's tests (ctest -R layers): each folder includes only
-# project headers of the layers it may depend on, only transport/ includes, calls or links Cyclone
+# project headers of the layers it may depend on (and each part of app/ only the parts below it), only transport/ includes, calls or links Cyclone
 # DDS (and its generated <bioforage.h>), the steps are pure, and no text cites a tracker's issue
 # number.
 #   cmake -DSRC=<checkout> -P tests/layers.cmake
@@ -16,6 +16,13 @@ set(_allowed_supervisor "core")
 set(_allowed_viz "core")
 set(_allowed_app "core;transport;process;world;agent;supervisor;viz")
 set(_layers core transport process world agent supervisor viz app)
+# Inside app/, its parts in one direction too: each may include only the parts before it (a file
+# directly in app/, an executable of its own, is not a part).
+set(_allowed_app_runs "")
+set(_allowed_app_report "runs")
+set(_allowed_app_campaign "runs;report")
+set(_allowed_app_cli "runs;report;campaign")
+set(_app_parts runs report campaign cli)
 
 set(_problems "")
 # Each line of FILE (shown as REL) holding PATTERN is a problem: "REL: what matched (WHY)".
@@ -37,12 +44,26 @@ foreach(_layer ${_layers})
     if(_fname STREQUAL "main.cc" OR _fname STREQUAL "node.cc")
       list(APPEND _allowed transport process)
     endif()
+    set(_part "")
+    if(_layer STREQUAL "app" AND _rel MATCHES "^app/([a-z_]+)/")
+      set(_part ${CMAKE_MATCH_1})
+      if(NOT _part IN_LIST _app_parts)
+        set(_part "")
+      endif()
+    endif()
     file(STRINGS ${_file} _includes REGEX "^#include [\"<]")
     foreach(_inc ${_includes})
       if(_inc MATCHES "^#include \"([a-z_]+)/")
         set(_dep ${CMAKE_MATCH_1})
         if(_dep IN_LIST _layers AND NOT _dep IN_LIST _allowed)
           list(APPEND _problems "${_rel}: ${_inc} (${_layer}/ may not depend on ${_dep}/)")
+        endif()
+        if(_part AND _inc MATCHES "^#include \"app/([a-z_]+)/")
+          set(_dep_part ${CMAKE_MATCH_1})
+          if(NOT _dep_part STREQUAL _part AND NOT _dep_part IN_LIST _allowed_app_${_part})
+            list(APPEND _problems
+                 "${_rel}: ${_inc} (app/${_part}/ may not depend on app/${_dep_part}/)")
+          endif()
         endif()
       elseif(_inc MATCHES "^#include <(dds/|bioforage\\.h>)" AND NOT _layer STREQUAL "transport")
         list(APPEND _problems "${_rel}: ${_inc} (only transport/ includes Cyclone DDS or its generated types' header)")

@@ -7,6 +7,9 @@ file(REMOVE_RECURSE ${_src})
 file(WRITE ${_src}/core/a.h "#include <vector>\n")
 file(WRITE ${_src}/world/world_step.cc "#include \"core/a.h\"\n")
 file(WRITE ${_src}/docs/x.md "Fine.\n")
+file(WRITE ${_src}/app/runs/r.h "#include \"core/a.h\"\n")
+file(WRITE ${_src}/app/campaign/c.cc "#include \"app/runs/r.h\"\n#include \"app/report/p.h\"\n")
+file(WRITE ${_src}/app/report/p.h "#include \"app/runs/r.h\"\n")
 
 function(run_layers _expect_ok)
   execute_process(COMMAND ${CMAKE_COMMAND} -DSRC=${_src} -P ${LAYERS}
@@ -27,10 +30,14 @@ file(APPEND ${_src}/world/world_step.cc "#include <fstream>\n")     # a step tha
 file(APPEND ${_src}/docs/x.md "As issue 12 decided.\n")             # a tracker's number
 file(WRITE ${_src}/app/d.cc "#include <bioforage.h>\nvoid F() { dds_write(1, 0); }\n")  # DDS in app/
 file(WRITE ${_src}/world/CMakeLists.txt "target_link_libraries(w PUBLIC CycloneDDS::ddsc)\n")
+file(APPEND ${_src}/app/report/p.h "#include \"app/campaign/spec.h\"\n")  # app/ against its direction
+file(APPEND ${_src}/app/runs/r.h "#include \"app/report/p.h\"\n")
 run_layers(FALSE)
 foreach(_expect "core/b.h: #include \"world/world_step.h\"" "agent/c.cc: #include <dds/dds.h>"
                 "world/world_step.cc: #include <fstream>" "docs/x.md: issue 12"
-                "app/d.cc: #include <bioforage.h>" "app/d.cc: dds_write(" "world/CMakeLists.txt: links ddsc")
+                "app/d.cc: #include <bioforage.h>" "app/d.cc: dds_write(" "world/CMakeLists.txt: links ddsc"
+                "app/report/p.h: #include \"app/campaign/spec.h\" (app/report/ may not depend on app/campaign/)"
+                "app/runs/r.h: #include \"app/report/p.h\" (app/runs/ may not depend on app/report/)")
   string(FIND "${_all}" "${_expect}" _at)
   if(_at LESS 0)
     message(FATAL_ERROR "layers.cmake did not name \"${_expect}\":\n${_all}")
@@ -39,6 +46,8 @@ endforeach()
 file(REMOVE ${_src}/core/b.h ${_src}/agent/c.cc ${_src}/app/d.cc ${_src}/world/CMakeLists.txt)
 file(WRITE ${_src}/world/world_step.cc "#include \"core/a.h\"\n")
 file(WRITE ${_src}/docs/x.md "As the tests decided.\n")
+file(WRITE ${_src}/app/report/p.h "#include \"app/runs/r.h\"\n")
+file(WRITE ${_src}/app/runs/r.h "#include \"core/a.h\"\n")
 run_layers(TRUE)
 file(REMOVE_RECURSE ${_src})
 message(STATUS "layers_selftest: every rule caught when broken, a mended tree passes")

@@ -9,31 +9,12 @@
 #include "app/campaign/slurm.h"
 #include "app/campaign/spec.h"
 #include "app/report/report.h"
+#include "app/report/report_command.h"
 #include "core/config.h"
 #include "core/metrics.h"
 #include "process/flags.h"
 
 namespace bioforage::campaign {
-namespace {
-
-// RunApp installs a logger named after the command; a second command in the same process (the
-// tests) needs the name free again.
-int RunCommand(flags::App& app, CommonFlags& common, int argc, char** argv,
-               const std::function<int()>& body) {
-  spdlog::drop(common.name);
-  return RunApp(app, common, argc, argv, body);
-}
-
-void AddPythonFlag(flags::App& app, std::string* python, const CommandEnv& env) {
-  app.add_option("--python", *python,
-                 "Python 3 with numpy and matplotlib that draws the plots (DATA_DIR/scripts/"
-                 "report_plots.py); default: the one found when bioforage was configured")
-      ->type_name("PATH")
-      ->default_str(env.python);
-}
-
-}  // namespace
-
 namespace {
 
 // --slurm and the flags that go with it (app/campaign/slurm.h).
@@ -146,7 +127,7 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
                "in DIR, then exit 0 without starting any");
   AddPythonFlag(app, &python, env);
   AddSlurmFlags(app, &slurm);
-  return RunCommand(app, common, argc, argv, [&]() -> int {
+  return RunNamedCommand(app, common, argc, argv, [&]() -> int {
     if (!slurm.status.empty()) {
       if (!slurm.slurm) CheckSlurmFlags(app, slurm, 0, false);  // exit 2: needs --slurm
       return SlurmStatus(slurm.status, slurm.options);
@@ -184,39 +165,6 @@ int CampaignCommand(int argc, char** argv, const CommandEnv& env) {
         slurm.slurm ? SubmitSlurmCampaign(campaign, o, slurm.options) : RunCampaign(campaign, o);
     if (rc != kExitOk || !report) return rc;
     return MakeReport({o.out_dir}, o.out_dir, metrics::kSolutionWindow, python, env.data_dir);
-  });
-}
-
-int ReportCommand(int argc, char** argv, const CommandEnv& env) {
-  flags::App app(
-      "Reads the runs of one or more campaign folders (shards are merged) and writes "
-      "OUTDIR/report.md and report.html with the paper's tables, OUTDIR/report_data.json, and PNG "
-      "plots drawn by "
-      "DATA_DIR/scripts/report_plots.py (" +
-          env.data_dir +
-          "/scripts). One run's folder (run.pb, no runs/) gets the run report: thresholds.png, "
-          "rw_time.png, topdown.png, report.md, report.html. Exit: 0 done, 1 the "
-          "plots could not be drawn (report.md says why), 2 bad input.",
-      "bioforage report");
-  CommonFlags common;
-  AddCommonFlags(app, "bioforage report", &common);
-  std::vector<std::string> dirs;
-  std::string out_dir;
-  int window = metrics::kSolutionWindow;
-  std::string python = env.python;
-  app.add_option("dirs", dirs, "Campaign folders (each with runs/), or one run's folder")
-      ->type_name("DIR...")
-      ->required();
-  app.add_option("--out", out_dir, "Where the report goes")
-      ->type_name("OUTDIR")
-      ->default_str("the first DIR");
-  app.add_option("--window", window, "The solution window w, in Rw cycles")
-      ->type_name("W")
-      ->check(flags::PositiveNumber)
-      ->capture_default_str();
-  AddPythonFlag(app, &python, env);
-  return RunCommand(app, common, argc, argv, [&] {
-    return MakeReport(dirs, out_dir.empty() ? dirs.front() : out_dir, window, python, env.data_dir);
   });
 }
 

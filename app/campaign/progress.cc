@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "app/campaign/format.h"
+#include "app/runs/format.h"
 
 namespace bioforage::campaign {
 

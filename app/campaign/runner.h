@@ -8,8 +8,8 @@
 
 #include <string>
 
-#include "app/campaign/runs.h"
 #include "app/campaign/spec.h"
+#include "app/runs/runs.h"
 
 namespace bioforage::campaign {
 

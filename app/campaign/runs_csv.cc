@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/campaign/format.h"
-#include "app/campaign/runs.h"
+#include "app/runs/format.h"
+#include "app/runs/runs.h"
 #include "core/util/atomic_file.h"
 
 namespace bioforage::campaign {

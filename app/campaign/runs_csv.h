@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app/campaign/measures.h"
 #include "app/campaign/spec.h"
+#include "app/runs/measures.h"
 #include "core/metrics.h"
 
 namespace bioforage::campaign {

@@ -7,7 +7,7 @@
 #include <regex>
 #include <set>
 
-#include "app/campaign/format.h"
+#include "app/runs/format.h"
 
 namespace bioforage::campaign {
 
@@ -50,21 +50,6 @@ std::string ShardDir(const std::string& out_dir, int shard) {
 
 std::string ShardLog(const std::string& out_dir, int shard) {
   return (fs::path(out_dir) / "slurm" / ("shard-" + std::to_string(shard) + ".log")).string();
-}
-
-std::vector<std::string> ShardFolders(const std::string& out_dir) {
-  std::vector<std::pair<int, std::string>> found;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(fs::path(out_dir) / "shards", ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.empty() || !std::all_of(name.begin(), name.end(), ::isdigit)) continue;
-    if (!fs::is_directory(entry.path() / "runs", ec)) continue;
-    found.emplace_back(std::stoi(name), entry.path().string());
-  }
-  std::sort(found.begin(), found.end());
-  std::vector<std::string> out;
-  for (auto& [index, dir] : found) out.push_back(std::move(dir));
-  return out;
 }
 
 std::string BatchScript(const BatchScriptInput& in) {

@@ -61,8 +61,6 @@ std::string ShellQuote(const std::string& text);
 
 std::string ShardDir(const std::string& out_dir, int shard);  // OUT/shards/I
 std::string ShardLog(const std::string& out_dir, int shard);  // OUT/slurm/shard-I.log
-// The shard folders of OUT (OUT/shards/*/ with runs/), by shard number; empty if OUT has none.
-std::vector<std::string> ShardFolders(const std::string& out_dir);
 
 // Where one shard stands, from its folder, its exit file and the queue.
 struct ShardState {

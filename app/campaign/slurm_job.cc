@@ -12,11 +12,12 @@
 #include <sstream>
 #include <thread>
 
-#include "app/campaign/format.h"
 #include "app/campaign/progress.h"
-#include "app/campaign/records.h"
+#include "app/campaign/run_state.h"
 #include "app/campaign/runs_csv.h"
 #include "app/campaign/slurm.h"
+#include "app/runs/format.h"
+#include "app/runs/records.h"
 #include "core/config.h"
 #include "core/exit_codes.h"
 #include "core/util/atomic_file.h"

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "app/campaign/format.h"
-#include "app/campaign/runs.h"
+#include "app/runs/format.h"
+#include "app/runs/runs.h"
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/faults.h"

@@ -1,7 +1,7 @@
 // bioforage report DIR [DIR2 ...] [--out DIR]: the paper's tables and figures from one or more
-// campaign folders. The logic is in app/report/ (app/campaign/command.cc: the flags).
-#include "app/campaign/command.h"
+// campaign folders. The logic is in app/report/ (report_command.cc: the flags).
 #include "app/cli/commands.h"
+#include "app/report/report_command.h"
 
 namespace bioforage::cli {
 

@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "app/campaign/format.h"
-#include "app/campaign/records.h"
-#include "app/campaign/runs.h"
+#include "app/runs/format.h"
+#include "app/runs/records.h"
+#include "app/runs/runs.h"
 #include "core/config.h"
 #include "core/controller_choice.h"
 #include "core/proto/campaign.pb.h"

@@ -1,5 +1,5 @@
 // The report's input: the complete runs of one or more campaign folders with their measures
-// (app/campaign/measures.h), and how the paper's tables group them.
+// (app/runs/measures.h), and how the paper's tables group them.
 #ifndef BIOFORAGE_APP_REPORT_ANALYSE_H_
 #define BIOFORAGE_APP_REPORT_ANALYSE_H_
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "app/campaign/measures.h"
 #include "app/report/stall_diagnosis.h"
+#include "app/runs/measures.h"
 #include "core/metrics.h"
 
 namespace bioforage::report {

@@ -5,9 +5,9 @@
 #include <map>
 #include <set>
 
-#include "app/campaign/format.h"
-#include "app/campaign/runs.h"
 #include "app/report/claims_rules.h"
+#include "app/runs/format.h"
+#include "app/runs/runs.h"
 
 namespace bioforage::report {
 namespace claims {

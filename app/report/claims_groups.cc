@@ -2,8 +2,8 @@
 // Rw time against the group size (section 3: "inversely proportional").
 #include <cmath>
 
-#include "app/campaign/format.h"
 #include "app/report/claims_rules.h"
+#include "app/runs/format.h"
 
 namespace bioforage::report::claims {
 namespace {

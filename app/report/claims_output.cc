@@ -3,11 +3,11 @@
 #include <map>
 #include <set>
 
-#include "app/campaign/format.h"
 #include "app/report/claims.h"
 #include "app/report/claims_rules.h"
 #include "app/report/markdown.h"
 #include "app/report/stalls.h"
+#include "app/runs/format.h"
 
 namespace bioforage::report {
 namespace {

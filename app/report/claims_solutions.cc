@@ -6,8 +6,8 @@
 #include <map>
 #include <set>
 
-#include "app/campaign/format.h"
 #include "app/report/claims_rules.h"
+#include "app/runs/format.h"
 #include "core/colours.h"
 
 namespace bioforage::report::claims {

@@ -8,12 +8,12 @@
 #include <optional>
 #include <tuple>
 
-#include "app/campaign/format.h"
-#include "app/campaign/records.h"
-#include "app/campaign/runs.h"
 #include "app/report/markdown.h"
 #include "app/report/plots.h"
 #include "app/report/stats.h"
+#include "app/runs/format.h"
+#include "app/runs/records.h"
+#include "app/runs/runs.h"
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/faults.h"

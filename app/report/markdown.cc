@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
-#include "app/campaign/format.h"
 #include "app/report/stats.h"
+#include "app/runs/format.h"
 
 namespace bioforage::report {
 

@@ -6,7 +6,7 @@
 #include <deque>
 #include <fstream>
 
-#include "app/campaign/format.h"
+#include "app/runs/format.h"
 #include "process/child.h"
 
 namespace bioforage::report {

@@ -4,8 +4,6 @@
 
 #include <filesystem>
 
-#include "app/campaign/format.h"
-#include "app/campaign/slurm.h"
 #include "app/report/analyse.h"
 #include "app/report/claims.h"
 #include "app/report/controllers.h"
@@ -17,6 +15,8 @@
 #include "app/report/report_json.h"
 #include "app/report/run_report.h"
 #include "app/report/stalls.h"
+#include "app/runs/format.h"
+#include "app/runs/runs.h"
 #include "core/config.h"
 #include "core/exit_codes.h"
 #include "core/util/atomic_file.h"

@@ -9,15 +9,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "app/campaign/format.h"
-#include "app/campaign/measures.h"
-#include "app/campaign/records.h"
 #include "app/report/analyse.h"
 #include "app/report/html.h"
 #include "app/report/markdown.h"
 #include "app/report/run_charts.h"
 #include "app/report/stall_diagnosis.h"
 #include "app/report/stats.h"
+#include "app/runs/format.h"
+#include "app/runs/measures.h"
+#include "app/runs/records.h"
 #include "core/colours.h"
 #include "core/config.h"
 #include "core/util/atomic_file.h"

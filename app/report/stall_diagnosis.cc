@@ -6,7 +6,7 @@
 #include <limits>
 #include <map>
 
-#include "app/campaign/format.h"
+#include "app/runs/format.h"
 #include "core/arena.h"
 #include "core/camera_view.h"
 #include "core/colours.h"

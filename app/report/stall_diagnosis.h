@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "app/campaign/measures.h"
-#include "app/campaign/records.h"
+#include "app/runs/measures.h"
+#include "app/runs/records.h"
 
 namespace bioforage::report {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "app/campaign/format.h"
+#include "app/runs/format.h"
 #include "core/metrics.h"
 
 namespace bioforage::report {

@@ -15,11 +15,12 @@
 #include <thread>
 
 #include "app/campaign/command.h"
-#include "app/campaign/records.h"
+#include "app/campaign/run_state.h"
 #include "app/campaign/runner.h"
-#include "app/campaign/runs.h"
 #include "app/campaign/runs_csv.h"
 #include "app/campaign/spec.h"
+#include "app/runs/records.h"
+#include "app/runs/runs.h"
 #include "core/config.h"
 #include "core/record_io.h"
 #include "process/domain_lock.h"

@@ -17,11 +17,12 @@
 #include <sstream>
 #include <thread>
 
-#include "app/campaign/records.h"
+#include "app/campaign/run_state.h"
 #include "app/campaign/runner.h"
 #include "app/campaign/runs_csv.h"
 #include "app/campaign/spec.h"
 #include "app/report/plots.h"
+#include "app/runs/records.h"
 #include "process/child.h"
 #include "process/domain_lock.h"
 #include "tests/util/test_util.h"

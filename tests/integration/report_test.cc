@@ -1,7 +1,7 @@
 // One real `bioforage run`, then `bioforage report` on it (the built binary, which finds the
 // plotting script in the build tree's share/bioforage and runs the configured Python): the
 // run's summary.json and cycles.jsonl (supervisor/run_log.cc) and the report's per-run measures
-// (app/campaign/measures.cc) give the same D(k) series and the same rise times, because both
+// (app/runs/measures.cc) give the same D(k) series and the same rise times, because both
 // are metrics::DiversityOverCycles; report.md, report_data.json and the plots agree with them.
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "app/campaign/measures.h"
-#include "app/campaign/records.h"
 #include "app/report/plots.h"
+#include "app/runs/measures.h"
+#include "app/runs/records.h"
 #include "core/metrics.h"
 #include "tests/util/test_util.h"
 

@@ -1,4 +1,4 @@
-// Synthetic campaigns for the claims' rules: runs built as measures (app/campaign/measures.h),
+// Synthetic campaigns for the claims' rules: runs built as measures (app/runs/measures.h),
 // not records, so that each rule's input is set directly. Used by claims_rules_test.cc and
 // paper_values_test.cc.
 #ifndef BIOFORAGE_TESTS_UNIT_APP_CLAIMS_FIXTURES_H_

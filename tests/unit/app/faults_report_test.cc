@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <functional>
 
-#include "app/campaign/runs.h"
 #include "app/report/faults.h"
+#include "app/runs/runs.h"
 #include "core/config.h"
 #include "core/record_io.h"
 #include "tests/util/test_util.h"

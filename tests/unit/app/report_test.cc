@@ -10,13 +10,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "app/campaign/command.h"
-#include "app/campaign/runs.h"
 #include "app/report/analyse.h"
 #include "app/report/claims.h"
 #include "app/report/markdown.h"
 #include "app/report/plots.h"
+#include "app/report/report_command.h"
 #include "app/report/report_json.h"
+#include "app/runs/runs.h"
 #include "core/config.h"
 #include "core/record_io.h"
 #include "tests/util/test_util.h"

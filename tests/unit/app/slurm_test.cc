@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "app/campaign/progress.h"
+#include "app/runs/runs.h"
 #include "tests/util/test_util.h"
 
 namespace bioforage::campaign {

@@ -11,10 +11,10 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "app/campaign/records.h"
 #include "app/report/analyse.h"
 #include "app/report/claims.h"
 #include "app/report/stalls.h"
+#include "app/runs/records.h"
 #include "core/config.h"
 #include "core/record_io.h"
 #include "tests/util/test_util.h"

@@ -1,12 +1,11 @@
 // What the report and the resume logic read from a run's binary record (run.pb), whether a run
 // folder holds a complete run, and the record compacted to what they read.
-#ifndef BIOFORAGE_APP_CAMPAIGN_RECORDS_H_
-#define BIOFORAGE_APP_CAMPAIGN_RECORDS_H_
+#ifndef BIOFORAGE_APP_RUNS_RECORDS_H_
+#define BIOFORAGE_APP_RUNS_RECORDS_H_
 
 #include <string>
 #include <vector>
 
-#include "app/campaign/spec.h"
 #include "core/metrics.h"
 #include "core/proto/config.pb.h"
 #include "core/proto/record.pb.h"
@@ -52,14 +51,6 @@ bool IsComplete(const RunRecord& record);
 // Throws std::runtime_error if it cannot be read or written.
 bool CompactRecord(const std::string& path);
 
-enum class RunState {
-  kMissing,   // no run.pb (never started)
-  kPartial,   // a record without End, or with fewer cycles than asked, or for another run
-  kComplete,  // End with cycles_completed == cycles (or ended by max sim time)
-};
-// The state of run `run` in its folder `run_dir` (which holds run.pb).
-RunState CheckRun(const std::string& run_dir, const Run& run);
-
 }  // namespace bioforage::campaign
 
-#endif  // BIOFORAGE_APP_CAMPAIGN_RECORDS_H_
+#endif  // BIOFORAGE_APP_RUNS_RECORDS_H_

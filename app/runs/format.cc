@@ -1,4 +1,4 @@
-#include "app/campaign/format.h"
+#include "app/runs/format.h"
 
 #include <chrono>
 #include <cmath>

@@ -1,12 +1,12 @@
-#include "app/campaign/measures.h"
+#include "app/runs/measures.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "app/campaign/format.h"
-#include "app/campaign/runs.h"
+#include "app/runs/format.h"
+#include "app/runs/runs.h"
 #include "core/colours.h"
 #include "core/config.h"
 

@@ -1,8 +1,12 @@
-#include "app/campaign/runs.h"
+#include "app/runs/runs.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include "core/colours.h"
 
@@ -88,6 +92,22 @@ std::vector<size_t> ShardIndices(size_t total, const Shard& shard) {
   for (size_t i = 0; i < total; ++i) {
     if (i % static_cast<size_t>(shard.count) == static_cast<size_t>(shard.index)) out.push_back(i);
   }
+  return out;
+}
+
+std::vector<std::string> ShardFolders(const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<int, std::string>> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(fs::path(out_dir) / "shards", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || !std::all_of(name.begin(), name.end(), ::isdigit)) continue;
+    if (!fs::is_directory(entry.path() / "runs", ec)) continue;
+    found.emplace_back(std::stoi(name), entry.path().string());
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> out;
+  for (auto& [index, dir] : found) out.push_back(std::move(dir));
   return out;
 }
 

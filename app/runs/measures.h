@@ -1,13 +1,13 @@
 // The measures of one run, from its record (core/metrics.h defines each of them once).
-#ifndef BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
-#define BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
+#ifndef BIOFORAGE_APP_RUNS_MEASURES_H_
+#define BIOFORAGE_APP_RUNS_MEASURES_H_
 
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "app/campaign/records.h"
+#include "app/runs/records.h"
 #include "core/metrics.h"
 
 namespace bioforage::campaign {
@@ -63,4 +63,4 @@ RunMetrics AnalyseRun(const RunRecord& record, int window = metrics::kSolutionWi
 
 }  // namespace bioforage::campaign
 
-#endif  // BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
+#endif  // BIOFORAGE_APP_RUNS_MEASURES_H_

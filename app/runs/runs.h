@@ -1,6 +1,7 @@
-// Run ids, the alpha and sequence notation in them, and shards (--shard i/n).
-#ifndef BIOFORAGE_APP_CAMPAIGN_RUNS_H_
-#define BIOFORAGE_APP_CAMPAIGN_RUNS_H_
+// Run ids, the alpha and sequence notation in them, and shards (--shard i/n, a Slurm campaign's
+// shard folders).
+#ifndef BIOFORAGE_APP_RUNS_RUNS_H_
+#define BIOFORAGE_APP_RUNS_RUNS_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -34,6 +35,10 @@ struct Shard {
 Shard ParseShard(const std::string& text);
 std::vector<size_t> ShardIndices(size_t total, const Shard& shard);
 
+// The shard folders of a Slurm campaign's folder OUT (OUT/shards/*/ with runs/, written by
+// app/campaign/slurm.h), by shard number; empty if OUT has none.
+std::vector<std::string> ShardFolders(const std::string& out_dir);
+
 }  // namespace bioforage::campaign
 
-#endif  // BIOFORAGE_APP_CAMPAIGN_RUNS_H_
+#endif  // BIOFORAGE_APP_RUNS_RUNS_H_

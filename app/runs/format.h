@@ -1,6 +1,6 @@
 // Small text and file helpers of the campaign and report tools.
-#ifndef BIOFORAGE_APP_CAMPAIGN_FORMAT_H_
-#define BIOFORAGE_APP_CAMPAIGN_FORMAT_H_
+#ifndef BIOFORAGE_APP_RUNS_FORMAT_H_
+#define BIOFORAGE_APP_RUNS_FORMAT_H_
 
 #include <filesystem>
 #include <string>
@@ -20,4 +20,4 @@ std::string FormatDuration(double seconds);
 
 }  // namespace bioforage::campaign
 
-#endif  // BIOFORAGE_APP_CAMPAIGN_FORMAT_H_
+#endif  // BIOFORAGE_APP_RUNS_FORMAT_H_
