@@ -26,7 +26,7 @@ std::string ColourLetter(int colour) {
 int CountActive(const std::vector<float>& thresholds, double i_ina) {
   int n = 0;
   for (float v : thresholds) {
-    if (v >= i_ina) ++n;
+    if (Attracted(v, i_ina)) ++n;
   }
   return n;
 }
@@ -265,7 +265,7 @@ double CasteDiversity(const std::vector<std::vector<float>>& thresholds, double 
   std::map<std::vector<bool>, int> castes;
   for (const std::vector<float>& robot : thresholds) {
     std::vector<bool> active;
-    for (float v : robot) active.push_back(v >= i_ina);
+    for (float v : robot) active.push_back(Attracted(v, i_ina));
     ++castes[active];
   }
   const double r = static_cast<double>(thresholds.size());
@@ -279,10 +279,20 @@ Solution ActiveSets(const std::vector<std::vector<int>>& colours,
   Solution sets(thresholds.size());
   for (size_t r = 0; r < thresholds.size() && r < colours.size(); ++r) {
     for (size_t j = 0; j < thresholds[r].size() && j < colours[r].size(); ++j) {
-      if (thresholds[r][j] >= i_ina) sets[r].insert(colours[r][j]);
+      if (Attracted(thresholds[r][j], i_ina)) sets[r].insert(colours[r][j]);
     }
   }
   return sets;
+}
+
+std::vector<int> UnattractedColours(const std::vector<int>& colours, const Solution& active) {
+  std::vector<int> out;
+  for (int c : colours) {
+    const bool held = std::any_of(active.begin(), active.end(),
+                                  [c](const std::set<int>& s) { return s.count(c); });
+    if (!held) out.push_back(c);
+  }
+  return out;
 }
 
 void RiseTracker::Add(double value) {

@@ -164,10 +164,20 @@ double Diversity(const std::vector<std::vector<float>>& thresholds, double i_ina
 // the same set. Eq. 7 as printed starts at 1 - 1/R instead and rises as neurons go silent.
 double CasteDiversity(const std::vector<std::vector<float>>& thresholds, double i_ina);
 
+// A robot is attracted by a colour while its vision neuron for it is active: g_a V_th >= I_ina
+// (the paper's neuron goes silent only below I_ina). The one reading of "attracted": Diversity,
+// CasteDiversity, ActiveSets, the supervisor's stall reason and the report's stall diagnosis
+// count with it.
+inline bool Attracted(double threshold, double i_ina) { return threshold >= i_ina; }
+
 // The colours whose vision neurons are active (g_a V_th >= i_ina) per robot: colours[i][j] is the
 // colour of thresholds[i][j]. With SocialEntropy, Balch's entropy of the learned sets.
 Solution ActiveSets(const std::vector<std::vector<int>>& colours,
                     const std::vector<std::vector<float>>& thresholds, double i_ina);
+
+// The colours of `colours` (e.g. the arena's targets, in order) that no robot's active set holds;
+// `active` is ActiveSets of the robots that count (e.g. the live ones: a dead robot's set empty).
+std::vector<int> UnattractedColours(const std::vector<int>& colours, const Solution& active);
 
 // Cycles from the first value of a series to the first at which it reaches
 // lo + fraction * (hi - lo), hi and lo the series' max and min; -1 if never (flat series).

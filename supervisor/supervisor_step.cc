@@ -7,6 +7,7 @@
 
 #include "core/colours.h"
 #include "core/exit_codes.h"
+#include "core/metrics.h"
 
 namespace bioforage::supervisor {
 
@@ -133,19 +134,20 @@ void SupervisorStep::CheckStall(const WorldStateMsg& s) {
 }
 
 std::vector<int> SupervisorStep::UnattractedColours() const {
-  std::vector<int> out;
-  const double i_ina = cfg_.brain().i_ina();
-  for (int c = 0; c < cfg_.target_size(); ++c) {
-    bool attracted = false;
-    for (int r = 0; r < cfg_.robots() && !attracted; ++r) {
-      if (!alive_[r]) continue;
-      const std::vector<float>& v = thresholds_[r];
-      const double vth = c < static_cast<int>(v.size()) ? v[c] : cfg_.brain().vth_initial();
-      attracted = vth >= i_ina;
-    }
-    if (!attracted) out.push_back(cfg_.target(c).colour());
+  // Each live robot's thresholds per target (vth_initial before its first telemetry); a dead
+  // robot attracts nothing.
+  std::vector<int> targets;
+  for (const config::Target& t : cfg_.target()) targets.push_back(t.colour());
+  std::vector<std::vector<int>> colours(static_cast<size_t>(cfg_.robots()));
+  metrics::Thresholds thresholds(colours.size());
+  for (size_t r = 0; r < colours.size(); ++r) {
+    if (!alive_[r]) continue;
+    colours[r] = targets;
+    thresholds[r] = thresholds_[r];
+    thresholds[r].resize(targets.size(), static_cast<float>(cfg_.brain().vth_initial()));
   }
-  return out;
+  return metrics::UnattractedColours(
+      targets, metrics::ActiveSets(colours, thresholds, cfg_.brain().i_ina()));
 }
 
 std::string SupervisorStep::StallReason() const {

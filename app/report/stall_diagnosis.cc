@@ -10,6 +10,7 @@
 #include "core/arena.h"
 #include "core/camera_view.h"
 #include "core/colours.h"
+#include "core/metrics.h"
 
 namespace bioforage::report {
 namespace {
@@ -258,13 +259,13 @@ StallDiagnosis::Cause CauseOf(const std::vector<Facts>& facts) {
 
 // Without poses: what the thresholds alone say (the colours no robot is attracted to).
 std::string WithoutPoses(const RunRecord& rec, const RunMetrics& m) {
+  std::vector<int> targets;
+  for (const config::Target& t : rec.config.target()) targets.push_back(t.colour());
+  const metrics::Solution active =
+      metrics::ActiveSets(m.learned_colours, m.learned_thresholds, rec.config.brain().i_ina());
   std::string none;
-  for (const config::Target& t : rec.config.target()) {
-    bool attracted = false;
-    for (int r = 0; r < rec.config.robots(); ++r) {
-      attracted = attracted || ThresholdOf(m, r, t.colour()) >= rec.config.brain().i_ina();
-    }
-    if (!attracted) none += (none.empty() ? "" : ", ") + ColourWords(t.colour());
+  for (int c : metrics::UnattractedColours(targets, active)) {
+    none += (none.empty() ? "" : ", ") + ColourWords(c);
   }
   return "undiagnosed: the record keeps no poses of the run's last minute (written before "
          "stalled runs kept them); colours no robot is attracted to: " +
@@ -312,7 +313,7 @@ StallDiagnosis DiagnoseStall(const RunRecord& rec, const RunMetrics& m) {
     const record::RobotPose* p = PoseOf(last, r);
     if (p == nullptr || !p->alive()) continue;
     const double threshold = ThresholdOf(m, r, target.colour());
-    if (threshold >= i_ina) {
+    if (metrics::Attracted(threshold, i_ina)) {
       facts.push_back(FactsOf(rec, r, threshold, target));
       d.attracted.push_back(r);
     } else {

@@ -227,6 +227,16 @@ TEST(ActiveSets, ColoursAtOrAboveIIna) {
   EXPECT_TRUE(s[1].empty());
 }
 
+TEST(Attracted, AtOrAboveIInaAndTheColoursNoActiveSetHolds) {
+  EXPECT_TRUE(Attracted(14.0, 14.0));  // a neuron exactly at I_ina still fires
+  EXPECT_FALSE(Attracted(13.99, 14.0));
+  EXPECT_FALSE(Attracted(std::nan(""), 14.0));
+  const Solution active = ActiveSets({{B, Y, R, V}, {}}, {{20, 13, 14, 0}, {}}, 14);
+  EXPECT_EQ(UnattractedColours({B, Y, R, V}, active), (std::vector<int>{Y, V}));
+  EXPECT_EQ(UnattractedColours({Y, B}, Solution(3)), (std::vector<int>{Y, B}));  // none live
+  EXPECT_TRUE(UnattractedColours({B, R}, active).empty());
+}
+
 TEST(RiseTime, NinetyPercentOfTheRange) {
   // lo 0.75, hi 0.984: level 0.75 + 0.9 * 0.234 = 0.9606, first reached at index 4.
   const std::vector<double> d = {0.75, 0.75, 0.8, 0.9, 0.98, 0.984, 0.984};
