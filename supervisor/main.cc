@@ -20,6 +20,7 @@
 #include "process/flags.h"
 #include "process/log.h"
 #include "process/network_flags.h"
+#include "process/paths.h"
 #include "process/security_flags.h"
 #include "process/signals.h"
 #include "supervisor/run_log_outputs.h"
@@ -222,6 +223,9 @@ int main(int argc, char** argv) {
     // Past a file-size limit a write fails (EFBIG, said in the summary) instead of killing.
     std::signal(SIGXFSZ, SIG_IGN);
     const config::Experiment cfg = LoadConfigOrDefault(config);
+    // A new run's folder is made (or found writable) here, exit 2 with the reason if it cannot
+    // be; a resumed run's exists.
+    if (!resume) CreateOutputDir(out, "--out");
     supervisor::SupervisorNode node(cfg, domain, out, net, stats_path, resume, secure);
     return node.Run();
   });

@@ -5,9 +5,9 @@
 #include <map>
 #include <set>
 
-#include "app/campaign/format.h"
-#include "app/campaign/runs.h"
 #include "app/report/claims_rules.h"
+#include "app/runs/format.h"
+#include "app/runs/runs.h"
 
 namespace bioforage::report {
 namespace claims {
@@ -51,7 +51,7 @@ std::vector<double> ConvergenceTimes(const Runs& runs) {
 }
 
 int RwTimeSettledAt(const RunMetrics& m) {
-  return SettledAt(m.rw_times, metrics::kSolutionWindow, kRwBand, kRwLate);
+  return SettledAt(m.rw_times, metrics::kSolutionWindow, kRwBand);
 }
 
 std::string Share(int k, size_t n) {

@@ -2,7 +2,7 @@
 // campaign with Spec.variant / Spec.fault axes (each run folder's axes.json), whether the colony
 // recovers from the fault, and how fast.
 //
-// Per run with a fault (--kill-agent N@K, or a schedule "kill TARGET @cycle K"):
+// Per run with a fault (a schedule "kill TARGET @cycle K"; an old record's kill_agent N@K):
 //   killed robot   the first robot the record's liveness shows gone, and K the Rw cycles
 //                  recorded before that (the launcher kills once it has seen Rw K; a fast colony
 //                  may complete one or two more first); without a recorded death, N, or for
@@ -14,9 +14,11 @@
 //   resume_s       simulated time from Rw K to that Rw
 //   adopted        the first Rw k > K after which every orphaned colour attracts a live robot
 //                  other than the killed one (cycles k - K and the simulated time from Rw K)
-//   before         mean Rw time of the 10 cycles up to Rw K
+//   before         the late Rw time (metrics::EarlyLate) of cycles 1 .. K: the mean of
+//                  their last min(10, K / 2)
 //   during         mean Rw time of cycles K + 1 .. adopted (or to the end without adoption)
-//   after          mean Rw time of the last 10 cycles after the adoption
+//   after          the run's late Rw time (the mean of its last min(10, cycles / 2)), when
+//                  those cycles all come after the adoption
 //   efficiency     before / after (1: the pre-fault efficiency is back)
 //   vs R - 1       the late Rw time of the plain fault-free runs with one robot fewer / after
 //                  (1: the survivors do as well as a colony that never had the lost robot)
@@ -44,7 +46,7 @@ struct FaultRun {
   std::string variant;     // "" plain
   std::string fault;       // the fault's name ("" none)
   std::string faults;      // its schedule
-  std::string kill_agent;  // or its --kill-agent ID@K
+  std::string kill_agent;  // or an old record's kill_agent ID@K (axes.json before one syntax)
   bool hunger = false;     // brain.hunger_after_s > 0
   int fault_cycle = 0;     // K (0: no fault)
   int killed = -1;

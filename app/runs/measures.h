@@ -1,13 +1,13 @@
 // The measures of one run, from its record (core/metrics.h defines each of them once).
-#ifndef BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
-#define BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
+#ifndef BIOFORAGE_APP_RUNS_MEASURES_H_
+#define BIOFORAGE_APP_RUNS_MEASURES_H_
 
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "app/campaign/records.h"
+#include "app/runs/records.h"
 #include "core/metrics.h"
 
 namespace bioforage::campaign {
@@ -27,7 +27,7 @@ struct RunMetrics {
   // only for alpha < 1.
   int ltm_mode = 0;
   int window = 0;               // W = metrics::HeldOutWindow(cycles, w)
-  int early_window = 0;         // cycles averaged for "early" and "late": min(w, cycles/2)
+  int early_window = 0;         // cycles averaged for "early" and "late": metrics::EarlyLate
   metrics::Solution solution;   // held out: over the last `window` cycles
   std::string solution_string;  // the paper's notation
   // S(w) (eq. 6) against `solution`, window ends window .. cycles - window (the windows before
@@ -63,4 +63,4 @@ RunMetrics AnalyseRun(const RunRecord& record, int window = metrics::kSolutionWi
 
 }  // namespace bioforage::campaign
 
-#endif  // BIOFORAGE_APP_CAMPAIGN_MEASURES_H_
+#endif  // BIOFORAGE_APP_RUNS_MEASURES_H_
