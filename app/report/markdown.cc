@@ -116,7 +116,12 @@ class Writer {
       md_ << (i ? ", " : "") << "`" << in_.sources[i] << "`";
     }
     md_ << ".\n\n";
-    md_ << "Runs: " << in_.runs.size() << " complete";
+    md_ << "Runs: " << in_.runs.size() + in_.other_controllers.size() << " complete";
+    if (!in_.other_controllers.empty()) {
+      md_ << " (" << in_.runs.size() << " of all-spiking teams, which the paper's tables below "
+          << "use; " << in_.other_controllers.size()
+          << " of other controllers, in the Controllers section)";
+    }
     md_ << "; " << in_.incomplete << " incomplete or not started (left out)";
     if (in_.unreadable > 0) md_ << "; " << in_.unreadable << " unreadable";
     if (in_.duplicates > 0) md_ << "; " << in_.duplicates << " duplicates";

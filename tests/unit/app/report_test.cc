@@ -312,6 +312,25 @@ TEST_F(ReportTest, BothLtmReadingsSideBySide) {
                                              "STM + LTM ramp (alpha = 0.5)"}));
 }
 
+// The header counts every complete run, and says how many the paper's tables use when some
+// teams are not all spiking.
+TEST_F(ReportTest, TheHeaderCountsTheRunsOfEveryController) {
+  ReportInput input = CollectRuns({d1_.path()});
+  ASSERT_GE(input.runs.size(), 1u);
+  input.runs.resize(1);
+  input.stopped_by_time = 0;
+  ReportRun other = input.runs[0];
+  other.team = "response-threshold x4";
+  input.other_controllers = {other, other};
+  const std::string md = ReportMarkdown(input, PlotFiles(), "");
+  EXPECT_NE(md.find("Runs: 3 complete (1 of all-spiking teams, which the paper's tables below use; "
+                    "2 of other controllers, in the Controllers section)"),
+            std::string::npos)
+      << md.substr(0, 600);
+  input.other_controllers.clear();
+  EXPECT_NE(ReportMarkdown(input, PlotFiles(), "").find("Runs: 1 complete;"), std::string::npos);
+}
+
 TEST_F(ReportTest, OutFolderAndWindow) {
   ScratchDir out("report-out");
   ASSERT_EQ(Report({d1_.path(), "--out", out.path() + "/r", "--window", "5"}), 1) << "no plots";
