@@ -22,7 +22,7 @@ struct CalibrationKey {
   double leave_m = 0;           // ForagingParams::leave_m (config.retrieval.leave_m)
   // ForagingParams::escape_m: config.retrieval.escape_m with the escape on, else 0.
   double escape_m = 0;
-  std::string ToText() const;   // one line, exact (hexadecimal floats)
+  std::string ToText() const;  // one line, exact (hexadecimal floats)
   bool operator<(const CalibrationKey& o) const;
 };
 

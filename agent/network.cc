@@ -252,8 +252,7 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
   if (p.leave_m > 0) {
     // F fires while w_t_f e^(-t / tau) exceeds its rheobase less s_bias: from the end of IV_x's
     // inhibition (leave_delay_ms after the target vanished) for leave_m at speed f.
-    p.tau_t_f = (p.leave_delay_ms + p.leave_m / f * 1000.0) /
-                std::log(p.w_t_f / rheobase_f);
+    p.tau_t_f = (p.leave_delay_ms + p.leave_m / f * 1000.0) / std::log(p.w_t_f / rheobase_f);
   }
 
   // Read-out: O_x's bias gives the baseline rate; each driver's weights give, with the driver
@@ -477,8 +476,8 @@ void ForagingNetwork::CountFruitlessTurns() {
     ++fruitless_turns_;  // a rotation begins
   }
   // Once the last of them has ended (S silent), E fires in the next control period.
-  escape_now_ = fruitless_turns_ >= p_.escape_after_turns && tick_counts_[k_] == 0 &&
-                tick_counts_[s_] == 0;
+  escape_now_ =
+      fruitless_turns_ >= p_.escape_after_turns && tick_counts_[k_] == 0 && tick_counts_[s_] == 0;
   if (escape_now_) fruitless_turns_ = 0;
 }
 

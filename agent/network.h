@@ -190,8 +190,8 @@ struct ForagingParams {
   int escape_after_turns = 0;
   double escape_m = 0.0;  // the escape's length, m; calibrated with it (CalibrationKey)
   double tau_e_f = 0.0;   // derived when escape_m > 0
-  bool f_tonic = false;           // F fires tonically even without search_forward_m (calibration)
-  double k_bias = 0.0;            // derived: K's period = rotation + pause
+  bool f_tonic = false;   // F fires tonically even without search_forward_m (calibration)
+  double k_bias = 0.0;    // derived: K's period = rotation + pause
   // S sits far below its rheobase and K's synapse far above it, so that the decaying K -> S
   // current crosses S's firing range quickly: S fires fast for tau ln(w / (I* - s_bias)) and
   // then stops, which makes the rotation start and stop sharply.

@@ -379,11 +379,11 @@ TEST(ClosedLoopTest, WithTheEscapeAFruitlessFullTurnEndsInAMoveForward) {
   ASSERT_GE(brain.network().e(), 0);
   SimRobot robot(cfg);
   for (int i = 0; i < 120; ++i) robot.Move(brain.Step(robot.Sense()));  // 6 s: turning
-  EXPECT_LT(std::hypot(robot.pose.x, robot.pose.y), 0.05);               // on the spot
+  EXPECT_LT(std::hypot(robot.pose.x, robot.pose.y), 0.05);              // on the spot
   EXPECT_LT(robot.pose.theta, -1.5 * kPi);
   robot.travelled = 0;
   for (int i = 0; i < 160; ++i) robot.Move(brain.Step(robot.Sense()));  // 8 s more
-  EXPECT_GT(std::hypot(robot.pose.x, robot.pose.y), 0.3);  // it left the spot
+  EXPECT_GT(std::hypot(robot.pose.x, robot.pose.y), 0.3);               // it left the spot
   EXPECT_LT(robot.travelled, 0.6);  // one escape, about escape_m
 }
 
