@@ -69,6 +69,14 @@ double CurrentForInterval(const ForagingParams& p, double interval_ms) {
   return hi;
 }
 
+// The inputs of a one-colour calibration network that sees and feels nothing.
+NetworkInputs NothingSensed() {
+  NetworkInputs in;
+  in.vision.assign(1, {0, 0, 0});
+  in.target.assign(1, 0);
+  return in;
+}
+
 struct SearchRun {
   double step_deg = 0;   // mean clockwise rotation per search step (per spike of K), deg
   double rotate_ms = 0;  // mean time S fires per step, ms
@@ -79,9 +87,7 @@ struct SearchRun {
 // read-out, from the first spike of K on.
 SearchRun MeasureSearch(const ForagingParams& p, double wheel_base_m) {
   ForagingNetwork net(std::vector<char>{'B'}, p);
-  NetworkInputs in;
-  in.vision.assign(1, {0, 0, 0});
-  in.target.assign(1, 0);
+  const NetworkInputs in = NothingSensed();
   const double tick_ms = p.steps_per_tick * p.dt_ms;
   const int ticks = static_cast<int>(20000.0 / tick_ms);
   SearchRun r;
@@ -115,9 +121,7 @@ SearchRun MeasureSearch(const ForagingParams& p, double wheel_base_m) {
 double MeasureEscape(ForagingParams p) {
   p.escape_after_turns = 1;
   ForagingNetwork net(std::vector<char>{'B'}, p);
-  NetworkInputs in;
-  in.vision.assign(1, {0, 0, 0});
-  in.target.assign(1, 0);
+  const NetworkInputs in = NothingSensed();
   const double tick_s = p.steps_per_tick * p.dt_ms / 1000.0;
   double path = 0;
   bool started = false;
@@ -293,9 +297,7 @@ ForagingParams ForagingNetwork::Calibrate(ForagingParams p, double forward_mps, 
     NetworkInputs in;
     Ticks which;
   };
-  NetworkInputs none;
-  none.vision.assign(1, {0, 0, 0});
-  none.target.assign(1, 0);
+  const NetworkInputs none = NothingSensed();
   std::vector<Driver> drivers;
   auto add = [&](std::array<double, 2>* w, const std::array<double, 2>* speed, NetworkInputs in,
                  Ticks which) {
@@ -375,7 +377,7 @@ ForagingNetwork::ForagingNetwork(const std::vector<char>& letters, const Foragin
   k_ = net_.AddNeuron("K", p_.k_bias);
   s_ = net_.AddNeuron("S", p_.s_bias);
   const bool escape = p_.escape_after_turns > 0;
-  if (escape && !(p_.tau_e_f > 0)) {
+  if (escape && !(p_.escape_m > 0 && p_.tau_e_f > 0)) {  // E drives F, which escape_m makes
     throw std::invalid_argument("the escape needs parameters calibrated with escape_m > 0");
   }
   // F exists for the forward moves: the search's, the leave move, the escape (also while the

@@ -4,12 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <map>
-#include <set>
 
-#include "app/campaign/command.h"
 #include "app/campaign/run_state.h"
-#include "app/campaign/runs_csv.h"
 #include "app/campaign/spec.h"
 #include "app/runs/records.h"
 #include "app/runs/runs.h"

@@ -8,7 +8,6 @@
 #include <set>
 
 #include "app/campaign/command.h"
-#include "app/campaign/run_state.h"
 #include "app/campaign/runs_csv.h"
 #include "app/campaign/spec.h"
 #include "app/runs/records.h"
